@@ -1,0 +1,59 @@
+#pragma once
+/// \file
+/// Line casting and closest-point queries on a mesh through a CGAL AABB tree, built once per mesh.
+
+#include "tipforge/core/mesh.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace tipforge {
+
+/// Where a line or ray meets the mesh.
+struct LineHit {
+  double t = 0;                                      ///< line parameter: point = origin + t·direction (direction normalised)
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< hit point, mm
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit outward normal of the hit face
+  std::size_t face = 0;                              ///< index of the hit face
+};
+
+/// Closest surface point to a query.
+struct ClosestPoint {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< closest point on the surface, mm
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit outward normal of its face
+  std::size_t face = 0;                              ///< face index
+  double distance = 0;                               ///< |query − point|, mm
+};
+
+/// AABB tree over a mesh's triangles. Queries are const and thread-safe.
+class AabbTree {
+public:
+  /// Builds the tree over a copy of the mesh.
+  /// \throws InvalidInput when the mesh has no face
+  explicit AabbTree(const TriangleMesh& mesh);
+  ~AabbTree();
+  AabbTree(AabbTree&& other) noexcept;
+  AabbTree& operator=(AabbTree&& other) noexcept;
+  AabbTree(const AabbTree&) = delete;
+  AabbTree& operator=(const AabbTree&) = delete;
+
+  /// Every intersection of the infinite line origin + t·direction with the mesh, sorted by t
+  /// (t in mm along the normalised direction). Hits of one crossing on a shared edge or vertex
+  /// are reported once.
+  /// \pre |direction| > 0
+  [[nodiscard]] std::vector<LineHit> line_intersections(const Eigen::Vector3d& origin,
+                                                        const Eigen::Vector3d& direction) const;
+  /// First hit of the ray origin + t·direction, t > 0.
+  [[nodiscard]] std::optional<LineHit> first_hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const;
+  /// Closest point of the surface to `query`.
+  [[nodiscard]] ClosestPoint closest_point(const Eigen::Vector3d& query) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tipforge

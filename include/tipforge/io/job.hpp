@@ -1,0 +1,89 @@
+#pragma once
+/// \file
+/// Job files: YAML with a versioned schema (`tipforge_job: 1`), documented in docs/job-file.md.
+/// Each stage reads its own section; unknown keys are errors.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tipforge {
+
+/// Where a value came from in a job file, for error messages ("job.yaml:12: grasps[0].c1: ...").
+struct SourceLocation {
+  std::filesystem::path file;  ///< the job file
+  int line = 0;                ///< 1-based line, 0 when unknown
+};
+
+/// One explicit example grasp of a parallel gripper, in the object's mesh coordinates and unit
+/// as written in the job (convert with ObjectSpec::scale_to_mm).
+struct GraspSpec {
+  Eigen::Vector3d c1 = Eigen::Vector3d::Zero();  ///< contact of finger 1 (mesh unit)
+  Eigen::Vector3d c2 = Eigen::Vector3d::Zero();  ///< contact of finger 2 (mesh unit)
+  Eigen::Vector3d t = Eigen::Vector3d::UnitZ();  ///< finger pointing direction (any length > 0)
+  std::string label;                             ///< free text (edge, corner, curved, ...), may be empty
+  SourceLocation where;                          ///< location of this grasp in the job
+};
+
+/// One training or test object: `objects[i]` of the job.
+struct ObjectSpec {
+  std::string name;                  ///< unique name within the job
+  std::filesystem::path mesh;        ///< absolute path (the job gives it relative to the job file)
+  std::string unit = "mm";           ///< unit as written: m, cm, mm or a number
+  double scale_to_mm = 1.0;          ///< parsed unit
+  std::vector<GraspSpec> grasps;     ///< explicit example grasps (may be empty)
+  std::optional<int> auto_grasps;    ///< `auto: N`; automatic grasps also when `grasps` is empty
+  SourceLocation where;              ///< location of this object in the job
+};
+
+/// `fingertip` section: pad size and sampling (DESIGN.md: contact area cuboid ψ of eq. 1).
+struct FingertipSpec {
+  double width_mm = 15.0;          ///< w: pad extent along X^F
+  double length_mm = 20.0;         ///< l: pad extent along Y^F (finger direction)
+  double depth_mm = 10.0;          ///< h: cuboid depth along Z^F, |z| ≤ h/2
+  double sampling_mm = 0.5;        ///< surface sampling spacing of the objects
+  bool blue_noise = false;         ///< Poisson-disk sample elimination for the object clouds
+};
+
+/// `grasping` section: the gripper's opening range and tolerances used for automatic grasps.
+struct GraspingSpec {
+  double min_opening_mm = 5.0;      ///< Ω1
+  double max_opening_mm = 80.0;     ///< Ω2
+  double antipodal_tolerance = 0.3; ///< ε in |n1 + n2| ≤ ε
+  double snap_warning_mm = 1.0;     ///< warn when a given contact is farther than this from the surface
+  double snap_limit_mm = 5.0;       ///< error when farther than this
+  int min_area_points = 50;         ///< a contact area with fewer points is an input error
+};
+
+/// `cluster` section.
+struct ClusterSpec {
+  int k_max = 6;                       ///< largest K tried (capped at the number of areas)
+  std::optional<int> k;                ///< fixed K instead of the elbow
+  std::string search = "branch_and_bound";  ///< "branch_and_bound" (default) or "uniform_cost"
+  std::optional<long long> node_limit; ///< stop after this many expanded nodes per K
+  std::optional<double> time_limit_s;  ///< stop after this many seconds per K
+};
+
+/// A whole job.
+struct Job {
+  int version = 1;                    ///< `tipforge_job`
+  std::filesystem::path path;         ///< the job file, absolute
+  std::uint64_t seed = 1;             ///< `seed`: every random choice of every stage derives from it
+  std::vector<ObjectSpec> objects;    ///< `objects`
+  FingertipSpec fingertip;            ///< `fingertip`
+  GraspingSpec grasping;              ///< `grasping`
+  ClusterSpec cluster;                ///< `cluster`
+  std::string hash;                   ///< hex SHA-256-like digest of the job file's bytes (FNV-1a 64 is enough)
+};
+
+/// Reads and validates a job file.
+/// \throws IoError when the file cannot be read
+/// \throws InvalidInput for bad YAML, a wrong version, a missing or unknown key or a bad value;
+///         the message names the file, the line, the key and what was expected
+[[nodiscard]] Job load_job(const std::filesystem::path& path);
+
+}  // namespace tipforge

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# tipforge quick start (README.md). On a fresh Debian 12 machine, as root:
+#   ./quickstart.sh example   install what is missing, build, design fingertips for examples/baxter
+#   ./quickstart.sh test      install what is missing, build, run the whole test suite
+# Environment: BUILD_DIR (default build), OUT_DIR (default out/baxter), JOBS (default 2).
+set -euo pipefail
+cd "$(dirname "$0")"
+mode="${1:-}"
+BUILD_DIR="${BUILD_DIR:-build}"
+OUT_DIR="${OUT_DIR:-out/baxter}"
+JOBS="${JOBS:-2}"
+
+packages=(build-essential cmake pkg-config ccache git
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libnlopt-cxx-dev libnlopt-dev
+  libassimp-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libnanoflann-dev
+  libcairo2-dev libzip-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev)
+if [ "$mode" = test ]; then
+  packages+=(admesh prusa-slicer)
+fi
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "quickstart: installing ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+}
+
+build() {
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+}
+
+case "$mode" in
+  example)
+    install_missing
+    build
+    "$BUILD_DIR/src/cli/tipforge" shapes --out "$OUT_DIR/shapes"
+    "$BUILD_DIR/src/cli/tipforge" inspect "$OUT_DIR/shapes/box.stl"
+    echo "quickstart: example outputs are in $OUT_DIR"
+    ;;
+  test)
+    install_missing
+    build
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -j "$JOBS"
+    ;;
+  *)
+    echo "usage: $0 example|test" >&2
+    exit 1
+    ;;
+esac

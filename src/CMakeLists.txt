@@ -1,0 +1,10 @@
+# Modules in dependency order (DESIGN.md, "Layout and boundaries"). Each folder that exists is a
+# module with its own CMakeLists.txt calling tipforge_add_module().
+foreach(module core io geometry contact cluster fit solid plan report pipeline)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()

@@ -1,0 +1,78 @@
+#include "tipforge/core/atomic_file.hpp"
+
+#include "tipforge/core/errors.hpp"
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace tipforge {
+namespace fs = std::filesystem;
+namespace {
+
+fs::path temporary_path_for(const fs::path& path) {
+  static std::atomic<unsigned> counter{0};
+  std::ostringstream name;
+  name << '.' << path.filename().string() << ".tmp-" << ::getpid() << '-' << counter++;
+  return path.parent_path() / name.str();
+}
+
+// Data reaches the disk before the rename makes it visible, so a crash cannot leave an empty file
+// under the final name.
+void sync_file(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    (void)::fsync(fd);
+    (void)::close(fd);
+  }
+}
+
+}  // namespace
+
+void write_file_atomically(const fs::path& path, const std::function<void(std::ostream&)>& writer) {
+  const fs::path parent = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) throw IoError(path.string() + ": cannot create folder " + parent.string() + ": " + ec.message());
+  if (fs::is_directory(path)) throw IoError(path.string() + ": is a folder, expected a file path");
+  const fs::path temporary = parent / temporary_path_for(path).filename();
+  try {
+    {
+      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+      if (!out) throw IoError(path.string() + ": cannot create " + temporary.string() + ": " + std::strerror(errno));
+      writer(out);
+      out.flush();
+      if (!out) throw IoError(path.string() + ": write failed (disk full?)");
+    }
+    sync_file(temporary);
+    fs::rename(temporary, path, ec);
+    if (ec) throw IoError(path.string() + ": cannot rename temporary file into place: " + ec.message());
+  } catch (...) {
+    fs::remove(temporary, ec);
+    throw;
+  }
+}
+
+void write_text_file_atomically(const fs::path& path, const std::string& contents) {
+  write_file_atomically(path, [&](std::ostream& out) { out.write(contents.data(), static_cast<std::streamsize>(contents.size())); });
+}
+
+std::string read_file(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw IoError(path.string() + ": file not found");
+  if (fs::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path.string() + ": cannot open for reading: " + std::strerror(errno));
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw IoError(path.string() + ": read failed");
+  return buffer.str();
+}
+
+}  // namespace tipforge
