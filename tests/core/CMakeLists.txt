@@ -1,2 +1,2 @@
-tipforge_add_test(core_test SOURCES mesh_test.cpp mesh_report_test.cpp atomic_file_test.cpp rigid_transform_test.cpp
-                  DEPS tipforge::core)
+file(GLOB core_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+tipforge_add_test(core_test SOURCES ${core_tests} DEPS tipforge::core)

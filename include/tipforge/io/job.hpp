@@ -32,7 +32,8 @@ struct GraspSpec {
 /// One training or test object: `objects[i]` of the job.
 struct ObjectSpec {
   std::string name;                  ///< unique name within the job
-  std::filesystem::path mesh;        ///< absolute path (the job gives it relative to the job file)
+  std::filesystem::path mesh;        ///< absolute path (the job gives it relative to the job file); empty when `shape` is set
+  std::string shape;                 ///< built-in training shape (see geometry/shapes.hpp) instead of `mesh`, e.g. "box"
   std::string unit = "mm";           ///< unit as written: m, cm, mm or a number
   double scale_to_mm = 1.0;          ///< parsed unit
   std::vector<GraspSpec> grasps;     ///< explicit example grasps (may be empty)

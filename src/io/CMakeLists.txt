@@ -1,0 +1,2 @@
+tipforge_add_module(io DEPS tipforge::core
+                    PRIVATE_DEPS assimp::assimp yaml-cpp PkgConfig::LIBZIP)
