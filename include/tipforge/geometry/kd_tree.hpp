@@ -18,8 +18,9 @@ struct Neighbor {
 
 /// Static k-d tree over a copy of the given points. Queries are const and thread-safe.
 class KdTree {
-public:
-  /// Builds the tree.
+ public:
+  /// Builds the tree over `points` (mm, any frame; queries use the same frame). An empty set is allowed.
+  /// \throws InvalidInput when a point has a non-finite coordinate
   explicit KdTree(std::vector<Eigen::Vector3d> points);
   ~KdTree();
   KdTree(KdTree&& other) noexcept;
@@ -34,13 +35,16 @@ public:
 
   /// Nearest point to `query` (ties: lowest index).
   /// \pre size() > 0
+  /// \throws InvalidInput when the tree is empty or the query is not finite
   [[nodiscard]] Neighbor nearest(const Eigen::Vector3d& query) const;
-  /// Up to `k` nearest points, closest first.
+  /// Up to `k` nearest points, closest first (ties: lowest index first); min(k, size()) entries.
+  /// \throws InvalidInput when the query is not finite
   [[nodiscard]] std::vector<Neighbor> k_nearest(const Eigen::Vector3d& query, std::size_t k) const;
-  /// All points within `radius` (mm) of `query`, closest first.
+  /// All points at distance ≤ `radius` (mm, inclusive) from `query`, closest first (ties: lowest index).
+  /// \throws InvalidInput when the query is not finite or the radius is negative or not finite
   [[nodiscard]] std::vector<Neighbor> within_radius(const Eigen::Vector3d& query, double radius) const;
 
-private:
+ private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
