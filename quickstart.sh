@@ -13,7 +13,7 @@ JOBS="${JOBS:-2}"
 packages=(build-essential cmake pkg-config ccache git
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libnlopt-cxx-dev libnlopt-dev
   libassimp-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libnanoflann-dev
-  libcairo2-dev libzip-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev)
+  libcairo2-dev fonts-dejavu-core libzip-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev)
 if [ "$mode" = test ]; then
   packages+=(admesh prusa-slicer)
 fi
