@@ -7,9 +7,9 @@
 ///
 /// Every builder returns one closed 2-manifold component, counter-clockwise seen from outside,
 /// whose curved surfaces are smooth at fingertip scale (chord error well below 0.1 mm for the
-/// defaults) and whose triangles are well shaped with edges of about `max_edge_mm` (at most twice), so surface
-/// sampling and CGAL operations behave. Shapes are centred on the centre of their bounding box,
-/// with the axis of a solid of revolution or prism along +Z.
+/// defaults) and whose triangles are well shaped with edges of about `max_edge_mm` (at most twice),
+/// so surface sampling and CGAL operations behave. The axis of a solid of revolution or prism is
+/// +Z; training shapes are centred on the centre of their bounding box.
 
 #include "tipforge/core/mesh.hpp"
 
