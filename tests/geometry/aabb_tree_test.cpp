@@ -1,0 +1,222 @@
+#include "tipforge/geometry/aabb_tree.hpp"
+
+#include "geometry_test_meshes.hpp"
+#include "tipforge/core/errors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <thread>
+
+namespace tipforge {
+namespace {
+
+using testing::make_box;
+using testing::make_icosphere;
+
+TEST(AabbTree, TestMeshesAreClosedAndOutward) {
+  EXPECT_NEAR(signed_volume(make_box({0, 0, 0}, {2, 3, 4})), 24.0, 1e-12);
+  EXPECT_GT(signed_volume(make_icosphere(10.0, 3)), 0.0);
+}
+
+TEST(AabbTree, BoxLineCrossingIsExact) {
+  const AabbTree tree(make_box({0, 0, 0}, {2, 3, 4}));
+  // Direction is normalised internally: t is in mm.
+  const auto hits = tree.line_intersections({-5, 1.3, 1.7}, {3, 0, 0});
+  ASSERT_EQ(hits.size(), 2u);
+  EXPECT_NEAR(hits[0].t, 5.0, 1e-12);
+  EXPECT_NEAR(hits[1].t, 7.0, 1e-12);
+  EXPECT_TRUE(hits[0].point.isApprox(Eigen::Vector3d(0, 1.3, 1.7), 1e-12));
+  EXPECT_TRUE(hits[1].point.isApprox(Eigen::Vector3d(2, 1.3, 1.7), 1e-12));
+  EXPECT_TRUE(hits[0].normal.isApprox(Eigen::Vector3d(-1, 0, 0), 1e-12));
+  EXPECT_TRUE(hits[1].normal.isApprox(Eigen::Vector3d(1, 0, 0), 1e-12));
+
+  // The infinite line reports hits behind the origin too (negative t), sorted.
+  const auto behind = tree.line_intersections({1, 1, 10}, {0, 0, 1});
+  ASSERT_EQ(behind.size(), 2u);
+  EXPECT_NEAR(behind[0].t, -10.0, 1e-12);
+  EXPECT_NEAR(behind[1].t, -6.0, 1e-12);
+  EXPECT_TRUE(behind[0].normal.isApprox(Eigen::Vector3d(0, 0, -1), 1e-12));
+  EXPECT_TRUE(behind[1].normal.isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
+}
+
+TEST(AabbTree, LineThroughSharedEdgeIsReportedOnce) {
+  // Bottom and top faces are split along the diagonal from (0,0) to (2,3): a vertical line
+  // through a point of that diagonal crosses two triangles at once on each face.
+  const AabbTree tree(make_box({0, 0, 0}, {2, 3, 4}));
+  const auto hits = tree.line_intersections({1.0, 1.5, -1.0}, {0, 0, 1});
+  ASSERT_EQ(hits.size(), 2u);
+  EXPECT_NEAR(hits[0].t, 1.0, 1e-9);
+  EXPECT_NEAR(hits[1].t, 5.0, 1e-9);
+  EXPECT_TRUE(hits[0].normal.isApprox(Eigen::Vector3d(0, 0, -1), 1e-12));
+  EXPECT_TRUE(hits[1].normal.isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
+
+  // A line along the cube diagonal enters and leaves through vertices shared by 5-6 triangles.
+  const AabbTree cube(make_box({0, 0, 0}, {2, 2, 2}));
+  const auto corner = cube.line_intersections({-1, -1, -1}, {1, 1, 1});
+  ASSERT_EQ(corner.size(), 2u);
+  EXPECT_NEAR(corner[0].t, std::sqrt(3.0), 1e-9);
+  EXPECT_NEAR(corner[1].t, 3.0 * std::sqrt(3.0), 1e-9);
+  EXPECT_NEAR(corner[0].point.norm(), 0.0, 1e-9);
+  EXPECT_NEAR((corner[1].point - Eigen::Vector3d(2, 2, 2)).norm(), 0.0, 1e-9);
+}
+
+TEST(AabbTree, MissesGiveNothing) {
+  const AabbTree tree(make_box({0, 0, 0}, {2, 3, 4}));
+  EXPECT_TRUE(tree.line_intersections({-5, 3.5, 1}, {1, 0, 0}).empty());
+  EXPECT_TRUE(tree.line_intersections({-5, -5, -5}, {1, -1, 0}).empty());
+  EXPECT_FALSE(tree.first_hit({-5, 3.5, 1}, {1, 0, 0}).has_value());
+  // The line would hit, but the ray points away.
+  EXPECT_FALSE(tree.first_hit({-5, 1, 1}, {-1, 0, 0}).has_value());
+}
+
+TEST(AabbTree, FirstHitOfRay) {
+  const AabbTree tree(make_box({0, 0, 0}, {2, 3, 4}));
+  const auto from_outside = tree.first_hit({-5, 1, 1}, {2, 0, 0});
+  ASSERT_TRUE(from_outside.has_value());
+  EXPECT_NEAR(from_outside->t, 5.0, 1e-12);
+  EXPECT_TRUE(from_outside->normal.isApprox(Eigen::Vector3d(-1, 0, 0), 1e-12));
+
+  const auto from_inside = tree.first_hit({1, 1, 1}, {0, 1, 0});
+  ASSERT_TRUE(from_inside.has_value());
+  EXPECT_NEAR(from_inside->t, 2.0, 1e-12);
+  EXPECT_TRUE(from_inside->normal.isApprox(Eigen::Vector3d(0, 1, 0), 1e-12));
+
+  // A ray cast from a surface point does not hit its own start (t > 0).
+  const auto from_surface = tree.first_hit({0, 1, 1}, {1, 0, 0});
+  ASSERT_TRUE(from_surface.has_value());
+  EXPECT_NEAR(from_surface->t, 2.0, 1e-12);
+  EXPECT_GT(from_surface->t, 0.0);
+}
+
+TEST(AabbTree, ClosestPointOnBox) {
+  const AabbTree tree(make_box({0, 0, 0}, {2, 3, 4}));
+  const ClosestPoint above = tree.closest_point({1, 1, 7});
+  EXPECT_NEAR(above.distance, 3.0, 1e-12);
+  EXPECT_TRUE(above.point.isApprox(Eigen::Vector3d(1, 1, 4), 1e-12));
+  EXPECT_TRUE(above.normal.isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
+
+  const ClosestPoint inside = tree.closest_point({1.9, 1.5, 2});
+  EXPECT_NEAR(inside.distance, 0.1, 1e-12);
+  EXPECT_TRUE(inside.normal.isApprox(Eigen::Vector3d(1, 0, 0), 1e-12));
+
+  const ClosestPoint off_corner = tree.closest_point({3, 4, 5});
+  EXPECT_NEAR(off_corner.distance, std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR((off_corner.point - Eigen::Vector3d(2, 3, 4)).norm(), 0.0, 1e-12);
+}
+
+TEST(AabbTree, SphereLinesMatchAnalyticAnswer) {
+  const double radius = 10.0;
+  const Eigen::Vector3d center(1, -2, 3);
+  const AabbTree tree(make_icosphere(radius, 5, center));  // 20480 faces, edge ≈ 0.34 mm
+  // Chord sagitta of the facets is ≈ 1.5 µm; t errors grow for grazing lines (offset ≤ 0.9 R).
+  const double tol = 0.01;
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> gauss;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 500; ++i) {
+    Eigen::Vector3d d(gauss(rng), gauss(rng), gauss(rng));
+    d.normalize();
+    Eigen::Vector3d side = d.unitOrthogonal();
+    side = Eigen::AngleAxisd(2 * M_PI * unit(rng), d) * side;
+    const double offset = 0.9 * radius * std::sqrt(unit(rng));
+    const double along = 30.0 * (unit(rng) - 0.5);
+    const Eigen::Vector3d origin = center + offset * side - along * d;
+    const double half_chord = std::sqrt(radius * radius - offset * offset);
+
+    const auto hits = tree.line_intersections(origin, 2.5 * d);
+    ASSERT_EQ(hits.size(), 2u) << "line " << i;
+    EXPECT_NEAR(hits[0].t, along - half_chord, tol);
+    EXPECT_NEAR(hits[1].t, along + half_chord, tol);
+    for (const LineHit& h : hits) {
+      EXPECT_NEAR((h.point - center).norm(), radius, tol);
+      EXPECT_NEAR((origin + h.t * d - h.point).norm(), 0.0, 1e-9);
+      EXPECT_NEAR(h.normal.norm(), 1.0, 1e-12);
+      EXPECT_GT(h.normal.dot((h.point - center).normalized()), 0.999);
+    }
+    const auto first = tree.first_hit(origin, d);
+    if (along - half_chord > 0) {
+      ASSERT_TRUE(first.has_value());
+      EXPECT_NEAR(first->t, hits[0].t, 1e-9);
+    } else if (along + half_chord > 0) {
+      ASSERT_TRUE(first.has_value());
+      EXPECT_NEAR(first->t, hits[1].t, 1e-9);
+    } else {
+      EXPECT_FALSE(first.has_value());
+    }
+  }
+  // A miss beside the sphere.
+  EXPECT_TRUE(tree.line_intersections(center + Eigen::Vector3d(0, 0, 1.01 * radius), {1, 0, 0}).empty());
+}
+
+TEST(AabbTree, LineThroughIcosphereVertexIsReportedOnce) {
+  // (0, 1, φ) is an icosahedron vertex shared by five triangles, and so is its antipode.
+  const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
+  const AabbTree tree(make_icosphere(5.0, 2));
+  const Eigen::Vector3d d = Eigen::Vector3d(0, 1, phi).normalized();
+  const auto hits = tree.line_intersections(-20.0 * d, d);
+  ASSERT_EQ(hits.size(), 2u);
+  EXPECT_NEAR(hits[0].t, 15.0, 1e-9);
+  EXPECT_NEAR(hits[1].t, 25.0, 1e-9);
+}
+
+TEST(AabbTree, ClosestPointOnSphere) {
+  const double radius = 10.0;
+  const AabbTree tree(make_icosphere(radius, 4));
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-20.0, 20.0);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d q(u(rng), u(rng), u(rng));
+    if (q.norm() < 1.0) continue;
+    const ClosestPoint c = tree.closest_point(q);
+    EXPECT_NEAR(c.distance, std::abs(q.norm() - radius), 0.02);
+    EXPECT_NEAR(c.distance, (q - c.point).norm(), 1e-12);
+    EXPECT_GT(c.normal.dot(q.normalized()), 0.99);
+  }
+}
+
+TEST(AabbTree, ConcurrentQueriesAgree) {
+  const AabbTree tree(make_icosphere(10.0, 4));
+  std::vector<Eigen::Vector3d> queries;
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-15.0, 15.0);
+  for (int i = 0; i < 400; ++i) queries.emplace_back(u(rng), u(rng), u(rng));
+  std::vector<double> a(queries.size());
+  std::vector<double> b(queries.size());
+  auto run = [&](std::vector<double>& out) {
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      out[i] = tree.closest_point(queries[i]).distance + 1e3 * tree.line_intersections(queries[i], {0, 0, 1}).size();
+    }
+  };
+  std::thread t1(run, std::ref(a));
+  std::thread t2(run, std::ref(b));
+  t1.join();
+  t2.join();
+  EXPECT_EQ(a, b);
+}
+
+TEST(AabbTree, BadInputThrowsInvalidInput) {
+  EXPECT_THROW(AabbTree(TriangleMesh{}), InvalidInput);
+  TriangleMesh bad_index = make_box({0, 0, 0}, {1, 1, 1});
+  bad_index.faces[3][1] = 99;
+  EXPECT_THROW(AabbTree{bad_index}, InvalidInput);
+  TriangleMesh degenerate;
+  degenerate.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  degenerate.faces = {{0, 1, 2}};
+  EXPECT_THROW(AabbTree{degenerate}, InvalidInput);
+
+  const AabbTree tree(make_box({0, 0, 0}, {1, 1, 1}));
+  EXPECT_THROW((void)tree.line_intersections({0, 0, 0}, {0, 0, 0}), InvalidInput);
+  EXPECT_THROW((void)tree.first_hit({std::nan(""), 0, 0}, {1, 0, 0}), InvalidInput);
+  EXPECT_THROW((void)tree.closest_point({std::nan(""), 0, 0}), InvalidInput);
+}
+
+TEST(AabbTree, MovedTreeStillAnswers) {
+  AabbTree a(make_box({0, 0, 0}, {2, 3, 4}));
+  AabbTree b(std::move(a));
+  EXPECT_EQ(b.line_intersections({-1, 1, 1}, {1, 0, 0}).size(), 2u);
+}
+
+}  // namespace
+}  // namespace tipforge
