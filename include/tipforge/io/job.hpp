@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// Job files: YAML with a versioned schema (`tipforge_job: 1`), documented in docs/job-file.md.
-/// Each stage reads its own section; unknown keys are errors.
+/// Each stage reads its own section; unknown keys are errors. Lengths are in mm unless a key says
+/// otherwise; grasp coordinates are in the object's mesh unit.
 
 #include <Eigen/Core>
 
@@ -17,7 +18,14 @@ namespace tipforge {
 struct SourceLocation {
   std::filesystem::path file;  ///< the job file
   int line = 0;                ///< 1-based line, 0 when unknown
+  std::string key;             ///< key path of the entry, e.g. "objects[2].grasps[0]" (may be empty)
 };
+
+/// "file:line: key" (parts that are unknown are left out), the prefix of every job error message.
+/// Later stages use it to report a problem with a job entry, e.g.
+/// `format_location(grasp.where) + ": contact c1 is 7 mm off the surface"` gives
+/// "job.yaml:12: objects[2].grasps[0]: contact c1 is 7 mm off the surface".
+[[nodiscard]] std::string format_location(const SourceLocation& where);
 
 /// One explicit example grasp of a parallel gripper, in the object's mesh coordinates and unit
 /// as written in the job (convert with ObjectSpec::scale_to_mm).
@@ -31,60 +39,67 @@ struct GraspSpec {
 
 /// One training or test object: `objects[i]` of the job.
 struct ObjectSpec {
-  std::string name;                  ///< unique name within the job
-  std::filesystem::path mesh;        ///< absolute path (the job gives it relative to the job file); empty when `shape` is set
-  std::string shape;                 ///< built-in training shape (see geometry/shapes.hpp) instead of `mesh`, e.g. "box"
-  std::string unit = "mm";           ///< unit as written: m, cm, mm or a number
-  double scale_to_mm = 1.0;          ///< parsed unit
-  std::vector<GraspSpec> grasps;     ///< explicit example grasps (may be empty)
-  std::optional<int> auto_grasps;    ///< `auto: N`; automatic grasps also when `grasps` is empty
-  SourceLocation where;              ///< location of this object in the job
+  std::string name;            ///< unique name within the job (default: shape name or mesh file stem)
+  std::filesystem::path mesh;  ///< absolute path (the job gives it relative to the job file); empty when `shape` is set
+  std::string shape;           ///< built-in training shape (see geometry/shapes.hpp) instead of `mesh`, e.g. "box"
+  std::string unit = "mm";     ///< unit as written: m, cm, mm or a number
+  double scale_to_mm = 1.0;    ///< parsed unit
+  std::vector<GraspSpec> grasps;   ///< explicit example grasps (may be empty)
+  std::optional<int> auto_grasps;  ///< `auto: N`; automatic grasps also when `grasps` is empty
+  SourceLocation where;            ///< location of this object in the job
 };
 
 /// `fingertip` section: pad size and sampling (DESIGN.md: contact area cuboid ψ of eq. 1).
 struct FingertipSpec {
-  double width_mm = 15.0;          ///< w: pad extent along X^F
-  double length_mm = 20.0;         ///< l: pad extent along Y^F (finger direction)
-  double depth_mm = 10.0;          ///< h: cuboid depth along Z^F, |z| ≤ h/2
-  double sampling_mm = 0.5;        ///< surface sampling spacing of the objects
-  bool blue_noise = false;         ///< Poisson-disk sample elimination for the object clouds
+  double width_mm = 15.0;    ///< w: pad extent along X^F
+  double length_mm = 20.0;   ///< l: pad extent along Y^F (finger direction)
+  double depth_mm = 10.0;    ///< h: cuboid depth along Z^F, |z| ≤ h/2
+  double sampling_mm = 0.5;  ///< surface sampling spacing of the objects
+  bool blue_noise = false;   ///< Poisson-disk sample elimination for the object clouds
 };
 
 /// `grasping` section: the gripper's opening range and tolerances used for automatic grasps.
 struct GraspingSpec {
-  double min_opening_mm = 5.0;      ///< Ω1
-  double max_opening_mm = 80.0;     ///< Ω2
-  double antipodal_tolerance = 0.3; ///< ε in |n1 + n2| ≤ ε
-  double snap_warning_mm = 1.0;     ///< warn when a given contact is farther than this from the surface
-  double snap_limit_mm = 5.0;       ///< error when farther than this
-  int min_area_points = 50;         ///< a contact area with fewer points is an input error
+  double min_opening_mm = 5.0;       ///< Ω1
+  double max_opening_mm = 80.0;      ///< Ω2
+  double antipodal_tolerance = 0.3;  ///< ε in |n1 + n2| ≤ ε
+  double snap_warning_mm = 1.0;      ///< warn when a given contact is farther than this from the surface
+  double snap_limit_mm = 5.0;        ///< error when farther than this
+  int min_area_points = 50;          ///< a contact area with fewer points is an input error
 };
 
 /// `cluster` section.
 struct ClusterSpec {
-  int k_max = 6;                       ///< largest K tried (capped at the number of areas)
-  std::optional<int> k;                ///< fixed K instead of the elbow
+  int k_max = 6;                            ///< largest K tried (capped at the number of areas)
+  std::optional<int> k;                     ///< fixed K instead of the elbow
   std::string search = "branch_and_bound";  ///< "branch_and_bound" (default) or "uniform_cost"
-  std::optional<long long> node_limit; ///< stop after this many expanded nodes per K
-  std::optional<double> time_limit_s;  ///< stop after this many seconds per K
+  std::optional<long long> node_limit;      ///< stop after this many expanded nodes per K
+  std::optional<double> time_limit_s;       ///< stop after this many seconds per K
 };
 
 /// A whole job.
 struct Job {
-  int version = 1;                    ///< `tipforge_job`
-  std::filesystem::path path;         ///< the job file, absolute
-  std::uint64_t seed = 1;             ///< `seed`: every random choice of every stage derives from it
-  std::vector<ObjectSpec> objects;    ///< `objects`
-  FingertipSpec fingertip;            ///< `fingertip`
-  GraspingSpec grasping;              ///< `grasping`
-  ClusterSpec cluster;                ///< `cluster`
-  std::string hash;                   ///< hex SHA-256-like digest of the job file's bytes (FNV-1a 64 is enough)
+  int version = 1;                  ///< `tipforge_job`
+  std::filesystem::path path;       ///< the job file, absolute
+  std::uint64_t seed = 1;           ///< `seed`: every random choice of every stage derives from it
+  std::vector<ObjectSpec> objects;  ///< `objects`
+  FingertipSpec fingertip;          ///< `fingertip`
+  GraspingSpec grasping;            ///< `grasping`
+  ClusterSpec cluster;              ///< `cluster`
+  std::string hash;                 ///< FNV-1a 64 of the job file's bytes, 16 lower-case hex digits
 };
 
-/// Reads and validates a job file.
+/// Reads and validates a job file (schema: docs/job-file.md). Mesh paths are resolved against
+/// the job file's folder and must name existing files; object names default to the shape name
+/// or the mesh file's stem and must be unique; every grasp's opening |c1 − c2| (in mm) must lie
+/// in [grasping.min_opening, grasping.max_opening].
+/// \param path the job file
+/// \param known_shapes when not empty, the valid values of `shape:` (the CLI passes
+///        training_shape_names() of tipforge/geometry/shapes.hpp; io does not depend on geometry)
 /// \throws IoError when the file cannot be read
-/// \throws InvalidInput for bad YAML, a wrong version, a missing or unknown key or a bad value;
-///         the message names the file, the line, the key and what was expected
-[[nodiscard]] Job load_job(const std::filesystem::path& path);
+/// \throws InvalidInput for bad YAML, a wrong version, a missing, unknown or duplicate key, a bad
+///         value, a duplicate object name or a missing mesh file; the message starts with
+///         "file:line: key.path: " and says what was expected (and the closest known key for a typo)
+[[nodiscard]] Job load_job(const std::filesystem::path& path, const std::vector<std::string>& known_shapes = {});
 
 }  // namespace tipforge

@@ -1,0 +1,530 @@
+// load_job: the YAML job file (schema in docs/job-file.md).
+//
+// Structure: `Value` is one YAML node with its key path and line, and knows how to read itself as
+// a number, a vector, a list or a mapping (`Map`, which rejects unknown and duplicate keys). Each
+// top-level section has one parse function and a row in kSections; adding a section (fit, solid,
+// plan, ...) means one struct in job.hpp, one function here and one row in the table.
+
+#include "tipforge/io/job.hpp"
+
+#include "tipforge/core/atomic_file.hpp"
+#include "tipforge/core/errors.hpp"
+#include "tipforge/io/mesh_io.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+namespace tipforge {
+namespace {
+namespace fs = std::filesystem;
+
+/// Edit distance with adjacent transpositions (optimal string alignment), for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+std::string join(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
+
+/// "; did you mean 'width'?" when a candidate is close, else "".
+std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_distance) best_distance = d, best = c;
+  }
+  const std::size_t limit = std::max<std::size_t>(2, (word.size() + 2) / 3);
+  return !best.empty() && best_distance <= limit ? "; did you mean '" + best + "'?" : "";
+}
+
+std::string child_path(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+struct Context {
+  fs::path file;    ///< the job file as the caller named it (used in messages)
+  fs::path folder;  ///< folder that relative mesh paths start from
+};
+
+class Map;
+
+/// One YAML node with where it came from.
+class Value {
+ public:
+  Value(const Context& context, YAML::Node node, std::string path, int line)
+      : context_(&context), node_(std::move(node)), path_(std::move(path)), line_(line) {}
+
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] int line() const { return line_; }
+  [[nodiscard]] SourceLocation where() const { return {context_->file, line_, path_}; }
+  [[nodiscard]] const Context& context() const { return *context_; }
+  [[nodiscard]] bool is_null() const { return !node_.IsDefined() || node_.IsNull(); }
+
+  /// Throws InvalidInput "file:line: key.path: message".
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InvalidInput(format_location(where()) + ": " + message);
+  }
+
+  /// What the node holds, for "expected X, got Y".
+  [[nodiscard]] std::string describe() const {
+    if (is_null()) return "nothing";
+    if (node_.IsSequence()) return "a list";
+    if (node_.IsMap()) return "a mapping";
+    return "'" + node_.Scalar() + "'";
+  }
+
+  [[nodiscard]] std::string scalar(const std::string& expected) const {
+    if (!node_.IsDefined() || !node_.IsScalar()) fail("expected " + expected + ", got " + describe());
+    return node_.Scalar();
+  }
+
+  [[nodiscard]] std::string text(const std::string& expected = "a text") const {
+    const std::string s = scalar(expected);
+    if (s.empty()) fail("expected " + expected + ", got an empty text");
+    return s;
+  }
+
+  [[nodiscard]] double number(const std::string& expected = "a finite number") const {
+    const std::string s = scalar(expected);
+    double value = 0;
+    try {
+      value = node_.as<double>();
+    } catch (const YAML::Exception&) {
+      fail("expected " + expected + ", got " + describe());
+    }
+    if (!std::isfinite(value)) fail("expected " + expected + ", got " + describe());
+    return value;
+  }
+
+  /// A length or duration > 0.
+  [[nodiscard]] double positive(const std::string& unit) const {
+    const std::string expected = "a positive number (" + unit + ")";
+    const double value = number(expected);
+    if (!(value > 0)) fail("expected " + expected + ", got " + describe());
+    return value;
+  }
+
+  [[nodiscard]] long long integer(long long min, long long max, const std::string& expected) const {
+    std::string s = scalar(expected);
+    const char* first = s.data();
+    const char* last = s.data() + s.size();
+    if (first != last && *first == '+') ++first;
+    long long value = 0;
+    const auto [end, error] = std::from_chars(first, last, value);
+    if (error != std::errc() || end != last || first == last || value < min || value > max) {
+      fail("expected " + expected + ", got " + describe());
+    }
+    return value;
+  }
+
+  [[nodiscard]] std::uint64_t unsigned_integer(const std::string& expected) const {
+    std::string s = scalar(expected);
+    const char* first = s.data();
+    const char* last = s.data() + s.size();
+    if (first != last && *first == '+') ++first;
+    std::uint64_t value = 0;
+    const auto [end, error] = std::from_chars(first, last, value);
+    if (first == last || *first == '-' || error != std::errc() || end != last) {
+      fail("expected " + expected + ", got " + describe());
+    }
+    return value;
+  }
+
+  [[nodiscard]] bool boolean() const {
+    (void)scalar("true or false");
+    try {
+      return node_.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail("expected true or false, got " + describe());
+    }
+  }
+
+  /// One of `choices`, with a suggestion for a typo.
+  [[nodiscard]] std::string choice(const std::vector<std::string>& choices) const {
+    const std::string expected = "one of " + join(choices);
+    const std::string s = scalar(expected);
+    if (std::find(choices.begin(), choices.end(), s) == choices.end()) {
+      fail("expected " + expected + ", got " + describe() + suggestion(s, choices));
+    }
+    return s;
+  }
+
+  /// [x, y, z] of three finite numbers.
+  [[nodiscard]] Eigen::Vector3d vector3(const std::string& unit) const {
+    const std::string expected = "a list of 3 finite numbers [x, y, z] (" + unit + ")";
+    if (!node_.IsSequence() || node_.size() != 3) {
+      fail("expected " + expected + ", got " +
+           (node_.IsSequence() ? "a list of " + std::to_string(node_.size()) : describe()));
+    }
+    Eigen::Vector3d v;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Value item(*context_, node_[k], path_ + "[" + std::to_string(k) + "]", line_of(node_[k], line_));
+      v[static_cast<Eigen::Index>(k)] = item.number("a finite number (" + unit + ")");
+    }
+    return v;
+  }
+
+  /// Items of a list; a null value is an empty list.
+  [[nodiscard]] std::vector<Value> list(const std::string& expected) const {
+    std::vector<Value> items;
+    if (is_null()) return items;
+    if (!node_.IsSequence()) fail("expected " + expected + ", got " + describe());
+    for (std::size_t k = 0; k < node_.size(); ++k) {
+      items.emplace_back(*context_, node_[k], path_ + "[" + std::to_string(k) + "]", line_of(node_[k], line_));
+    }
+    return items;
+  }
+
+  /// The node as a mapping whose keys must be among `allowed`; a null value is an empty mapping.
+  [[nodiscard]] Map map(std::vector<std::string> allowed) const;
+
+  static int line_of(const YAML::Node& node, int fallback) {
+    const YAML::Mark mark = node.Mark();
+    return mark.is_null() ? fallback : mark.line + 1;
+  }
+
+ private:
+  const Context* context_;
+  YAML::Node node_;
+  std::string path_;
+  int line_;
+};
+
+/// A mapping whose keys were checked: scalar, unique, known.
+class Map {
+ public:
+  Map(const Value& self, std::vector<Value> keys, std::vector<Value> values)
+      : self_(self), keys_(std::move(keys)), values_(std::move(values)) {}
+
+  [[nodiscard]] const Value& self() const { return self_; }
+
+  [[nodiscard]] std::optional<Value> get(const std::string& key) const {
+    for (std::size_t k = 0; k < keys_.size(); ++k) {
+      if (keys_[k].scalar("a key") == key) return values_[k];
+    }
+    return std::nullopt;
+  }
+
+  [[nodiscard]] bool has(const std::string& key) const { return get(key).has_value(); }
+
+  [[nodiscard]] Value required(const std::string& key, const std::string& expected) const {
+    if (auto value = get(key)) return *value;
+    throw InvalidInput(format_location(self_.where()) + ": missing required key '" + key + "' (" + expected + ")");
+  }
+
+ private:
+  Value self_;
+  std::vector<Value> keys_;
+  std::vector<Value> values_;
+};
+
+Map Value::map(std::vector<std::string> allowed) const {
+  std::vector<Value> keys;
+  std::vector<Value> values;
+  if (is_null()) return Map(*this, keys, values);
+  if (!node_.IsMap()) fail("expected a mapping of keys (" + join(allowed) + "), got " + describe());
+  std::map<std::string, int> seen;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const int key_line = line_of(it->first, line_);
+    if (!it->first.IsScalar()) {
+      Value(*context_, it->first, path_, key_line).fail("expected a plain key, got a list or mapping as a key");
+    }
+    const std::string key = it->first.Scalar();
+    const std::string path = child_path(path_, key);
+    const Value key_value(*context_, it->first, path, key_line);
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      key_value.fail("unknown key" + suggestion(key, allowed) + " (allowed here: " + join(allowed) + ")");
+    }
+    if (const auto previous = seen.find(key); previous != seen.end()) {
+      key_value.fail("duplicate key (first given on line " + std::to_string(previous->second) + ")");
+    }
+    seen.emplace(key, key_line);
+    keys.push_back(key_value);
+    values.emplace_back(*context_, it->second, path, key_line);
+  }
+  return Map(*this, keys, values);
+}
+
+// ---- sections -----------------------------------------------------------------------------
+
+void parse_fingertip(const Value& section, Job& job) {
+  const Map m = section.map({"width", "length", "depth", "sampling", "blue_noise"});
+  FingertipSpec& f = job.fingertip;
+  if (auto v = m.get("width")) f.width_mm = v->positive("mm");
+  if (auto v = m.get("length")) f.length_mm = v->positive("mm");
+  if (auto v = m.get("depth")) f.depth_mm = v->positive("mm");
+  if (auto v = m.get("sampling")) {
+    f.sampling_mm = v->positive("mm");
+    if (!(f.sampling_mm < std::min(f.width_mm, f.length_mm))) {
+      std::ostringstream s;
+      s << "expected a sampling spacing smaller than the pad (width " << f.width_mm << " mm, length " << f.length_mm
+        << " mm), got " << f.sampling_mm << " mm";
+      v->fail(s.str());
+    }
+  }
+  if (auto v = m.get("blue_noise")) f.blue_noise = v->boolean();
+}
+
+void parse_grasping(const Value& section, Job& job) {
+  const Map m = section.map(
+      {"min_opening", "max_opening", "antipodal_tolerance", "snap_warning", "snap_limit", "min_area_points"});
+  GraspingSpec& g = job.grasping;
+  if (auto v = m.get("min_opening")) g.min_opening_mm = v->positive("mm");
+  if (auto v = m.get("max_opening")) g.max_opening_mm = v->positive("mm");
+  if (!(g.min_opening_mm < g.max_opening_mm)) {
+    std::ostringstream s;
+    s << "expected min_opening < max_opening, got " << g.min_opening_mm << " mm and " << g.max_opening_mm << " mm";
+    (m.has("max_opening") ? *m.get("max_opening") : *m.get("min_opening")).fail(s.str());
+  }
+  if (auto v = m.get("antipodal_tolerance")) {
+    g.antipodal_tolerance = v->number("a number in (0, 2] (|n1 + n2| of unit normals)");
+    if (!(g.antipodal_tolerance > 0 && g.antipodal_tolerance <= 2)) {
+      v->fail("expected a number in (0, 2] (|n1 + n2| of unit normals), got " + v->describe());
+    }
+  }
+  if (auto v = m.get("snap_warning")) g.snap_warning_mm = v->positive("mm");
+  if (auto v = m.get("snap_limit")) g.snap_limit_mm = v->positive("mm");
+  if (!(g.snap_warning_mm <= g.snap_limit_mm)) {
+    std::ostringstream s;
+    s << "expected snap_warning <= snap_limit, got " << g.snap_warning_mm << " mm and " << g.snap_limit_mm << " mm";
+    (m.has("snap_limit") ? *m.get("snap_limit") : *m.get("snap_warning")).fail(s.str());
+  }
+  if (auto v = m.get("min_area_points")) {
+    g.min_area_points = static_cast<int>(v->integer(1, 100000000, "a positive whole number of points"));
+  }
+}
+
+void parse_cluster(const Value& section, Job& job) {
+  const Map m = section.map({"k_max", "k", "search", "node_limit", "time_limit"});
+  ClusterSpec& c = job.cluster;
+  if (auto v = m.get("k_max")) c.k_max = static_cast<int>(v->integer(1, 1000, "a whole number in 1 … 1000"));
+  if (auto v = m.get("k")) {
+    c.k = static_cast<int>(v->integer(1, 1000, "a whole number in 1 … 1000"));
+    if (*c.k > c.k_max) {
+      v->fail("expected k <= k_max (" + std::to_string(c.k_max) + "), got " + std::to_string(*c.k) +
+              "; raise cluster.k_max");
+    }
+  }
+  if (auto v = m.get("search")) c.search = v->choice({"branch_and_bound", "uniform_cost"});
+  if (auto v = m.get("node_limit")) {
+    c.node_limit = v->integer(1, std::numeric_limits<long long>::max(), "a positive whole number of nodes");
+  }
+  if (auto v = m.get("time_limit")) c.time_limit_s = v->positive("seconds");
+}
+
+/// A top-level section: its key and its parser. Sections are parsed after `objects`, in this
+/// order; cross-section checks go in validate_job.
+struct Section {
+  const char* key;
+  void (*parse)(const Value&, Job&);
+};
+const Section kSections[] = {
+    {"fingertip", parse_fingertip},
+    {"grasping", parse_grasping},
+    {"cluster", parse_cluster},
+};
+
+// ---- objects ------------------------------------------------------------------------------
+
+bool valid_name(const std::string& name) {
+  if (name.empty()) return false;
+  return std::all_of(name.begin(), name.end(), [](char ch) {
+    return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' ||
+           ch == '.';
+  });
+}
+
+GraspSpec parse_grasp(const Value& item) {
+  const Map m = item.map({"c1", "c2", "t", "label"});
+  GraspSpec g;
+  g.where = item.where();
+  g.c1 = m.required("c1", "contact of finger 1, [x, y, z] in the mesh unit").vector3("mesh unit");
+  const Value c2 = m.required("c2", "contact of finger 2, [x, y, z] in the mesh unit");
+  g.c2 = c2.vector3("mesh unit");
+  const Value t = m.required("t", "finger pointing direction, [x, y, z]");
+  g.t = t.vector3("direction");
+  if (auto v = m.get("label")) g.label = v->scalar("a text");
+  const Eigen::Vector3d axis = g.c2 - g.c1;
+  if (!(axis.norm() > 0)) c2.fail("expected c2 different from c1 (the two contacts of a grasp), got the same point");
+  if (!(g.t.norm() > 0)) t.fail("expected a non-zero direction, got [0, 0, 0]");
+  if (!(g.t.normalized().cross(axis.normalized()).norm() > 1e-3)) {
+    t.fail("expected a finger direction not parallel to the grasp axis c2 - c1");
+  }
+  return g;
+}
+
+ObjectSpec parse_object(const Value& item, const std::vector<std::string>& known_shapes) {
+  const Map m = item.map({"name", "mesh", "shape", "unit", "grasps", "auto"});
+  ObjectSpec o;
+  o.where = item.where();
+  const auto mesh = m.get("mesh");
+  const auto shape = m.get("shape");
+  if (mesh && shape) shape->fail("give either mesh or shape, not both");
+  if (!mesh && !shape) {
+    item.fail("missing required key 'mesh' (a mesh file, relative to the job file) or 'shape' (a built-in shape" +
+              (known_shapes.empty() ? std::string(")") : ": " + join(known_shapes) + ")"));
+  }
+  if (shape) {
+    o.shape = shape->text("a built-in shape name");
+    if (!known_shapes.empty() && std::find(known_shapes.begin(), known_shapes.end(), o.shape) == known_shapes.end()) {
+      shape->fail("unknown built-in shape '" + o.shape + "'" + suggestion(o.shape, known_shapes) +
+                  " (expected one of " + join(known_shapes) + ")");
+    }
+  }
+  if (mesh) {
+    const fs::path given = fs::u8path(mesh->text("a mesh file path, relative to the job file"));
+    const fs::path resolved = (given.is_absolute() ? given : item.context().folder / given).lexically_normal();
+    std::error_code ec;
+    if (fs::is_directory(resolved, ec)) mesh->fail("mesh file " + resolved.string() + " is a folder, expected a file");
+    if (!fs::exists(resolved, ec)) mesh->fail("mesh file " + resolved.string() + " does not exist");
+    o.mesh = resolved;
+  }
+  if (auto v = m.get("unit")) {
+    o.unit = v->scalar("m, cm, mm or a positive number (scale to mm)");
+    try {
+      o.scale_to_mm = parse_length_unit(o.unit, v->path());
+    } catch (const InvalidInput&) {
+      v->fail("expected m, cm, mm or a positive number (scale to mm), got " + v->describe());
+    }
+    if (shape && o.scale_to_mm != 1.0) {
+      v->fail("built-in shapes are in mm; unit applies to mesh files only (remove it or use mm)");
+    }
+  }
+  if (auto v = m.get("name")) {
+    o.name = v->text("an object name");
+    if (!valid_name(o.name)) {
+      v->fail("expected a name of letters, digits, '_', '-' and '.' (it names output files), got " + v->describe());
+    }
+  } else {
+    o.name = shape ? o.shape : o.mesh.stem().string();
+    if (!valid_name(o.name)) {
+      item.fail("the mesh file name '" + o.name + "' is not a valid object name; give one with 'name:'");
+    }
+  }
+  if (auto v = m.get("grasps")) {
+    for (const Value& g : v->list("a list of grasps {c1, c2, t, label}")) o.grasps.push_back(parse_grasp(g));
+  }
+  if (auto v = m.get("auto"))
+    o.auto_grasps = static_cast<int>(v->integer(1, 100000, "a whole number of grasps in 1 … 100000"));
+  return o;
+}
+
+/// Checks that need more than one section: grasp openings against the gripper range.
+void validate_job(const Job& job) {
+  for (const ObjectSpec& o : job.objects) {
+    for (const GraspSpec& g : o.grasps) {
+      const double opening = (g.c2 - g.c1).norm() * o.scale_to_mm;
+      if (opening < job.grasping.min_opening_mm || opening > job.grasping.max_opening_mm) {
+        std::ostringstream s;
+        s << format_location(g.where) << ": the grasp opening |c2 - c1| is " << opening
+          << " mm, outside the gripper range grasping.min_opening … max_opening = " << job.grasping.min_opening_mm
+          << " … " << job.grasping.max_opening_mm << " mm (check the object's unit, now " << o.unit << ")";
+        throw InvalidInput(s.str());
+      }
+    }
+  }
+}
+
+std::string fnv1a64_hex(const std::string& bytes) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (const char ch : bytes) {
+    hash ^= static_cast<unsigned char>(ch);
+    hash *= 1099511628211ull;
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+}  // namespace
+
+std::string format_location(const SourceLocation& where) {
+  std::string s = where.file.string();
+  if (where.line > 0) s += ":" + std::to_string(where.line);
+  if (!where.key.empty()) s += (s.empty() ? "" : ": ") + where.key;
+  return s;
+}
+
+Job load_job(const fs::path& path, const std::vector<std::string>& known_shapes) {
+  const std::string bytes = read_file(path);
+  Context context{path, fs::absolute(path).parent_path()};
+  Job job;
+  job.path = fs::absolute(path).lexically_normal();
+  job.hash = fnv1a64_hex(bytes);
+
+  YAML::Node root;
+  try {
+    root = YAML::Load(bytes);
+  } catch (const YAML::Exception& e) {
+    const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
+    throw InvalidInput(format_location({path, line, ""}) + ": not valid YAML: " + e.msg);
+  }
+  const Value top(context, root, "", 1);
+  if (!root.IsMap()) {
+    top.fail("expected a mapping that starts with 'tipforge_job: 1', got " + top.describe());
+  }
+
+  std::vector<std::string> allowed = {"tipforge_job", "seed", "objects"};
+  for (const Section& section : kSections) allowed.emplace_back(section.key);
+  // The version first: a file of a newer schema should say so rather than list unknown keys.
+  const YAML::Node& const_root = root;  // const lookups never insert keys
+  if (!const_root["tipforge_job"]) {
+    throw InvalidInput(format_location({path, 1, ""}) +
+                       ": missing required key 'tipforge_job' (the schema version; this tipforge reads 1)");
+  }
+  {
+    const YAML::Node version = const_root["tipforge_job"];
+    const Value v(context, version, "tipforge_job", Value::line_of(version, 1));
+    if (version.IsScalar() && version.Scalar() != "1") {
+      v.fail("unsupported job schema version " + v.describe() + " (this tipforge reads version 1)");
+    }
+  }
+  const Map m = top.map(allowed);
+  job.version = static_cast<int>(m.required("tipforge_job", "schema version 1").integer(1, 1, "1"));
+  if (auto v = m.get("seed")) job.seed = v->unsigned_integer("a whole number in 0 … 2^64 - 1");
+
+  const Value objects = m.required("objects", "a list of training objects");
+  const std::vector<Value> items = objects.list("a list of objects {name, mesh or shape, unit, grasps, auto}");
+  if (items.empty()) objects.fail("expected at least one object, got " + objects.describe());
+  std::map<std::string, int> names;
+  for (const Value& item : items) {
+    ObjectSpec o = parse_object(item, known_shapes);
+    if (const auto previous = names.find(o.name); previous != names.end()) {
+      item.fail("duplicate object name '" + o.name + "' (first used on line " + std::to_string(previous->second) +
+                "); give each object a unique 'name:'");
+    }
+    names.emplace(o.name, item.line());
+    job.objects.push_back(std::move(o));
+  }
+  for (const Section& section : kSections) {
+    if (auto v = m.get(section.key)) section.parse(*v, job);
+  }
+  validate_job(job);
+  return job;
+}
+
+}  // namespace tipforge

@@ -1,0 +1,263 @@
+#include "tipforge/io/job.hpp"
+
+#include "test_support.hpp"
+#include "tipforge/core/atomic_file.hpp"
+#include "tipforge/core/errors.hpp"
+#include "tipforge/geometry/shapes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <initializer_list>
+#include <string>
+
+namespace tipforge {
+namespace {
+namespace fs = std::filesystem;
+
+// Writes `text` as job.yaml (and a dummy mesh file meshes/part.stl beside it) in a fresh folder.
+fs::path write_job(const std::string& text) {
+  const fs::path dir = testing::fresh_temp_dir();
+  write_text_file_atomically(dir / "meshes" / "part.stl", "solid part\nendsolid part\n");
+  write_text_file_atomically(dir / "job.yaml", text);
+  return dir / "job.yaml";
+}
+
+// load_job must throw InvalidInput whose message contains every fragment.
+void expect_invalid(const std::string& text, std::initializer_list<std::string> fragments) {
+  const fs::path job = write_job(text);
+  try {
+    (void)load_job(job, training_shape_names());
+    ADD_FAILURE() << "expected InvalidInput for:\n" << text;
+  } catch (const InvalidInput& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(job.string()), std::string::npos) << "file name missing: " << message;
+    for (const auto& fragment : fragments) EXPECT_NE(message.find(fragment), std::string::npos) << message;
+  }
+}
+
+const char* const kValidJob = R"(tipforge_job: 1
+seed: 42
+objects:
+  - shape: box
+    grasps:
+      - {c1: [-20, 0, 0], c2: [20, 0, 0], t: [0, 0, 1], label: faces}
+      - c1: [-20, -15, 25]
+        c2: [20, -15, 25]
+        t: [0, 1, 1]
+  - name: part
+    mesh: meshes/part.stl
+    unit: cm
+    auto: 12
+fingertip:
+  width: 14
+  length: 22.5
+  depth: 8
+  sampling: 0.4
+  blue_noise: true
+grasping:
+  min_opening: 20
+  max_opening: 60
+  antipodal_tolerance: 0.25
+  snap_warning: 0.5
+  snap_limit: 3
+  min_area_points: 40
+cluster:
+  k_max: 5
+  k: 3
+  search: uniform_cost
+  node_limit: 1000000
+  time_limit: 30
+)";
+
+TEST(Job, ValidJobRoundTrip) {
+  const fs::path path = write_job(kValidJob);
+  const Job job = load_job(path, training_shape_names());
+  EXPECT_EQ(job.version, 1);
+  EXPECT_EQ(job.seed, 42u);
+  EXPECT_TRUE(job.path.is_absolute());
+  ASSERT_EQ(job.objects.size(), 2u);
+
+  const ObjectSpec& box = job.objects[0];
+  EXPECT_EQ(box.name, "box");  // defaults to the shape name
+  EXPECT_EQ(box.shape, "box");
+  EXPECT_TRUE(box.mesh.empty());
+  EXPECT_DOUBLE_EQ(box.scale_to_mm, 1.0);
+  EXPECT_FALSE(box.auto_grasps.has_value());
+  EXPECT_EQ(box.where.line, 4);
+  EXPECT_EQ(box.where.key, "objects[0]");
+  ASSERT_EQ(box.grasps.size(), 2u);
+  EXPECT_TRUE(box.grasps[0].c1.isApprox(Eigen::Vector3d(-20, 0, 0)));
+  EXPECT_TRUE(box.grasps[0].c2.isApprox(Eigen::Vector3d(20, 0, 0)));
+  EXPECT_TRUE(box.grasps[0].t.isApprox(Eigen::Vector3d(0, 0, 1)));
+  EXPECT_EQ(box.grasps[0].label, "faces");
+  EXPECT_EQ(box.grasps[0].where.line, 6);
+  EXPECT_EQ(box.grasps[1].where.line, 7);
+  EXPECT_EQ(box.grasps[1].where.key, "objects[0].grasps[1]");
+  EXPECT_TRUE(box.grasps[1].t.isApprox(Eigen::Vector3d(0, 1, 1)));
+  EXPECT_TRUE(box.grasps[1].label.empty());
+
+  const ObjectSpec& part = job.objects[1];
+  EXPECT_EQ(part.name, "part");
+  EXPECT_TRUE(part.mesh.is_absolute());
+  EXPECT_TRUE(fs::equivalent(part.mesh, path.parent_path() / "meshes" / "part.stl"));
+  EXPECT_EQ(part.unit, "cm");
+  EXPECT_DOUBLE_EQ(part.scale_to_mm, 10.0);
+  ASSERT_TRUE(part.auto_grasps.has_value());
+  EXPECT_EQ(*part.auto_grasps, 12);
+
+  EXPECT_DOUBLE_EQ(job.fingertip.width_mm, 14);
+  EXPECT_DOUBLE_EQ(job.fingertip.length_mm, 22.5);
+  EXPECT_DOUBLE_EQ(job.fingertip.depth_mm, 8);
+  EXPECT_DOUBLE_EQ(job.fingertip.sampling_mm, 0.4);
+  EXPECT_TRUE(job.fingertip.blue_noise);
+  EXPECT_DOUBLE_EQ(job.grasping.min_opening_mm, 20);
+  EXPECT_DOUBLE_EQ(job.grasping.max_opening_mm, 60);
+  EXPECT_DOUBLE_EQ(job.grasping.antipodal_tolerance, 0.25);
+  EXPECT_DOUBLE_EQ(job.grasping.snap_warning_mm, 0.5);
+  EXPECT_DOUBLE_EQ(job.grasping.snap_limit_mm, 3);
+  EXPECT_EQ(job.grasping.min_area_points, 40);
+  EXPECT_EQ(job.cluster.k_max, 5);
+  ASSERT_TRUE(job.cluster.k.has_value());
+  EXPECT_EQ(*job.cluster.k, 3);
+  EXPECT_EQ(job.cluster.search, "uniform_cost");
+  ASSERT_TRUE(job.cluster.node_limit.has_value());
+  EXPECT_EQ(*job.cluster.node_limit, 1000000);
+  ASSERT_TRUE(job.cluster.time_limit_s.has_value());
+  EXPECT_DOUBLE_EQ(*job.cluster.time_limit_s, 30);
+
+  // The hash is 16 hex digits of the bytes: equal for the same bytes, different after an edit.
+  ASSERT_EQ(job.hash.size(), 16u);
+  EXPECT_EQ(job.hash.find_first_not_of("0123456789abcdef"), std::string::npos);
+  EXPECT_EQ(load_job(path).hash, job.hash);
+  write_text_file_atomically(path, std::string(kValidJob) + "# comment\n");
+  EXPECT_NE(load_job(path).hash, job.hash);
+}
+
+TEST(Job, DefaultsWhenSectionsAreAbsent) {
+  const Job job = load_job(write_job("tipforge_job: 1\nobjects:\n  - shape: sphere\nfingertip:\n"));
+  const FingertipSpec fingertip;
+  const GraspingSpec grasping;
+  const ClusterSpec cluster;
+  EXPECT_EQ(job.seed, 1u);
+  EXPECT_EQ(job.objects.at(0).unit, "mm");
+  EXPECT_DOUBLE_EQ(job.fingertip.width_mm, fingertip.width_mm);
+  EXPECT_DOUBLE_EQ(job.fingertip.sampling_mm, fingertip.sampling_mm);
+  EXPECT_DOUBLE_EQ(job.grasping.max_opening_mm, grasping.max_opening_mm);
+  EXPECT_EQ(job.cluster.k_max, cluster.k_max);
+  EXPECT_FALSE(job.cluster.k.has_value());
+  EXPECT_EQ(job.cluster.search, "branch_and_bound");
+}
+
+TEST(Job, ExampleShapesJobLoads) {
+  const Job job = load_job(testing::source_dir() / "examples" / "shapes" / "job.yaml", training_shape_names());
+  ASSERT_EQ(job.objects.size(), training_shape_names().size());
+  for (std::size_t k = 0; k < job.objects.size(); ++k) EXPECT_EQ(job.objects[k].shape, training_shape_names()[k]);
+}
+
+TEST(Job, UnknownKeyNamesLineAndSuggests) {
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\nfingertip:\n  widht: 12\n",
+                 {":5:", "fingertip.widht", "unknown key", "did you mean 'width'"});
+  expect_invalid(
+      "tipforge_job: 1\nobjects:\n  - shape: box\n    grasps:\n      - {c1: [0, 0, 0], c2: [30, 0, 0], c3: 1}\n",
+      {":5:", "objects[0].grasps[0].c3", "unknown key"});
+  expect_invalid("tipforge_job: 1\nobject:\n  - shape: box\n", {":2:", "object", "did you mean 'objects'"});
+}
+
+TEST(Job, WrongTypeNamesKey) {
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\nfingertip:\n  width: wide\n",
+                 {":5:", "fingertip.width", "positive number (mm)", "'wide'"});
+  expect_invalid(
+      "tipforge_job: 1\nobjects:\n  - shape: box\n    grasps:\n      - c1: [1, 2]\n        c2: [30, 0, 0]\n"
+      "        t: [0, 0, 1]\n",
+      {":5:", "objects[0].grasps[0].c1", "3 finite numbers"});
+  expect_invalid(
+      "tipforge_job: 1\nobjects:\n  - shape: box\n    grasps:\n      - c1: [1, .nan, 0]\n"
+      "        c2: [30, 0, 0]\n        t: [0, 0, 1]\n",
+      {":5:", "objects[0].grasps[0].c1[1]", "finite number"});
+  expect_invalid("tipforge_job: 1\nobjects: {shape: box}\n", {":2:", "objects", "list"});
+  expect_invalid("tipforge_job: 1\nseed: -3\nobjects:\n  - shape: box\n", {":2:", "seed", "whole number"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\ncluster:\n  k_max: 2.5\n", {":5:", "cluster.k_max"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\nfingertip:\n  blue_noise: maybe\n",
+                 {":5:", "fingertip.blue_noise", "true or false"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\ncluster:\n  search: branch_bound\n",
+                 {":5:", "cluster.search", "did you mean 'branch_and_bound'"});
+}
+
+TEST(Job, MissingRequiredKey) {
+  expect_invalid("seed: 3\nobjects:\n  - shape: box\n", {":1:", "tipforge_job"});
+  expect_invalid("tipforge_job: 1\n", {":1:", "'objects'"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - name: thing\n", {":3:", "objects[0]", "'mesh'", "'shape'"});
+  expect_invalid(
+      "tipforge_job: 1\nobjects:\n  - shape: box\n    grasps:\n      - c1: [0, 0, 0]\n        t: [0, 0, 1]\n",
+      {":5:", "objects[0].grasps[0]", "missing required key 'c2'"});
+}
+
+TEST(Job, BadVersion) {
+  expect_invalid("tipforge_job: 2\nobjects:\n  - shape: box\n", {":1:", "tipforge_job", "version", "'2'"});
+  expect_invalid("tipforge_job: one\nobjects:\n  - shape: box\n", {":1:", "tipforge_job"});
+}
+
+TEST(Job, DuplicateObjectNameAndDuplicateKey) {
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\n  - name: box\n    mesh: meshes/part.stl\n",
+                 {":4:", "objects[1]", "duplicate object name 'box'", "line 3"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\nfingertip:\n  width: 10\n  width: 12\n",
+                 {":6:", "fingertip.width", "duplicate key"});
+}
+
+TEST(Job, NonexistentMeshPathIsNamed) {
+  expect_invalid("tipforge_job: 1\nobjects:\n  - mesh: meshes/missing.obj\n",
+                 {":3:", "objects[0].mesh", "missing.obj", "does not exist"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - mesh: meshes\n", {":3:", "objects[0].mesh", "folder"});
+}
+
+TEST(Job, BadUnit) {
+  expect_invalid("tipforge_job: 1\nobjects:\n  - mesh: meshes/part.stl\n    unit: furlong\n",
+                 {":4:", "objects[0].unit", "'furlong'", "m, cm, mm"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - mesh: meshes/part.stl\n    unit: -2\n", {":4:", "objects[0].unit"});
+  // A numeric unit is a scale to mm.
+  const Job job = load_job(write_job("tipforge_job: 1\nobjects:\n  - mesh: meshes/part.stl\n    unit: 25.4\n"));
+  EXPECT_DOUBLE_EQ(job.objects.at(0).scale_to_mm, 25.4);
+  EXPECT_EQ(job.objects.at(0).name, "part");  // defaults to the mesh file's stem
+}
+
+TEST(Job, BadValues) {
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\ngrasping:\n  min_opening: 50\n  max_opening: 40\n",
+                 {":6:", "grasping.max_opening", "min_opening < max_opening"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\ncluster:\n  k_max: 3\n  k: 4\n",
+                 {":6:", "cluster.k", "k_max"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\nfingertip:\n  depth: 0\n", {":5:", "fingertip.depth"});
+  expect_invalid(
+      "tipforge_job: 1\nobjects:\n  - shape: box\n    grasps:\n      - c1: [-20, 0, 0]\n        c2: [20, 0, 0]\n"
+      "        t: [0, 0, 0]\n",
+      {":7:", "objects[0].grasps[0].t", "non-zero"});
+  expect_invalid(
+      "tipforge_job: 1\nobjects:\n  - shape: box\n    grasps:\n      - c1: [-20, 0, 0]\n        c2: [20, 0, 0]\n"
+      "        t: [1, 0, 0]\n",
+      {":7:", "objects[0].grasps[0].t", "parallel"});
+  // Opening 400 mm (a mesh in cm read as mm would give this) is outside the gripper range.
+  expect_invalid(
+      "tipforge_job: 1\nobjects:\n  - shape: box\n    grasps:\n      - c1: [-200, 0, 0]\n"
+      "        c2: [200, 0, 0]\n        t: [0, 0, 1]\n",
+      {":5:", "objects[0].grasps[0]", "400 mm", "max_opening"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: dodecahedron\n",
+                 {":3:", "objects[0].shape", "dodecahedron", "box"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\n    mesh: meshes/part.stl\n", {"objects[0]", "not both"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - name: my part\n    mesh: meshes/part.stl\n",
+                 {":3:", "objects[0].name"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\n    unit: m\n", {":4:", "objects[0].unit", "mm"});
+  expect_invalid("tipforge_job: 1\nobjects: []\n", {":2:", "objects", "at least one"});
+}
+
+TEST(Job, InvalidYamlAndUnreadableFile) {
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: [box\n", {"not valid YAML"});
+  expect_invalid("- just\n- a list\n", {":1:", "tipforge_job"});
+  EXPECT_THROW((void)load_job(testing::fresh_temp_dir() / "absent.yaml"), IoError);
+}
+
+TEST(Job, FormatLocation) {
+  EXPECT_EQ(format_location({"a/job.yaml", 12, "objects[2].grasps[0]"}), "a/job.yaml:12: objects[2].grasps[0]");
+  EXPECT_EQ(format_location({"job.yaml", 0, ""}), "job.yaml");
+}
+
+}  // namespace
+}  // namespace tipforge
