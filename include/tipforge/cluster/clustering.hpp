@@ -1,0 +1,145 @@
+#pragma once
+/// \file
+/// Exact clustering of contact areas into contact primitives (paper §III-B, Algorithm 1).
+///
+/// Pure algorithm on a difference matrix, no geometry. The input is the N×N matrix of pairwise
+/// differences γ(C_j, C_k) of eq. 3 (symmetric, zero diagonal, non-negative; units of γ, i.e. mm²).
+/// The in-class difference of a class Q is Γ(Q) = Σ over ORDERED pairs j ≠ k in Q of γ(C_j, C_k)
+/// (eq. 4), i.e. twice the sum over unordered pairs. Clustering minimises Σ_i Γ(Q_i) over all
+/// partitions of the N areas into EXACTLY K non-empty classes (DESIGN.md, "Stage notes").
+///
+/// Two exact searches are offered:
+/// - `ClusteringSearch::uniform_cost`: the paper's Algorithm 1, a uniform-cost (Dijkstra) search over
+///   the assignment tree, area 1, 2, … in input order, edge cost S(e) of eq. 5.
+/// - `ClusteringSearch::branch_and_bound` (default): depth-first branch-and-bound over the same tree
+///   with an admissible lower bound, a static variable ordering and an initial upper bound from
+///   k-medoids (PAM, seeded restarts) plus local search. Both return the same optimal objective.
+/// Both stop at the node or time limit and then return the best partition known, a proven lower
+/// bound and `optimal = false`.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace tipforge {
+
+/// Which exact search `cluster_areas` runs.
+enum class ClusteringSearch {
+  /// Depth-first branch-and-bound (fast, exact). Lower bound of a partial assignment = its cost so
+  /// far + for each unassigned area the cheapest cost against the current members of one class
+  /// (0 while a class is still unopened) + the proven optimum of the unassigned areas among
+  /// themselves (computed first, for every suffix of the variable order: "repetitive"
+  /// branch-and-bound). Areas are ordered round-robin over the classes of the initial heuristic
+  /// partition, most central first, so all K classes open early.
+  branch_and_bound,
+  /// The paper's Algorithm 1: uniform-cost search with symmetry breaking and no heuristic. Its
+  /// memory grows with the number of partial assignments cheaper than the optimum.
+  uniform_cost,
+};
+
+/// Options of `cluster_areas` and `cluster_all_k`. Defaults are in the member initialisers.
+struct ClusteringOptions {
+  /// Search strategy; default branch_and_bound.
+  ClusteringSearch search = ClusteringSearch::branch_and_bound;
+  /// Maximum number of search-tree nodes expanded (children generated) per K; ≤ 0 = unlimited.
+  /// Default 50 000 000.
+  std::int64_t node_limit = 50'000'000;
+  /// Wall-clock limit of one K (heuristic + search), seconds; ≤ 0 = unlimited. Default 60 s.
+  double time_limit_s = 60.0;
+  /// Uniform-cost search only: maximum number of tree nodes held in memory (8 bytes each plus
+  /// 16 bytes per queue entry); reaching it stops the search like the node limit. Default 20 000 000
+  /// (≈ 0.5 GB).
+  std::int64_t max_stored_nodes = 20'000'000;
+  /// Seed of the k-medoids restarts (std::mt19937_64). Default 1.
+  std::uint64_t seed = 1;
+  /// Number of k-medoids runs for the initial upper bound: one from the PAM BUILD step, the rest
+  /// from random medoids. Default 8; values < 1 are treated as 1.
+  int restarts = 8;
+  /// Check the matrix values: finite, non-negative, symmetric and zero diagonal within `tolerance`.
+  /// The shape (square, N ≥ 1) and K are always checked. Default true.
+  bool validate_input = true;
+  /// Relative tolerance of the symmetry and zero-diagonal checks: |D(j,k) − D(k,j)| and |D(j,j)|
+  /// must be ≤ tolerance · max(1, max |D|). Default 1e-9.
+  double tolerance = 1e-9;
+};
+
+/// Outcome of clustering for one K.
+struct ClusteringResult {
+  /// Number of classes K.
+  int k = 0;
+  /// Class index (0 … K−1) of each area, classes numbered in order of first appearance
+  /// (area 0 is in class 0, the first area not in class 0 is in class 1, …).
+  std::vector<int> assignment;
+  /// Number of areas in each class (all ≥ 1, summing to N).
+  std::vector<int> class_sizes;
+  /// Σ_i Γ(Q_i) of `assignment` (eq. 4 summed over the classes), units of γ.
+  double objective = 0.0;
+  /// W(K) = Σ Γ(Q_i) / Σ |Q_i|(|Q_i|−1), the mean in-class pairwise difference (0 when every class is
+  /// a singleton), units of γ.
+  double w = 0.0;
+  /// Proven lower bound on the optimal objective (= objective when optimal).
+  double lower_bound = 0.0;
+  /// objective − lower_bound (≥ 0; 0 when optimal).
+  double gap = 0.0;
+  /// gap / objective (0 when the objective is 0).
+  double relative_gap = 0.0;
+  /// True when the search proved `objective` optimal (to a relative 1e-12).
+  bool optimal = false;
+  /// Objective of the initial k-medoids + local-search partition (branch_and_bound; for
+  /// uniform_cost only when the search stopped early, otherwise equal to `objective`).
+  double initial_upper_bound = 0.0;
+  /// Search-tree nodes expanded (all repetitive sub-searches included for branch_and_bound).
+  std::int64_t nodes_expanded = 0;
+  /// Wall-clock time of this K, seconds.
+  double time_s = 0.0;
+  /// The search that ran.
+  ClusteringSearch search = ClusteringSearch::branch_and_bound;
+  /// Why the search stopped: "optimal", "node limit", "time limit" or "memory limit".
+  std::string stop_reason;
+};
+
+/// Results of `cluster_all_k` for K = 1 … k_max.
+struct ClusteringSweep {
+  /// results[K−1] is the result for K.
+  std::vector<ClusteringResult> results;
+  /// w[K−1] = W(K) of results[K−1] (the curve the elbow method reads).
+  std::vector<double> w;
+  /// True when every result is proven optimal.
+  bool all_optimal = true;
+  /// Total wall-clock time, seconds.
+  double time_s = 0.0;
+};
+
+/// Partitions the N areas into exactly `k` non-empty classes minimising Σ_i Γ(Q_i) (eq. 4,
+/// Algorithm 1). Single-threaded and deterministic for a given seed (up to where a time limit stops).
+/// \param difference N×N matrix of γ (eq. 3); the symmetric part (D + Dᵀ)/2 is used, the diagonal
+///        is ignored.
+/// \pre 1 ≤ k ≤ N
+/// \throws InvalidInput when the matrix is empty or not square, when k is outside [1, N], or (with
+///         `validate_input`) when an entry is not finite, negative, or the matrix is not symmetric
+///         or has a non-zero diagonal; the message names the entry and what was expected.
+[[nodiscard]] ClusteringResult cluster_areas(const Eigen::MatrixXd& difference, int k,
+                                             const ClusteringOptions& options = {});
+
+/// Runs `cluster_areas` for every K = 1 … k_max (each K with its own limits) and collects W(K).
+/// \pre 1 ≤ k_max ≤ N
+/// \throws InvalidInput as `cluster_areas`, or when k_max is outside [1, N]
+[[nodiscard]] ClusteringSweep cluster_all_k(const Eigen::MatrixXd& difference, int k_max,
+                                            const ClusteringOptions& options = {});
+
+/// Σ_i Γ(Q_i) of a given partition (eq. 4): twice the sum of difference(j, k) over unordered pairs
+/// j < k in the same class (symmetric part of the matrix).
+/// \pre assignment.size() == N and every entry ≥ 0
+/// \throws InvalidInput when the sizes disagree or a class index is negative
+[[nodiscard]] double in_class_difference(const Eigen::MatrixXd& difference, const std::vector<int>& assignment);
+
+/// W of a given partition: Σ Γ(Q_i) / Σ |Q_i|(|Q_i|−1); 0 when every class is a singleton.
+/// \throws InvalidInput as `in_class_difference`
+[[nodiscard]] double mean_in_class_difference(const Eigen::MatrixXd& difference, const std::vector<int>& assignment);
+
+/// Printable name of a search ("branch_and_bound", "uniform_cost").
+[[nodiscard]] const char* to_string(ClusteringSearch search);
+
+}  // namespace tipforge

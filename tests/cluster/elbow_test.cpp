@@ -1,0 +1,71 @@
+#include "tipforge/cluster/elbow.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "tipforge/core/errors.hpp"
+
+namespace tipforge {
+namespace {
+
+TEST(Elbow, SharpKnee) {
+  const ElbowResult r = select_elbow_k({10.0, 5.0, 1.0, 0.8, 0.6, 0.5});
+  EXPECT_EQ(r.k, 3);
+  EXPECT_EQ(r.reason, "elbow");
+  ASSERT_EQ(r.distance.size(), 6u);
+  EXPECT_EQ(r.distance.front(), 0.0);
+  EXPECT_EQ(r.distance.back(), 0.0);
+  for (double x : r.distance) EXPECT_LE(x, r.distance[2]);
+}
+
+TEST(Elbow, KneeOfAPiecewiseLinearCurve) {
+  // Steep line down to K = 4, then nearly flat: the corner is the farthest point from the chord.
+  std::vector<double> w;
+  for (int k = 1; k <= 4; ++k) w.push_back(100.0 - 30.0 * (k - 1));
+  for (int k = 5; k <= 9; ++k) w.push_back(10.0 - 1.0 * (k - 4));
+  EXPECT_EQ(select_elbow_k(w).k, 4);
+}
+
+TEST(Elbow, HyperbolicCurve) {
+  // W = 1/K² falls fastest at the start: its knee is at K = 2 on 1 … 8.
+  std::vector<double> w;
+  for (int k = 1; k <= 8; ++k) w.push_back(1.0 / (k * k));
+  EXPECT_EQ(select_elbow_k(w).k, 2);
+}
+
+TEST(Elbow, ScaleAndOffsetInvariant) {
+  const std::vector<double> w = {10.0, 5.0, 1.0, 0.8, 0.6, 0.5};
+  std::vector<double> scaled;
+  for (double x : w) scaled.push_back(1e-4 * x + 7.0);
+  EXPECT_EQ(select_elbow_k(scaled).k, 3);
+}
+
+TEST(Elbow, EdgeCases) {
+  EXPECT_EQ(select_elbow_k({3.0}).k, 1);
+  EXPECT_EQ(select_elbow_k({3.0}).reason, "Kmax <= 2");
+  EXPECT_EQ(select_elbow_k({3.0, 0.5}).k, 1);
+  EXPECT_EQ(select_elbow_k({3.0, 0.5}).reason, "Kmax <= 2");
+  const ElbowResult flat = select_elbow_k({2.0, 2.0, 2.0, 2.0});
+  EXPECT_EQ(flat.k, 1);
+  EXPECT_EQ(flat.reason, "flat curve");
+  EXPECT_EQ(select_elbow_k({0.0, 0.0, 0.0}).reason, "flat curve");
+  const ElbowResult line = select_elbow_k({4.0, 3.0, 2.0, 1.0, 0.0});
+  EXPECT_EQ(line.k, 1);
+  EXPECT_EQ(line.reason, "straight curve");
+  // Two equally distant points: the smaller K wins.
+  EXPECT_EQ(select_elbow_k({1.0, 0.0, 0.0, 1.0}).k, 2);
+}
+
+TEST(Elbow, RejectsBadInput) {
+  EXPECT_THROW((void)select_elbow_k({}), InvalidInput);
+  EXPECT_THROW((void)select_elbow_k({1.0, std::numeric_limits<double>::quiet_NaN(), 0.0}), InvalidInput);
+  EXPECT_THROW((void)select_elbow_k({1.0, std::numeric_limits<double>::infinity(), 0.0}), InvalidInput);
+  ElbowOptions o;
+  o.flat_tolerance = -1.0;
+  EXPECT_THROW((void)select_elbow_k({1.0, 0.5, 0.2}, o), InvalidInput);
+}
+
+}  // namespace
+}  // namespace tipforge
