@@ -1,0 +1,449 @@
+// load_mesh (dispatch, validation, vertex joining), parse_length_unit, and the STL and PLY writers.
+// The STL parser is in stl_reader.cpp, assimp formats in assimp_reader.cpp, 3MF in three_mf.cpp.
+
+#include "tipforge/io/mesh_io.hpp"
+
+#include "mesh_io_internal.hpp"
+#include "tipforge/core/atomic_file.hpp"
+#include "tipforge/core/errors.hpp"
+#include "tipforge/core/log.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <ostream>
+#include <sstream>
+#include <system_error>
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the binary writers assume a little-endian host");
+
+namespace tipforge {
+namespace fs = std::filesystem;
+using io_detail::prefix;
+
+// ---------------------------------------------------------------------------------------------
+// Units
+
+double parse_length_unit(const std::string& unit, const std::string& field) {
+  std::string text = unit;
+  const auto begin = text.find_first_not_of(" \t");
+  const auto end = text.find_last_not_of(" \t");
+  text = begin == std::string::npos ? std::string() : text.substr(begin, end - begin + 1);
+  if (text == "m") return 1000.0;
+  if (text == "cm") return 10.0;
+  if (text == "mm") return 1.0;
+  if (text == "in" || text == "inch") return 25.4;
+  double value = 0.0;
+  const char* first = text.data();
+  const char* last = text.data() + text.size();
+  if (first != last && *first == '+') ++first;
+  const auto [ptr, ec] = std::from_chars(first, last, value);
+  if (first != last && ec == std::errc() && ptr == last && std::isfinite(value) && value > 0.0) return value;
+  throw InvalidInput(
+      field + ": '" + unit +
+      "' is not a length unit; expected m, cm, mm, in, or a positive number of millimetres per file unit");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading
+
+namespace io_detail {
+namespace {
+
+std::uint32_t float_bits(float value) {
+  value += 0.0F;  // -0 becomes +0 so that both join
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+
+/// Open-addressing hash set of exact float positions; returns a dense index per distinct position.
+class PositionTable {
+ public:
+  explicit PositionTable(std::size_t expected) {
+    std::size_t capacity = 1024;
+    while (capacity < 2 * expected) capacity *= 2;
+    slots_.assign(capacity, -1);
+    keys_.reserve(expected);
+  }
+
+  int insert(const float* xyz) {
+    const Key key{float_bits(xyz[0]), float_bits(xyz[1]), float_bits(xyz[2])};
+    if (2 * (keys_.size() + 1) > slots_.size()) grow();
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t slot = hash(key) & mask;; slot = (slot + 1) & mask) {
+      const int index = slots_[slot];
+      if (index < 0) {
+        slots_[slot] = static_cast<int>(keys_.size());
+        keys_.push_back(key);
+        return slots_[slot];
+      }
+      if (keys_[static_cast<std::size_t>(index)] == key) return index;
+    }
+  }
+
+  [[nodiscard]] std::size_t size() const { return keys_.size(); }
+
+  /// Position of index `i` as floats.
+  [[nodiscard]] std::array<float, 3> position(std::size_t i) const {
+    std::array<float, 3> p{};
+    std::memcpy(p.data(), keys_[i].data(), sizeof p);
+    return p;
+  }
+
+ private:
+  using Key = std::array<std::uint32_t, 3>;
+
+  static std::size_t hash(const Key& k) {
+    std::uint64_t h = k[0] * 0x9E3779B97F4A7C15ULL;
+    h ^= (k[1] + 0x632BE59BD9B4E019ULL) * 0xC2B2AE3D27D4EB4FULL;
+    h ^= (k[2] + 0x165667B19E3779F9ULL) * 0xD6E8FEB86659FD93ULL;
+    h ^= h >> 32;
+    return static_cast<std::size_t>(h);
+  }
+
+  void grow() {
+    std::vector<int> slots(slots_.size() * 2, -1);
+    const std::size_t mask = slots.size() - 1;
+    for (std::size_t i = 0; i < keys_.size(); ++i) {
+      std::size_t slot = hash(keys_[i]) & mask;
+      while (slots[slot] >= 0) slot = (slot + 1) & mask;
+      slots[slot] = static_cast<int>(i);
+    }
+    slots_.swap(slots);
+  }
+
+  std::vector<int> slots_;
+  std::vector<Key> keys_;
+};
+
+}  // namespace
+
+MeshLoadResult finish_mesh(const fs::path& path, const TriangleSoup& soup, double scale_to_mm) {
+  const std::size_t triangles = soup.triangles();
+  if (triangles == 0) throw InvalidInput(prefix(path) + "contains no triangles, expected a triangle mesh");
+  if (triangles > static_cast<std::size_t>(std::numeric_limits<int>::max() / 3)) {
+    throw InvalidInput(prefix(path) + "has " + std::to_string(triangles) + " triangles, more than tipforge supports");
+  }
+  const float* xyz = soup.xyz.data();
+  for (std::size_t i = 0; i < soup.xyz.size(); ++i) {
+    if (!std::isfinite(xyz[i])) {
+      throw InvalidInput(prefix(path) + "triangle " + std::to_string(i / 9) +
+                         " has a NaN or infinite coordinate, expected finite numbers");
+    }
+  }
+
+  // Join corners by exact position (never by normal or UV).
+  PositionTable table(triangles / 2 + 16);
+  std::vector<int> corner_vertex(3 * triangles);
+  for (std::size_t c = 0; c < 3 * triangles; ++c) corner_vertex[c] = table.insert(xyz + 3 * c);
+
+  std::vector<Eigen::Vector3d> positions(table.size());
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const auto p = table.position(i);
+    positions[i] = Eigen::Vector3d(p[0], p[1], p[2]) * scale_to_mm;
+    if (!positions[i].allFinite()) {
+      throw InvalidInput(prefix(path) + "a coordinate overflows after scaling by " + std::to_string(scale_to_mm) +
+                         ", expected a smaller scale");
+    }
+  }
+
+  MeshLoadResult result;
+  result.warnings = soup.warnings;
+  std::vector<int> remap(positions.size(), -1);
+  result.mesh.faces.reserve(triangles);
+  for (std::size_t t = 0; t < triangles; ++t) {
+    const int a = corner_vertex[3 * t];
+    const int b = corner_vertex[3 * t + 1];
+    const int c = corner_vertex[3 * t + 2];
+    const Eigen::Vector3d& pa = positions[static_cast<std::size_t>(a)];
+    if (a == b || b == c || a == c ||
+        (positions[static_cast<std::size_t>(b)] - pa)
+                .cross(positions[static_cast<std::size_t>(c)] - pa)
+                .squaredNorm() == 0.0) {
+      ++result.degenerate_faces_dropped;
+      continue;
+    }
+    std::array<int, 3> face{a, b, c};
+    for (int& v : face) {
+      int& slot = remap[static_cast<std::size_t>(v)];
+      if (slot < 0) {
+        slot = static_cast<int>(result.mesh.vertices.size());
+        result.mesh.vertices.push_back(positions[static_cast<std::size_t>(v)]);
+      }
+      v = slot;
+    }
+    result.mesh.faces.push_back(face);
+  }
+  if (result.mesh.faces.empty()) {
+    throw InvalidInput(prefix(path) + "all " + std::to_string(triangles) +
+                       " triangles are degenerate (repeated vertex or zero area), expected a mesh with area");
+  }
+  if (result.degenerate_faces_dropped > 0) {
+    result.warnings.push_back(prefix(path) + "dropped " + std::to_string(result.degenerate_faces_dropped) +
+                              " degenerate faces (repeated vertex or zero area)");
+  }
+  return result;
+}
+
+}  // namespace io_detail
+
+namespace {
+
+std::string lower_extension(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+std::string read_whole_file(const fs::path& path, std::uintmax_t size) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) throw IoError(prefix(path) + "cannot open for reading: " + std::strerror(errno));
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  const std::size_t got = std::fread(bytes.data(), 1, bytes.size(), file);
+  const bool failed = std::ferror(file) != 0;
+  std::fclose(file);
+  if (failed) throw IoError(prefix(path) + "read failed");
+  bytes.resize(got);
+  return bytes;
+}
+
+/// Names a well-known non-mesh format from the file's first bytes, or returns nullptr.
+const char* non_mesh_signature(const std::string& head) {
+  struct Signature {
+    const char* magic;
+    std::size_t length;
+    const char* name;
+  };
+  static const Signature signatures[] = {
+      {"\x89PNG\r\n\x1a\n", 8, "a PNG image"},
+      {"\xff\xd8\xff", 3, "a JPEG image"},
+      {"GIF8", 4, "a GIF image"},
+      {"%PDF", 4, "a PDF document"},
+      {"\x7f"
+       "ELF",
+       4, "an executable"},
+      {"\x1f\x8b", 2, "a gzip archive"},
+  };
+  for (const Signature& s : signatures) {
+    if (head.size() >= s.length && head.compare(0, s.length, s.magic, s.length) == 0) return s.name;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+MeshLoadResult load_mesh(const fs::path& path, double scale_to_mm) {
+  if (!(std::isfinite(scale_to_mm) && scale_to_mm > 0.0)) {
+    throw InvalidInput(prefix(path) + "scale to mm must be a positive finite number, got " +
+                       std::to_string(scale_to_mm));
+  }
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw IoError(prefix(path) + "mesh file not found");
+  if (fs::is_directory(status)) throw IoError(prefix(path) + "is a folder, expected a mesh file");
+  if (!fs::is_regular_file(status)) throw IoError(prefix(path) + "is not a regular file, expected a mesh file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw IoError(prefix(path) + "cannot read the file size: " + ec.message());
+  if (size == 0) throw InvalidInput(prefix(path) + "file is empty, expected a mesh");
+
+  const std::string extension = lower_extension(path);
+  io_detail::TriangleSoup soup;
+  if (extension == ".stl") {
+    const std::string bytes = read_whole_file(path, size);
+    if (const char* what = non_mesh_signature(bytes.substr(0, 16))) {
+      throw InvalidInput(prefix(path) + "is " + what + ", not a mesh");
+    }
+    soup = io_detail::parse_stl(path, bytes);
+  } else {
+    std::string head;
+    {
+      std::FILE* file = std::fopen(path.c_str(), "rb");
+      if (file == nullptr) throw IoError(prefix(path) + "cannot open for reading: " + std::strerror(errno));
+      head.resize(16);
+      head.resize(std::fread(head.data(), 1, head.size(), file));
+      std::fclose(file);
+    }
+    if (const char* what = non_mesh_signature(head)) throw InvalidInput(prefix(path) + "is " + what + ", not a mesh");
+    soup = io_detail::read_with_assimp(path);
+    if (extension == ".3mf") {
+      const std::string unit = io_detail::read_3mf_unit(path);
+      if (!unit.empty() && unit != "millimeter") {
+        soup.warnings.push_back(prefix(path) + "3MF declares unit '" + unit +
+                                "'; coordinates are read as stored and multiplied by the given scale");
+      }
+    }
+  }
+  MeshLoadResult result = io_detail::finish_mesh(path, soup, scale_to_mm);
+  for (const std::string& warning : result.warnings) log_warning(warning);
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+
+namespace io_detail {
+
+void check_mesh_for_writing(const fs::path& path, const TriangleMesh& mesh, const char* what, bool distinct_corners) {
+  if (mesh.faces.empty()) throw InvalidInput(prefix(path) + "the mesh has no triangles, nothing to write as " + what);
+  const double limit = std::numeric_limits<float>::max();
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d& v = mesh.vertices[i];
+    if (!v.allFinite() || v.cwiseAbs().maxCoeff() > limit) {
+      throw InvalidInput(prefix(path) + "vertex " + std::to_string(i) +
+                         " has a NaN, infinite or out-of-range coordinate; " + what + " needs finite coordinates");
+    }
+  }
+  const auto count = static_cast<long long>(mesh.vertices.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    const auto& face = mesh.faces[f];
+    for (const int v : face) {
+      if (v < 0 || v >= count) {
+        throw InvalidInput(prefix(path) + "face " + std::to_string(f) + " refers to vertex " + std::to_string(v) +
+                           " but the mesh has " + std::to_string(count) + " vertices");
+      }
+    }
+    if (distinct_corners && (face[0] == face[1] || face[1] == face[2] || face[0] == face[2])) {
+      throw InvalidInput(prefix(path) + "face " + std::to_string(f) + " repeats a vertex; " + what +
+                         " needs three distinct vertices per triangle");
+    }
+  }
+}
+
+}  // namespace io_detail
+
+namespace {
+
+template <typename T>
+void put(std::string& buffer, T value) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  buffer.append(bytes, sizeof(T));
+}
+
+void put_vector_as_floats(std::string& buffer, const Eigen::Vector3d& v) {
+  put(buffer, static_cast<float>(v.x()));
+  put(buffer, static_cast<float>(v.y()));
+  put(buffer, static_cast<float>(v.z()));
+}
+
+void write_buffer(const fs::path& path, const std::string& buffer) {
+  write_file_atomically(
+      path, [&](std::ostream& out) { out.write(buffer.data(), static_cast<std::streamsize>(buffer.size())); });
+}
+
+std::string one_line(const std::string& text) {
+  std::string line = text;
+  std::replace_if(
+      line.begin(), line.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+  return line;
+}
+
+}  // namespace
+
+void write_stl(const fs::path& path, const TriangleMesh& mesh) {
+  io_detail::check_mesh_for_writing(path, mesh, "STL", false);
+  if (mesh.faces.size() > std::numeric_limits<std::uint32_t>::max()) {
+    throw InvalidInput(prefix(path) + "too many triangles for a binary STL");
+  }
+  std::string buffer;
+  buffer.reserve(84 + 50 * mesh.faces.size());
+  std::string header = "tipforge binary STL, units: mm";  // must not start with "solid"
+  header.resize(80, ' ');
+  buffer += header;
+  put(buffer, static_cast<std::uint32_t>(mesh.faces.size()));
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    put_vector_as_floats(buffer, face_normal(mesh, f));
+    for (int corner = 0; corner < 3; ++corner) put_vector_as_floats(buffer, mesh.corner(f, corner));
+    put(buffer, std::uint16_t{0});
+  }
+  write_buffer(path, buffer);
+}
+
+void write_3mf(const fs::path& path, const TriangleMesh& mesh) {
+  io_detail::check_mesh_for_writing(path, mesh, "3MF", true);
+  const std::string package = io_detail::build_3mf_package(path, mesh);
+  write_buffer(path, package);
+}
+
+void write_ply(const fs::path& path, const TriangleMesh& mesh, const std::vector<Rgb>& vertex_colors,
+               const std::vector<std::string>& comments) {
+  io_detail::check_mesh_for_writing(path, mesh, "PLY", false);
+  if (!vertex_colors.empty() && vertex_colors.size() != mesh.vertices.size()) {
+    throw InvalidInput(prefix(path) + "got " + std::to_string(vertex_colors.size()) + " vertex colours for " +
+                       std::to_string(mesh.vertices.size()) + " vertices, expected one per vertex or none");
+  }
+  const bool colored = !vertex_colors.empty();
+  std::ostringstream header;
+  header << "ply\nformat binary_little_endian 1.0\ncomment tipforge mesh, units: mm\n";
+  for (const std::string& comment : comments) header << "comment " << one_line(comment) << '\n';
+  header << "element vertex " << mesh.vertices.size() << "\nproperty float x\nproperty float y\nproperty float z\n";
+  if (colored) header << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  header << "element face " << mesh.faces.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string buffer = header.str();
+  buffer.reserve(buffer.size() + mesh.vertices.size() * 15 + mesh.faces.size() * 13);
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    put_vector_as_floats(buffer, mesh.vertices[i]);
+    if (colored) {
+      put(buffer, vertex_colors[i].r);
+      put(buffer, vertex_colors[i].g);
+      put(buffer, vertex_colors[i].b);
+    }
+  }
+  for (const auto& face : mesh.faces) {
+    put(buffer, std::uint8_t{3});
+    for (const int v : face) put(buffer, static_cast<std::int32_t>(v));
+  }
+  write_buffer(path, buffer);
+}
+
+void write_point_cloud_ply(const fs::path& path, const PointCloud& cloud, const std::vector<Rgb>& colors,
+                           const std::vector<std::string>& comments) {
+  if (!cloud.normals.empty() && cloud.normals.size() != cloud.points.size()) {
+    throw InvalidInput(prefix(path) + "the cloud has " + std::to_string(cloud.normals.size()) + " normals for " +
+                       std::to_string(cloud.points.size()) + " points, expected one per point or none");
+  }
+  if (!colors.empty() && colors.size() != cloud.points.size()) {
+    throw InvalidInput(prefix(path) + "got " + std::to_string(colors.size()) + " colours for " +
+                       std::to_string(cloud.points.size()) + " points, expected one per point or none");
+  }
+  const double limit = std::numeric_limits<float>::max();
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    if (!cloud.points[i].allFinite() || cloud.points[i].cwiseAbs().maxCoeff() > limit ||
+        (!cloud.normals.empty() && !cloud.normals[i].allFinite())) {
+      throw InvalidInput(prefix(path) + "point " + std::to_string(i) +
+                         " has a NaN, infinite or out-of-range coordinate or normal, expected finite numbers");
+    }
+  }
+  const bool with_normals = !cloud.normals.empty();
+  const bool colored = !colors.empty();
+  std::ostringstream header;
+  header << "ply\nformat binary_little_endian 1.0\ncomment tipforge point cloud, units: mm\n";
+  for (const std::string& comment : comments) header << "comment " << one_line(comment) << '\n';
+  header << "element vertex " << cloud.points.size() << "\nproperty float x\nproperty float y\nproperty float z\n";
+  if (with_normals) header << "property float nx\nproperty float ny\nproperty float nz\n";
+  if (colored) header << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  header << "end_header\n";
+  std::string buffer = header.str();
+  buffer.reserve(buffer.size() + cloud.points.size() * 27);
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    put_vector_as_floats(buffer, cloud.points[i]);
+    if (with_normals) put_vector_as_floats(buffer, cloud.normals[i]);
+    if (colored) {
+      put(buffer, colors[i].r);
+      put(buffer, colors[i].g);
+      put(buffer, colors[i].b);
+    }
+  }
+  write_buffer(path, buffer);
+}
+
+}  // namespace tipforge

@@ -1,0 +1,56 @@
+#pragma once
+// Private helpers shared by the mesh readers and writers of src/io (not installed).
+
+#include "tipforge/core/mesh.hpp"
+#include "tipforge/io/mesh_io.hpp"
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tipforge::io_detail {
+
+/// Triangle soup as read from a file: 9 floats (three corners x, y, z) per triangle, in file units.
+struct TriangleSoup {
+  std::vector<float> xyz;             ///< 9 per triangle
+  std::vector<std::string> warnings;  ///< reader remarks, e.g. ignored trailing bytes
+  [[nodiscard]] std::size_t triangles() const { return xyz.size() / 9; }
+};
+
+/// Parses an STL file already read into memory (binary, also with a "solid" header, or ASCII).
+/// \throws InvalidInput naming `path` for a truncated or malformed file
+[[nodiscard]] TriangleSoup parse_stl(const std::filesystem::path& path, std::string_view bytes);
+
+/// Reads any assimp-supported format (OBJ, PLY, OFF, glTF/GLB, 3MF, ...) into a soup, with
+/// scene-graph transforms applied and all meshes merged.
+/// \throws InvalidInput naming `path` when assimp cannot read it
+[[nodiscard]] TriangleSoup read_with_assimp(const std::filesystem::path& path);
+
+/// Checks coordinates, joins corners with bit-identical positions (exact float coordinates),
+/// drops faces with a repeated vertex or zero area, scales to mm.
+/// \throws InvalidInput naming `path` for NaN/infinite coordinates or no triangle left
+[[nodiscard]] MeshLoadResult finish_mesh(const std::filesystem::path& path, const TriangleSoup& soup,
+                                         double scale_to_mm);
+
+/// Serialises a 3MF package (zip) holding `mesh`, in memory.
+/// \throws IoError when libzip fails
+[[nodiscard]] std::string build_3mf_package(const std::filesystem::path& path, const TriangleMesh& mesh);
+
+/// Checks that the mesh has a face, every face indexes an existing vertex (three distinct ones when
+/// `distinct_corners`), and every coordinate is finite and fits a float; `what` names the format.
+/// \throws InvalidInput naming `path` otherwise
+void check_mesh_for_writing(const std::filesystem::path& path, const TriangleMesh& mesh, const char* what,
+                            bool distinct_corners);
+
+/// The `unit` attribute of a 3MF package's model ("millimeter" when absent), empty when the package
+/// cannot be read (assimp then reports the error).
+[[nodiscard]] std::string read_3mf_unit(const std::filesystem::path& path);
+
+/// "<file>: " prefix of every message.
+[[nodiscard]] inline std::string prefix(const std::filesystem::path& path) {
+  return path.string() + ": ";
+}
+
+}  // namespace tipforge::io_detail

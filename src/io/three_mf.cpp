@@ -1,0 +1,177 @@
+// 3MF package writer (libzip, built in memory so that the file itself is written atomically) and a
+// small reader of the model's declared unit (assimp ignores it).
+
+#include "mesh_io_internal.hpp"
+
+#include "tipforge/core/errors.hpp"
+#include "tipforge/core/version.hpp"
+
+#include <zip.h>
+
+#include <charconv>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+namespace tipforge::io_detail {
+namespace {
+
+constexpr const char* kContentTypes =
+    "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    "<Types xmlns=\"http://schemas.openxmlformats.org/package/2006/content-types\">\n"
+    " <Default Extension=\"rels\" ContentType=\"application/vnd.openxmlformats-package.relationships+xml\"/>\n"
+    " <Default Extension=\"model\" ContentType=\"application/vnd.ms-package.3dmanufacturing-3dmodel+xml\"/>\n"
+    "</Types>\n";
+
+constexpr const char* kRelationships =
+    "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    "<Relationships xmlns=\"http://schemas.openxmlformats.org/package/2006/relationships\">\n"
+    " <Relationship Target=\"/3D/3dmodel.model\" Id=\"rel0\" "
+    "Type=\"http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel\"/>\n"
+    "</Relationships>\n";
+
+/// Appends a coordinate in fixed notation with 6 decimals (1 nm), trailing zeros removed.
+void append_number(std::string& out, double value) {
+  char buffer[64];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, 6);
+  std::string_view text(buffer, ec == std::errc() ? static_cast<std::size_t>(end - buffer) : 0);
+  if (text.find('.') != std::string_view::npos) {
+    while (text.back() == '0') text.remove_suffix(1);
+    if (text.back() == '.') text.remove_suffix(1);
+  }
+  if (text == "-0") text = "0";
+  out.append(text.data(), text.size());
+}
+
+std::string model_xml(const TriangleMesh& mesh) {
+  std::string xml;
+  xml.reserve(64 * mesh.vertices.size() + 48 * mesh.faces.size() + 1024);
+  xml +=
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<model unit=\"millimeter\" xml:lang=\"en-US\" "
+      "xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\">\n"
+      " <metadata name=\"Application\">tipforge ";
+  xml += version();
+  xml +=
+      "</metadata>\n"
+      " <resources>\n"
+      "  <object id=\"1\" type=\"model\">\n"
+      "   <mesh>\n"
+      "    <vertices>\n";
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    xml += "     <vertex x=\"";
+    append_number(xml, v.x());
+    xml += "\" y=\"";
+    append_number(xml, v.y());
+    xml += "\" z=\"";
+    append_number(xml, v.z());
+    xml += "\"/>\n";
+  }
+  xml += "    </vertices>\n    <triangles>\n";
+  for (const auto& face : mesh.faces) {
+    xml += "     <triangle v1=\"" + std::to_string(face[0]) + "\" v2=\"" + std::to_string(face[1]) + "\" v3=\"" +
+           std::to_string(face[2]) + "\"/>\n";
+  }
+  xml +=
+      "    </triangles>\n"
+      "   </mesh>\n"
+      "  </object>\n"
+      " </resources>\n"
+      " <build>\n"
+      "  <item objectid=\"1\"/>\n"
+      " </build>\n"
+      "</model>\n";
+  return xml;
+}
+
+struct SourceDeleter {
+  void operator()(zip_source_t* source) const { zip_source_free(source); }
+};
+
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& what, zip_error_t* error) {
+  const std::string reason = error != nullptr ? zip_error_strerror(error) : "unknown error";
+  throw IoError(prefix(path) + "cannot build the 3MF package (" + what + "): " + reason);
+}
+
+}  // namespace
+
+std::string build_3mf_package(const std::filesystem::path& path, const TriangleMesh& mesh) {
+  const std::string model = model_xml(mesh);
+  zip_error_t error;
+  zip_error_init(&error);
+  std::unique_ptr<zip_source_t, SourceDeleter> buffer(zip_source_buffer_create(nullptr, 0, 0, &error));
+  if (!buffer) fail(path, "buffer", &error);
+  zip_source_keep(buffer.get());  // keep the in-memory archive alive after zip_close
+  zip_t* archive = zip_open_from_source(buffer.get(), ZIP_TRUNCATE, &error);
+  if (archive == nullptr) {
+    zip_source_free(buffer.get());  // drop the reference zip_open_from_source did not take
+    fail(path, "open", &error);
+  }
+  struct Entry {
+    const char* name;
+    const char* data;
+    std::size_t size;
+  };
+  const Entry entries[] = {{"[Content_Types].xml", kContentTypes, std::char_traits<char>::length(kContentTypes)},
+                           {"_rels/.rels", kRelationships, std::char_traits<char>::length(kRelationships)},
+                           {"3D/3dmodel.model", model.data(), model.size()}};
+  for (const Entry& entry : entries) {
+    zip_source_t* source = zip_source_buffer(archive, entry.data, entry.size, 0);
+    if (source == nullptr || zip_file_add(archive, entry.name, source, ZIP_FL_OVERWRITE | ZIP_FL_ENC_UTF_8) < 0) {
+      if (source != nullptr) zip_source_free(source);
+      const std::string reason = zip_strerror(archive);
+      zip_discard(archive);
+      throw IoError(prefix(path) + "cannot add " + entry.name + " to the 3MF package: " + reason);
+    }
+  }
+  if (zip_close(archive) < 0) {
+    const std::string reason = zip_strerror(archive);
+    zip_discard(archive);
+    throw IoError(prefix(path) + "cannot finish the 3MF package: " + reason);
+  }
+  if (zip_source_open(buffer.get()) < 0) fail(path, "reopen", zip_source_error(buffer.get()));
+  std::string bytes;
+  if (zip_source_seek(buffer.get(), 0, SEEK_END) < 0) fail(path, "seek", zip_source_error(buffer.get()));
+  const zip_int64_t size = zip_source_tell(buffer.get());
+  if (size < 0 || zip_source_seek(buffer.get(), 0, SEEK_SET) < 0) fail(path, "tell", zip_source_error(buffer.get()));
+  bytes.resize(static_cast<std::size_t>(size));
+  const zip_int64_t got = zip_source_read(buffer.get(), bytes.data(), static_cast<zip_uint64_t>(size));
+  zip_source_close(buffer.get());
+  if (got != size) fail(path, "read back", zip_source_error(buffer.get()));
+  return bytes;
+}
+
+std::string read_3mf_unit(const std::filesystem::path& path) {
+  int code = 0;
+  zip_t* archive = zip_open(path.c_str(), ZIP_RDONLY, &code);
+  if (archive == nullptr) return {};
+  std::string unit;
+  const zip_int64_t entries = zip_get_num_entries(archive, 0);
+  for (zip_int64_t i = 0; i < entries && unit.empty(); ++i) {
+    const char* name = zip_get_name(archive, static_cast<zip_uint64_t>(i), 0);
+    const std::string entry = name != nullptr ? name : "";
+    if (entry.size() < 6 || entry.compare(entry.size() - 6, 6, ".model") != 0) continue;
+    zip_file_t* file = zip_fopen_index(archive, static_cast<zip_uint64_t>(i), 0);
+    if (file == nullptr) continue;
+    std::string head(4096, '\0');
+    const zip_int64_t got = zip_fread(file, head.data(), head.size());
+    zip_fclose(file);
+    head.resize(got > 0 ? static_cast<std::size_t>(got) : 0);
+    const std::size_t model = head.find("<model");
+    if (model == std::string::npos) continue;
+    const std::size_t close = head.find('>', model);
+    const std::string tag = head.substr(model, close == std::string::npos ? std::string::npos : close - model);
+    const std::size_t attribute = tag.find(" unit=");
+    if (attribute == std::string::npos || attribute + 7 >= tag.size()) {
+      unit = "millimeter";
+      continue;
+    }
+    const char quote = tag[attribute + 6];
+    const std::size_t end = tag.find(quote, attribute + 7);
+    unit = tag.substr(attribute + 7, end == std::string::npos ? std::string::npos : end - attribute - 7);
+  }
+  zip_close(archive);
+  return unit;
+}
+
+}  // namespace tipforge::io_detail
