@@ -1,0 +1,160 @@
+#include "tipforge/contact/example_grasps.hpp"
+
+#include "contact_test_support.hpp"
+#include "tipforge/core/errors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace tipforge {
+namespace {
+
+using testing::grasp_spec;
+using testing::LogCapture;
+using testing::sampled_object;
+
+ObjectSpec box_spec(double scale_to_mm = 1.0) {
+  ObjectSpec spec;
+  spec.name = "crate";
+  spec.scale_to_mm = scale_to_mm;
+  spec.unit = scale_to_mm == 1.0 ? "mm" : "m";
+  spec.where.file = "job.yaml";
+  spec.where.line = 4;
+  return spec;
+}
+
+TEST(SnapGrasp, ContactsOnTheSurfaceStayAndTIsOrthogonalised) {
+  const AabbTree tree(make_box(40, 30, 50));
+  LogCapture log;
+  const Grasp grasp = snap_grasp(grasp_spec({-20, 1, 2}, {20, 1, 2}, {0.5, 0, 3}, "flat"), box_spec(), 0, tree);
+  EXPECT_TRUE(log.warnings.empty());
+  EXPECT_NEAR((grasp.c1 - Eigen::Vector3d(-20, 1, 2)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((grasp.c2 - Eigen::Vector3d(20, 1, 2)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((grasp.n1 - Eigen::Vector3d(-1, 0, 0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((grasp.n2 - Eigen::Vector3d(1, 0, 0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((grasp.t - Eigen::Vector3d(0, 0, 1)).norm(), 0.0, 1e-9);
+  EXPECT_EQ(grasp.label, "flat");
+  EXPECT_FALSE(grasp.automatic);
+}
+
+TEST(SnapGrasp, ScalesFromTheMeshUnit) {
+  const AabbTree tree(make_box(40, 30, 50));
+  const Grasp grasp = snap_grasp(grasp_spec({-0.02, 0, 0}, {0.02, 0, 0}, {0, 0, 1}), box_spec(1000.0), 0, tree);
+  EXPECT_NEAR((grasp.c1 - Eigen::Vector3d(-20, 0, 0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((grasp.c2 - Eigen::Vector3d(20, 0, 0)).norm(), 0.0, 1e-9);
+}
+
+TEST(SnapGrasp, WarnsWhenAContactMovesMoreThanAMillimetre) {
+  const AabbTree tree(make_box(40, 30, 50));
+  LogCapture log;
+  const Grasp grasp = snap_grasp(grasp_spec({-22, 0, 0}, {20.5, 0, 0}, {0, 0, 1}), box_spec(), 3, tree);
+  EXPECT_NEAR(grasp.c1.x(), -20.0, 1e-9);
+  EXPECT_NEAR(grasp.c2.x(), 20.0, 1e-9);
+  ASSERT_EQ(log.warnings.size(), 1U);  // 2 mm warns, 0.5 mm does not
+  EXPECT_NE(log.warnings[0].find("grasps[3].c1"), std::string::npos) << log.warnings[0];
+  EXPECT_NE(log.warnings[0].find("crate"), std::string::npos) << log.warnings[0];
+}
+
+TEST(SnapGrasp, FailsPastTheLimit) {
+  const AabbTree tree(make_box(40, 30, 50));
+  try {
+    (void)snap_grasp(grasp_spec({-20, 0, 0}, {26, 0, 0}, {0, 0, 1}), box_spec(), 1, tree);
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("job.yaml:4"), std::string::npos) << message;
+    EXPECT_NE(message.find("grasps[1].c2"), std::string::npos) << message;
+    EXPECT_NE(message.find("crate"), std::string::npos) << message;
+  }
+  SnapOptions strict;
+  strict.limit_mm = 0.1;
+  EXPECT_THROW((void)snap_grasp(grasp_spec({-20.5, 0, 0}, {20, 0, 0}, {0, 0, 1}), box_spec(), 0, tree, strict),
+               InvalidInput);
+}
+
+TEST(SnapGrasp, BadFingerDirectionsAndCoincidentContactsFail) {
+  const AabbTree tree(make_box(40, 30, 50));
+  EXPECT_THROW((void)snap_grasp(grasp_spec({-20, 0, 0}, {20, 0, 0}, {2, 0, 0}), box_spec(), 0, tree), InvalidInput);
+  EXPECT_THROW((void)snap_grasp(grasp_spec({-20, 0, 0}, {20, 0, 0}, {0, 0, 0}), box_spec(), 0, tree), InvalidInput);
+  EXPECT_THROW((void)snap_grasp(grasp_spec({-20, 0, 0}, {-20, 0, 0}, {0, 0, 1}), box_spec(), 0, tree), InvalidInput);
+  EXPECT_THROW((void)snap_grasp(grasp_spec({NAN, 0, 0}, {20, 0, 0}, {0, 0, 1}), box_spec(), 0, tree), InvalidInput);
+}
+
+void expect_valid_automatic_grasps(const std::vector<Grasp>& grasps, const AabbTree& tree,
+                                   const AutoGraspOptions& options) {
+  for (const Grasp& g : grasps) {
+    const double opening = (g.c2 - g.c1).norm();
+    EXPECT_GE(opening, options.min_opening_mm);
+    EXPECT_LE(opening, options.max_opening_mm);
+    EXPECT_LE((g.n1 + g.n2).norm(), options.antipodal_tolerance + 1e-12);
+    EXPECT_NEAR(g.t.norm(), 1.0, 1e-12);
+    EXPECT_NEAR(g.t.dot((g.c2 - g.c1).normalized()), 0.0, 1e-9);
+    EXPECT_LT(tree.closest_point(g.c1).distance, 1e-6);
+    EXPECT_LT(tree.closest_point(g.c2).distance, 1e-6);
+    EXPECT_TRUE(g.automatic);
+    // Outward normals: n1 points back against the axis, n2 along it.
+    EXPECT_LT(g.n1.dot(g.c2 - g.c1), 0.0);
+    EXPECT_GT(g.n2.dot(g.c2 - g.c1), 0.0);
+  }
+}
+
+TEST(AutomaticGrasps, SatisfyOpeningRangeAndAntipodalTolerance) {
+  const LoadedObject cylinder = sampled_object("cylinder", make_cylinder(20, 50), 1.0);
+  const AabbTree tree(cylinder.mesh);
+  AutoGraspOptions options;
+  options.min_opening_mm = 5;
+  options.max_opening_mm = 45;  // excludes rim-to-rim and the 50 mm axis
+  options.antipodal_tolerance = 0.2;
+  const std::vector<Grasp> grasps = automatic_grasps(tree, cylinder.cloud, 6, options, 11);
+  ASSERT_EQ(grasps.size(), 6U);
+  expect_valid_automatic_grasps(grasps, tree, options);
+  // Diverse: no two grasps share both contacts.
+  for (std::size_t a = 0; a < grasps.size(); ++a) {
+    for (std::size_t b = a + 1; b < grasps.size(); ++b) {
+      const double same = (grasps[a].c1 - grasps[b].c1).norm() + (grasps[a].c2 - grasps[b].c2).norm();
+      const double swapped = (grasps[a].c1 - grasps[b].c2).norm() + (grasps[a].c2 - grasps[b].c1).norm();
+      EXPECT_GT(std::min(same, swapped), 2.0);
+    }
+  }
+}
+
+TEST(AutomaticGrasps, DeterministicForASeed) {
+  const LoadedObject box = sampled_object("box", make_box(40, 30, 50), 1.0);
+  const AabbTree tree(box.mesh);
+  const AutoGraspOptions options;
+  const std::vector<Grasp> a = automatic_grasps(tree, box.cloud, 4, options, 5);
+  const std::vector<Grasp> b = automatic_grasps(tree, box.cloud, 4, options, 5);
+  const std::vector<Grasp> c = automatic_grasps(tree, box.cloud, 4, options, 6);
+  ASSERT_EQ(a.size(), 4U);
+  ASSERT_EQ(b.size(), 4U);
+  expect_valid_automatic_grasps(a, tree, options);
+  bool differs = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].c1, b[i].c1);
+    EXPECT_EQ(a[i].c2, b[i].c2);
+    EXPECT_EQ(a[i].t, b[i].t);
+    differs = differs || i >= c.size() || a[i].c1 != c[i].c1 || a[i].t != c[i].t;
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(AutomaticGrasps, AcceptFilterAndImpossibleRange) {
+  const LoadedObject sphere = sampled_object("sphere", make_sphere(22), 1.0);
+  const AabbTree tree(sphere.mesh);
+  AutoGraspOptions options;
+  // Only grasps whose finger 1 is in the upper half.
+  const std::vector<Grasp> upper =
+      automatic_grasps(tree, sphere.cloud, 3, options, 2, [](const Grasp& g) { return g.c1.z() > 0; });
+  ASSERT_EQ(upper.size(), 3U);
+  for (const Grasp& g : upper) EXPECT_GT(g.c1.z(), 0.0);
+  // A 44 mm sphere never fits a 30 mm gripper: no grasp, not an exception.
+  options.max_opening_mm = 30;
+  EXPECT_TRUE(automatic_grasps(tree, sphere.cloud, 3, options, 2).empty());
+  options.min_opening_mm = 40;
+  EXPECT_THROW((void)automatic_grasps(tree, sphere.cloud, 3, options, 2), InvalidInput);
+}
+
+}  // namespace
+}  // namespace tipforge
