@@ -1,0 +1,35 @@
+#pragma once
+// Private to the CLI: the context shared by all subcommands and the registration function of each
+// subcommand. To add a subcommand `foo`: write foo.cpp defining add_foo_command, declare it here
+// and call it in main.cpp.
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+
+namespace tipforge::cli {
+
+/// State shared by the subcommands: global flags and the action the chosen subcommand sets.
+struct Context {
+  std::filesystem::path executable;                         ///< path of this program (for templates/)
+  std::optional<std::filesystem::path> templates_override;  ///< --templates DIR
+  bool verbose = false;                                     ///< -v/--verbose
+  bool quiet = false;                                       ///< -q/--quiet
+  /// Set by the subcommand's parse callback, run by main() once parsing succeeded; returns the
+  /// exit code. Library errors thrown from it are turned into exit codes by main().
+  std::function<int()> action;
+
+  /// The templates/ folder (find_templates_dir of tipforge/core/version.hpp).
+  /// \throws InvalidInput when --templates is not a folder or no templates folder is found
+  [[nodiscard]] std::filesystem::path templates_dir() const;
+};
+
+/// `tipforge inspect MESH [--unit U] [--json]`: topology and size report of a mesh.
+void add_inspect_command(CLI::App& app, Context& context);
+
+/// `tipforge shapes --out DIR [--format stl|3mf|ply] | --list`: writes the built-in training shapes.
+void add_shapes_command(CLI::App& app, Context& context);
+
+}  // namespace tipforge::cli
