@@ -151,14 +151,17 @@ TEST(ClusterAreas, BothSearchesMatchBruteForce) {
 TEST(ClusterAreas, FastSearchMatchesUniformCostOnLargerInputs) {
   struct Case {
     int n, groups, k;
-    bool structured;
+    double spread;  // < 0: unstructured uniform random matrix
   };
-  const std::vector<Case> cases = {{12, 3, 3, true}, {13, 3, 2, true}, {14, 4, 4, true},  {15, 3, 3, true},
-                                   {16, 4, 4, true}, {16, 3, 5, true}, {12, 0, 2, false}, {13, 0, 2, false}};
+  const std::vector<Case> cases = {{12, 3, 3, 1.0},  {13, 3, 2, 1.0},  {14, 4, 4, 1.0}, {15, 3, 3, 2.0},
+                                   {16, 4, 4, 1.0},  {16, 4, 4, 2.5},  {16, 3, 5, 1.0}, {12, 0, 2, -1.0},
+                                   {16, 0, 2, -1.0}, {15, 0, 3, -1.0}, {14, 0, 4, -1.0}};
   for (const Case& c : cases) {
-    SCOPED_TRACE("n=" + std::to_string(c.n) + " k=" + std::to_string(c.k) + (c.structured ? " structured" : " random"));
-    const Eigen::MatrixXd d = c.structured ? structured_matrix(c.n, c.groups, 7 + static_cast<std::uint64_t>(c.n))
-                                           : random_matrix(c.n, 77 + static_cast<std::uint64_t>(c.n));
+    const bool structured = c.spread > 0.0;
+    SCOPED_TRACE("n=" + std::to_string(c.n) + " k=" + std::to_string(c.k) + (structured ? " structured" : " random"));
+    const Eigen::MatrixXd d = structured
+                                  ? structured_matrix(c.n, c.groups, 7 + static_cast<std::uint64_t>(c.n), c.spread)
+                                  : random_matrix(c.n, 77 + static_cast<std::uint64_t>(c.n));
     const ClusteringResult fast = cluster_areas(d, c.k, with_search(ClusteringSearch::branch_and_bound));
     const ClusteringResult ucs = cluster_areas(d, c.k, with_search(ClusteringSearch::uniform_cost));
     expect_valid(d, fast, c.k);

@@ -1,0 +1,1 @@
+tipforge_add_benchmark(cluster_bench SOURCES cluster_bench.cpp DEPS tipforge::cluster)

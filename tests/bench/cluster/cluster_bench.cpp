@@ -1,0 +1,93 @@
+// Exact clustering benchmarks (paper §III-B, Algorithm 1).
+//   Sweep12: 12 areas with 3 planted groups, exact clustering for every K = 1 … 6 (target ≤ 20 ms).
+//   Exact30: 30 areas with 4 planted groups + noise, K = 4 (target ≤ 5 s, proven optimal).
+// Counters: nodes = nodes expanded, optimal = 1 when proven, rel_gap = relative gap at the limit.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tipforge/cluster/clustering.hpp"
+
+namespace {
+
+// Areas around `groups` centres in R³ (σ = `spread`, centres ~ N(0, 8²) per axis); difference =
+// squared distance + uniform noise in [0, noise). Seeded, so every run sees the same matrix.
+Eigen::MatrixXd structured_matrix(int n, int groups, std::uint64_t seed, double spread, double noise) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> centres;
+  for (int c = 0; c < groups; ++c) centres.emplace_back(8.0 * g(rng), 8.0 * g(rng), 8.0 * g(rng));
+  std::vector<Eigen::Vector3d> x;
+  for (int i = 0; i < n; ++i)
+    x.push_back(centres[static_cast<std::size_t>(i % groups)] + spread * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+  std::shuffle(x.begin(), x.end(), rng);
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      d(i, j) = d(j, i) =
+          (x[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(j)]).squaredNorm() + noise * u(rng);
+  return d;
+}
+
+tipforge::ClusteringOptions options_for(int search, std::int64_t node_limit) {
+  tipforge::ClusteringOptions o;
+  o.search = search == 0 ? tipforge::ClusteringSearch::branch_and_bound : tipforge::ClusteringSearch::uniform_cost;
+  o.node_limit = node_limit;
+  o.time_limit_s = 0.0;
+  return o;
+}
+
+// Arg 0: search (0 = branch_and_bound, 1 = uniform_cost).
+void Sweep12(benchmark::State& state) {
+  const Eigen::MatrixXd d = structured_matrix(12, 3, 12, 1.0, 0.5);
+  const auto o = options_for(static_cast<int>(state.range(0)), 0);
+  std::int64_t nodes = 0;
+  bool optimal = true;
+  for (auto _ : state) {
+    const tipforge::ClusteringSweep sweep = tipforge::cluster_all_k(d, 6, o);
+    nodes = 0;
+    for (const auto& r : sweep.results) nodes += r.nodes_expanded;
+    optimal = sweep.all_optimal;
+    benchmark::DoNotOptimize(sweep.w.data());
+  }
+  state.counters["nodes"] = static_cast<double>(nodes);
+  state.counters["optimal"] = optimal ? 1.0 : 0.0;
+  state.SetLabel(o.search == tipforge::ClusteringSearch::branch_and_bound ? "branch_and_bound" : "uniform_cost");
+}
+BENCHMARK(Sweep12)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// Arg 0: search (0 = branch_and_bound, 1 = uniform_cost); arg 1: node limit (0 = unlimited); arg 2:
+// spread σ of each group ×10 (centres ~ N(0, 8²) per axis, noise 0.5).
+void Exact30(benchmark::State& state) {
+  const Eigen::MatrixXd d = structured_matrix(30, 4, 30, static_cast<double>(state.range(2)) / 10.0, 0.5);
+  const auto o = options_for(static_cast<int>(state.range(0)), state.range(1));
+  tipforge::ClusteringResult r;
+  for (auto _ : state) {
+    r = tipforge::cluster_areas(d, 4, o);
+    benchmark::DoNotOptimize(r.assignment.data());
+  }
+  state.counters["nodes"] = static_cast<double>(r.nodes_expanded);
+  state.counters["optimal"] = r.optimal ? 1.0 : 0.0;
+  state.counters["rel_gap"] = r.relative_gap;
+  state.counters["objective"] = r.objective;
+  state.counters["initial_ub"] = r.initial_upper_bound;
+  state.SetLabel(std::string(tipforge::to_string(r.search)) + " " + r.stop_reason);
+}
+// Spread 1: well separated groups; 3: touching; 5–6: overlapping (the hard end of "structured").
+BENCHMARK(Exact30)
+    ->Args({0, 0, 10})
+    ->Args({0, 0, 30})
+    ->Args({0, 0, 50})
+    ->Args({0, 0, 60})
+    ->Args({1, 0, 10})
+    ->Args({1, 0, 30})
+    ->Args({1, 2'000'000, 50})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+}  // namespace
