@@ -20,7 +20,12 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
+#include <string_view>
 #include <system_error>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <unistd.h>
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the binary writers assume a little-endian host");
 
@@ -85,7 +90,8 @@ class PositionTable {
         keys_.push_back(key);
         return slots_[slot];
       }
-      if (keys_[static_cast<std::size_t>(index)] == key) return index;
+      const Key& other = keys_[static_cast<std::size_t>(index)];
+      if (other[0] == key[0] && other[1] == key[1] && other[2] == key[2]) return index;
     }
   }
 
@@ -132,18 +138,20 @@ MeshLoadResult finish_mesh(const fs::path& path, const TriangleSoup& soup, doubl
   if (triangles > static_cast<std::size_t>(std::numeric_limits<int>::max() / 3)) {
     throw InvalidInput(prefix(path) + "has " + std::to_string(triangles) + " triangles, more than tipforge supports");
   }
-  const float* xyz = soup.xyz.data();
-  for (std::size_t i = 0; i < soup.xyz.size(); ++i) {
-    if (!std::isfinite(xyz[i])) {
-      throw InvalidInput(prefix(path) + "triangle " + std::to_string(i / 9) +
-                         " has a NaN or infinite coordinate, expected finite numbers");
-    }
-  }
-
   // Join corners by exact position (never by normal or UV).
   PositionTable table(triangles / 2 + 16);
   std::vector<int> corner_vertex(3 * triangles);
-  for (std::size_t c = 0; c < 3 * triangles; ++c) corner_vertex[c] = table.insert(xyz + 3 * c);
+  float xyz[9];
+  for (std::size_t t = 0; t < triangles; ++t) {
+    soup.triangle(t, xyz);
+    for (const float value : xyz) {
+      if (!std::isfinite(value)) {
+        throw InvalidInput(prefix(path) + "triangle " + std::to_string(t) +
+                           " has a NaN or infinite coordinate, expected finite numbers");
+      }
+    }
+    for (std::size_t k = 0; k < 3; ++k) corner_vertex[3 * t + k] = table.insert(xyz + 3 * k);
+  }
 
   std::vector<Eigen::Vector3d> positions(table.size());
   for (std::size_t i = 0; i < table.size(); ++i) {
@@ -159,6 +167,7 @@ MeshLoadResult finish_mesh(const fs::path& path, const TriangleSoup& soup, doubl
   result.warnings = soup.warnings;
   std::vector<int> remap(positions.size(), -1);
   result.mesh.faces.reserve(triangles);
+  result.mesh.vertices.reserve(positions.size());
   for (std::size_t t = 0; t < triangles; ++t) {
     const int a = corner_vertex[3 * t];
     const int b = corner_vertex[3 * t + 1];
@@ -204,17 +213,28 @@ std::string lower_extension(const fs::path& path) {
   return ext;
 }
 
-std::string read_whole_file(const fs::path& path, std::uintmax_t size) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) throw IoError(prefix(path) + "cannot open for reading: " + std::strerror(errno));
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  const std::size_t got = std::fread(bytes.data(), 1, bytes.size(), file);
-  const bool failed = std::ferror(file) != 0;
-  std::fclose(file);
-  if (failed) throw IoError(prefix(path) + "read failed");
-  bytes.resize(got);
-  return bytes;
-}
+/// A whole file mapped read-only into memory (no copy; pages are populated up front).
+class MappedFile {
+ public:
+  MappedFile(const fs::path& path, std::uintmax_t size) : size_(static_cast<std::size_t>(size)) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw IoError(prefix(path) + "cannot open for reading: " + std::strerror(errno));
+    void* data = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    const int error = errno;
+    ::close(fd);
+    if (data == MAP_FAILED) throw IoError(prefix(path) + "cannot read: " + std::strerror(error));
+    data_ = static_cast<const char*>(data);
+  }
+  ~MappedFile() { ::munmap(const_cast<char*>(data_), size_); }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+
+  [[nodiscard]] std::string_view bytes() const { return {data_, size_}; }
+
+ private:
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
 
 /// Names a well-known non-mesh format from the file's first bytes, or returns nullptr.
 const char* non_mesh_signature(const std::string& head) {
@@ -258,11 +278,14 @@ MeshLoadResult load_mesh(const fs::path& path, double scale_to_mm) {
   const std::string extension = lower_extension(path);
   io_detail::TriangleSoup soup;
   if (extension == ".stl") {
-    const std::string bytes = read_whole_file(path, size);
-    if (const char* what = non_mesh_signature(bytes.substr(0, 16))) {
+    const MappedFile file(path, size);  // outlives the soup, which may view it
+    if (const char* what = non_mesh_signature(std::string(file.bytes().substr(0, 16)))) {
       throw InvalidInput(prefix(path) + "is " + what + ", not a mesh");
     }
-    soup = io_detail::parse_stl(path, bytes);
+    soup = io_detail::parse_stl(path, file.bytes());
+    MeshLoadResult result = io_detail::finish_mesh(path, soup, scale_to_mm);
+    for (const std::string& warning : result.warnings) log_warning(warning);
+    return result;
   } else {
     std::string head;
     {
@@ -354,16 +377,21 @@ void write_stl(const fs::path& path, const TriangleMesh& mesh) {
   if (mesh.faces.size() > std::numeric_limits<std::uint32_t>::max()) {
     throw InvalidInput(prefix(path) + "too many triangles for a binary STL");
   }
-  std::string buffer;
-  buffer.reserve(84 + 50 * mesh.faces.size());
-  std::string header = "tipforge binary STL, units: mm";  // must not start with "solid"
-  header.resize(80, ' ');
-  buffer += header;
-  put(buffer, static_cast<std::uint32_t>(mesh.faces.size()));
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    put_vector_as_floats(buffer, face_normal(mesh, f));
-    for (int corner = 0; corner < 3; ++corner) put_vector_as_floats(buffer, mesh.corner(f, corner));
-    put(buffer, std::uint16_t{0});
+  std::string buffer(84 + 50 * mesh.faces.size(), '\0');
+  const std::string header = "tipforge binary STL, units: mm";  // must not start with "solid"
+  std::memcpy(buffer.data(), header.data(), header.size());
+  const auto count = static_cast<std::uint32_t>(mesh.faces.size());
+  std::memcpy(buffer.data() + 80, &count, sizeof count);
+  char* record = buffer.data() + 84;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f, record += 50) {
+    float values[12];
+    const Eigen::Vector3d normal = face_normal(mesh, f);
+    for (int k = 0; k < 3; ++k) values[k] = static_cast<float>(normal[k]);
+    for (int corner = 0; corner < 3; ++corner) {
+      const Eigen::Vector3d& p = mesh.corner(f, corner);
+      for (int k = 0; k < 3; ++k) values[3 + 3 * corner + k] = static_cast<float>(p[k]);
+    }
+    std::memcpy(record, values, sizeof values);  // the 2-byte attribute stays zero
   }
   write_buffer(path, buffer);
 }

@@ -5,6 +5,7 @@
 #include "tipforge/io/mesh_io.hpp"
 
 #include <cstddef>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -12,14 +13,29 @@
 
 namespace tipforge::io_detail {
 
-/// Triangle soup as read from a file: 9 floats (three corners x, y, z) per triangle, in file units.
+/// Triangle soup as read from a file, in file units: either owned floats (`xyz`, 9 per triangle)
+/// or a view into the file's bytes (`view`, records of `view_stride` bytes whose first 36 bytes are
+/// the three corners as little-endian floats), which spares a copy of large binary STLs.
 struct TriangleSoup {
-  std::vector<float> xyz;             ///< 9 per triangle
+  std::vector<float> xyz;             ///< owned corners, 9 per triangle (used when view is null)
+  const char* view = nullptr;         ///< first triangle's corners inside the file bytes
+  std::size_t view_triangles = 0;     ///< triangles in the view
+  std::size_t view_stride = 0;        ///< bytes from one triangle to the next in the view
   std::vector<std::string> warnings;  ///< reader remarks, e.g. ignored trailing bytes
-  [[nodiscard]] std::size_t triangles() const { return xyz.size() / 9; }
+
+  [[nodiscard]] std::size_t triangles() const { return view != nullptr ? view_triangles : xyz.size() / 9; }
+  /// Copies the 9 floats of triangle `t` into `out`.
+  void triangle(std::size_t t, float* out) const {
+    if (view != nullptr) {
+      std::memcpy(out, view + t * view_stride, 9 * sizeof(float));
+    } else {
+      std::memcpy(out, xyz.data() + 9 * t, 9 * sizeof(float));
+    }
+  }
 };
 
-/// Parses an STL file already read into memory (binary, also with a "solid" header, or ASCII).
+/// Parses an STL file already read into memory (binary, also with a "solid" header, or ASCII). A
+/// binary result may view `bytes`, which must then outlive the soup.
 /// \throws InvalidInput naming `path` for a truncated or malformed file
 [[nodiscard]] TriangleSoup parse_stl(const std::filesystem::path& path, std::string_view bytes);
 

@@ -60,12 +60,9 @@ TriangleSoup parse_binary(const std::filesystem::path& path, std::string_view by
     soup.warnings.push_back(prefix(path) + "ignored " + std::to_string(bytes.size() - expected) + " bytes after the " +
                             std::to_string(count) + " triangles the binary STL header declares");
   }
-  soup.xyz.resize(static_cast<std::size_t>(count) * 9);
-  const char* record = bytes.data() + kPreambleBytes;
-  float* out = soup.xyz.data();
-  for (std::uint32_t t = 0; t < count; ++t, record += kRecordBytes, out += 9) {
-    std::memcpy(out, record + 12, 9 * sizeof(float));  // skip the stored normal
-  }
+  soup.view = bytes.data() + kPreambleBytes + 12;  // skip the stored normal
+  soup.view_triangles = count;
+  soup.view_stride = kRecordBytes;
   return soup;
 }
 

@@ -117,8 +117,12 @@ std::string build_3mf_package(const std::filesystem::path& path, const TriangleM
                            {"3D/3dmodel.model", model.data(), model.size()}};
   for (const Entry& entry : entries) {
     zip_source_t* source = zip_source_buffer(archive, entry.data, entry.size, 0);
-    if (source == nullptr || zip_file_add(archive, entry.name, source, ZIP_FL_OVERWRITE | ZIP_FL_ENC_UTF_8) < 0) {
-      if (source != nullptr) zip_source_free(source);
+    const zip_int64_t index =
+        source == nullptr ? -1 : zip_file_add(archive, entry.name, source, ZIP_FL_OVERWRITE | ZIP_FL_ENC_UTF_8);
+    // Fast deflate: the model is repetitive XML, level 1 already shrinks it ~4x at a fraction of
+    // the default level's time.
+    if (index < 0 || zip_set_file_compression(archive, static_cast<zip_uint64_t>(index), ZIP_CM_DEFLATE, 1) < 0) {
+      if (source != nullptr && index < 0) zip_source_free(source);
       const std::string reason = zip_strerror(archive);
       zip_discard(archive);
       throw IoError(prefix(path) + "cannot add " + entry.name + " to the 3MF package: " + reason);
