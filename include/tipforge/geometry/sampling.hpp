@@ -20,12 +20,20 @@ struct SamplingOptions {
   bool blue_noise = false;
   /// Oversampling factor for blue noise (≥ 1).
   double blue_noise_oversampling = 4.0;
+  /// Worker threads; 0 = std::thread::hardware_concurrency(). The cloud does not depend on it.
+  unsigned threads = 0;
 };
 
-/// Area-weighted random points on the surface with the face normal of each point.
-/// Deterministic for a seed, independent of thread count.
+/// Area-weighted random points on the surface with the face normal of each point: the object
+/// cloud P of §III-A, in the mesh frame (mm). Each point picks a face with probability proportional
+/// to its area, then a uniform point in it (√r₁ barycentric trick); its normal is the face's unit
+/// outward normal. Exactly ceil(area / spacing_mm²) points are returned, in both modes.
+/// Deterministic for a seed on every machine, independent of the thread count (fixed chunks of
+/// samples, each with its own generator seeded from the seed and the chunk index).
 /// \pre mesh has at least one face of positive area; options.spacing_mm > 0
-/// \throws InvalidInput when the mesh has no area or the spacing is not positive
+/// \throws InvalidInput when the mesh has no area, a vertex is not finite, a face indexes a missing
+///         vertex, the spacing is not positive and finite, the blue-noise oversampling is below 1,
+///         or the spacing would draw more than 2·10⁸ samples
 [[nodiscard]] PointCloud sample_surface(const TriangleMesh& mesh, const SamplingOptions& options = {});
 
 }  // namespace tipforge

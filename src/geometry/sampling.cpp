@@ -1,0 +1,357 @@
+#include "tipforge/geometry/sampling.hpp"
+
+#include "tipforge/core/errors.hpp"
+#include "tipforge/geometry/kd_tree.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace tipforge {
+namespace {
+
+/// Samples per chunk: each chunk has its own generator seeded from (seed, chunk index), so the
+/// cloud does not depend on how chunks are spread over threads.
+constexpr std::size_t kChunkSize = 16384;
+
+/// Refuse clouds that would not fit in memory rather than crash in an allocation.
+constexpr double kMaxSamples = 2.0e8;
+
+/// SplitMix64 finaliser (Steele et al. 2014): decorrelates the per-chunk seeds.
+std::uint64_t split_mix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31U);
+}
+
+/// Uniform double in [0, 1) from the 53 high bits: identical on every standard library (unlike
+/// std::uniform_real_distribution, whose algorithm is implementation-defined).
+double unit_uniform(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11U) * 0x1.0p-53;
+}
+
+unsigned worker_count(unsigned requested, std::size_t jobs) {
+  unsigned n = requested > 0 ? requested : std::max(1U, std::thread::hardware_concurrency());
+  return static_cast<unsigned>(std::min<std::size_t>(n, std::max<std::size_t>(jobs, 1)));
+}
+
+/// Runs body(job) for job in [0, jobs) on `threads` workers; jobs write disjoint outputs.
+template <class Body>
+void parallel_jobs(std::size_t jobs, unsigned threads, const Body& body) {
+  threads = worker_count(threads, jobs);
+  if (threads <= 1) {
+    for (std::size_t j = 0; j < jobs; ++j) body(j);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t j = next++; j < jobs; j = next++) body(j);
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(threads - 1);
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+}
+
+/// Face areas as a cumulative table for area-weighted face choice by binary search.
+struct AreaTable {
+  std::vector<double> cumulative;  ///< cumulative[f] = area of faces 0..f, mm²
+  std::vector<Eigen::Vector3d> normals;
+  std::size_t last_positive = 0;  ///< last face of positive area (guards rounding at the top end)
+
+  [[nodiscard]] double total() const { return cumulative.back(); }
+
+  [[nodiscard]] std::size_t pick(double u) const {
+    const double target = u * total();
+    const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), target);
+    const auto f = static_cast<std::size_t>(it - cumulative.begin());
+    return std::min(f, last_positive);
+  }
+};
+
+void validate(const TriangleMesh& mesh, const SamplingOptions& options) {
+  if (!(options.spacing_mm > 0.0) || !std::isfinite(options.spacing_mm)) {
+    throw InvalidInput("sample_surface: spacing_mm must be a finite number > 0 mm, got " +
+                       std::to_string(options.spacing_mm));
+  }
+  if (options.blue_noise &&
+      (!(options.blue_noise_oversampling >= 1.0) || !std::isfinite(options.blue_noise_oversampling))) {
+    throw InvalidInput("sample_surface: blue_noise_oversampling must be a finite number >= 1, got " +
+                       std::to_string(options.blue_noise_oversampling));
+  }
+  if (mesh.faces.empty()) throw InvalidInput("sample_surface: the mesh has no face (expected a surface to sample)");
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    if (!mesh.vertices[v].allFinite()) {
+      throw InvalidInput("sample_surface: mesh vertex " + std::to_string(v) + " is not finite (expected finite mm)");
+    }
+  }
+  const auto vertex_count = static_cast<long long>(mesh.vertices.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    for (const int index : mesh.faces[f]) {
+      if (index < 0 || index >= vertex_count) {
+        throw InvalidInput("sample_surface: face " + std::to_string(f) + " has vertex index " + std::to_string(index) +
+                           " (expected 0.." + std::to_string(vertex_count - 1) + ")");
+      }
+    }
+  }
+}
+
+AreaTable build_area_table(const TriangleMesh& mesh) {
+  AreaTable table;
+  table.cumulative.resize(mesh.faces.size());
+  table.normals.resize(mesh.faces.size());
+  double sum = 0.0;
+  bool any = false;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    const Eigen::Vector3d n = face_area_normal(mesh, f);
+    const double twice_area = n.norm();
+    if (twice_area > 0.0) {
+      sum += 0.5 * twice_area;
+      table.normals[f] = n / twice_area;
+      table.last_positive = f;
+      any = true;
+    } else {
+      table.normals[f].setZero();
+    }
+    table.cumulative[f] = sum;
+  }
+  if (!any || !(sum > 0.0) || !std::isfinite(sum)) {
+    throw InvalidInput("sample_surface: the mesh has no area (expected at least one face of positive area)");
+  }
+  return table;
+}
+
+/// `count` area-weighted uniform samples; chunk c uses a generator seeded from (seed, c).
+PointCloud uniform_samples(const TriangleMesh& mesh, const AreaTable& table, std::size_t count, std::uint64_t seed,
+                           unsigned threads) {
+  PointCloud cloud;
+  cloud.points.resize(count);
+  cloud.normals.resize(count);
+  const std::size_t chunks = (count + kChunkSize - 1) / kChunkSize;
+  parallel_jobs(chunks, threads, [&](std::size_t chunk) {
+    std::mt19937_64 rng(split_mix(seed ^ split_mix(chunk)));
+    const std::size_t end = std::min(count, (chunk + 1) * kChunkSize);
+    for (std::size_t i = chunk * kChunkSize; i < end; ++i) {
+      const std::size_t f = table.pick(unit_uniform(rng));
+      // Uniform point in a triangle (Osada et al. 2002): p = (1−√r1)a + √r1(1−r2)b + √r1·r2·c.
+      const double s = std::sqrt(unit_uniform(rng));
+      const double r2 = unit_uniform(rng);
+      const Eigen::Vector3d& a = mesh.corner(f, 0);
+      const Eigen::Vector3d& b = mesh.corner(f, 1);
+      const Eigen::Vector3d& c = mesh.corner(f, 2);
+      cloud.points[i] = (1.0 - s) * a + (s * (1.0 - r2)) * b + (s * r2) * c;
+      cloud.normals[i] = table.normals[f];
+    }
+  });
+  return cloud;
+}
+
+/// Indexed binary max-heap on (weight, lowest index) with key updates, for sample elimination.
+/// (A lazy heap that re-pushes stale entries measured 1.7× slower: most popped entries are stale.)
+class EliminationHeap {
+ public:
+  explicit EliminationHeap(const std::vector<double>& weights) : weights_(weights), position_(weights.size()) {
+    heap_.resize(weights.size());
+    for (std::size_t i = 0; i < heap_.size(); ++i) {
+      heap_[i] = i;
+      position_[i] = i;
+    }
+    for (std::size_t i = heap_.size() / 2; i-- > 0;) sift_down(i);
+  }
+
+  /// Removes and returns the sample of largest weight (ties: lowest index).
+  [[nodiscard]] std::size_t pop() {
+    const std::size_t top = heap_.front();
+    move(heap_.size() - 1, 0);
+    heap_.pop_back();
+    position_[top] = kRemoved;
+    if (!heap_.empty()) sift_down(0);
+    return top;
+  }
+
+  /// The weight of `item` decreased (weights only ever decrease during elimination).
+  void decreased(std::size_t item) {
+    if (position_[item] != kRemoved) sift_down(position_[item]);
+  }
+
+ private:
+  static constexpr std::size_t kRemoved = static_cast<std::size_t>(-1);
+
+  [[nodiscard]] bool above(std::size_t a, std::size_t b) const {
+    return weights_[a] > weights_[b] || (weights_[a] == weights_[b] && a < b);
+  }
+  void move(std::size_t from, std::size_t to) {
+    heap_[to] = heap_[from];
+    position_[heap_[to]] = to;
+  }
+  void sift_down(std::size_t i) {
+    const std::size_t item = heap_[i];
+    const std::size_t n = heap_.size();
+    for (;;) {
+      std::size_t child = 2 * i + 1;
+      if (child >= n) break;
+      if (child + 1 < n && above(heap_[child + 1], heap_[child])) ++child;
+      if (!above(heap_[child], item)) break;
+      move(child, i);
+      i = child;
+    }
+    heap_[i] = item;
+    position_[item] = i;
+  }
+
+  const std::vector<double>& weights_;
+  std::vector<std::size_t> heap_;
+  std::vector<std::size_t> position_;
+};
+
+/// Spreads the 21 low bits of v to every third bit (for 63-bit Morton codes).
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1FFFFFULL;
+  v = (v | (v << 32U)) & 0x1F00000000FFFFULL;
+  v = (v | (v << 16U)) & 0x1F0000FF0000FFULL;
+  v = (v | (v << 8U)) & 0x100F00F00F00F00FULL;
+  v = (v | (v << 4U)) & 0x10C30C30C30C30C3ULL;
+  v = (v | (v << 2U)) & 0x1249249249249249ULL;
+  return v;
+}
+
+/// Indices of `points` sorted along a Z-order curve over their bounding box (ties by index).
+std::vector<std::size_t> morton_order(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::AlignedBox3d box;
+  for (const auto& p : points) box.extend(p);
+  const double extent = std::max(box.sizes().maxCoeff(), 1e-300);
+  const double to_cell = static_cast<double>((1U << 21U) - 1U) / extent;
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d q = (points[i] - box.min()) * to_cell;
+    const auto cell = [&](int axis) { return static_cast<std::uint64_t>(std::clamp(q[axis], 0.0, 2097151.0)); };
+    keyed[i] = {spread_bits(cell(0)) | (spread_bits(cell(1)) << 1U) | (spread_bits(cell(2)) << 2U), i};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::size_t> order(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) order[i] = keyed[i].second;
+  return order;
+}
+
+/// Weighted sample elimination (Yuksel 2015, "Sample Elimination for Generating Poisson Disk
+/// Sample Sets", §3–4): repeatedly removes the sample of largest weight
+/// W_i = Σ_j (1 − d̂_ij / (2 r_max))^α over neighbours closer than 2 r_max, until `target` remain.
+/// Surface (2-D) constants: r_max = √(A / (2√3 N)), α = 8, weight limiting
+/// d̂ = max(d, r_min), r_min = r_max·(1 − (N/M)^γ)·β with γ = 1.5, β = 0.65.
+PointCloud eliminate(const PointCloud& input, std::size_t target, double area, unsigned threads) {
+  const std::size_t m = input.size();
+  if (target >= m) return input;
+  if (m > std::numeric_limits<std::uint32_t>::max()) {
+    throw InvalidInput("sample_surface: blue noise supports at most 2^32 oversampled points, got " + std::to_string(m));
+  }
+  constexpr double kAlpha = 8.0;
+  constexpr double kGamma = 1.5;
+  constexpr double kBeta = 0.65;
+  const double r_max = std::sqrt(area / (2.0 * std::sqrt(3.0) * static_cast<double>(target)));
+  const double r_min = r_max * (1.0 - std::pow(static_cast<double>(target) / static_cast<double>(m), kGamma)) * kBeta;
+  const double reach = 2.0 * r_max;
+  static_assert(kAlpha == 8.0, "weight() computes the 8th power by squaring");
+  auto weight = [&](double squared_distance) {
+    const double d = std::max(std::sqrt(squared_distance), r_min);
+    const double x2 = (1.0 - d / reach) * (1.0 - d / reach);
+    const double x4 = x2 * x2;
+    return x4 * x4;
+  };
+
+  // Work in Morton (Z-curve) order: neighbours are then close in memory, which makes the m radius
+  // queries several times faster than on the randomly ordered input. Deterministic (ties by index).
+  const std::vector<std::size_t> order = morton_order(input.points);
+  std::vector<Eigen::Vector3d> points(m);
+  for (std::size_t i = 0; i < m; ++i) points[i] = input.points[order[i]];
+
+  const KdTree tree(points);
+  // Neighbour lists (excluding the sample itself) with their weights, one compact list per chunk
+  // so that chunks can be filled in parallel.
+  struct ChunkNeighbours {
+    std::vector<std::size_t> begin;  ///< per sample of the chunk, offset into index/contribution; one extra
+    std::vector<std::uint32_t> index;
+    std::vector<float> contribution;
+  };
+  const std::size_t chunks = (m + kChunkSize - 1) / kChunkSize;
+  std::vector<ChunkNeighbours> lists(chunks);
+  std::vector<double> weights(m, 0.0);
+  parallel_jobs(chunks, threads, [&](std::size_t chunk) {
+    ChunkNeighbours& list = lists[chunk];
+    const std::size_t first = chunk * kChunkSize;
+    const std::size_t end = std::min(m, first + kChunkSize);
+    list.begin.reserve(end - first + 1);
+    for (std::size_t i = first; i < end; ++i) {
+      list.begin.push_back(list.index.size());
+      double sum = 0.0;
+      for (const Neighbor& n : tree.within_radius(points[i], reach)) {
+        if (n.index == i || n.squared_distance >= reach * reach) continue;
+        const auto w = static_cast<float>(weight(n.squared_distance));
+        list.index.push_back(static_cast<std::uint32_t>(n.index));
+        list.contribution.push_back(w);
+        sum += static_cast<double>(w);
+      }
+      weights[i] = sum;
+    }
+    list.begin.push_back(list.index.size());
+  });
+
+  EliminationHeap heap(weights);
+  std::vector<bool> removed(m, false);
+  for (std::size_t remaining = m; remaining > target; --remaining) {
+    const std::size_t worst = heap.pop();
+    removed[worst] = true;
+    const ChunkNeighbours& list = lists[worst / kChunkSize];
+    const std::size_t local = worst % kChunkSize;
+    for (std::size_t k = list.begin[local]; k < list.begin[local + 1]; ++k) {
+      const std::size_t j = list.index[k];
+      if (removed[j]) continue;
+      weights[j] -= static_cast<double>(list.contribution[k]);
+      heap.decreased(j);
+    }
+  }
+
+  // Survivors in their input order.
+  std::vector<std::size_t> kept;
+  kept.reserve(target);
+  for (std::size_t i = 0; i < m; ++i) {
+    if (!removed[i]) kept.push_back(order[i]);
+  }
+  std::sort(kept.begin(), kept.end());
+  PointCloud out;
+  out.points.reserve(kept.size());
+  out.normals.reserve(kept.size());
+  for (const std::size_t i : kept) {
+    out.points.push_back(input.points[i]);
+    out.normals.push_back(input.normals[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+PointCloud sample_surface(const TriangleMesh& mesh, const SamplingOptions& options) {
+  validate(mesh, options);
+  const AreaTable table = build_area_table(mesh);
+  const double area = table.total();
+  const double wanted = std::ceil(area / (options.spacing_mm * options.spacing_mm));
+  const double drawn = options.blue_noise ? std::ceil(wanted * options.blue_noise_oversampling) : wanted;
+  if (!(drawn <= kMaxSamples)) {
+    throw InvalidInput("sample_surface: spacing_mm " + std::to_string(options.spacing_mm) + " on " +
+                       std::to_string(area) + " mm² would draw " + std::to_string(drawn) +
+                       " samples (expected at most 2e8): increase spacing_mm");
+  }
+  const auto count = static_cast<std::size_t>(wanted);
+  if (!options.blue_noise) return uniform_samples(mesh, table, count, options.seed, options.threads);
+  const PointCloud dense = uniform_samples(mesh, table, static_cast<std::size_t>(drawn), options.seed, options.threads);
+  return eliminate(dense, count, area, options.threads);
+}
+
+}  // namespace tipforge
