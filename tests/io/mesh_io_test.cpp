@@ -462,6 +462,15 @@ TEST(MeshIo, ObjWithQuadsSeamsAndMissingMaterial) {
   EXPECT_TRUE(any_contains(capture.messages, "not_here.mtl")) << "warnings are also logged";
 }
 
+TEST(MeshIo, ObjWithPresentMaterialHasNoWarning) {
+  const fs::path dir = fresh_temp_dir();
+  write_bytes(dir / "mat.mtl", "newmtl red\nKd 1 0 0\n");
+  write_bytes(dir / "tri.obj", "mtllib mat.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n");
+  const MeshLoadResult loaded = load_mesh(dir / "tri.obj");
+  EXPECT_TRUE(loaded.warnings.empty()) << loaded.warnings.front();
+  EXPECT_NEAR(surface_area(loaded.mesh), 0.5, 1e-12);
+}
+
 TEST(MeshIo, Off) {
   const fs::path path = fresh_temp_dir() / "box.off";
   write_bytes(path,

@@ -12,22 +12,28 @@
 
 namespace tipforge {
 
-/// Scale factor to millimetres for a unit name: "m" → 1000, "cm" → 10, "mm" → 1, or a positive
-/// finite number given as text (e.g. "25.4").
+/// Scale factor to millimetres for a unit name: "m" → 1000, "cm" → 10, "mm" → 1, "in"/"inch" →
+/// 25.4, or a positive finite number of millimetres per file unit given as text (e.g. "25.4").
+/// Surrounding spaces are ignored; names are case-sensitive. See docs/mesh-formats.md.
 /// \throws InvalidInput naming `field` when the text is neither a unit nor a positive number
 [[nodiscard]] double parse_length_unit(const std::string& unit, const std::string& field = "unit");
 
 /// A mesh read from a file, with what the reader had to fix.
 struct MeshLoadResult {
-  TriangleMesh mesh;                       ///< triangulated, identical vertices joined, mm
+  TriangleMesh mesh;                         ///< triangulated, identical vertices joined, mm
   std::size_t degenerate_faces_dropped = 0;  ///< zero-area or repeated-vertex faces removed
-  std::vector<std::string> warnings;       ///< e.g. "missing material file foo.mtl"
+  std::vector<std::string> warnings;         ///< e.g. "missing material file foo.mtl"
 };
 
 /// Reads STL (ASCII or binary, also binary files whose header starts with "solid"), OBJ, PLY,
-/// OFF, glTF/GLB and 3MF; triangulates, joins identical vertices, multiplies coordinates by
-/// `scale_to_mm`, drops degenerate faces. Warnings are also logged.
-/// \pre scale_to_mm > 0
+/// OFF, glTF/GLB and 3MF; triangulates, joins vertices with identical positions (exact float
+/// coordinates; normals and UVs are ignored, so OBJ seams close), applies scene-graph transforms
+/// (glTF nodes), multiplies coordinates by `scale_to_mm`, drops degenerate faces (a repeated vertex
+/// after joining, or zero area) and unreferenced vertices. Warnings (missing .mtl, ignored trailing
+/// bytes, dropped faces) are returned and also logged with log_warning. The format is chosen by the
+/// extension: ".stl" (any case) uses tipforge's own reader, everything else assimp.
+/// Formats, units and errors: docs/mesh-formats.md.
+/// \pre scale_to_mm > 0 and finite (else InvalidInput)
 /// \throws IoError for a missing file, a folder or an unreadable file
 /// \throws InvalidInput for an empty file, a truncated binary STL (also when the header promises
 ///         more triangles than the file holds), a file that is not a mesh, no triangles, or NaN /
@@ -41,24 +47,34 @@ struct Rgb {
   std::uint8_t b = 0;  ///< blue
 };
 
-/// Writes a binary STL in mm, atomically.
+/// Writes a binary STL in mm (float coordinates, unit face normals, header not starting with
+/// "solid"), atomically: on failure `path` is left as it was.
+/// \throws InvalidInput when the mesh has no face, a face index out of range or a non-finite coordinate
 /// \throws IoError when the file cannot be written
 void write_stl(const std::filesystem::path& path, const TriangleMesh& mesh);
 
-/// Writes a 3MF package (unit millimetre) with one object, atomically.
+/// Writes a 3MF package (unit millimetre) with one object, atomically: [Content_Types].xml,
+/// _rels/.rels and 3D/3dmodel.model, coordinates with 6 decimals (1 nm).
+/// \throws InvalidInput when the mesh has no face, a face index out of range, a face repeating a
+///         vertex (3MF forbids it) or a non-finite coordinate
 /// \throws IoError when the file cannot be written
 void write_3mf(const std::filesystem::path& path, const TriangleMesh& mesh);
 
 /// Writes a binary little-endian PLY mesh, with per-vertex colours when `vertex_colors` is not
 /// empty, and optional `comments` (e.g. the colour scale), atomically.
+/// Coordinates are float, faces `list uchar int`; line breaks in comments become spaces.
 /// \pre vertex_colors is empty or has one entry per vertex
-/// \throws IoError when the file cannot be written; InvalidInput when the colour count is wrong
-void write_ply(const std::filesystem::path& path, const TriangleMesh& mesh,
-               const std::vector<Rgb>& vertex_colors = {}, const std::vector<std::string>& comments = {});
+/// \throws IoError when the file cannot be written; InvalidInput when the colour count is wrong, or
+///         the mesh has no face, a face index out of range or a non-finite coordinate
+void write_ply(const std::filesystem::path& path, const TriangleMesh& mesh, const std::vector<Rgb>& vertex_colors = {},
+               const std::vector<std::string>& comments = {});
 
 /// Writes a point cloud (with normals when present, and colours when given) as binary PLY, atomically.
-/// \pre colors is empty or has one entry per point
-/// \throws IoError when the file cannot be written; InvalidInput when the colour count is wrong
+/// Vertex properties: float x y z, then float nx ny nz when normals are present, then uchar red
+/// green blue when colours are given; no face element.
+/// \pre colors is empty or has one entry per point; cloud.normals is empty or as long as cloud.points
+/// \throws IoError when the file cannot be written; InvalidInput when a colour or normal count is
+///         wrong or a coordinate is not finite
 void write_point_cloud_ply(const std::filesystem::path& path, const PointCloud& cloud,
                            const std::vector<Rgb>& colors = {}, const std::vector<std::string>& comments = {});
 
