@@ -32,4 +32,7 @@ void add_inspect_command(CLI::App& app, Context& context);
 /// `tipforge shapes --out DIR [--format stl|3mf|ply] | --list`: writes the built-in training shapes.
 void add_shapes_command(CLI::App& app, Context& context);
 
+/// `tipforge cluster JOB --out DIR`: contact areas, difference matrix, exact clustering, elbow.
+void add_cluster_command(CLI::App& app, Context& context);
+
 }  // namespace tipforge::cli

@@ -83,6 +83,7 @@ int run(int argc, char** argv) {
 
   add_inspect_command(app, context);
   add_shapes_command(app, context);
+  add_cluster_command(app, context);
 
   try {
     app.parse(argc, argv);
