@@ -1,0 +1,122 @@
+#pragma once
+/// \file
+/// Gripper mount templates (templates/mounts/*.yaml, schema in docs/mounts.md): the tip body, the
+/// T-slot that slides onto the finger's rail, the pad's place on the body and the transform from
+/// the fingertip frame F to the gripper maker's tip frame T (DESIGN.md, "Stage notes: Mount").
+///
+/// Frames: every length here is in mm in the tip frame T of the template (for the Baxter gripper
+/// Rethink's tip frame: x across the finger, y from the finger face toward the object, z along the
+/// finger toward its end). The rail is described as measured on the finger; the slot is derived
+/// from it by offsetting it by the signed print clearance.
+
+#include "tipforge/core/rigid_transform.hpp"
+
+#include <Eigen/Core>
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace tipforge {
+
+/// The finger's rail (an I-beam flange at the finger's end), in T. The rail's cross-section is
+/// constant along z up to the finger's end at `end_z_mm`; the tip slides on from the end.
+struct RailSpec {
+  double centre_x_mm = 0;         ///< x of the rail's mid-plane (web, flange and ridge are centred on it)
+  double web_width_mm = 0;        ///< web (the rail's stem) width along x, > 0
+  double gusset_mm = 0;           ///< leg of the 45° gussets where the web meets the flange, ≥ 0 (0 = none)
+  double flange_width_mm = 0;     ///< flange width along x, > web_width + 2·gusset
+  double flange_bottom_y_mm = 0;  ///< y of the flange face toward the finger (the neck side)
+  double flange_top_y_mm = 0;     ///< y of the flange face toward the object, > flange_bottom_y
+  double ridge_width_mm = 0;      ///< ridge on the flange's outer face along x (0 = none), ≤ flange width
+  double ridge_height_mm = 0;     ///< ridge height above flange_top_y, ≥ 0 (0 = none)
+  double back_limit_y_mm = 0;     ///< highest y of the finger behind the tip (the other flange and its gussets)
+  double end_z_mm = 0;            ///< z of the finger's end (highest point of the rail)
+};
+
+/// The T-slot in the tip, derived from the rail. Clearance is signed and per side: positive = a
+/// gap (rigid prints), negative = a press fit (soft prints). DESIGN.md: nothing else holds the tip.
+struct SlotSpec {
+  double clearance_mm = 0.2;   ///< signed gap between rail and slot on every face, |c| < 1
+  double neck_depth_mm = 2.6;  ///< lip thickness: from the tip's back face to the chamber floor, > 0
+  double cap_mm = 3.0;         ///< closed cap over the finger's end (the slot's top), > 0
+  double min_wall_mm = 1.5;  ///< minimum material over the slot's highest point (toward the pad) and at its sides, > 0
+};
+
+/// The tip body: a box centred on the rail across, from the tip's back face to its front face,
+/// whose top is the cap over the finger's end.
+struct BodySpec {
+  double width_mm = 15.0;   ///< extent along x, centred on rail.centre_x
+  double length_mm = 36.0;  ///< extent along z, ending at the cap's top
+};
+
+/// The pad's nominal size and height limits. The pad's place on the body is the fingertip frame
+/// origin (MountTemplate::fingertip_to_tip).
+struct PadSpec {
+  double width_mm = 15.0;       ///< nominal pad extent along X^F (used when a job does not give one)
+  double length_mm = 20.0;      ///< nominal pad extent along Y^F
+  double max_height_mm = 10.0;  ///< highest pad surface point allowed above the body's front face, > min_height
+  double min_height_mm = 0.1;   ///< every pad point stays at least this far above the body's front face, > 0
+};
+
+/// A gripper mount: everything the solid stage needs besides the pad surface.
+struct MountTemplate {
+  int version = 1;             ///< `tipforge_mount` schema version
+  std::filesystem::path path;  ///< the file it was read from (empty when built in code)
+  std::string name;            ///< short name, e.g. "baxter_electric"
+  std::string description;     ///< free text
+  std::string tip_frame;       ///< name of the maker's tip frame T, free text
+  RailSpec rail;               ///< the finger's rail, measured
+  SlotSpec slot;               ///< slot parameters
+  BodySpec body;               ///< tip body
+  PadSpec pad;                 ///< pad size and height limits
+  /// Fingertip frame F in T: p_T = rotation · p_F + translation. Its origin is the contact point of
+  /// a flat tip (S = 0); its Z axis (the pad normal) must be T's +y, the body's front normal.
+  RigidTransform fingertip_to_tip;
+};
+
+/// Reads and validates a mount template, then applies `overrides` (dotted key → YAML value text,
+/// e.g. {"slot.clearance_mm", "-0.1"}) and validates again.
+/// \throws IoError when the file cannot be read
+/// \throws InvalidInput for bad YAML, a wrong `tipforge_mount` version, a missing, unknown or
+///         duplicate key, a bad value or an inconsistent template (e.g. a slot that would cut into
+///         the finger); the message names the file, the line and the key (for an override: the
+///         override's key)
+[[nodiscard]] MountTemplate load_mount_template(const std::filesystem::path& path,
+                                                const std::map<std::string, std::string>& overrides = {});
+
+/// Applies overrides to a template already loaded and validates the result (see load_mount_template).
+/// \throws InvalidInput naming the override key for an unknown key, a bad value or an inconsistent result
+void apply_mount_overrides(MountTemplate& mount, const std::map<std::string, std::string>& overrides);
+
+/// Checks that a template describes a buildable tip: positive sizes, a slot that fits inside the
+/// body with min_wall at its sides, a back face that clears rail.back_limit_y, an orthonormal
+/// right-handed fingertip frame whose Z axis is +y of T and whose origin lies on the body's front.
+/// \throws InvalidInput naming the template file and the offending key
+void validate_mount_template(const MountTemplate& mount);
+
+/// The tip body and its slot derived from a template, in T (mm).
+struct MountGeometry {
+  /// The slot's cross-section in the x-y plane of T, counter-clockwise seen from +z: the rail's
+  /// envelope (web, gussets, flange, ridge) offset by the clearance, cut at the back face. The
+  /// slot runs through the body from its bottom (open lower end) up to `slot_top_z`.
+  std::vector<Eigen::Vector2d> slot_profile;
+  double min_x = 0;            ///< body's side at −x
+  double max_x = 0;            ///< body's side at +x
+  double back_y = 0;           ///< body's back face (the neck opens here)
+  double front_y = 0;          ///< body's front face: slot_roof_y + min_wall
+  double bottom_z = 0;         ///< body's lower end (the slot is open here)
+  double slot_top_z = 0;       ///< the slot's closed end: rail end + clearance
+  double top_z = 0;            ///< body's top: slot_top_z + cap
+  double slot_roof_y = 0;      ///< highest y of the slot (ridge channel roof, or chamber roof)
+  double chamber_floor_y = 0;  ///< y of the chamber floor (flange bottom − clearance)
+  double slot_area_mm2 = 0;    ///< area of slot_profile
+  double volume_mm3 = 0;       ///< body box minus slot, analytic
+};
+
+/// Derives the body and slot from a (validated) template.
+/// \throws InvalidInput as validate_mount_template
+[[nodiscard]] MountGeometry mount_geometry(const MountTemplate& mount);
+
+}  // namespace tipforge

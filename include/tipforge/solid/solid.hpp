@@ -1,0 +1,96 @@
+#pragma once
+/// \file
+/// The printable fingertip solid (DESIGN.md, "Stage notes: Solid, Mount"): the pad height field
+/// S(x, y), triangulated at the print resolution and closed by side walls down to a flat floor that
+/// lies inside the tip body, unioned with the mount body minus its T-slot (CGAL corefinement), then
+/// validated (closed, 2-manifold, outward, no self-intersection, one shell, volume).
+
+#include "tipforge/core/mesh.hpp"
+#include "tipforge/core/rigid_transform.hpp"
+#include "tipforge/solid/mount.hpp"
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tipforge {
+
+/// A pad surface as a height field in the fingertip frame F: pad material lies at z ≤ S(x, y)
+/// (Z^F toward the object), over x ∈ [−width/2, width/2], y ∈ [−length/2, length/2] (mm).
+struct PadSurface {
+  std::function<double(double x, double y)> height;  ///< S(x, y), mm; finite over the pad
+  double width_mm = 15.0;                            ///< w, extent along X^F
+  double length_mm = 20.0;                           ///< l, extent along Y^F
+};
+
+/// What to do when the surface would leave less than the minimum wall over the slot.
+enum class ThinWallPolicy {
+  shift,  ///< move the whole surface along +Z^F until it clears the wall (reported as pad_shift_mm)
+  fail,   ///< throw InvalidInput
+};
+
+/// Options of build_fingertip_solid.
+struct SolidOptions {
+  double resolution_mm = 0.2;                        ///< pad grid spacing (print resolution), in [0.02, 5]
+  ThinWallPolicy thin_wall = ThinWallPolicy::shift;  ///< surface too low over the slot: shift or fail
+  double volume_tolerance = 0.01;                    ///< allowed relative volume difference to the estimate
+  bool throw_on_invalid = true;                      ///< throw SolverError when a validation check fails
+};
+
+/// One validation check of a solid.
+struct ValidationCheck {
+  std::string name;     ///< e.g. "closed", "no_self_intersections"
+  bool passed = false;  ///< whether the solid passed
+  std::string detail;   ///< what was measured
+};
+
+/// The fingertip solid and how it was made, in the template's tip frame T (mm).
+struct SolidResult {
+  TriangleMesh mesh;                        ///< closed outward-oriented solid, T, mm
+  double volume_mm3 = 0;                    ///< volume of `mesh`
+  double expected_volume_mm3 = 0;           ///< independent estimate: ∫∫ pad + analytic mount − overlap
+  std::size_t triangles = 0;                ///< face count of `mesh`
+  std::vector<ValidationCheck> validation;  ///< every check, in order
+  bool valid = false;                       ///< all checks passed
+  double pad_shift_mm = 0;                  ///< how far the surface was moved along +Z^F (≥ 0)
+  /// F → T of the printed pad: the template's frame moved by pad_shift_mm along Z^F, so a point
+  /// (x, y, S(x, y)) of the input surface is at fingertip_to_tip.apply({x, y, S}) on the solid.
+  RigidTransform fingertip_to_tip;
+  double min_wall_over_slot_mm = 0;  ///< thinnest material between the slot's roof and the pad surface
+  double max_pad_height_mm = 0;      ///< highest pad point above the body's front face
+  double floor_y_mm = 0;             ///< y in T of the pad block's flat floor (inside the body)
+  std::size_t grid_x = 0;            ///< pad grid cells along X^F
+  std::size_t grid_y = 0;            ///< pad grid cells along Y^F
+};
+
+/// Builds the fingertip solid of `surface` on `mount`.
+/// Construction (docs/mounts.md): the pad block (surface, vertical side walls, flat floor at
+/// floor_y inside the body's front wall) is unioned with the body box minus the slot prism. When
+/// the surface comes closer than pad.min_height_mm to the body's front face (which lies
+/// slot.min_wall_mm above the slot's roof), it is shifted along +Z^F by the missing amount
+/// (policy `shift`) or rejected (`fail`).
+/// \pre mount is valid (load_mount_template validates)
+/// \throws InvalidInput for an empty height function, a non-positive pad size, a bad resolution,
+///         a pad centre off the body, a non-finite S (naming the point), a surface too low with
+///         policy `fail`, or a surface higher than pad.max_height_mm above the body's front after the shift
+/// \throws SolverError when a boolean operation fails or (throw_on_invalid) a validation check fails;
+///         the message lists the failed checks
+[[nodiscard]] SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate& mount,
+                                                const SolidOptions& options = {});
+
+/// Validates a closed solid, e.g. a printed STL read back: triangle mesh, closed, 2-manifold,
+/// consistently and outward oriented, no self-intersection, one connected component, one shell,
+/// positive volume and, when `expected_volume_mm3` is given, volume within `volume_tolerance`
+/// (relative) of it. Never throws for a bad mesh: failures are reported as checks.
+[[nodiscard]] std::vector<ValidationCheck> validate_solid_mesh(const TriangleMesh& mesh,
+                                                               std::optional<double> expected_volume_mm3 = std::nullopt,
+                                                               double volume_tolerance = 0.01);
+
+/// True when the two meshes touch or intersect: some triangle of `a` meets some triangle of `b`
+/// (exact predicates), or, when no surface meets, a closed mesh contains a vertex of the other.
+/// Works on triangle soups (open, non-manifold meshes too); both in the same frame (mm).
+/// \throws InvalidInput when a mesh has a non-finite vertex or a face indexes a missing vertex
+[[nodiscard]] bool meshes_intersect(const TriangleMesh& a, const TriangleMesh& b);
+
+}  // namespace tipforge

@@ -1,0 +1,286 @@
+// The tip body and its T-slot derived from a mount template, and the small polygon helpers that
+// build them as meshes (no CGAL here: the booleans are in cgal_solid.cpp).
+
+#include "solid_internal.hpp"
+
+#include "tipforge/core/errors.hpp"
+#include "tipforge/solid/mount.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace tipforge {
+namespace solid_detail {
+
+double twice_signed_area(const std::vector<Eigen::Vector2d>& polygon) {
+  double a = 0;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& p = polygon[i];
+    const Eigen::Vector2d& q = polygon[(i + 1) % polygon.size()];
+    a += p.x() * q.y() - q.x() * p.y();
+  }
+  return a;
+}
+
+namespace {
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+}  // namespace
+
+std::vector<Eigen::Vector2d> clean_polygon(std::vector<Eigen::Vector2d> polygon, double tolerance) {
+  bool changed = true;
+  while (changed && polygon.size() >= 3) {
+    changed = false;
+    for (std::size_t i = 0; i < polygon.size() && polygon.size() >= 3; ++i) {
+      const std::size_t n = polygon.size();
+      const Eigen::Vector2d& prev = polygon[(i + n - 1) % n];
+      const Eigen::Vector2d& cur = polygon[i];
+      const Eigen::Vector2d& next = polygon[(i + 1) % n];
+      const bool duplicate = (cur - prev).norm() <= tolerance;
+      const double scale = std::max((cur - prev).norm(), (next - cur).norm());
+      const bool collinear = std::abs(cross(prev, cur, next)) <= tolerance * scale && (cur - prev).dot(next - cur) > 0;
+      if (duplicate || collinear) {
+        polygon.erase(polygon.begin() + static_cast<std::ptrdiff_t>(i));
+        changed = true;
+        break;
+      }
+    }
+  }
+  return polygon;
+}
+
+std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<Eigen::Vector2d>& polygon) {
+  std::vector<int> remaining(polygon.size());
+  for (std::size_t i = 0; i < polygon.size(); ++i) remaining[i] = static_cast<int>(i);
+  std::vector<std::array<int, 3>> triangles;
+  auto at = [&](int k) -> const Eigen::Vector2d& { return polygon[static_cast<std::size_t>(k)]; };
+  while (remaining.size() > 3) {
+    bool clipped = false;
+    const std::size_t n = remaining.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const int a = remaining[(i + n - 1) % n];
+      const int b = remaining[i];
+      const int c = remaining[(i + 1) % n];
+      if (cross(at(a), at(b), at(c)) <= 0) continue;  // reflex or flat corner
+      bool blocked = false;
+      for (const int k : remaining) {
+        if (k == a || k == b || k == c) continue;
+        const Eigen::Vector2d& p = at(k);
+        if (cross(at(a), at(b), p) >= 0 && cross(at(b), at(c), p) >= 0 && cross(at(c), at(a), p) >= 0) {
+          blocked = true;
+          break;
+        }
+      }
+      if (blocked) continue;
+      triangles.push_back({a, b, c});
+      remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(i));
+      clipped = true;
+      break;
+    }
+    if (!clipped) throw SolverError("solid: could not triangulate a slot profile polygon (it is not simple)");
+  }
+  triangles.push_back({remaining[0], remaining[1], remaining[2]});
+  return triangles;
+}
+
+TriangleMesh make_prism(const std::vector<Eigen::Vector2d>& profile, double z0, double z1) {
+  TriangleMesh mesh;
+  const int n = static_cast<int>(profile.size());
+  for (const auto& p : profile) mesh.vertices.emplace_back(p.x(), p.y(), z0);
+  for (const auto& p : profile) mesh.vertices.emplace_back(p.x(), p.y(), z1);
+  for (const auto& t : triangulate_polygon(profile)) {
+    mesh.faces.push_back({t[0] + n, t[1] + n, t[2] + n});  // top, normal +z
+    mesh.faces.push_back({t[0], t[2], t[1]});              // bottom, normal −z
+  }
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    mesh.faces.push_back({i, j, j + n});
+    mesh.faces.push_back({i, j + n, i + n});
+  }
+  return mesh;
+}
+
+double convex_intersection_area(const std::vector<Eigen::Vector2d>& subject, const std::vector<Eigen::Vector2d>& clip) {
+  std::vector<Eigen::Vector2d> output = subject;
+  for (std::size_t e = 0; e < clip.size() && !output.empty(); ++e) {
+    const Eigen::Vector2d& a = clip[e];
+    const Eigen::Vector2d& b = clip[(e + 1) % clip.size()];
+    std::vector<Eigen::Vector2d> input;
+    input.swap(output);
+    for (std::size_t i = 0; i < input.size(); ++i) {
+      const Eigen::Vector2d& p = input[i];
+      const Eigen::Vector2d& q = input[(i + 1) % input.size()];
+      const double sp = cross(a, b, p);
+      const double sq = cross(a, b, q);
+      if (sp >= 0) output.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) output.push_back(p + (q - p) * (sp / (sp - sq)));
+    }
+  }
+  return output.size() < 3 ? 0.0 : 0.5 * std::abs(twice_signed_area(output));
+}
+
+std::vector<Eigen::Vector2d> slot_profile(const SlotProfileInput& in, double back_y) {
+  const double c = in.clearance;
+  const double floor_y = in.flange_bottom - c;
+  const double chamfer = c * (std::sqrt(2.0) - 1.0);  // a 45° edge offset by c moves c(√2 − 1) along the axes
+  const double top = in.flange_top + c;
+  const bool ridge = in.ridge_half > 0 && in.ridge_height > 0;
+  // Right half from the back face upward (u = x − centre_x).
+  std::vector<Eigen::Vector2d> right;
+  right.emplace_back(in.web_half + c, back_y);
+  if (in.gusset > 0) {
+    right.emplace_back(in.web_half + c, in.flange_bottom - in.gusset - chamfer);
+    right.emplace_back(in.web_half + in.gusset + chamfer, floor_y);
+  } else {
+    right.emplace_back(in.web_half + c, floor_y);
+  }
+  right.emplace_back(in.flange_half + c, floor_y);
+  right.emplace_back(in.flange_half + c, top);
+  if (ridge) {
+    right.emplace_back(in.ridge_half + c, top);
+    right.emplace_back(in.ridge_half + c, in.flange_top + in.ridge_height + c);
+  }
+  std::vector<Eigen::Vector2d> polygon;
+  for (const auto& p : right) polygon.emplace_back(in.centre_x + p.x(), p.y());
+  for (auto it = right.rbegin(); it != right.rend(); ++it) polygon.emplace_back(in.centre_x - it->x(), it->y());
+  return clean_polygon(polygon);
+}
+
+}  // namespace solid_detail
+
+namespace {
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+[[noreturn]] void bad(const std::string& key, const std::string& message) {
+  throw InvalidInput(key + ": " + message);
+}
+}  // namespace
+
+MountGeometry mount_geometry(const MountTemplate& mount) {
+  const RailSpec& r = mount.rail;
+  const SlotSpec& s = mount.slot;
+  const BodySpec& b = mount.body;
+  const PadSpec& p = mount.pad;
+  const double c = s.clearance_mm;
+  auto finite = [](double v) { return std::isfinite(v); };
+  for (const double v : {r.centre_x_mm,
+                         r.web_width_mm,
+                         r.gusset_mm,
+                         r.flange_width_mm,
+                         r.flange_bottom_y_mm,
+                         r.flange_top_y_mm,
+                         r.ridge_width_mm,
+                         r.ridge_height_mm,
+                         r.back_limit_y_mm,
+                         r.end_z_mm,
+                         c,
+                         s.neck_depth_mm,
+                         s.cap_mm,
+                         s.min_wall_mm,
+                         b.width_mm,
+                         b.length_mm,
+                         p.width_mm,
+                         p.length_mm,
+                         p.max_height_mm,
+                         p.min_height_mm}) {
+    if (!finite(v)) bad("mount", "every length must be a finite number");
+  }
+  if (!(r.web_width_mm > 0)) bad("rail.web_width_mm", "expected a positive width, got " + num(r.web_width_mm));
+  if (!(r.gusset_mm >= 0)) bad("rail.gusset_mm", "expected a number ≥ 0, got " + num(r.gusset_mm));
+  if (!(r.ridge_width_mm >= 0 && r.ridge_height_mm >= 0)) {
+    bad("rail.ridge_width_mm", "expected ridge width and height ≥ 0");
+  }
+  if (!(std::abs(c) < 1.0)) bad("slot.clearance_mm", "expected a clearance between -1 and 1 mm, got " + num(c));
+  if (!(r.flange_width_mm > r.web_width_mm + 2 * r.gusset_mm + 0.1)) {
+    bad("rail.flange_width_mm", "expected a flange wider than the web plus its gussets (" +
+                                    num(r.web_width_mm + 2 * r.gusset_mm) + " mm), got " + num(r.flange_width_mm));
+  }
+  if (!(r.flange_top_y_mm - r.flange_bottom_y_mm + 2 * c > 0.1)) {
+    bad("rail.flange_top_y_mm", "expected flange_top_y_mm above flange_bottom_y_mm (with the clearance), got " +
+                                    num(r.flange_bottom_y_mm) + " … " + num(r.flange_top_y_mm));
+  }
+  if (!(r.web_width_mm / 2 + c > 0.05))
+    bad("slot.clearance_mm", "the press fit closes the neck (web " + num(r.web_width_mm) + " mm)");
+  if (r.ridge_width_mm > 0 && r.ridge_height_mm > 0 && !(r.ridge_width_mm < r.flange_width_mm)) {
+    bad("rail.ridge_width_mm", "expected a ridge narrower than the flange, got " + num(r.ridge_width_mm));
+  }
+  if (!(s.neck_depth_mm > 0 && s.cap_mm > 0 && s.min_wall_mm > 0))
+    bad("slot", "neck_depth_mm, cap_mm and min_wall_mm must be positive");
+  if (!(p.min_height_mm > 0 && p.max_height_mm > p.min_height_mm)) {
+    bad("pad.max_height_mm", "expected 0 < pad.min_height_mm < pad.max_height_mm, got " + num(p.min_height_mm) +
+                                 " and " + num(p.max_height_mm));
+  }
+
+  solid_detail::SlotProfileInput in;
+  in.centre_x = r.centre_x_mm;
+  in.web_half = r.web_width_mm / 2;
+  in.gusset = r.gusset_mm;
+  in.flange_half = r.flange_width_mm / 2;
+  in.flange_bottom = r.flange_bottom_y_mm;
+  in.flange_top = r.flange_top_y_mm;
+  in.ridge_half = r.ridge_width_mm / 2;
+  in.ridge_height = r.ridge_height_mm;
+  in.clearance = c;
+
+  MountGeometry g;
+  g.chamber_floor_y = r.flange_bottom_y_mm - c;
+  g.back_y = g.chamber_floor_y - s.neck_depth_mm;
+  const bool ridge = r.ridge_width_mm > 0 && r.ridge_height_mm > 0;
+  g.slot_roof_y = (ridge ? r.flange_top_y_mm + r.ridge_height_mm : r.flange_top_y_mm) + c;
+  g.front_y = g.slot_roof_y + s.min_wall_mm;
+  g.min_x = r.centre_x_mm - b.width_mm / 2;
+  g.max_x = r.centre_x_mm + b.width_mm / 2;
+  g.slot_top_z = r.end_z_mm + c;
+  g.top_z = g.slot_top_z + s.cap_mm;
+  g.bottom_z = g.top_z - b.length_mm;
+
+  const double chamfer_start = r.flange_bottom_y_mm - r.gusset_mm - c * (std::sqrt(2.0) - 1.0);
+  if (r.gusset_mm > 0 && !(chamfer_start > g.back_y + 0.05)) {
+    bad("slot.neck_depth_mm", "expected a neck deeper than the rail's gussets (" +
+                                  num(g.chamber_floor_y - chamfer_start) + " mm), got " + num(s.neck_depth_mm));
+  }
+  if (!(g.back_y >= r.back_limit_y_mm + std::max(c, 0.0) - 1e-9)) {
+    bad("slot.neck_depth_mm", "the tip's back face at y = " + num(g.back_y) +
+                                  " mm would touch the finger behind the rail (rail.back_limit_y_mm = " +
+                                  num(r.back_limit_y_mm) + " mm plus the clearance); use a smaller neck depth");
+  }
+  const double side_wall = b.width_mm / 2 - (r.flange_width_mm / 2 + c);
+  if (!(side_wall >= s.min_wall_mm - 1e-9)) {
+    bad("body.width_mm", "expected a body at least " + num(r.flange_width_mm + 2 * c + 2 * s.min_wall_mm) +
+                             " mm wide (slot plus slot.min_wall_mm on each side), got " + num(b.width_mm));
+  }
+  if (!(b.length_mm > s.cap_mm + 1.0)) {
+    bad("body.length_mm", "expected a body longer than the cap plus 1 mm, got " + num(b.length_mm));
+  }
+
+  // Fingertip frame: orthonormal, right-handed, Z^F = +y of T, origin on the body's front.
+  const Eigen::Matrix3d& R = mount.fingertip_to_tip.rotation;
+  if (!R.allFinite() || !((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
+      !(std::abs(R.determinant() - 1.0) < 1e-6)) {
+    bad("fingertip_frame", "x_axis, y_axis and z_axis must be orthonormal unit vectors with x × y = z");
+  }
+  if (!((R.col(2) - Eigen::Vector3d::UnitY()).norm() < 1e-6)) {
+    bad("fingertip_frame.z_axis", "expected [0, 1, 0]: the pad normal Z^F must be the body's front normal +y of T");
+  }
+  const Eigen::Vector3d& o = mount.fingertip_to_tip.translation;
+  if (!o.allFinite() || o.x() < g.min_x || o.x() > g.max_x || o.z() < g.bottom_z || o.z() > g.top_z) {
+    bad("fingertip_frame.origin_mm", "expected the pad centre on the body's front face (x " + num(g.min_x) + " … " +
+                                         num(g.max_x) + ", z " + num(g.bottom_z) + " … " + num(g.top_z) +
+                                         " mm), got [" + num(o.x()) + ", " + num(o.y()) + ", " + num(o.z()) + "]");
+  }
+
+  g.slot_profile = solid_detail::slot_profile(in, g.back_y);
+  g.slot_area_mm2 = 0.5 * solid_detail::twice_signed_area(g.slot_profile);
+  if (!(g.slot_area_mm2 > 0)) bad("rail", "the slot profile is empty or not counter-clockwise");
+  g.volume_mm3 = (g.max_x - g.min_x) * (g.front_y - g.back_y) * (g.top_z - g.bottom_z) -
+                 g.slot_area_mm2 * (g.slot_top_z - g.bottom_z);
+  return g;
+}
+
+}  // namespace tipforge

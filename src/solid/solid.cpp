@@ -1,0 +1,317 @@
+// build_fingertip_solid: pad block + mount body − slot, then validation (DESIGN.md, "Stage notes:
+// Solid, Mount"; construction documented in docs/mounts.md). The booleans are in cgal_solid.cpp.
+
+#include "tipforge/solid/solid.hpp"
+
+#include "solid_internal.hpp"
+#include "tipforge/core/errors.hpp"
+#include "tipforge/core/log.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace tipforge {
+namespace {
+
+std::string num(double v, int digits = 3) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+std::string mount_name(const MountTemplate& mount) {
+  return mount.path.empty() ? "mount '" + mount.name + "'" : mount.path.string();
+}
+
+/// S sampled on the pad grid: nodes (nx+1)×(ny+1) and cell centres nx×ny.
+struct Samples {
+  std::size_t nx = 0, ny = 0;
+  double dx = 0, dy = 0, x0 = 0, y0 = 0;
+  std::vector<double> node;    ///< node(i, j) at index j·(nx+1) + i
+  std::vector<double> centre;  ///< centre(i, j) at index j·nx + i
+  double min = 0, max = 0;
+
+  [[nodiscard]] double x(std::size_t i) const { return i == nx ? -x0 : x0 + dx * static_cast<double>(i); }
+  [[nodiscard]] double y(std::size_t j) const { return j == ny ? -y0 : y0 + dy * static_cast<double>(j); }
+  [[nodiscard]] double at(std::size_t i, std::size_t j) const { return node[j * (nx + 1) + i]; }
+};
+
+double evaluate(const PadSurface& surface, double x, double y) {
+  const double s = surface.height(x, y);
+  if (!std::isfinite(s)) {
+    throw InvalidInput("solid: the pad surface S(" + num(x) + ", " + num(y) + ") = " + std::to_string(s) +
+                       " is not finite (expected a finite height in mm over the whole pad)");
+  }
+  return s;
+}
+
+Samples sample(const PadSurface& surface, double resolution) {
+  Samples g;
+  const double cells_x = std::ceil(surface.width_mm / resolution - 1e-9);
+  const double cells_y = std::ceil(surface.length_mm / resolution - 1e-9);
+  if (cells_x * cells_y > 4e6) {
+    throw InvalidInput("solid: resolution_mm = " + num(resolution) + " gives " + num(cells_x * cells_y, 0) +
+                       " grid cells over the " + num(surface.width_mm, 1) + " × " + num(surface.length_mm, 1) +
+                       " mm pad (expected at most 4 million; use a coarser resolution)");
+  }
+  g.nx = std::max<std::size_t>(1, static_cast<std::size_t>(cells_x));
+  g.ny = std::max<std::size_t>(1, static_cast<std::size_t>(cells_y));
+  g.dx = surface.width_mm / static_cast<double>(g.nx);
+  g.dy = surface.length_mm / static_cast<double>(g.ny);
+  g.x0 = -surface.width_mm / 2;
+  g.y0 = -surface.length_mm / 2;
+  g.node.resize((g.nx + 1) * (g.ny + 1));
+  g.centre.resize(g.nx * g.ny);
+  g.min = std::numeric_limits<double>::infinity();
+  g.max = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j <= g.ny; ++j) {
+    for (std::size_t i = 0; i <= g.nx; ++i) {
+      const double s = evaluate(surface, g.x(i), g.y(j));
+      g.node[j * (g.nx + 1) + i] = s;
+      g.min = std::min(g.min, s);
+      g.max = std::max(g.max, s);
+    }
+  }
+  for (std::size_t j = 0; j < g.ny; ++j) {
+    for (std::size_t i = 0; i < g.nx; ++i) {
+      g.centre[j * g.nx + i] =
+          evaluate(surface, g.x0 + g.dx * (static_cast<double>(i) + 0.5), g.y0 + g.dy * (static_cast<double>(j) + 0.5));
+    }
+  }
+  return g;
+}
+
+/// The pad block in T: the triangulated surface (each cell split along the diagonal whose midpoint
+/// is closer to S at the cell centre), vertical side walls and a flat floor at floor_y.
+TriangleMesh pad_block(const Samples& g, const RigidTransform& f_to_t, double floor_y) {
+  TriangleMesh mesh;
+  const std::size_t row = g.nx + 1;
+  const std::size_t n = row * (g.ny + 1);
+  mesh.vertices.resize(2 * n);
+  const double floor_f = floor_y - f_to_t.translation.y();  // Z^F = +y of T
+  for (std::size_t j = 0; j <= g.ny; ++j) {
+    for (std::size_t i = 0; i <= g.nx; ++i) {
+      const std::size_t k = j * row + i;
+      mesh.vertices[k] = f_to_t.apply({g.x(i), g.y(j), g.at(i, j)});
+      Eigen::Vector3d floor_point = f_to_t.apply({g.x(i), g.y(j), floor_f});
+      floor_point.y() = floor_y;
+      mesh.vertices[n + k] = floor_point;
+    }
+  }
+  auto id = [&](std::size_t i, std::size_t j) { return static_cast<int>(j * row + i); };
+  const int off = static_cast<int>(n);
+  mesh.faces.reserve(4 * g.nx * g.ny + 4 * (g.nx + g.ny));
+  for (std::size_t j = 0; j < g.ny; ++j) {
+    for (std::size_t i = 0; i < g.nx; ++i) {
+      const int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
+      const double centre = g.centre[j * g.nx + i];
+      const double along_ac = 0.5 * (g.at(i, j) + g.at(i + 1, j + 1));
+      const double along_bd = 0.5 * (g.at(i + 1, j) + g.at(i, j + 1));
+      if (std::abs(along_ac - centre) <= std::abs(along_bd - centre)) {
+        mesh.faces.push_back({a, b, c});
+        mesh.faces.push_back({a, c, d});
+      } else {
+        mesh.faces.push_back({a, b, d});
+        mesh.faces.push_back({b, c, d});
+      }
+      mesh.faces.push_back({a + off, c + off, b + off});  // floor, facing −Z^F
+      mesh.faces.push_back({a + off, d + off, c + off});
+    }
+  }
+  // Walls along the boundary, counter-clockwise seen from +Z^F.
+  std::vector<int> loop;
+  for (std::size_t i = 0; i < g.nx; ++i) loop.push_back(id(i, 0));
+  for (std::size_t j = 0; j < g.ny; ++j) loop.push_back(id(g.nx, j));
+  for (std::size_t i = g.nx; i > 0; --i) loop.push_back(id(i, g.ny));
+  for (std::size_t j = g.ny; j > 0; --j) loop.push_back(id(0, j));
+  for (std::size_t k = 0; k < loop.size(); ++k) {
+    const int a = loop[k];
+    const int b = loop[(k + 1) % loop.size()];
+    mesh.faces.push_back({a, a + off, b + off});
+    mesh.faces.push_back({a, b + off, b});
+  }
+  return mesh;
+}
+
+/// ∫∫ over the pad of (S(x, y) + offset) dA by 3-point Gauss–Legendre on panels of about 0.5 mm,
+/// independent of the print grid.
+double integrate(const PadSurface& surface, double offset) {
+  const std::size_t px = std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil(surface.width_mm / 0.45)));
+  const std::size_t py = std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil(surface.length_mm / 0.45)));
+  const double hx = surface.width_mm / static_cast<double>(px);
+  const double hy = surface.length_mm / static_cast<double>(py);
+  const double nodes[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)};
+  const double weights[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+  double total = 0;
+  for (std::size_t j = 0; j < py; ++j) {
+    const double cy = -surface.length_mm / 2 + hy * (static_cast<double>(j) + 0.5);
+    for (std::size_t i = 0; i < px; ++i) {
+      const double cx = -surface.width_mm / 2 + hx * (static_cast<double>(i) + 0.5);
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+          const double s = evaluate(surface, cx + 0.5 * hx * nodes[a], cy + 0.5 * hy * nodes[b]);
+          total += weights[a] * weights[b] * (s + offset);
+        }
+      }
+    }
+  }
+  return total * hx * hy / 4.0;
+}
+
+/// The pad rectangle in the x-z plane of T, counter-clockwise.
+std::vector<Eigen::Vector2d> pad_footprint(const PadSurface& surface, const RigidTransform& f_to_t) {
+  std::vector<Eigen::Vector2d> corners;
+  const double hx = surface.width_mm / 2, hy = surface.length_mm / 2;
+  for (const auto& c :
+       {Eigen::Vector2d(-hx, -hy), Eigen::Vector2d(hx, -hy), Eigen::Vector2d(hx, hy), Eigen::Vector2d(-hx, hy)}) {
+    const Eigen::Vector3d p = f_to_t.apply({c.x(), c.y(), 0.0});
+    corners.emplace_back(p.x(), p.z());
+  }
+  if (solid_detail::twice_signed_area(corners) < 0) std::reverse(corners.begin(), corners.end());
+  return corners;
+}
+
+}  // namespace
+
+SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate& mount, const SolidOptions& options) {
+  if (!surface.height) throw InvalidInput("solid: the pad surface has no height function S(x, y)");
+  if (!(std::isfinite(surface.width_mm) && surface.width_mm > 0 && std::isfinite(surface.length_mm) &&
+        surface.length_mm > 0)) {
+    throw InvalidInput("solid: expected a positive pad size, got width " + num(surface.width_mm) + " mm, length " +
+                       num(surface.length_mm) + " mm");
+  }
+  if (!(options.resolution_mm >= 0.02 && options.resolution_mm <= 5.0)) {
+    throw InvalidInput("solid: resolution_mm expected in [0.02, 5] mm, got " + num(options.resolution_mm));
+  }
+  if (!(options.volume_tolerance > 0 && options.volume_tolerance < 1)) {
+    throw InvalidInput("solid: volume_tolerance expected in (0, 1), got " + num(options.volume_tolerance, 4));
+  }
+  MountGeometry geometry;
+  try {
+    geometry = mount_geometry(mount);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(mount_name(mount) + ": " + e.what());
+  }
+
+  const Samples g = sample(surface, options.resolution_mm);
+  const RigidTransform& frame = mount.fingertip_to_tip;
+  const double origin_y = frame.translation.y();
+
+  // Minimum wall over the slot: the body's front face lies min_wall above the slot's roof and every
+  // pad point must stay pad.min_height above it. Otherwise shift the surface along +Z^F.
+  const double lowest_needed = geometry.front_y + mount.pad.min_height_mm;
+  const double shift = std::max(0.0, lowest_needed - (origin_y + g.min));
+  if (shift > 0 && options.thin_wall == ThinWallPolicy::fail) {
+    throw InvalidInput("solid: the pad surface dips to S = " + num(g.min) + " mm, " + num(shift) +
+                       " mm too low: it would leave less than slot.min_wall_mm = " + num(mount.slot.min_wall_mm) +
+                       " mm over the slot of " + mount_name(mount) +
+                       " (thin-wall policy 'fail'; policy 'shift' moves the surface up instead)");
+  }
+  if (shift > 0) {
+    log_info("solid: pad surface shifted by " + num(shift) + " mm along +Z^F to keep " + num(mount.slot.min_wall_mm) +
+             " mm of wall over the slot");
+  }
+  const double highest = origin_y + shift + g.max - geometry.front_y;
+  if (highest > mount.pad.max_height_mm + 1e-9) {
+    throw InvalidInput(
+        "solid: the pad surface rises " + num(highest) + " mm above the body's front face" +
+        (shift > 0 ? " (after a shift of " + num(shift) + " mm for the minimum wall over the slot)" : std::string()) +
+        ", more than pad.max_height_mm = " + num(mount.pad.max_height_mm) + " mm of " + mount_name(mount) +
+        "; its height range is " + num(g.max - g.min) + " mm (S from " + num(g.min) + " to " + num(g.max) + " mm)");
+  }
+
+  RigidTransform printed = frame;
+  printed.translation = frame.translation + frame.rotation * Eigen::Vector3d(0, 0, shift);
+  const double lowest = origin_y + shift + g.min;
+  // Flat floor inside the body's front wall: halfway into it, and at least min_wall under the lowest
+  // pad point, but always above the slot's roof (lowest ≥ front + min_height keeps it there).
+  const double floor_y =
+      std::max(geometry.slot_roof_y + 0.5 * mount.pad.min_height_mm,
+               std::min(geometry.front_y - 0.5 * mount.slot.min_wall_mm, lowest - mount.slot.min_wall_mm));
+
+  const std::vector<Eigen::Vector2d> footprint = pad_footprint(surface, printed);
+  const std::vector<Eigen::Vector2d> body_rect = {{geometry.min_x, geometry.bottom_z},
+                                                  {geometry.max_x, geometry.bottom_z},
+                                                  {geometry.max_x, geometry.top_z},
+                                                  {geometry.min_x, geometry.top_z}};
+  const double overlap_area = solid_detail::convex_intersection_area(footprint, body_rect);
+  if (!(overlap_area > 0)) throw InvalidInput("solid: the pad does not overlap the body of " + mount_name(mount));
+  const double pad_area = surface.width_mm * surface.length_mm;
+  if (overlap_area < pad_area * (1 - 1e-9)) {
+    log_warning("solid: the " + num(surface.width_mm, 1) + " × " + num(surface.length_mm, 1) +
+                " mm pad overhangs the tip body of " + mount_name(mount) + " (" +
+                num(100 * (1 - overlap_area / pad_area), 1) + " % of its area)");
+  }
+
+  // Meshes: body box, slot prism (through the back face and the open lower end), pad block.
+  const std::vector<Eigen::Vector2d> body_profile = {{geometry.min_x, geometry.back_y},
+                                                     {geometry.max_x, geometry.back_y},
+                                                     {geometry.max_x, geometry.front_y},
+                                                     {geometry.min_x, geometry.front_y}};
+  const TriangleMesh body = solid_detail::make_prism(body_profile, geometry.bottom_z, geometry.top_z);
+  std::vector<Eigen::Vector2d> slot_profile = geometry.slot_profile;
+  const double slot_back = geometry.back_y - 1.0;
+  for (auto& p : slot_profile) {
+    if (std::abs(p.y() - geometry.back_y) < 1e-12) p.y() = slot_back;
+  }
+  const TriangleMesh slot = solid_detail::make_prism(slot_profile, geometry.bottom_z - 1.0, geometry.slot_top_z);
+  const TriangleMesh pad = pad_block(g, printed, floor_y);
+
+  SolidResult result;
+  result.mesh = solid_detail::boolean_tip(body, slot, pad);
+  result.triangles = result.mesh.faces.size();
+  result.pad_shift_mm = shift;
+  result.fingertip_to_tip = printed;
+  result.floor_y_mm = floor_y;
+  result.grid_x = g.nx;
+  result.grid_y = g.ny;
+  result.max_pad_height_mm = highest;
+  result.expected_volume_mm3 = geometry.volume_mm3 + integrate(surface, origin_y + shift - floor_y) -
+                               (geometry.front_y - floor_y) * overlap_area;
+
+  result.validation = validate_solid_mesh(result.mesh, result.expected_volume_mm3, options.volume_tolerance);
+  result.volume_mm3 = signed_volume(result.mesh);
+
+  // Design checks on the output mesh itself: no vertex of the solid in the band between the slot's
+  // roof and min_wall above it (over the slot's footprint), none higher than max_height.
+  const double band_low = geometry.slot_roof_y + 1e-6;
+  const double band_high = geometry.slot_roof_y + mount.slot.min_wall_mm - 1e-6;
+  double slot_min_x = std::numeric_limits<double>::infinity(), slot_max_x = -slot_min_x;
+  for (const auto& p : geometry.slot_profile)
+    slot_min_x = std::min(slot_min_x, p.x()), slot_max_x = std::max(slot_max_x, p.x());
+  std::size_t in_band = 0;
+  double top = -std::numeric_limits<double>::infinity();
+  double min_above_roof = std::numeric_limits<double>::infinity();
+  for (const auto& v : result.mesh.vertices) {
+    top = std::max(top, v.y());
+    const bool over_slot = v.x() > slot_min_x + 1e-6 && v.x() < slot_max_x - 1e-6 && v.z() >= geometry.bottom_z &&
+                           v.z() <= geometry.slot_top_z;
+    if (over_slot && v.y() > band_low) min_above_roof = std::min(min_above_roof, v.y() - geometry.slot_roof_y);
+    if (over_slot && v.y() > band_low && v.y() < band_high) ++in_band;
+  }
+  result.min_wall_over_slot_mm = min_above_roof;
+  result.validation.push_back({"wall_over_slot", in_band == 0,
+                               "thinnest material over the slot " + num(min_above_roof) + " mm (limit " +
+                                   num(mount.slot.min_wall_mm) + " mm), " + std::to_string(in_band) +
+                                   " vertices in the band"});
+  result.validation.push_back({"max_pad_height", top - geometry.front_y <= mount.pad.max_height_mm + 1e-6,
+                               "highest point " + num(top - geometry.front_y) +
+                                   " mm above the body's front face (limit " + num(mount.pad.max_height_mm) + " mm)"});
+
+  result.valid = std::all_of(result.validation.begin(), result.validation.end(),
+                             [](const ValidationCheck& c) { return c.passed; });
+  if (!result.valid && options.throw_on_invalid) {
+    std::string failed;
+    for (const auto& c : result.validation) {
+      if (!c.passed) failed += (failed.empty() ? "" : "; ") + c.name + " (" + c.detail + ")";
+    }
+    throw SolverError("solid: the fingertip solid failed validation: " + failed);
+  }
+  return result;
+}
+
+}  // namespace tipforge

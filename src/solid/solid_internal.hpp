@@ -1,0 +1,44 @@
+#pragma once
+// Private helpers of the solid module, shared by its translation units. Only std, Eigen and
+// tipforge types: CGAL stays inside cgal_solid.cpp.
+
+#include "tipforge/core/mesh.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <vector>
+
+namespace tipforge::solid_detail {
+
+/// Twice the signed area of a polygon (positive when counter-clockwise).
+[[nodiscard]] double twice_signed_area(const std::vector<Eigen::Vector2d>& polygon);
+
+/// Triangulates a simple counter-clockwise polygon by ear clipping; consecutive duplicate and
+/// collinear vertices must have been removed. Returns index triples, counter-clockwise.
+/// \throws SolverError when no ear can be found (the polygon is not simple)
+[[nodiscard]] std::vector<std::array<int, 3>> triangulate_polygon(const std::vector<Eigen::Vector2d>& polygon);
+
+/// Removes consecutive duplicates (closer than `tolerance`) and vertices collinear with their
+/// neighbours from a closed polygon.
+[[nodiscard]] std::vector<Eigen::Vector2d> clean_polygon(std::vector<Eigen::Vector2d> polygon, double tolerance = 1e-9);
+
+/// Closed outward-oriented prism: `profile` (counter-clockwise in the x-y plane) from z0 to z1 > z0.
+[[nodiscard]] TriangleMesh make_prism(const std::vector<Eigen::Vector2d>& profile, double z0, double z1);
+
+/// Area of the intersection of two convex counter-clockwise polygons (Sutherland–Hodgman).
+[[nodiscard]] double convex_intersection_area(const std::vector<Eigen::Vector2d>& subject,
+                                              const std::vector<Eigen::Vector2d>& clip);
+
+/// The slot's cross-section (see MountGeometry::slot_profile) with its back edge at `back_y`.
+struct SlotProfileInput {
+  double centre_x = 0, web_half = 0, gusset = 0, flange_half = 0, flange_bottom = 0, flange_top = 0;
+  double ridge_half = 0, ridge_height = 0, clearance = 0;
+};
+[[nodiscard]] std::vector<Eigen::Vector2d> slot_profile(const SlotProfileInput& in, double back_y);
+
+/// (body − slot) ∪ pad with CGAL corefinement on Surface_mesh (cgal_solid.cpp).
+/// \throws SolverError when an operation fails (self-intersecting input, non-manifold output)
+[[nodiscard]] TriangleMesh boolean_tip(const TriangleMesh& body, const TriangleMesh& slot, const TriangleMesh& pad);
+
+}  // namespace tipforge::solid_detail
