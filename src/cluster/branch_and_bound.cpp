@@ -25,8 +25,8 @@
 namespace tipforge::cluster_detail {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kRelativeTolerance = 1e-12;
+constexpr double infinity = std::numeric_limits<double>::infinity();
+constexpr double relative_tolerance = 1e-12;
 
 // Static variable order: round-robin over the classes of `initial`, each class most central first.
 std::vector<int> variable_order(const Eigen::MatrixXd& s, int k, const std::vector<int>& initial) {
@@ -41,6 +41,7 @@ std::vector<int> variable_order(const Eigen::MatrixXd& s, int k, const std::vect
     std::iota(idx.begin(), idx.end(), std::size_t{0});
     std::stable_sort(idx.begin(), idx.end(), [&](std::size_t x, std::size_t y) { return spread[x] < spread[y]; });
     std::vector<int> sorted;
+    sorted.reserve(idx.size());
     for (std::size_t i : idx) sorted.push_back(m[i]);
     m = sorted;
   }
@@ -103,7 +104,7 @@ class Stage {
   [[nodiscard]] double& a(int u, int c) {
     return a_[static_cast<std::size_t>(u) * static_cast<std::size_t>(k_) + static_cast<std::size_t>(c)];
   }
-  [[nodiscard]] bool prunable(double lb) const { return lb >= ub_ - kRelativeTolerance * ub_; }
+  [[nodiscard]] bool prunable(double lb) const { return lb >= ub_ - relative_tolerance * ub_; }
 
   // Node with areas d … t−1 assigned, `used` classes open, cost `g`, bound `lb`.
   double dfs(int t, int used, double g, double lb) {
@@ -112,7 +113,7 @@ class Stage {
         ub_ = g;
         best_.assign(cls_.begin() + d_, cls_.end());
       }
-      return kInf;
+      return infinity;
     }
     if (!budget_.expand()) return lb;
 
@@ -124,7 +125,7 @@ class Stage {
     int* arg1 = &arg1_[row];
     if (used >= k_ - 1) {
       for (int u = t + 1; u < n_; ++u) {
-        double b1 = kInf, b2 = kInf;
+        double b1 = infinity, b2 = infinity;
         int i1 = -1;
         for (int c = 0; c < used; ++c) {
           const double v = a(u, c);
@@ -168,7 +169,7 @@ class Stage {
       children[at] = child;
     }
 
-    double unresolved = kInf;
+    double unresolved = infinity;
     double* saved = &saved_[row];
     for (std::size_t i = 0; i < count; ++i) {
       const Child& ch = children[i];
@@ -207,7 +208,7 @@ class Stage {
   std::vector<double> saved_;
   std::vector<Child> children_;  // per depth, K + 1 slots
   std::vector<int> best_;
-  double ub_ = kInf;
+  double ub_ = infinity;
 };
 
 }  // namespace
@@ -244,7 +245,7 @@ SearchOutcome branch_and_bound(const Eigen::MatrixXd& s, int k, const std::vecto
   std::vector<double> opt(static_cast<std::size_t>(n) + 1, 0.0);
   std::vector<int> suffix(static_cast<std::size_t>(k));  // optimum of stage N−K: all singletons
   std::iota(suffix.begin(), suffix.end(), 0);
-  double stopped_bound = -kInf;
+  double stopped_bound = -infinity;
   int stopped_stage = -1;
   for (int d = n - k - 1; d >= 0; --d) {
     std::vector<int> start = extend_by_one(p, d, k, suffix);

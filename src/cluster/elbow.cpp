@@ -29,15 +29,17 @@ ElbowResult select_elbow_k(const std::vector<double>& w, const ElbowOptions& opt
     result.reason = "Kmax <= 2";
     return result;
   }
-  const auto [lo, hi] = std::minmax_element(w.begin(), w.end());
-  const double range = *hi - *lo;
-  const double magnitude = std::max(std::abs(*lo), std::abs(*hi));
+  const auto extremes = std::minmax_element(w.begin(), w.end());
+  const double lo = *extremes.first;
+  const double hi = *extremes.second;
+  const double range = hi - lo;
+  const double magnitude = std::max(std::abs(lo), std::abs(hi));
   if (range <= options.flat_tolerance * magnitude || range == 0.0) {
     result.reason = "flat curve";
     return result;
   }
   const auto last = static_cast<double>(w.size() - 1);
-  const auto y = [&](std::size_t i) { return (w[i] - *lo) / range; };
+  const auto y = [&](std::size_t i) { return (w[i] - lo) / range; };
   // Chord from (0, y0) to (1, y1): distance of (x, y) is |(y1 − y0) x − (y − y0)| / sqrt(1 + (y1 − y0)²).
   const double y0 = y(0), dy = y(w.size() - 1) - y0;
   const double length = std::sqrt(1.0 + dy * dy);

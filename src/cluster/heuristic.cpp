@@ -40,8 +40,8 @@ bool Budget::expand() {
 
 bool Budget::may_store(std::int64_t stored) {
   if (stopped()) return false;
-  constexpr std::int64_t kMaxIndex = 4'000'000'000;  // arena indices are 32-bit
-  if ((max_stored_nodes_ > 0 && stored > max_stored_nodes_) || stored > kMaxIndex) stop_reason_ = "memory limit";
+  constexpr std::int64_t max_index = 4'000'000'000;  // arena indices are 32-bit
+  if ((max_stored_nodes_ > 0 && stored > max_stored_nodes_) || stored > max_index) stop_reason_ = "memory limit";
   return !stopped();
 }
 

@@ -31,11 +31,13 @@ Eigen::MatrixXd structured_matrix(int n, int groups, std::uint64_t seed, double 
   std::normal_distribution<double> g(0.0, 1.0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<Eigen::Vector3d> centres;
+  centres.reserve(static_cast<std::size_t>(groups));
   for (int c = 0; c < groups; ++c) centres.emplace_back(8.0 * g(rng), 8.0 * g(rng), 8.0 * g(rng));
   std::vector<int> label(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) label[static_cast<std::size_t>(i)] = i % groups;
   std::shuffle(label.begin(), label.end(), rng);
   std::vector<Eigen::Vector3d> x;
+  x.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
     x.push_back(centres[static_cast<std::size_t>(label[static_cast<std::size_t>(i)])] +
                 spread * Eigen::Vector3d(g(rng), g(rng), g(rng)));

@@ -38,6 +38,7 @@ TEST(Elbow, HyperbolicCurve) {
 TEST(Elbow, ScaleAndOffsetInvariant) {
   const std::vector<double> w = {10.0, 5.0, 1.0, 0.8, 0.6, 0.5};
   std::vector<double> scaled;
+  scaled.reserve(w.size());
   for (double x : w) scaled.push_back(1e-4 * x + 7.0);
   EXPECT_EQ(select_elbow_k(scaled).k, 3);
 }

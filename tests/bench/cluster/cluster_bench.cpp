@@ -1,6 +1,6 @@
 // Exact clustering benchmarks (paper §III-B, Algorithm 1).
-//   Sweep12: 12 areas with 3 planted groups, exact clustering for every K = 1 … 6 (target ≤ 20 ms).
-//   Exact30: 30 areas with 4 planted groups + noise, K = 4 (target ≤ 5 s, proven optimal).
+//   sweep12: 12 areas with 3 planted groups, exact clustering for every K = 1 … 6 (target ≤ 20 ms).
+//   exact30: 30 areas with 4 planted groups + noise, K = 4 (target ≤ 5 s, proven optimal).
 // Counters: nodes = nodes expanded, optimal = 1 when proven, rel_gap = relative gap at the limit.
 
 #include <benchmark/benchmark.h>
@@ -21,8 +21,10 @@ Eigen::MatrixXd structured_matrix(int n, int groups, std::uint64_t seed, double 
   std::normal_distribution<double> g(0.0, 1.0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<Eigen::Vector3d> centres;
+  centres.reserve(static_cast<std::size_t>(groups));
   for (int c = 0; c < groups; ++c) centres.emplace_back(8.0 * g(rng), 8.0 * g(rng), 8.0 * g(rng));
   std::vector<Eigen::Vector3d> x;
+  x.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
     x.push_back(centres[static_cast<std::size_t>(i % groups)] + spread * Eigen::Vector3d(g(rng), g(rng), g(rng)));
   std::shuffle(x.begin(), x.end(), rng);
@@ -43,7 +45,7 @@ tipforge::ClusteringOptions options_for(int search, std::int64_t node_limit) {
 }
 
 // Arg 0: search (0 = branch_and_bound, 1 = uniform_cost).
-void Sweep12(benchmark::State& state) {
+void sweep12(benchmark::State& state) {
   const Eigen::MatrixXd d = structured_matrix(12, 3, 12, 1.0, 0.5);
   const auto o = options_for(static_cast<int>(state.range(0)), 0);
   std::int64_t nodes = 0;
@@ -59,11 +61,11 @@ void Sweep12(benchmark::State& state) {
   state.counters["optimal"] = optimal ? 1.0 : 0.0;
   state.SetLabel(o.search == tipforge::ClusteringSearch::branch_and_bound ? "branch_and_bound" : "uniform_cost");
 }
-BENCHMARK(Sweep12)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(sweep12)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // Arg 0: search (0 = branch_and_bound, 1 = uniform_cost); arg 1: node limit (0 = unlimited); arg 2:
 // spread σ of each group ×10 (centres ~ N(0, 8²) per axis, noise 0.5).
-void Exact30(benchmark::State& state) {
+void exact30(benchmark::State& state) {
   const Eigen::MatrixXd d = structured_matrix(30, 4, 30, static_cast<double>(state.range(2)) / 10.0, 0.5);
   const auto o = options_for(static_cast<int>(state.range(0)), state.range(1));
   tipforge::ClusteringResult r;
@@ -79,7 +81,7 @@ void Exact30(benchmark::State& state) {
   state.SetLabel(std::string(tipforge::to_string(r.search)) + " " + r.stop_reason);
 }
 // Spread 1: well separated groups; 3: touching; 5–6: overlapping (the hard end of "structured").
-BENCHMARK(Exact30)
+BENCHMARK(exact30)
     ->Args({0, 0, 10})
     ->Args({0, 0, 30})
     ->Args({0, 0, 50})
