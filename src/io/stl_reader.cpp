@@ -19,9 +19,9 @@ static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the STL reader assumes
 namespace tipforge::io_detail {
 namespace {
 
-constexpr std::size_t kHeaderBytes = 80;
-constexpr std::size_t kPreambleBytes = 84;  // header + uint32 triangle count
-constexpr std::size_t kRecordBytes = 50;    // normal, 3 vertices (12 floats) + uint16 attribute
+constexpr std::size_t header_bytes = 80;
+constexpr std::size_t preamble_bytes = 84;  // header + uint32 triangle count
+constexpr std::size_t record_bytes = 50;    // normal, 3 vertices (12 floats) + uint16 attribute
 
 bool starts_with_solid(std::string_view bytes) {
   std::size_t i = 0;
@@ -43,13 +43,13 @@ bool looks_like_text(std::string_view bytes) {
 }
 
 TriangleSoup parse_binary(const std::filesystem::path& path, std::string_view bytes) {
-  if (bytes.size() < kPreambleBytes) {
+  if (bytes.size() < preamble_bytes) {
     throw InvalidInput(prefix(path) + "truncated binary STL: " + std::to_string(bytes.size()) +
                        " bytes, expected at least the 84-byte header and triangle count");
   }
   std::uint32_t count = 0;
-  std::memcpy(&count, bytes.data() + kHeaderBytes, sizeof count);
-  const std::uint64_t expected = kPreambleBytes + kRecordBytes * static_cast<std::uint64_t>(count);
+  std::memcpy(&count, bytes.data() + header_bytes, sizeof count);
+  const std::uint64_t expected = preamble_bytes + record_bytes * static_cast<std::uint64_t>(count);
   TriangleSoup soup;
   if (expected > bytes.size()) {
     throw InvalidInput(prefix(path) + "truncated binary STL: the header promises " + std::to_string(count) +
@@ -60,9 +60,9 @@ TriangleSoup parse_binary(const std::filesystem::path& path, std::string_view by
     soup.warnings.push_back(prefix(path) + "ignored " + std::to_string(bytes.size() - expected) + " bytes after the " +
                             std::to_string(count) + " triangles the binary STL header declares");
   }
-  soup.view = bytes.data() + kPreambleBytes + 12;  // skip the stored normal
+  soup.view = bytes.data() + preamble_bytes + 12;  // skip the stored normal
   soup.view_triangles = count;
-  soup.view_stride = kRecordBytes;
+  soup.view_stride = record_bytes;
   return soup;
 }
 
@@ -188,11 +188,11 @@ TriangleSoup parse_ascii(const std::filesystem::path& path, std::string_view tex
 }  // namespace
 
 TriangleSoup parse_stl(const std::filesystem::path& path, std::string_view bytes) {
-  if (bytes.size() >= kPreambleBytes) {
+  if (bytes.size() >= preamble_bytes) {
     std::uint32_t count = 0;
-    std::memcpy(&count, bytes.data() + kHeaderBytes, sizeof count);
+    std::memcpy(&count, bytes.data() + header_bytes, sizeof count);
     // The size test decides, whatever the header says: many exporters start binary headers with "solid".
-    if (kPreambleBytes + kRecordBytes * static_cast<std::uint64_t>(count) == bytes.size()) {
+    if (preamble_bytes + record_bytes * static_cast<std::uint64_t>(count) == bytes.size()) {
       return parse_binary(path, bytes);
     }
   }

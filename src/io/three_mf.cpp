@@ -16,14 +16,14 @@
 namespace tipforge::io_detail {
 namespace {
 
-constexpr const char* kContentTypes =
+constexpr const char* content_types =
     "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     "<Types xmlns=\"http://schemas.openxmlformats.org/package/2006/content-types\">\n"
     " <Default Extension=\"rels\" ContentType=\"application/vnd.openxmlformats-package.relationships+xml\"/>\n"
     " <Default Extension=\"model\" ContentType=\"application/vnd.ms-package.3dmanufacturing-3dmodel+xml\"/>\n"
     "</Types>\n";
 
-constexpr const char* kRelationships =
+constexpr const char* relationships =
     "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     "<Relationships xmlns=\"http://schemas.openxmlformats.org/package/2006/relationships\">\n"
     " <Relationship Target=\"/3D/3dmodel.model\" Id=\"rel0\" "
@@ -112,8 +112,8 @@ std::string build_3mf_package(const std::filesystem::path& path, const TriangleM
     const char* data;
     std::size_t size;
   };
-  const Entry entries[] = {{"[Content_Types].xml", kContentTypes, std::char_traits<char>::length(kContentTypes)},
-                           {"_rels/.rels", kRelationships, std::char_traits<char>::length(kRelationships)},
+  const Entry entries[] = {{"[Content_Types].xml", content_types, std::char_traits<char>::length(content_types)},
+                           {"_rels/.rels", relationships, std::char_traits<char>::length(relationships)},
                            {"3D/3dmodel.model", model.data(), model.size()}};
   for (const Entry& entry : entries) {
     zip_source_t* source = zip_source_buffer(archive, entry.data, entry.size, 0);

@@ -601,9 +601,9 @@ TEST(MeshIoErrors, NoTriangles) {
 TEST(MeshIoErrors, NonFiniteCoordinates) {
   const fs::path dir = fresh_temp_dir();
   for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
-    TriangleMesh mesh = test_box();
-    std::string bytes = binary_stl(mesh, "binary");
-    std::memcpy(bytes.data() + 84 + 50 * 5 + 12 + 4, &bad, 4);
+    std::string bytes = binary_stl(test_box(), "binary");
+    const std::size_t at = 84 + 50 * 5 + 12 + 4;  // triangle 5, first corner, y
+    std::memcpy(bytes.data() + at, &bad, 4);
     write_bytes(dir / "nan.stl", bytes);
     expect_error<InvalidInput>([&] { (void)load_mesh(dir / "nan.stl"); }, "nan.stl");
   }

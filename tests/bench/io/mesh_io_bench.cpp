@@ -48,21 +48,21 @@ const tipforge::TriangleMesh& million() {
 }
 
 fs::path temp_dir() {
-  const fs::path dir = fs::temp_directory_path() / ("tipforge-io-bench-" + std::to_string(::getpid()));
+  fs::path dir = fs::temp_directory_path() / ("tipforge-io-bench-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir;
 }
 
 const fs::path& million_stl() {
   static const fs::path path = [] {
-    const fs::path p = temp_dir() / "sphere_1M.stl";
+    fs::path p = temp_dir() / "sphere_1M.stl";
     tipforge::write_stl(p, million());
     return p;
   }();
   return path;
 }
 
-void BM_LoadBinaryStl1M(benchmark::State& state) {
+void load_binary_stl_1m(benchmark::State& state) {
   const fs::path& path = million_stl();
   std::size_t faces = 0;
   for (auto _ : state) {
@@ -73,26 +73,26 @@ void BM_LoadBinaryStl1M(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(faces);
   state.counters["MB"] = static_cast<double>(fs::file_size(path)) / 1e6;
 }
-BENCHMARK(BM_LoadBinaryStl1M)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(load_binary_stl_1m)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
-void BM_WriteStl1M(benchmark::State& state) {
+void write_stl_1m(benchmark::State& state) {
   const fs::path path = temp_dir() / "written.stl";
   for (auto _ : state) tipforge::write_stl(path, million());
 }
-BENCHMARK(BM_WriteStl1M)->Unit(benchmark::kMillisecond);
+BENCHMARK(write_stl_1m)->Unit(benchmark::kMillisecond);
 
-void BM_Write3mf1M(benchmark::State& state) {
+void write_3mf_1m(benchmark::State& state) {
   const fs::path path = temp_dir() / "written.3mf";
   for (auto _ : state) tipforge::write_3mf(path, million());
 }
-BENCHMARK(BM_Write3mf1M)->Unit(benchmark::kMillisecond);
+BENCHMARK(write_3mf_1m)->Unit(benchmark::kMillisecond);
 
-void BM_Load3mf1M(benchmark::State& state) {
+void load_3mf_1m(benchmark::State& state) {
   const fs::path path = temp_dir() / "read.3mf";
   tipforge::write_3mf(path, million());
   for (auto _ : state) benchmark::DoNotOptimize(tipforge::load_mesh(path, 1.0));
 }
-BENCHMARK(BM_Load3mf1M)->Unit(benchmark::kMillisecond);
+BENCHMARK(load_3mf_1m)->Unit(benchmark::kMillisecond);
 
 /// Removes the temporary folder at exit.
 struct Cleanup {
