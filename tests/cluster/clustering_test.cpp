@@ -1,4 +1,5 @@
 #include "tipforge/cluster/clustering.hpp"
+#include "tipforge/cluster/elbow.hpp"
 
 #include <gtest/gtest.h>
 
@@ -307,8 +308,9 @@ TEST(ClusterAllK, SweepsEveryK) {
       EXPECT_LE(r.objective, sweep.results[static_cast<std::size_t>(k) - 2].objective * (1 + 1e-12));
     }
   }
-  // Three planted groups: W drops sharply up to K = 3.
+  // Three planted groups: W drops sharply up to K = 3, and the elbow finds it.
   EXPECT_LT(sweep.w[2], 0.2 * sweep.w[1]);
+  EXPECT_EQ(select_elbow_k(sweep.w).k, 3);
 }
 
 TEST(ClusterAreas, RejectsBadInput) {

@@ -48,9 +48,9 @@ struct ClusteringOptions {
   std::int64_t node_limit = 50'000'000;
   /// Wall-clock limit of one K (heuristic + search), seconds; ≤ 0 = unlimited. Default 60 s.
   double time_limit_s = 60.0;
-  /// Uniform-cost search only: maximum number of tree nodes held in memory (8 bytes each plus
-  /// 16 bytes per queue entry); reaching it stops the search like the node limit. Default 20 000 000
-  /// (≈ 0.5 GB).
+  /// Uniform-cost search only: maximum number of tree nodes held in memory (each stores its
+  /// assignment packed in ⌈log2 K⌉ bits per area, e.g. 8 bytes for N = 30, K = 4, plus 16 bytes per
+  /// queue entry); reaching it stops the search like the node limit. Default 20 000 000.
   std::int64_t max_stored_nodes = 20'000'000;
   /// Seed of the k-medoids restarts (std::mt19937_64). Default 1.
   std::uint64_t seed = 1;
