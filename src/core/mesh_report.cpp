@@ -19,7 +19,7 @@ struct HalfEdge {
 };
 
 class DisjointSets {
-public:
+ public:
   explicit DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
   std::size_t find(std::size_t x) {
     while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
@@ -27,7 +27,7 @@ public:
   }
   void unite(std::size_t a, std::size_t b) { parent_[find(a)] = find(b); }
 
-private:
+ private:
   std::vector<std::size_t> parent_;
 };
 
@@ -92,11 +92,9 @@ MeshReport report_mesh(const TriangleMesh& mesh) {
   std::sort(edges.begin(), edges.end());
 
   bool oriented = true;
-  DisjointSets components(mesh.vertices.size());
-  for (const auto& f : mesh.faces) {
-    components.unite(static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]));
-    components.unite(static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[2]));
-  }
+  // Components are face-connected through shared edges (as CGAL's PMP::connected_components):
+  // parts that only touch at a vertex, or whose seams are not stitched, count separately.
+  DisjointSets components(mesh.faces.size());
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
     while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) ++j;
@@ -104,13 +102,14 @@ MeshReport report_mesh(const TriangleMesh& mesh) {
     if (incident == 1) ++report.boundary_edges;
     if (incident > 2) ++report.non_manifold_edges;
     if (incident == 2 && edges[i].forward == edges[i + 1].forward) oriented = false;
+    const std::size_t first_face = edges[i].face;
+    for (auto e = edges.begin() + static_cast<std::ptrdiff_t>(i) + 1;
+         e != edges.begin() + static_cast<std::ptrdiff_t>(j); ++e)
+      components.unite(first_face, e->face);
     i = j;
   }
-  std::vector<char> used(mesh.vertices.size(), 0);
-  for (const auto& f : mesh.faces)
-    for (int v : f) used[static_cast<std::size_t>(v)] = 1;
-  for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
-    if (used[v] != 0 && components.find(v) == v) ++report.components;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    if (components.find(f) == f) ++report.components;
 
   report.non_manifold_vertices = count_non_manifold_vertices(mesh);
   report.manifold = report.non_manifold_edges == 0 && report.non_manifold_vertices == 0;

@@ -62,7 +62,7 @@ TEST(MeshReport, TwoComponentsAndNonManifoldVertex) {
   EXPECT_EQ(r.non_manifold_edges, 0u);
   EXPECT_EQ(r.non_manifold_vertices, 1u);
   EXPECT_FALSE(r.manifold);
-  EXPECT_EQ(r.components, 1u);
+  EXPECT_EQ(r.components, 2u);  // touching at a vertex only: two parts
 }
 
 TEST(MeshReport, NonManifoldEdge) {

@@ -18,7 +18,7 @@ struct MeshReport {
   std::size_t boundary_edges = 0;        ///< edges with exactly one incident face
   std::size_t non_manifold_edges = 0;    ///< edges with three or more incident faces
   std::size_t non_manifold_vertices = 0; ///< vertices whose incident faces form more than one fan
-  std::size_t components = 0;            ///< connected components (faces sharing a vertex)
+  std::size_t components = 0;            ///< connected components: faces joined through shared edges
   bool closed = false;                   ///< no boundary edge and no non-manifold edge
   bool manifold = false;                 ///< every edge has ≤ 2 faces and every vertex one fan
   bool consistently_oriented = false;    ///< every interior edge is used once in each direction
