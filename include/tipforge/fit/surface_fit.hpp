@@ -1,0 +1,190 @@
+#pragma once
+/// \file
+/// Fingertip surface optimisation for a contact primitive (paper §IV, eq. 8–10): the bicubic
+/// Bézier surface whose discretisation τ(ρ) minimises Σ_{C_i ∈ Q} γ(τ(ρ), C_i), solved with NLopt's
+/// SLSQP and analytic gradients. All points are in the fingertip frame F, mm.
+///
+/// The difference γ(A, B) (DESIGN.md, eq. 3) is the mean over the smaller set of the squared z
+/// difference to its 3-D nearest neighbour in the other set. In γ(τ, C) the surface samples τ are
+/// the first argument, so with equal sizes the mean runs over τ. At the default resolution τ has
+/// about 4,900 samples on a 15 × 20 mm pad, so usually the mean runs over the area's points.
+///
+/// How the solve works (decisions the paper leaves open):
+/// - Start: the linear least-squares height field, Σ_i (1/|C_i|) Σ_p (S(x_p, y_p) − z_p)² + a tiny
+///   Tikhonov term on the second differences and twists of the control heights (weight
+///   FitOptions::start_regularisation relative to the data term), which keeps the 16×16 system
+///   regular when the points leave parts of the pad uncovered; its null space (planes) is fixed by
+///   any three non-collinear points.
+/// - Outer loop: match every member to τ(ρ) by 3-D nearest neighbours exactly as γ does (k-d tree),
+///   which also gives the exact objective (eq. 10). Inner solve: SLSQP on a smooth model of eq. 10
+///   with those matches fixed (matched_objective()); then re-match. The outer loop stops when a round
+///   improves eq. 10 by less than FitOptions::outer_relative_tolerance (relative), does not improve
+///   it, or after FitOptions::max_outer_rounds. In paper mode a round that does not improve halves the
+///   x-y trust region (FitOptions::paper_step_mm) and is retried instead. The best surface by the exact objective is
+///   returned, so the result is never worse than the start.
+/// - Inner model: for a data point d matched to the sample at fixed parameters (u, v), the z
+///   difference is measured to the sample's tangent plane, i.e. to the foot of d on that plane:
+///   e = ((d − ω)·N) N_z / |N|², N = ω_u × ω_v. At the sample itself this is the plain z difference
+///   of γ; for d beside the sample it removes the first-order error of the discretisation (as the
+///   resolution → 0 it tends to the z difference to the 3-D nearest surface point, which is what τ
+///   approximates). It is smooth in ρ, and it depends on the sample's position ω(u, v) — linear in
+///   ρ — so in paper mode the x, y control coordinates get a gradient (with the plain z difference
+///   at fixed (u, v) they would not: it depends on the z coordinates only).
+
+#include "tipforge/fit/bezier_patch.hpp"
+#include "tipforge/fit/residual.hpp"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace tipforge {
+
+/// Points of one contact area C_i^F in the fingertip frame F, mm (x ∈ [-w/2, w/2], y ∈ [-l/2, l/2]).
+using AreaPoints = std::vector<Eigen::Vector3d>;
+
+/// Which control coordinates the fit may change.
+enum class SurfaceParameterisation {
+  /// Control points on the fixed uniform x-y grid, only the 16 heights free: S(x, y) is a height
+  /// field by construction (DESIGN.md default).
+  height_field,
+  /// All 48 coordinates free (the paper): eq. 8 as equality constraints (x, y of the four corner
+  /// control points at the pad corners) and monotone control rows plus a positive xy Jacobian as
+  /// inequality constraints, so the surface stays a height field over the pad.
+  paper,
+};
+
+/// "height_field" or "paper".
+[[nodiscard]] const char* to_string(SurfaceParameterisation parameterisation);
+
+/// Options of fit_primitive_surface().
+struct FitOptions {
+  /// Free coordinates; height_field by default.
+  SurfaceParameterisation parameterisation = SurfaceParameterisation::height_field;
+  /// Spacing of the discretised surface τ(ρ), mm (at most this far apart on a uniform-xy patch).
+  double resolution_mm = 0.25;
+  /// NLopt relative tolerance on the inner objective (ftol_rel) of one inner solve.
+  double inner_relative_tolerance = 1e-8;
+  /// Most objective evaluations of one inner SLSQP solve.
+  int max_inner_evaluations = 100;
+  /// Most outer rounds (re-matching followed by an inner solve).
+  int max_outer_rounds = 10;
+  /// The outer loop stops once a round lowers eq. 10 by less than this fraction of its value.
+  double outer_relative_tolerance = 1e-4;
+  /// Weight of the smoothness term of the least-squares start, relative to the data term's trace.
+  double start_regularisation = 1e-6;
+  /// A member contact area with fewer points than this is an input error (3: a plane).
+  int min_member_points = 3;
+  /// Paper mode: least spacing of neighbouring control points, x_{i+1,j} − x_ij ≥ margin and
+  /// y_{i,j+1} − y_ij ≥ margin, mm.
+  double monotone_margin_mm = 0.25;
+  /// Paper mode: every Bernstein coefficient of the xy Jacobian determinant must be at least this
+  /// fraction of w·l (its value on the uniform grid), which makes (u, v) ↦ (x, y) injective.
+  double jacobian_margin_fraction = 0.01;
+  /// Paper mode: trust region of one inner solve — no control point's x or y moves more than this
+  /// (mm) from where the matches were made. Halved after a round that does not lower eq. 10; the
+  /// loop stops when it would fall below resolution_mm / 2.
+  double paper_step_mm = 0.5;
+  /// Paper mode: also pin x of the u = 0, 1 control rows and y of the v = 0, 1 rows to the pad's
+  /// edges (straight boundary, x-y image = the whole pad). Off by default: eq. 8 as printed fixes
+  /// only the four corners.
+  bool paper_fix_edges = false;
+};
+
+/// One correspondence of an outer round: a member's data point and the τ sample matched with it.
+struct MatchedPair {
+  std::size_t sample = 0;                                ///< index into PrimitiveMatches::sample_parameters
+  std::size_t member = 0;                                ///< index of the member contact area
+  Eigen::Vector3d data_point = Eigen::Vector3d::Zero();  ///< the area's point, frame F, mm
+  double weight = 0;                                     ///< 1 / size of the smaller set of γ
+};
+
+/// The nearest-neighbour correspondences of γ for every member, with the exact objective.
+struct PrimitiveMatches {
+  std::vector<Eigen::Vector2d> sample_parameters;  ///< (u, v) of every τ sample
+  std::vector<MatchedPair> pairs;                  ///< sorted by sample
+  std::vector<double> member_objectives;           ///< γ(τ(ρ), C_i) of each member, mm²
+  double objective = 0;                            ///< eq. 10: Σ_i γ(τ(ρ), C_i), mm²
+};
+
+/// Matches every member to τ(surface) at `resolution_mm` as γ does (3-D nearest neighbours from a
+/// k-d tree, the smaller set's points each matched once) and evaluates eq. 10 exactly.
+/// \throws InvalidInput for an empty member, non-finite points or a bad resolution
+[[nodiscard]] PrimitiveMatches match_primitive(const BezierPatch& surface, const std::vector<AreaPoints>& members,
+                                               double resolution_mm);
+
+/// γ(τ(surface), area) of eq. 9, mm².
+/// \throws InvalidInput for an empty area, non-finite points or a bad resolution
+[[nodiscard]] double surface_difference(const BezierPatch& surface, const AreaPoints& area, double resolution_mm);
+
+/// Eq. 10's objective Σ_i γ(τ(surface), C_i), mm².
+/// \throws InvalidInput for an empty member, non-finite points or a bad resolution
+[[nodiscard]] double primitive_objective(const BezierPatch& surface, const std::vector<AreaPoints>& members,
+                                         double resolution_mm);
+
+/// Number of free coordinates: 16 (height_field: z of ρ_ij at index i·4 + j) or 48 (paper:
+/// coordinate c ∈ {x, y, z} of ρ_ij at index (i·4 + j)·3 + c).
+[[nodiscard]] int free_coordinate_count(SurfaceParameterisation parameterisation);
+/// The free coordinates of `surface` in the order of free_coordinate_count().
+[[nodiscard]] Eigen::VectorXd free_coordinates(const BezierPatch& surface, SurfaceParameterisation parameterisation);
+/// `base` with its free coordinates replaced by `coordinates` (height_field keeps base's x, y).
+/// \pre coordinates.size() == free_coordinate_count(parameterisation)
+/// \throws InvalidInput on a size mismatch or a non-finite coordinate
+[[nodiscard]] BezierPatch with_free_coordinates(const BezierPatch& base, SurfaceParameterisation parameterisation,
+                                                const Eigen::VectorXd& coordinates);
+
+/// The smooth inner objective with fixed matches (see the file comment): Σ_pairs weight · e², e the
+/// z difference of the data point to the matched sample's tangent plane, mm². When `gradient` is not
+/// null it receives the analytic derivative with respect to the free coordinates, mm² per mm.
+/// \pre every pair's sample indexes matches.sample_parameters
+[[nodiscard]] double matched_objective(const BezierPatch& surface, const PrimitiveMatches& matches,
+                                       SurfaceParameterisation parameterisation, Eigen::VectorXd* gradient = nullptr);
+
+/// The least-squares height-field start of the fit (see the file comment).
+/// \throws InvalidInput for the same bad inputs as fit_primitive_surface()
+[[nodiscard]] BezierPatch least_squares_height_field(const std::vector<AreaPoints>& members, const PadSize& pad,
+                                                     const FitOptions& options = {});
+
+/// The paper's baseline, a flat tip S ≡ 0, against every member.
+struct FlatTipEvaluation {
+  double objective = 0;                   ///< eq. 10 for the flat tip, mm²
+  std::vector<double> member_objectives;  ///< γ(τ_flat, C_i), mm²
+  std::vector<ResidualStats> residuals;   ///< per member, r_p = p_z
+};
+
+/// Evaluates the flat tip S ≡ 0 (paper baseline) on a primitive at options.resolution_mm.
+/// \throws InvalidInput for the same bad inputs as fit_primitive_surface()
+[[nodiscard]] FlatTipEvaluation evaluate_flat_tip(const std::vector<AreaPoints>& members, const PadSize& pad,
+                                                  const FitOptions& options = {});
+
+/// Result of fit_primitive_surface(). A fit that stops early is still a result (see stop_reason).
+struct FitResult {
+  BezierPatch surface{PadSize{}};  ///< the best surface found (never worse than the start)
+  SurfaceParameterisation parameterisation = SurfaceParameterisation::height_field;  ///< as requested
+  double objective_start = 0;               ///< eq. 10 at the least-squares start, mm²
+  double objective = 0;                     ///< eq. 10 at `surface`, mm² (≤ objective_start)
+  std::vector<double> member_objectives;    ///< γ(τ(ρ*), C_i) of each member, mm²
+  std::vector<ResidualStats> residuals;     ///< per member: r_p = p_z − S(x_p, y_p)
+  FlatTipEvaluation flat;                   ///< the flat-tip baseline on the same members
+  std::string nlopt_status;                 ///< NLopt's result of the last inner solve, e.g. "FTOL_REACHED"
+  std::vector<std::string> round_statuses;  ///< NLopt's result of every inner solve
+  int inner_evaluations = 0;                ///< objective evaluations over all inner solves
+  int outer_rounds = 0;                     ///< inner solves run
+  std::string stop_reason;                  ///< why the outer loop stopped, one sentence
+  bool improved = false;                    ///< objective < objective_start
+  double max_constraint_violation_mm = 0;   ///< paper mode: largest violation of eq. 8 / monotone rows at `surface`
+  double min_jacobian_coefficient_mm2 = 0;  ///< smallest Bernstein coefficient of the xy Jacobian at `surface`
+};
+
+/// Fits the fingertip surface of one contact primitive (eq. 10) and evaluates the flat baseline.
+/// \param members the primitive's contact areas C_i^F, frame F, mm, inside the pad's footprint
+/// \throws InvalidInput when there is no member, a member has fewer than options.min_member_points
+///         points, all members hold fewer than 16 points together, a point is non-finite or outside
+///         the pad (beyond 1e-6 mm), or an option / the pad size is out of range; the message names it
+/// \throws SolverError when NLopt cannot be set up (out of memory, invalid arguments)
+[[nodiscard]] FitResult fit_primitive_surface(const std::vector<AreaPoints>& members, const PadSize& pad,
+                                              const FitOptions& options = {});
+
+}  // namespace tipforge
