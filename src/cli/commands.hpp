@@ -35,4 +35,7 @@ void add_shapes_command(CLI::App& app, Context& context);
 /// `tipforge cluster JOB --out DIR`: contact areas, difference matrix, exact clustering, elbow.
 void add_cluster_command(CLI::App& app, Context& context);
 
+/// `tipforge fit DIR`: Bézier surface per primitive, residual maps, design.json.
+void add_fit_command(CLI::App& app, Context& context);
+
 }  // namespace tipforge::cli

@@ -23,7 +23,7 @@ namespace {
 
 std::filesystem::path running_executable(const char* argv0) {
   std::error_code ec;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) return self;
   return argv0 != nullptr ? std::filesystem::path(argv0) : std::filesystem::path();
 }
@@ -84,6 +84,7 @@ int run(int argc, char** argv) {
   add_inspect_command(app, context);
   add_shapes_command(app, context);
   add_cluster_command(app, context);
+  add_fit_command(app, context);
 
   try {
     app.parse(argc, argv);
