@@ -12,7 +12,7 @@
 namespace tipforge {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double pi = 3.14159265358979323846;
 
 void require_positive(double value, const char* what) {
   if (!(std::isfinite(value) && value > 0)) {
@@ -85,10 +85,10 @@ TriangleMesh revolve(const std::vector<Eigen::Vector2d>& profile, int segments, 
       loop.ids.push_back(add_vertex(mesh, Eigen::Vector3d(0, 0, p.y())));
       loop.params.push_back(0);
     } else {
-      const int n = std::max({6, static_cast<int>(std::ceil(2 * kPi * r / max_edge)),
+      const int n = std::max({6, static_cast<int>(std::ceil(2 * pi * r / max_edge)),
                               static_cast<int>(std::ceil(segments * r / r_max - 1e-9))});
       for (int k = 0; k < n; ++k) {
-        const double theta = 2 * kPi * k / n;
+        const double theta = 2 * pi * k / n;
         loop.ids.push_back(add_vertex(mesh, Eigen::Vector3d(r * std::cos(theta), r * std::sin(theta), p.y())));
         loop.params.push_back(static_cast<double>(k) / n);
       }
@@ -117,11 +117,11 @@ double polygon_area(const std::vector<Eigen::Vector2d>& polygon) {
 }
 
 std::vector<Eigen::Vector2d> regular_polygon(int sides, double side) {
-  const double circumradius = side / (2 * std::sin(kPi / sides));
+  const double circumradius = side / (2 * std::sin(pi / sides));
   std::vector<Eigen::Vector2d> polygon;
-  const double start = -kPi / 2 - kPi / sides;  // first side parallel to X, at the bottom
+  const double start = -pi / 2 - pi / sides;  // first side parallel to X, at the bottom
   for (int k = 0; k < sides; ++k) {
-    const double theta = start + 2 * kPi * k / sides;
+    const double theta = start + 2 * pi * k / sides;
     polygon.emplace_back(circumradius * std::cos(theta), circumradius * std::sin(theta));
   }
   return polygon;
@@ -204,11 +204,11 @@ TriangleMesh make_sphere(double radius, int segments, double max_edge_mm) {
   require_positive(radius, "sphere radius");
   require_positive(max_edge_mm, "max_edge_mm");
   require_segments(segments);
-  const int rings = std::max((segments + 1) / 2, steps_for(kPi * radius, max_edge_mm));
+  const int rings = std::max((segments + 1) / 2, steps_for(pi * radius, max_edge_mm));
   std::vector<Eigen::Vector2d> profile;
   profile.emplace_back(0, -radius);
   for (int k = 1; k < rings; ++k) {
-    const double phi = -kPi / 2 + kPi * k / rings;
+    const double phi = -pi / 2 + pi * k / rings;
     profile.emplace_back(radius * std::cos(phi), radius * std::sin(phi));
   }
   profile.emplace_back(0, radius);
@@ -314,7 +314,7 @@ struct ShapeRecipe {
 
 // Sizes: every grasp across a shape (between parallel faces, across a diameter, edge to face) is
 // 25 … 55 mm wide, inside the Baxter electric gripper's opening (~20 … 60 mm, stroke 41.67 mm).
-const ShapeRecipe kRecipes[] = {
+const ShapeRecipe recipes[] = {
     {"box",
      [] {
        return ExampleShape{"box", make_box(40, 30, 50), 40.0 * 30.0 * 50.0,
@@ -322,17 +322,17 @@ const ShapeRecipe kRecipes[] = {
      }},
     {"cylinder",
      [] {
-       return ExampleShape{"cylinder", make_cylinder(20, 50), kPi * 20 * 20 * 50,
+       return ExampleShape{"cylinder", make_cylinder(20, 50), pi * 20 * 20 * 50,
                            "cylinder radius 20 mm, height 50 mm: singly curved side, 90-degree circular rims"};
      }},
     {"sphere",
      [] {
-       return ExampleShape{"sphere", make_sphere(22), 4.0 / 3.0 * kPi * 22 * 22 * 22,
+       return ExampleShape{"sphere", make_sphere(22), 4.0 / 3.0 * pi * 22 * 22 * 22,
                            "sphere radius 22 mm: doubly curved surface"};
      }},
     {"cone",
      [] {
-       return ExampleShape{"cone", make_cone(22, 45), kPi * 22 * 22 * 45 / 3,
+       return ExampleShape{"cone", make_cone(22, 45), pi * 22 * 22 * 45 / 3,
                            "cone base radius 22 mm, height 45 mm: tapered curved side, 64-degree base rim, apex"};
      }},
     {"triangular_prism",
@@ -353,12 +353,12 @@ const ShapeRecipe kRecipes[] = {
 
 std::vector<std::string> training_shape_names() {
   std::vector<std::string> names;
-  for (const auto& recipe : kRecipes) names.emplace_back(recipe.name);
+  for (const auto& recipe : recipes) names.emplace_back(recipe.name);
   return names;
 }
 
 ExampleShape make_training_shape(const std::string& name) {
-  for (const auto& recipe : kRecipes) {
+  for (const auto& recipe : recipes) {
     if (name == recipe.name) {
       ExampleShape shape = recipe.make();
       centre_on_bounding_box(shape.mesh);
@@ -366,7 +366,7 @@ ExampleShape make_training_shape(const std::string& name) {
     }
   }
   std::string valid;
-  for (const auto& recipe : kRecipes) valid += std::string(valid.empty() ? "" : ", ") + recipe.name;
+  for (const auto& recipe : recipes) valid += std::string(valid.empty() ? "" : ", ") + recipe.name;
   throw InvalidInput("shape '" + name + "': unknown training shape (expected one of " + valid + ")");
 }
 

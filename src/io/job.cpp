@@ -2,7 +2,7 @@
 //
 // Structure: `Value` is one YAML node with its key path and line, and knows how to read itself as
 // a number, a vector, a list or a mapping (`Map`, which rejects unknown and duplicate keys). Each
-// top-level section has one parse function and a row in kSections; adding a section (fit, solid,
+// top-level section has one parse function and a row in the `sections` table; adding a section (fit, solid,
 // plan, ...) means one struct in job.hpp, one function here and one row in the table.
 
 #include "tipforge/io/job.hpp"
@@ -75,8 +75,8 @@ class Map;
 /// One YAML node with where it came from.
 class Value {
  public:
-  Value(const Context& context, YAML::Node node, std::string path, int line)
-      : context_(&context), node_(std::move(node)), path_(std::move(path)), line_(line) {}
+  Value(const Context& context, const YAML::Node& node, std::string path, int line)
+      : context_(&context), node_(node), path_(std::move(path)), line_(line) {}
 
   [[nodiscard]] const std::string& path() const { return path_; }
   [[nodiscard]] int line() const { return line_; }
@@ -103,7 +103,7 @@ class Value {
   }
 
   [[nodiscard]] std::string text(const std::string& expected = "a text") const {
-    const std::string s = scalar(expected);
+    std::string s = scalar(expected);
     if (s.empty()) fail("expected " + expected + ", got an empty text");
     return s;
   }
@@ -166,7 +166,7 @@ class Value {
   /// One of `choices`, with a suggestion for a typo.
   [[nodiscard]] std::string choice(const std::vector<std::string>& choices) const {
     const std::string expected = "one of " + join(choices);
-    const std::string s = scalar(expected);
+    std::string s = scalar(expected);
     if (std::find(choices.begin(), choices.end(), s) == choices.end()) {
       fail("expected " + expected + ", got " + describe() + suggestion(s, choices));
     }
@@ -342,7 +342,7 @@ struct Section {
   const char* key;
   void (*parse)(const Value&, Job&);
 };
-const Section kSections[] = {
+const Section sections[] = {
     {"fingertip", parse_fingertip},
     {"grasping", parse_grasping},
     {"cluster", parse_cluster},
@@ -489,7 +489,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& known_shapes)
   }
 
   std::vector<std::string> allowed = {"tipforge_job", "seed", "objects"};
-  for (const Section& section : kSections) allowed.emplace_back(section.key);
+  for (const Section& section : sections) allowed.emplace_back(section.key);
   // The version first: a file of a newer schema should say so rather than list unknown keys.
   const YAML::Node& const_root = root;  // const lookups never insert keys
   if (!const_root["tipforge_job"]) {
@@ -520,7 +520,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& known_shapes)
     names.emplace(o.name, item.line());
     job.objects.push_back(std::move(o));
   }
-  for (const Section& section : kSections) {
+  for (const Section& section : sections) {
     if (auto v = m.get(section.key)) section.parse(*v, job);
   }
   validate_job(job);

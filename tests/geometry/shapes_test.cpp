@@ -11,7 +11,7 @@
 namespace tipforge {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+constexpr double pi = 3.14159265358979323846;
 
 // Closed, 2-manifold, one component, outward-oriented, volume within `tolerance` of `expected`.
 void expect_good_solid(const TriangleMesh& mesh, double expected_volume, double tolerance, const std::string& what) {
@@ -79,9 +79,9 @@ TEST(Shapes, UnknownTrainingShapeListsValidNames) {
 TEST(Shapes, PrimitiveBuildersWithParameters) {
   expect_good_solid(make_box(3, 7, 11, 0.5), 3.0 * 7 * 11, 1e-9, "box");
   expect_good_solid(make_box(10, 10, 10, 20), 1000, 1e-9, "coarse box");
-  expect_good_solid(make_cylinder(5, 2, 64, 0.5), kPi * 25 * 2, 0.01, "cylinder");
-  expect_good_solid(make_sphere(3, 48, 0.3), 4.0 / 3.0 * kPi * 27, 0.01, "sphere");
-  expect_good_solid(make_cone(4, 9, 64, 0.5), kPi * 16 * 9 / 3, 0.01, "cone");
+  expect_good_solid(make_cylinder(5, 2, 64, 0.5), pi * 25 * 2, 0.01, "cylinder");
+  expect_good_solid(make_sphere(3, 48, 0.3), 4.0 / 3.0 * pi * 27, 0.01, "sphere");
+  expect_good_solid(make_cone(4, 9, 64, 0.5), pi * 16 * 9 / 3, 0.01, "cone");
   expect_good_solid(make_regular_prism(5, 6, 8, 0.7), 8 * 0.25 * std::sqrt(5 * (5 + 2 * std::sqrt(5.0))) * 36, 1e-9,
                     "pentagonal prism");
   const std::vector<Eigen::Vector2d> quad = {{0, 0}, {12, 0}, {10, 5}, {1, 6}};

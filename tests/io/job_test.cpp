@@ -35,7 +35,7 @@ void expect_invalid(const std::string& text, std::initializer_list<std::string> 
   }
 }
 
-const char* const kValidJob = R"(tipforge_job: 1
+const char* const valid_job = R"(tipforge_job: 1
 seed: 42
 objects:
   - shape: box
@@ -70,7 +70,7 @@ cluster:
 )";
 
 TEST(Job, ValidJobRoundTrip) {
-  const fs::path path = write_job(kValidJob);
+  const fs::path path = write_job(valid_job);
   const Job job = load_job(path, training_shape_names());
   EXPECT_EQ(job.version, 1);
   EXPECT_EQ(job.seed, 42u);
@@ -129,7 +129,7 @@ TEST(Job, ValidJobRoundTrip) {
   ASSERT_EQ(job.hash.size(), 16u);
   EXPECT_EQ(job.hash.find_first_not_of("0123456789abcdef"), std::string::npos);
   EXPECT_EQ(load_job(path).hash, job.hash);
-  write_text_file_atomically(path, std::string(kValidJob) + "# comment\n");
+  write_text_file_atomically(path, std::string(valid_job) + "# comment\n");
   EXPECT_NE(load_job(path).hash, job.hash);
 }
 
