@@ -222,6 +222,10 @@ TEST(FitPrimitiveSurface, PaperModeRecoversAWarpedPatch) {
   const FitResult clean = fit_primitive_surface(sampled_primitive(truth, 0.0), kPad, options);
   EXPECT_LE(overall_rms(clean), 1e-3) << clean.stop_reason << ", NLopt " << clean.nlopt_status;
   expect_paper_height_field(clean, options);
+  // The x-y freedom is used: the uniform-grid height field cannot represent the warped patch as well.
+  const FitResult field = fit_primitive_surface(sampled_primitive(truth, 0.0), kPad, FitOptions{});
+  EXPECT_LT(overall_rms(clean), 0.5 * overall_rms(field));
+  EXPECT_FALSE(clean.surface.has_uniform_xy());
   const FitResult noisy = fit_primitive_surface(sampled_primitive(truth, 0.05), kPad, options);
   EXPECT_NEAR(overall_rms(noisy), 0.05, 0.005);
   expect_paper_height_field(noisy, options);
@@ -252,7 +256,7 @@ TEST(FitPrimitiveSurface, NeverEndsWorseThanItsStart) {
   std::vector<std::vector<AreaPoints>> problems = {
       fit_testing::groove_primitive(600),
       {fit_testing::sample_patch(truth, 400, 31, 0.3), fit_testing::sample_patch(truth, 50, 32, 0.0)},
-      // One member only covering part of the pad, one member larger than τ at a coarse resolution.
+      // A single member; at resolution 1 mm (336 samples) the 600- and 400-point members are larger than τ.
       {fit_testing::sample_groove(300, 41, 35.0, 2.0, 0.0, 0.1)},
   };
   for (std::size_t k = 0; k < problems.size(); ++k) {

@@ -68,7 +68,7 @@ struct FitOptions {
   /// NLopt relative tolerance on the inner objective (ftol_rel) of one inner solve.
   double inner_relative_tolerance = 1e-8;
   /// Most objective evaluations of one inner SLSQP solve.
-  int max_inner_evaluations = 100;
+  int max_inner_evaluations = 40;
   /// Most outer rounds (re-matching followed by an inner solve).
   int max_outer_rounds = 10;
   /// The outer loop stops once a round lowers eq. 10 by less than this fraction of its value.
