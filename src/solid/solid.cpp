@@ -8,6 +8,7 @@
 #include "tipforge/core/log.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -261,8 +262,15 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
   const TriangleMesh slot = solid_detail::make_prism(slot_profile, geometry.bottom_z - 1.0, geometry.slot_top_z);
   const TriangleMesh pad = pad_block(g, printed, floor_y);
 
+  using Clock = std::chrono::steady_clock;
+  const auto seconds_since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
   SolidResult result;
+  auto phase = Clock::now();
   result.mesh = solid_detail::boolean_tip(body, slot, pad);
+  log_debug("solid: booleans on " + std::to_string(pad.faces.size()) + " pad triangles took " +
+            num(seconds_since(phase)) + " s");
   result.triangles = result.mesh.faces.size();
   result.pad_shift_mm = shift;
   result.fingertip_to_tip = printed;
@@ -273,7 +281,10 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
   result.expected_volume_mm3 = geometry.volume_mm3 + integrate(surface, origin_y + shift - floor_y) -
                                (geometry.front_y - floor_y) * overlap_area;
 
+  phase = Clock::now();
   result.validation = validate_solid_mesh(result.mesh, result.expected_volume_mm3, options.volume_tolerance);
+  log_debug("solid: validation of " + std::to_string(result.mesh.faces.size()) + " triangles took " +
+            num(seconds_since(phase)) + " s");
   result.volume_mm3 = signed_volume(result.mesh);
 
   // Design checks on the output mesh itself: no vertex of the solid in the band between the slot's

@@ -1,34 +1,243 @@
 #include "tipforge/solid/solid.hpp"
 
-#include "test_support.hpp"
+#include "solid_test_support.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/mesh_report.hpp"
+#include "tipforge/io/mesh_io.hpp"
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace tipforge {
 namespace {
 
-MountTemplate baxter() {
-  return load_mount_template(testing::source_dir() / "templates/mounts/baxter_electric.yaml");
-}
+using testing::baxter_mount;
 
 void expect_valid(const SolidResult& r) {
   for (const auto& c : r.validation) EXPECT_TRUE(c.passed) << c.name << ": " << c.detail;
   EXPECT_TRUE(r.valid);
+  EXPECT_GT(r.volume_mm3, 0);
+  EXPECT_NEAR(r.volume_mm3, r.expected_volume_mm3, 0.01 * r.expected_volume_mm3);
+  EXPECT_EQ(r.triangles, r.mesh.faces.size());
+  const MeshReport report = report_mesh(r.mesh);
+  EXPECT_TRUE(report.closed);
+  EXPECT_TRUE(report.manifold);
+  EXPECT_EQ(report.components, 1u);
 }
 
-TEST(Solid, FlatTip) {
-  const MountTemplate mount = baxter();
-  const auto start = std::chrono::steady_clock::now();
+/// Highest y (toward the object) of the solid over the pad centre line, in T.
+double top_y(const TriangleMesh& mesh) {
+  return bounding_box(mesh).max().y();
+}
+
+TEST(Solid, FlatTipIsOneValidShellInTheTipFrame) {
+  const MountTemplate mount = baxter_mount();
+  const MountGeometry g = mount_geometry(mount);
   const SolidResult r = build_fingertip_solid({[](double, double) { return 0.0; }, 15, 20}, mount);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "flat tip: " << r.triangles << " triangles, " << r.volume_mm3 << " mm3 (estimate "
-            << r.expected_volume_mm3 << "), " << seconds << " s\n";
-  for (const auto& c : r.validation) std::cout << "  " << c.name << " " << c.passed << " " << c.detail << "\n";
   expect_valid(r);
+  EXPECT_DOUBLE_EQ(r.pad_shift_mm, 0.0);
+  EXPECT_EQ(r.grid_x, 75u);
+  EXPECT_EQ(r.grid_y, 100u);
+  // In Rethink's tip frame: body across the rail, pad face at the template's origin, cap on top.
+  const Eigen::AlignedBox3d box = bounding_box(r.mesh);
+  EXPECT_NEAR(box.min().x(), g.min_x, 1e-9);
+  EXPECT_NEAR(box.max().x(), g.max_x, 1e-9);
+  EXPECT_NEAR(box.min().y(), g.back_y, 1e-9);
+  EXPECT_NEAR(box.max().y(), 9.2, 1e-9);
+  EXPECT_NEAR(box.min().z(), g.bottom_z, 1e-9);
+  EXPECT_NEAR(box.max().z(), g.top_z, 1e-9);
+  // Analytic: body minus slot plus the 0.686 mm pad plate of 15 × 20 mm.
+  EXPECT_NEAR(r.volume_mm3, g.volume_mm3 + 15 * 20 * (9.2 - g.front_y), 0.5);
+  EXPECT_NEAR(r.min_wall_over_slot_mm, mount.slot.min_wall_mm, 1e-6);
+}
+
+TEST(Solid, VGrooveEdgeTip) {
+  // A 90° edge of an object lying along the finger: the pad copies it, S = |x|.
+  const SolidResult r = build_fingertip_solid({[](double x, double) { return std::abs(x); }, 15, 20}, baxter_mount());
+  expect_valid(r);
+  EXPECT_DOUBLE_EQ(r.pad_shift_mm, 0.0);
+  EXPECT_NEAR(top_y(r.mesh), 9.2 + 7.5, 1e-9);
+  EXPECT_NEAR(r.max_pad_height_mm, 9.2 + 7.5 - mount_geometry(baxter_mount()).front_y, 1e-9);
+}
+
+TEST(Solid, SphericalCradle) {
+  const double radius = 15;
+  const SolidResult r = build_fingertip_solid(
+      {[&](double x, double y) { return radius - std::sqrt(radius * radius - x * x - y * y); }, 15, 20},
+      baxter_mount());
+  expect_valid(r);
+  EXPECT_DOUBLE_EQ(r.pad_shift_mm, 0.0);
+}
+
+TEST(Solid, GrooveAcrossTheFingerWithAnOffCentreKink) {
+  // A 120° edge across the finger, off the grid lines, lying 0.4 mm below the flat tip's plane:
+  // still above the minimum wall, so not shifted.
+  const SolidResult r = build_fingertip_solid(
+      {[](double, double y) { return std::abs(y - 1.234) * std::tan(30.0 * M_PI / 180) - 0.4; }, 15, 20},
+      baxter_mount());
+  expect_valid(r);
+  EXPECT_DOUBLE_EQ(r.pad_shift_mm, 0.0);
+}
+
+TEST(Solid, DeepGrooveIsShiftedToKeepTheMinimumWall) {
+  // A groove across the finger whose bottom (on a grid line, y = 0) lies 6 mm below the contact
+  // plane: 5.4 mm too low for a 1.5 mm wall over the slot.
+  const MountTemplate mount = baxter_mount();
+  const MountGeometry g = mount_geometry(mount);
+  const PadSurface deep{[](double, double y) { return 0.8 * std::abs(y) - 6.0; }, 15, 20};
+  const SolidResult r = build_fingertip_solid(deep, mount);
+  expect_valid(r);
+  const double expected_shift = g.front_y + mount.pad.min_height_mm - (9.2 - 6.0);
+  EXPECT_NEAR(r.pad_shift_mm, expected_shift, 1e-6);
+  EXPECT_NEAR(r.fingertip_to_tip.translation.y(), 9.2 + r.pad_shift_mm, 1e-12);
+  // The groove's bottom sits pad.min_height above the body's front face.
+  const Eigen::Vector3d bottom = r.fingertip_to_tip.apply({0, 0, deep.height(0, 0)});
+  EXPECT_NEAR(bottom.y(), g.front_y + mount.pad.min_height_mm, 1e-6);
+  EXPECT_GE(r.min_wall_over_slot_mm, mount.slot.min_wall_mm - 1e-9);
+
+  // With the policy 'fail' the same surface is an input error naming the wall.
+  SolidOptions strict;
+  strict.thin_wall = ThinWallPolicy::fail;
+  try {
+    (void)build_fingertip_solid(deep, mount, strict);
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("slot.min_wall_mm"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Solid, VeryDeepGrooveThatWouldExceedTheMaxHeightIsAClearError) {
+  const PadSurface very_deep{[](double x, double) { return 1.6 * std::abs(x) - 10.0; }, 15, 20};
+  try {
+    (void)build_fingertip_solid(very_deep, baxter_mount());
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("pad.max_height_mm"), std::string::npos) << message;
+    EXPECT_NE(message.find("shift"), std::string::npos) << message;
+  }
+  // A template that allows a taller pad builds it.
+  MountTemplate tall = baxter_mount();
+  apply_mount_overrides(tall, {{"pad.max_height_mm", "15"}});
+  expect_valid(build_fingertip_solid(very_deep, tall));
+}
+
+TEST(Solid, NearFlatSurfaces) {
+  // Ripples of 0.1 µm and a tilt of 1e-9: nearly coplanar triangles everywhere.
+  expect_valid(build_fingertip_solid(
+      {[](double x, double y) { return 1e-4 * std::sin(3 * x) * std::cos(2 * y); }, 15, 20}, baxter_mount()));
+  expect_valid(build_fingertip_solid({[](double x, double y) { return 1e-9 * x - 2e-9 * y; }, 15, 20}, baxter_mount()));
+}
+
+TEST(Solid, FineResolution) {
+  SolidOptions fine;
+  fine.resolution_mm = 0.1;
+  const SolidResult r = build_fingertip_solid(
+      {[](double x, double y) { return 0.3 * std::abs(x) + 0.01 * y * y; }, 15, 20}, baxter_mount(), fine);
+  expect_valid(r);
+  EXPECT_EQ(r.grid_x, 150u);
+  EXPECT_EQ(r.grid_y, 200u);
+}
+
+TEST(Solid, SmallerOffsetAndOverhangingPads) {
+  // A pad narrower than the body, and one wider than it (overhangs both sides).
+  expect_valid(build_fingertip_solid({[](double x, double) { return 0.5 * std::abs(x); }, 10, 14}, baxter_mount()));
+  expect_valid(build_fingertip_solid({[](double x, double) { return 0.2 * std::abs(x); }, 18, 20}, baxter_mount()));
+}
+
+TEST(Solid, PressFitAndLooseClearances) {
+  for (const char* clearance : {"-0.1", "0.3"}) {
+    MountTemplate mount = baxter_mount();
+    apply_mount_overrides(mount, {{"slot.clearance_mm", clearance}});
+    expect_valid(build_fingertip_solid({[](double, double y) { return 0.02 * y * y; }, 15, 20}, mount));
+  }
+}
+
+TEST(Solid, BadInputsAreClearErrors) {
+  const MountTemplate mount = baxter_mount();
+  EXPECT_THROW((void)build_fingertip_solid({{}, 15, 20}, mount), InvalidInput);
+  EXPECT_THROW((void)build_fingertip_solid({[](double, double) { return 0.0; }, 0, 20}, mount), InvalidInput);
+  SolidOptions zero;
+  zero.resolution_mm = 0;
+  EXPECT_THROW((void)build_fingertip_solid({[](double, double) { return 0.0; }, 15, 20}, mount, zero), InvalidInput);
+  try {
+    (void)build_fingertip_solid(
+        {[](double x, double) { return x > 3 ? std::numeric_limits<double>::quiet_NaN() : 0.0; }, 15, 20}, mount);
+    FAIL() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Solid, StlRoundTripStaysValid) {
+  const SolidResult r = build_fingertip_solid({[](double x, double) { return std::abs(x); }, 15, 20}, baxter_mount());
+  const auto dir = testing::fresh_temp_dir();
+  write_stl(dir / "tip.stl", r.mesh);
+  write_3mf(dir / "tip.3mf", r.mesh);
+  const MeshLoadResult back = load_mesh(dir / "tip.stl");
+  for (const auto& c : validate_solid_mesh(back.mesh, r.volume_mm3, 1e-4))
+    EXPECT_TRUE(c.passed) << c.name << ": " << c.detail;
+  const MeshLoadResult back_3mf = load_mesh(dir / "tip.3mf");
+  EXPECT_NEAR(signed_volume(back_3mf.mesh), r.volume_mm3, 1e-3 * r.volume_mm3);
+}
+
+// ---- validate_solid_mesh on broken meshes -------------------------------------------------
+
+TEST(ValidateSolidMesh, Cube) {
+  for (const auto& c : validate_solid_mesh(testing::cube({0, 0, 0}, 2), 8.0)) EXPECT_TRUE(c.passed) << c.name;
+}
+
+bool check(const std::vector<ValidationCheck>& checks, const std::string& name) {
+  for (const auto& c : checks) {
+    if (c.name == name) return c.passed;
+  }
+  ADD_FAILURE() << "no check " << name;
+  return false;
+}
+
+TEST(ValidateSolidMesh, FindsEachDefect) {
+  TriangleMesh open = testing::cube({0, 0, 0}, 1);
+  open.faces.pop_back();
+  EXPECT_FALSE(check(validate_solid_mesh(open), "closed"));
+
+  TriangleMesh inverted = testing::cube({0, 0, 0}, 1);
+  for (auto& f : inverted.faces) std::swap(f[1], f[2]);
+  EXPECT_FALSE(check(validate_solid_mesh(inverted), "outward_oriented"));
+
+  TriangleMesh two = testing::cube({0, 0, 0}, 1);
+  append_mesh(two, testing::cube({3, 0, 0}, 1));
+  EXPECT_FALSE(check(validate_solid_mesh(two), "one_component"));
+
+  // A cube with an internal void: the inner cube turned inside out.
+  TriangleMesh hollow = testing::cube({0, 0, 0}, 4);
+  TriangleMesh cavity = testing::cube({0, 0, 0}, 2);
+  for (auto& f : cavity.faces) std::swap(f[1], f[2]);
+  append_mesh(hollow, cavity);
+  const auto hollow_checks = validate_solid_mesh(hollow, 64.0 - 8.0);
+  EXPECT_FALSE(check(hollow_checks, "one_shell"));
+  EXPECT_FALSE(check(hollow_checks, "one_component"));
+
+  TriangleMesh crossing = testing::cube({0, 0, 0}, 2);
+  append_mesh(crossing, testing::cube({1, 1, 1}, 2));
+  EXPECT_FALSE(check(validate_solid_mesh(crossing), "no_self_intersections"));
+
+  EXPECT_FALSE(check(validate_solid_mesh(testing::cube({0, 0, 0}, 2), 9.0), "volume_matches_estimate"));
+  EXPECT_FALSE(check(validate_solid_mesh(TriangleMesh{}), "triangle_mesh"));
+}
+
+// ---- meshes_intersect -------------------------------------------------------------------------
+
+TEST(MeshesIntersect, OverlapTouchNestAndApart) {
+  const TriangleMesh a = testing::cube({0, 0, 0}, 2);
+  EXPECT_TRUE(meshes_intersect(a, testing::cube({1.5, 0.3, 0.2}, 2)));  // overlapping
+  EXPECT_TRUE(meshes_intersect(a, testing::cube({2, 0, 0}, 2)));        // sharing a face plane
+  EXPECT_TRUE(meshes_intersect(a, testing::cube({0.1, 0, 0.2}, 0.5)));  // nested, surfaces apart
+  EXPECT_FALSE(meshes_intersect(a, testing::cube({2.01, 0, 0}, 2)));    // 10 µm apart
+  TriangleMesh soup = testing::cube({0.1, 0, 0}, 0.5);
+  soup.faces.resize(3);  // an open soup inside a closed cube still counts as inside
+  EXPECT_TRUE(meshes_intersect(a, soup));
 }
 
 }  // namespace

@@ -1,0 +1,87 @@
+// The written STL checked by the tools a user prints with: admesh (topology) and PrusaSlicer
+// (manifold, one part, slices to G-code). Each test skips with a message when its tool is absent.
+// Kept to a few runs: prusa-slicer takes seconds per call.
+
+#include "solid_test_support.hpp"
+#include "tipforge/core/atomic_file.hpp"
+#include "tipforge/io/mesh_io.hpp"
+#include "tipforge/solid/solid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <regex>
+
+namespace tipforge {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool have(const std::string& tool) {
+  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
+}
+
+/// Runs `command` with stdout and stderr to `log`; returns the exit status and fills `output`.
+int run(const std::string& command, const fs::path& log, std::string& output) {
+  const int status = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
+  output = fs::exists(log) ? read_file(log) : std::string();
+  return status;
+}
+
+/// The integer after `label` and a colon in admesh's report ("Number of parts       :     1").
+long field(const std::string& text, const std::string& label, int column = 0) {
+  std::smatch m;
+  const std::regex re(label + R"(\s*:\s*(\d+)(?:\s+(\d+))?)");
+  if (!std::regex_search(text, m, re)) return -1;
+  return std::stol(m[static_cast<std::size_t>(column + 1)].matched ? m[static_cast<std::size_t>(column + 1)].str()
+                                                                   : m[1].str());
+}
+
+fs::path write_tip(const fs::path& dir, const std::string& name, const PadSurface& surface) {
+  const SolidResult r = build_fingertip_solid(surface, testing::baxter_mount());
+  EXPECT_TRUE(r.valid);
+  const fs::path path = dir / (name + ".stl");
+  write_stl(path, r.mesh);
+  return path;
+}
+
+TEST(ExternalTools, AdmeshFindsNothingToRepair) {
+  if (!have("admesh")) GTEST_SKIP() << "admesh not installed: STL check with admesh skipped";
+  const fs::path dir = testing::fresh_temp_dir();
+  for (const auto& [name, surface] :
+       {std::pair<std::string, PadSurface>{"flat", {[](double, double) { return 0.0; }, 15, 20}},
+        std::pair<std::string, PadSurface>{
+            "cradle", {[](double x, double y) { return 15 - std::sqrt(225 - x * x - y * y); }, 15, 20}}}) {
+    SCOPED_TRACE(name);
+    const fs::path stl = write_tip(dir, name, surface);
+    std::string out;
+    // admesh checks, then repairs in memory; the first column of its table is the file as written.
+    ASSERT_EQ(run("admesh '" + stl.string() + "'", dir / (name + ".admesh.txt"), out), 0) << out;
+    EXPECT_EQ(field(out, "Total disconnected facets"), 0) << out;
+    EXPECT_EQ(field(out, "Backwards edges"), 0) << out;
+    EXPECT_EQ(field(out, "Number of parts"), 1) << out;
+    EXPECT_EQ(field(out, "Degenerate facets"), 0) << out;
+    EXPECT_EQ(field(out, "Facets reversed"), 0) << out;
+  }
+}
+
+TEST(ExternalTools, PrusaSlicerSeesOneManifoldPartAndSlicesIt) {
+  if (!have("prusa-slicer")) GTEST_SKIP() << "prusa-slicer not installed: slicer check skipped";
+  const fs::path dir = testing::fresh_temp_dir();
+  const fs::path stl = write_tip(dir, "groove", {[](double x, double) { return std::abs(x); }, 15, 20});
+  std::string info;
+  ASSERT_EQ(run("prusa-slicer --info '" + stl.string() + "'", dir / "info.txt", info), 0) << info;
+  EXPECT_NE(info.find("manifold = yes"), std::string::npos) << info;
+  EXPECT_NE(info.find("number_of_parts =  1"), std::string::npos) << info;
+  std::string log;
+  const fs::path gcode = dir / "groove.gcode";
+  ASSERT_EQ(run("prusa-slicer --export-gcode '" + stl.string() + "' --output '" + gcode.string() + "'",
+                dir / "slice.txt", log),
+            0)
+      << log;
+  ASSERT_TRUE(fs::exists(gcode)) << log;
+  EXPECT_GT(fs::file_size(gcode), 10000u);
+}
+
+}  // namespace
+}  // namespace tipforge
