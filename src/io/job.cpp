@@ -199,6 +199,22 @@ class Value {
     return items;
   }
 
+  /// A mapping of plain keys to scalar values, as text pairs in file order (the keys are checked by
+  /// whoever uses them, e.g. the mount template loader).
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> scalar_pairs(const std::string& expected) const {
+    std::vector<std::pair<std::string, std::string>> pairs;
+    if (is_null()) return pairs;
+    if (!node_.IsMap()) fail("expected " + expected + ", got " + describe());
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      const int key_line = line_of(it->first, line_);
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+      const Value value(*context_, it->second, child_path(path_, key), key_line);
+      if (key.empty()) value.fail("expected a plain key");
+      pairs.emplace_back(key, value.scalar("a single value"));
+    }
+    return pairs;
+  }
+
   /// The node as a mapping whose keys must be among `allowed`; a null value is an empty mapping.
   [[nodiscard]] Map map(std::vector<std::string> allowed) const;
 
@@ -336,6 +352,45 @@ void parse_cluster(const Value& section, Job& job) {
   if (auto v = m.get("time_limit")) c.time_limit_s = v->positive("seconds");
 }
 
+void parse_fit(const Value& section, Job& job) {
+  const Map m =
+      section.map({"parameterisation", "resolution", "max_outer_rounds", "max_inner_evaluations", "outer_tolerance"});
+  FitSpec& f = job.fit;
+  if (auto v = m.get("parameterisation")) f.parameterisation = v->choice({"height_field", "paper"});
+  if (auto v = m.get("resolution")) {
+    f.resolution_mm = v->positive("mm");
+    if (f.resolution_mm > 5.0) v->fail("expected a resolution of at most 5 mm, got " + v->describe());
+  }
+  if (auto v = m.get("max_outer_rounds"))
+    f.max_outer_rounds = static_cast<int>(v->integer(1, 1000, "a whole number in 1 … 1000"));
+  if (auto v = m.get("max_inner_evaluations")) {
+    f.max_inner_evaluations = static_cast<int>(v->integer(1, 1000000, "a whole number in 1 … 1000000"));
+  }
+  if (auto v = m.get("outer_tolerance")) f.outer_tolerance = v->positive("(relative)");
+}
+
+void parse_solid(const Value& section, Job& job) {
+  const Map m = section.map({"mount", "resolution", "thin_wall", "overrides"});
+  SolidSpec& s = job.solid;
+  s.where = section.where();
+  if (auto v = m.get("mount")) {
+    s.mount = v->scalar("a mount template name or a .yaml path");
+    const std::filesystem::path path(s.mount);
+    if (path.extension() == ".yaml" || path.extension() == ".yml") {
+      s.mount = (job.path.parent_path() / path).lexically_normal().string();
+      if (!std::filesystem::is_regular_file(s.mount)) v->fail("mount template file " + s.mount + " not found");
+    }
+  }
+  if (auto v = m.get("resolution")) {
+    s.resolution_mm = v->positive("mm");
+    if (s.resolution_mm < 0.02 || s.resolution_mm > 5.0)
+      v->fail("expected a resolution in [0.02, 5] mm, got " + v->describe());
+  }
+  if (auto v = m.get("thin_wall")) s.thin_wall = v->choice({"shift", "fail"});
+  if (auto v = m.get("overrides"))
+    s.mount_overrides = v->scalar_pairs("a mapping of mount parameters (docs/mounts.md) to values");
+}
+
 /// A top-level section: its key and its parser. Sections are parsed after `objects`, in this
 /// order; cross-section checks go in validate_job.
 struct Section {
@@ -343,9 +398,8 @@ struct Section {
   void (*parse)(const Value&, Job&);
 };
 const Section sections[] = {
-    {"fingertip", parse_fingertip},
-    {"grasping", parse_grasping},
-    {"cluster", parse_cluster},
+    {"fingertip", parse_fingertip}, {"grasping", parse_grasping}, {"cluster", parse_cluster}, {"fit", parse_fit},
+    {"solid", parse_solid},
 };
 
 // ---- objects ------------------------------------------------------------------------------

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <initializer_list>
 #include <string>
 
@@ -257,6 +258,55 @@ TEST(Job, InvalidYamlAndUnreadableFile) {
 TEST(Job, FormatLocation) {
   EXPECT_EQ(format_location({"a/job.yaml", 12, "objects[2].grasps[0]"}), "a/job.yaml:12: objects[2].grasps[0]");
   EXPECT_EQ(format_location({"job.yaml", 0, ""}), "job.yaml");
+}
+
+}  // namespace
+}  // namespace tipforge
+
+namespace tipforge {
+namespace {
+
+std::filesystem::path write_job_text(const std::filesystem::path& dir, const std::string& text) {
+  const auto path = dir / "job.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(JobFitSolidSections, ParsedWithDefaultsAndOverrides) {
+  const auto dir = testing::fresh_temp_dir();
+  const Job defaults = load_job(write_job_text(dir, "tipforge_job: 1\nobjects:\n  - shape: box\n"));
+  EXPECT_EQ(defaults.fit.parameterisation, "height_field");
+  EXPECT_DOUBLE_EQ(defaults.solid.resolution_mm, 0.2);
+  EXPECT_EQ(defaults.solid.mount, "baxter_electric");
+
+  const Job job = load_job(write_job_text(dir,
+                                          "tipforge_job: 1\nobjects:\n  - shape: box\n"
+                                          "fit:\n  parameterisation: paper\n  resolution: 0.5\n"
+                                          "solid:\n  resolution: 0.3\n  thin_wall: fail\n"
+                                          "  overrides:\n    slot.clearance: -0.1\n"));
+  EXPECT_EQ(job.fit.parameterisation, "paper");
+  EXPECT_DOUBLE_EQ(job.fit.resolution_mm, 0.5);
+  EXPECT_EQ(job.solid.thin_wall, "fail");
+  ASSERT_EQ(job.solid.mount_overrides.size(), 1u);
+  EXPECT_EQ(job.solid.mount_overrides[0].first, "slot.clearance");
+  EXPECT_EQ(job.solid.mount_overrides[0].second, "-0.1");
+}
+
+TEST(JobFitSolidSections, BadValuesNameTheKey) {
+  const auto dir = testing::fresh_temp_dir();
+  const auto expect_error = [&](const std::string& text, const std::string& key) {
+    try {
+      (void)load_job(write_job_text(dir, "tipforge_job: 1\nobjects:\n  - shape: box\n" + text));
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_error("fit:\n  parameterisation: spline\n", "fit.parameterisation");
+  expect_error("fit:\n  resolutoin: 0.2\n", "fit.resolutoin");
+  expect_error("solid:\n  resolution: 0.001\n", "solid.resolution");
+  expect_error("solid:\n  mount: missing.yaml\n", "solid.mount");
+  expect_error("solid:\n  overrides: 3\n", "solid.overrides");
 }
 
 }  // namespace

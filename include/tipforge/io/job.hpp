@@ -77,6 +77,25 @@ struct ClusterSpec {
   std::optional<double> time_limit_s;       ///< stop after this many seconds per K
 };
 
+/// `fit` section: surface fitting (paper §IV); see FitOptions in tipforge/fit/surface_fit.hpp.
+struct FitSpec {
+  std::string parameterisation = "height_field";  ///< "height_field" (16 heights) or "paper" (48 coordinates)
+  double resolution_mm = 0.25;                    ///< spacing of the discretised surface τ(ρ)
+  int max_outer_rounds = 10;                      ///< re-matching rounds
+  int max_inner_evaluations = 300;                ///< SLSQP evaluations per round
+  double outer_tolerance = 1e-4;                  ///< stop when a round improves eq. 10 by less (relative)
+};
+
+/// `solid` section: the printable solid (docs/mounts.md).
+struct SolidSpec {
+  std::string mount =
+      "baxter_electric";            ///< template name under templates/mounts/ or a .yaml path (relative to the job)
+  double resolution_mm = 0.2;       ///< print resolution of the pad surface
+  std::string thin_wall = "shift";  ///< "shift" the surface outward or "fail" when the wall over the slot is too thin
+  std::vector<std::pair<std::string, std::string>> mount_overrides;  ///< `overrides`: dotted key → YAML value text
+  SourceLocation where;                                              ///< location of the section
+};
+
 /// A whole job.
 struct Job {
   int version = 1;                  ///< `tipforge_job`
@@ -86,6 +105,8 @@ struct Job {
   FingertipSpec fingertip;          ///< `fingertip`
   GraspingSpec grasping;            ///< `grasping`
   ClusterSpec cluster;              ///< `cluster`
+  FitSpec fit;                      ///< `fit`
+  SolidSpec solid;                  ///< `solid`
   std::string hash;                 ///< FNV-1a 64 of the job file's bytes, 16 lower-case hex digits
 };
 
