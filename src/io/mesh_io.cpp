@@ -1,5 +1,6 @@
-// load_mesh (dispatch, validation, vertex joining), parse_length_unit, and the STL and PLY writers.
-// The STL parser is in stl_reader.cpp, assimp formats in assimp_reader.cpp, 3MF in three_mf.cpp.
+// load_mesh (dispatch, validation, joining soups by position, degenerate faces), parse_length_unit,
+// and the STL and PLY writers. The STL parser is in stl_reader.cpp, the OBJ parser in obj_reader.cpp,
+// the other formats in assimp_reader.cpp, 3MF in three_mf.cpp.
 
 #include "tipforge/io/mesh_io.hpp"
 
@@ -22,6 +23,7 @@
 #include <sstream>
 #include <string_view>
 #include <system_error>
+#include <utility>
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -138,9 +140,10 @@ MeshLoadResult finish_mesh(const fs::path& path, const TriangleSoup& soup, doubl
   if (triangles > static_cast<std::size_t>(std::numeric_limits<int>::max() / 3)) {
     throw InvalidInput(prefix(path) + "has " + std::to_string(triangles) + " triangles, more than tipforge supports");
   }
-  // Join corners by exact position (never by normal or UV).
+  // Join corners by exact position (never by normal or UV): a soup has no vertex identity of its own.
   PositionTable table(triangles / 2 + 16);
-  std::vector<int> corner_vertex(3 * triangles);
+  IndexedTriangles indexed;
+  indexed.faces.resize(triangles);
   float xyz[9];
   for (std::size_t t = 0; t < triangles; ++t) {
     soup.triangle(t, xyz);
@@ -150,13 +153,32 @@ MeshLoadResult finish_mesh(const fs::path& path, const TriangleSoup& soup, doubl
                            " has a NaN or infinite coordinate, expected finite numbers");
       }
     }
-    for (std::size_t k = 0; k < 3; ++k) corner_vertex[3 * t + k] = table.insert(xyz + 3 * k);
+    for (std::size_t k = 0; k < 3; ++k) indexed.faces[t][k] = table.insert(xyz + 3 * k);
   }
-
-  std::vector<Eigen::Vector3d> positions(table.size());
+  indexed.positions.resize(table.size());
   for (std::size_t i = 0; i < table.size(); ++i) {
     const auto p = table.position(i);
-    positions[i] = Eigen::Vector3d(p[0], p[1], p[2]) * scale_to_mm;
+    indexed.positions[i] = Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  indexed.warnings = soup.warnings;
+  return finish_indexed_mesh(path, std::move(indexed), scale_to_mm);
+}
+
+MeshLoadResult finish_indexed_mesh(const fs::path& path, IndexedTriangles indexed, double scale_to_mm) {
+  const std::size_t triangles = indexed.faces.size();
+  if (triangles == 0) throw InvalidInput(prefix(path) + "contains no triangles, expected a triangle mesh");
+  if (triangles > static_cast<std::size_t>(std::numeric_limits<int>::max() / 3) ||
+      indexed.positions.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw InvalidInput(prefix(path) + "has " + std::to_string(triangles) + " triangles and " +
+                       std::to_string(indexed.positions.size()) + " vertices, more than tipforge supports");
+  }
+  std::vector<Eigen::Vector3d>& positions = indexed.positions;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    if (!positions[i].allFinite()) {
+      throw InvalidInput(prefix(path) + "vertex " + std::to_string(i + 1) +
+                         " has a NaN or infinite coordinate, expected finite numbers");
+    }
+    positions[i] *= scale_to_mm;
     if (!positions[i].allFinite()) {
       throw InvalidInput(prefix(path) + "a coordinate overflows after scaling by " + std::to_string(scale_to_mm) +
                          ", expected a smaller scale");
@@ -164,14 +186,22 @@ MeshLoadResult finish_mesh(const fs::path& path, const TriangleSoup& soup, doubl
   }
 
   MeshLoadResult result;
-  result.warnings = soup.warnings;
-  std::vector<int> remap(positions.size(), -1);
-  result.mesh.faces.reserve(triangles);
-  result.mesh.vertices.reserve(positions.size());
+  result.warnings = std::move(indexed.warnings);
+  const auto count = static_cast<int>(positions.size());
+  std::vector<int> remap(positions.size(), -1);  // -1: unused; else the new index once numbered
+  std::vector<std::array<int, 3>>& faces = result.mesh.faces;
+  faces.reserve(triangles);
   for (std::size_t t = 0; t < triangles; ++t) {
-    const int a = corner_vertex[3 * t];
-    const int b = corner_vertex[3 * t + 1];
-    const int c = corner_vertex[3 * t + 2];
+    const auto& face = indexed.faces[t];
+    for (const int v : face) {
+      if (v < 0 || v >= count) {
+        throw InvalidInput(prefix(path) + "triangle " + std::to_string(t) + " refers to vertex " + std::to_string(v) +
+                           " but there are " + std::to_string(count) + " vertices");
+      }
+    }
+    const int a = face[0];
+    const int b = face[1];
+    const int c = face[2];
     const Eigen::Vector3d& pa = positions[static_cast<std::size_t>(a)];
     if (a == b || b == c || a == c ||
         (positions[static_cast<std::size_t>(b)] - pa)
@@ -180,20 +210,24 @@ MeshLoadResult finish_mesh(const fs::path& path, const TriangleSoup& soup, doubl
       ++result.degenerate_faces_dropped;
       continue;
     }
-    std::array<int, 3> face{a, b, c};
-    for (int& v : face) {
-      int& slot = remap[static_cast<std::size_t>(v)];
-      if (slot < 0) {
-        slot = static_cast<int>(result.mesh.vertices.size());
-        result.mesh.vertices.push_back(positions[static_cast<std::size_t>(v)]);
-      }
-      v = slot;
-    }
-    result.mesh.faces.push_back(face);
+    for (const int v : face) remap[static_cast<std::size_t>(v)] = 0;
+    faces.push_back(face);
   }
-  if (result.mesh.faces.empty()) {
+  if (faces.empty()) {
     throw InvalidInput(prefix(path) + "all " + std::to_string(triangles) +
                        " triangles are degenerate (repeated vertex or zero area), expected a mesh with area");
+  }
+  // Drop unused vertices; the others keep their relative order.
+  std::size_t used = 0;
+  for (int& slot : remap) {
+    if (slot == 0) slot = static_cast<int>(used++);
+  }
+  result.mesh.vertices.resize(used);
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    if (remap[i] >= 0) result.mesh.vertices[static_cast<std::size_t>(remap[i])] = positions[i];
+  }
+  for (auto& face : faces) {
+    for (int& v : face) v = remap[static_cast<std::size_t>(v)];
   }
   if (result.degenerate_faces_dropped > 0) {
     result.warnings.push_back(prefix(path) + "dropped " + std::to_string(result.degenerate_faces_dropped) +
@@ -276,33 +310,37 @@ MeshLoadResult load_mesh(const fs::path& path, double scale_to_mm) {
   if (size == 0) throw InvalidInput(prefix(path) + "file is empty, expected a mesh");
 
   const std::string extension = lower_extension(path);
-  io_detail::TriangleSoup soup;
-  if (extension == ".stl") {
+  if (extension == ".stl" || extension == ".obj") {
     const MappedFile file(path, size);  // outlives the soup, which may view it
     if (const char* what = non_mesh_signature(std::string(file.bytes().substr(0, 16)))) {
       throw InvalidInput(prefix(path) + "is " + what + ", not a mesh");
     }
-    soup = io_detail::parse_stl(path, file.bytes());
-    MeshLoadResult result = io_detail::finish_mesh(path, soup, scale_to_mm);
+    // OBJ keeps the file's own vertices (its `v` list); an STL soup is joined by position.
+    MeshLoadResult result =
+        extension == ".obj"
+            ? io_detail::finish_indexed_mesh(path, io_detail::parse_obj(path, file.bytes()), scale_to_mm)
+            : io_detail::finish_mesh(path, io_detail::parse_stl(path, file.bytes()), scale_to_mm);
     for (const std::string& warning : result.warnings) log_warning(warning);
     return result;
-  } else {
-    std::string head;
-    {
-      std::FILE* file = std::fopen(path.c_str(), "rb");
-      if (file == nullptr) throw IoError(prefix(path) + "cannot open for reading: " + std::strerror(errno));
-      head.resize(16);
-      head.resize(std::fread(head.data(), 1, head.size(), file));
-      std::fclose(file);
-    }
-    if (const char* what = non_mesh_signature(head)) throw InvalidInput(prefix(path) + "is " + what + ", not a mesh");
-    soup = io_detail::read_with_assimp(path);
-    if (extension == ".3mf") {
-      const std::string unit = io_detail::read_3mf_unit(path);
-      if (!unit.empty() && unit != "millimeter") {
-        soup.warnings.push_back(prefix(path) + "3MF declares unit '" + unit +
-                                "'; coordinates are read as stored and multiplied by the given scale");
-      }
+  }
+
+  std::string head;
+  {
+    std::FILE* file = std::fopen(path.c_str(), "rb");
+    if (file == nullptr) throw IoError(prefix(path) + "cannot open for reading: " + std::strerror(errno));
+    head.resize(16);
+    head.resize(std::fread(head.data(), 1, head.size(), file));
+    std::fclose(file);
+  }
+  if (const char* what = non_mesh_signature(head)) throw InvalidInput(prefix(path) + "is " + what + ", not a mesh");
+  // assimp may split or duplicate a file's vertices (by normal, UV, or one per face corner), so the
+  // file's vertex identity is lost: these formats are read as a soup and joined by position.
+  io_detail::TriangleSoup soup = io_detail::read_with_assimp(path);
+  if (extension == ".3mf") {
+    const std::string unit = io_detail::read_3mf_unit(path);
+    if (!unit.empty() && unit != "millimeter") {
+      soup.warnings.push_back(prefix(path) + "3MF declares unit '" + unit +
+                              "'; coordinates are read as stored and multiplied by the given scale");
     }
   }
   MeshLoadResult result = io_detail::finish_mesh(path, soup, scale_to_mm);

@@ -4,6 +4,7 @@
 #include "tipforge/core/mesh.hpp"
 #include "tipforge/io/mesh_io.hpp"
 
+#include <array>
 #include <cstddef>
 #include <cstring>
 #include <filesystem>
@@ -34,6 +35,19 @@ struct TriangleSoup {
   }
 };
 
+/// Indexed triangles as read from a file that has its own vertex list (OBJ), in file units.
+struct IndexedTriangles {
+  std::vector<Eigen::Vector3d> positions;  ///< the file's vertices, in file order
+  std::vector<std::array<int, 3>> faces;   ///< triangles indexing `positions` (fanned polygons)
+  std::vector<std::string> warnings;       ///< reader remarks, e.g. a missing material file
+};
+
+/// Parses a Wavefront OBJ already read into memory, keeping the file's vertex identity (`v` lines);
+/// polygons are fanned into triangles.
+/// \throws InvalidInput naming `path` and the line for a malformed number or index, a NaN/infinite
+///         coordinate or a face with fewer than 3 vertices
+[[nodiscard]] IndexedTriangles parse_obj(const std::filesystem::path& path, std::string_view bytes);
+
 /// Parses an STL file already read into memory (binary, also with a "solid" header, or ASCII). A
 /// binary result may view `bytes`, which must then outlive the soup.
 /// \throws InvalidInput naming `path` for a truncated or malformed file
@@ -44,11 +58,18 @@ struct TriangleSoup {
 /// \throws InvalidInput naming `path` when assimp cannot read it
 [[nodiscard]] TriangleSoup read_with_assimp(const std::filesystem::path& path);
 
-/// Checks coordinates, joins corners with bit-identical positions (exact float coordinates),
-/// drops faces with a repeated vertex or zero area, scales to mm.
+/// Checks coordinates, joins corners with bit-identical positions (exact float coordinates), then
+/// finishes as finish_indexed_mesh.
 /// \throws InvalidInput naming `path` for NaN/infinite coordinates or no triangle left
 [[nodiscard]] MeshLoadResult finish_mesh(const std::filesystem::path& path, const TriangleSoup& soup,
                                          double scale_to_mm);
+
+/// Scales to mm, drops faces with a repeated vertex or zero area (counted, with a warning) and
+/// vertices no face uses (the others keep their order), never joins vertices.
+/// \throws InvalidInput naming `path` for no triangle, NaN/infinite coordinates, an overflow after
+///         scaling, a face index out of range or only degenerate triangles
+[[nodiscard]] MeshLoadResult finish_indexed_mesh(const std::filesystem::path& path, IndexedTriangles indexed,
+                                                 double scale_to_mm);
 
 /// Serialises a 3MF package (zip) holding `mesh`, in memory.
 /// \throws IoError when libzip fails

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -19,6 +20,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tipforge {
@@ -435,8 +437,8 @@ TEST(MeshIo, BinaryStlTrailingBytesAreAWarning) {
 
 TEST(MeshIo, ObjWithQuadsSeamsAndMissingMaterial) {
   const fs::path path = fresh_temp_dir() / "box.obj";
-  // A unit cube as quads, each face with its own normal and UVs: assimp splits vertices at these
-  // seams, the loader must join them again by position.
+  // A unit cube as quads, each face with its own normal and UVs: the corners share the file's `v`
+  // lines, so these seams never split a vertex and the cube is closed.
   write_bytes(path,
               "mtllib not_here.mtl\n"
               "o box\n"
@@ -469,6 +471,185 @@ TEST(MeshIo, ObjWithPresentMaterialHasNoWarning) {
   const MeshLoadResult loaded = load_mesh(dir / "tri.obj");
   EXPECT_TRUE(loaded.warnings.empty()) << loaded.warnings.front();
   EXPECT_NEAR(surface_area(loaded.mesh), 0.5, 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------------
+// OBJ: tipforge's own reader, which keeps the file's vertex identity
+
+/// Unit cube vertices as OBJ `v` lines (1-based: 1..4 bottom counter-clockwise, 5..8 top).
+const char* const cube_vertices = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n";
+
+/// Expects a closed, outward, one-component unit cube scaled by `scale`.
+void expect_unit_cube(const MeshLoadResult& loaded, double scale) {
+  const MeshReport report = report_mesh(loaded.mesh);
+  EXPECT_TRUE(report.closed);
+  EXPECT_TRUE(report.consistently_oriented);
+  EXPECT_EQ(report.components, 1U);
+  ASSERT_TRUE(report.volume_mm3.has_value());
+  EXPECT_NEAR(*report.volume_mm3, scale * scale * scale, 1e-9);
+  EXPECT_NEAR(report.bbox_min.cwiseAbs().maxCoeff(), 0.0, 1e-12);
+  EXPECT_NEAR((report.bbox_max - Eigen::Vector3d::Constant(scale)).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+}
+
+TEST(MeshIoObj, NegativeIndicesReferToTheVerticesSoFar) {
+  const fs::path dir = fresh_temp_dir();
+  // Each face's vertices right before it, referred to relatively; all faces quads.
+  const char* corners[6][4] = {{"0 0 0", "0 1 0", "1 1 0", "1 0 0"}, {"0 0 1", "1 0 1", "1 1 1", "0 1 1"},
+                               {"0 0 0", "1 0 0", "1 0 1", "0 0 1"}, {"0 1 0", "0 1 1", "1 1 1", "1 1 0"},
+                               {"0 0 0", "0 0 1", "0 1 1", "0 1 0"}, {"1 0 0", "1 1 0", "1 1 1", "1 0 1"}};
+  std::string text;
+  for (const auto& face : corners) {
+    for (const char* corner : face) text += std::string("v ") + corner + "\n";
+    text += "f -4 -3 -2 -1\n";
+  }
+  write_bytes(dir / "relative.obj", text);
+  const MeshLoadResult relative = load_mesh(dir / "relative.obj");
+  // Every face has its own four `v` lines: six separate open squares, never joined by position.
+  const MeshReport separate = report_mesh(relative.mesh);
+  EXPECT_EQ(separate.components, 6U);
+  EXPECT_FALSE(separate.closed);
+  EXPECT_NEAR(surface_area(relative.mesh), 6.0, 1e-12);
+
+  // Relative and absolute indices mixed, sharing the eight cube vertices.
+  write_bytes(dir / "mixed.obj", std::string(cube_vertices) +
+                                     "f -8 -5 -6 -7\nf 5 6 7 8\nf 1 -7 6 -4\nf -5 8 7 3\nf -8 -4 8 -5\nf 2 3 -2 -3\n");
+  expect_unit_cube(load_mesh(dir / "mixed.obj", 3.0), 3.0);
+}
+
+TEST(MeshIoObj, PolygonsAreFanned) {
+  const fs::path path = fresh_temp_dir() / "hexagon.obj";
+  std::string text;
+  const double pi = 3.14159265358979323846;
+  for (int i = 0; i < 6; ++i) {
+    text += "v " + std::to_string(std::cos(pi * i / 3)) + " " + std::to_string(std::sin(pi * i / 3)) + " 0\n";
+  }
+  text += "f 1 2 3 4 5 6\n";
+  write_bytes(path, text);
+  const MeshLoadResult loaded = load_mesh(path);
+  const MeshReport report = report_mesh(loaded.mesh);
+  EXPECT_EQ(report.triangles, 4U);
+  EXPECT_EQ(report.components, 1U);
+  EXPECT_EQ(report.boundary_edges, 6U);
+  EXPECT_NEAR(surface_area(loaded.mesh), 1.5 * std::sqrt(3.0), 1e-5);
+  for (std::size_t f = 0; f < loaded.mesh.faces.size(); ++f) EXPECT_GT(face_area_normal(loaded.mesh, f).z(), 0.0);
+}
+
+TEST(MeshIoObj, AllCornerFormsAndIgnoredStatements) {
+  const fs::path path = fresh_temp_dir() / "forms.obj";
+  // v, v/vt, v//vn and v/vt/vn mixed; w and colour columns, comments, groups, smoothing, CRLF, a
+  // byte order mark, a continued line, free-form and unknown statements.
+  write_bytes(path,
+              "\xEF\xBB\xBF# a cube\r\n"
+              "o cube\r\ng side\r\ns 1\r\nusemtl none\r\n"
+              "v 0 0 0 1.0\r\nv 1 0 0 0.5 0.5 0.5\r\nv 1 1 0\r\nv 0 1 0\r\n"
+              "v +0 0 1\nv 1 0 1e0\nv 1 1 1 # trailing comment\nv 0 1 1\n"
+              "vt 0 0\nvt 1 0\nvt 1 1\nvn 0 0 1\nvn 0 0 -1\n"
+              "f 1 4 3 2\n"
+              "f 5/1 6/2 7/3 8/1\n"
+              "f 1//2 2//2 6//2 5//2\n"
+              "f 4/1/1 8/2/1 \\\n 7/3/1 3/1/1\n"
+              "f 1 5 8 4\n"
+              "f 2/1/1 3/2/2 7 6//1\n"
+              "cstype bspline\n"
+              "frobnicate 1 2 3\n");
+  WarningCapture capture;
+  const MeshLoadResult loaded = load_mesh(path, 2.0);
+  expect_unit_cube(loaded, 2.0);
+  EXPECT_EQ(loaded.degenerate_faces_dropped, 0U);
+  EXPECT_TRUE(any_contains(loaded.warnings, "free-form"));
+  EXPECT_TRUE(any_contains(loaded.warnings, "line 27 ('frobnicate')"));
+}
+
+TEST(MeshIoObj, KeepsTheFilesVertexIdentity) {
+  const fs::path path = fresh_temp_dir() / "touching.obj";
+  // Two triangles sharing an edge by position but through different `v` lines, then one sharing
+  // an edge by index; an unreferenced far vertex; a face referring to vertices defined after it.
+  write_bytes(path,
+              "f 1 2 3\n"
+              "v 0 0 0\nv 1 0 0\nv 0 1 0\n"
+              "v 1 0 0\nv 0 1 0\nv 1 1 0\n"
+              "v 500 500 500\n"
+              "f 4 6 5\n"
+              "v 0 0 -1\n"
+              "f 2 1 -1\n");
+  const MeshLoadResult loaded = load_mesh(path);
+  const MeshReport report = report_mesh(loaded.mesh);
+  EXPECT_EQ(report.triangles, 3U);
+  EXPECT_EQ(report.components, 2U);            // the first and third triangles share vertices 1 and 2
+  EXPECT_EQ(report.boundary_edges, 7U);        // 3 + 3 + 3 edges, one of them shared
+  EXPECT_LT(report.bbox_max.maxCoeff(), 2.0);  // the unreferenced vertex is dropped
+  // The vertices keep the file's order.
+  ASSERT_GE(loaded.mesh.vertices.size(), 2U);
+  EXPECT_EQ(loaded.mesh.vertices[0], Eigen::Vector3d(0, 0, 0));
+  EXPECT_EQ(loaded.mesh.vertices[1], Eigen::Vector3d(1, 0, 0));
+}
+
+TEST(MeshIoObj, DegenerateFacesAreDroppedAndCounted) {
+  const fs::path path = fresh_temp_dir() / "degenerate.obj";
+  write_bytes(path, std::string(cube_vertices) +
+                        "v 1 0 0\nv 2 0 0\n"  // 9: same position as 2; 10: collinear with 1 and 2
+                        "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n"
+                        "f 1 1 2\n"     // repeated index
+                        "f 2 9 3\n"     // distinct indices, same position: zero area
+                        "f 1 2 10\n");  // collinear: zero area
+  const MeshLoadResult loaded = load_mesh(path);
+  EXPECT_EQ(loaded.degenerate_faces_dropped, 3U);
+  EXPECT_TRUE(any_contains(loaded.warnings, "degenerate"));
+  expect_unit_cube(loaded, 1.0);
+  write_bytes(path, "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+  expect_error<InvalidInput>([&] { (void)load_mesh(path); }, "all 1 triangles are degenerate");
+}
+
+TEST(MeshIoObj, MissingMaterialFilesAreWarningsOnce) {
+  const fs::path dir = fresh_temp_dir();
+  write_bytes(dir / "here.mtl", "newmtl red\nKd 1 0 0\n");
+  write_bytes(dir / "with space.mtl", "newmtl blue\nKd 0 0 1\n");
+  write_bytes(dir / "cube.obj", std::string("mtllib here.mtl gone.mtl\nmtllib gone.mtl\nmtllib with space.mtl\n") +
+                                    cube_vertices +
+                                    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n");
+  WarningCapture capture;
+  const MeshLoadResult loaded = load_mesh(dir / "cube.obj");
+  expect_unit_cube(loaded, 1.0);
+  ASSERT_EQ(loaded.warnings.size(), 1U);
+  EXPECT_NE(loaded.warnings[0].find("missing material file gone.mtl (materials ignored)"), std::string::npos);
+  EXPECT_NE(loaded.warnings[0].find("cube.obj"), std::string::npos);
+  EXPECT_TRUE(any_contains(capture.messages, "gone.mtl"));
+}
+
+TEST(MeshIoObj, BadInputNamesFileAndLine) {
+  const fs::path dir = fresh_temp_dir();
+  const std::string head = "# bad\nv 0 0 0\nv 1 0 0\nv 0 1 0\n";  // faces below start at line 5
+  const std::pair<const char*, const char*> cases[] = {
+      {"f 1 2 4\n", "refers to vertex 4 but the file defines 3 vertices"},
+      {"f 1 2 3\nf 3 2 0\n", "vertex index 0"},
+      {"f -1 -2 -4\n", "relative vertex index -4"},
+      {"f 1 2\n", "at least 3 vertices"},
+      {"f 1 2 x\n", "'x'"},
+      {"f 1 2 3/\n", "'3/'"},
+      {"f 1 2 3//\n", "'3//'"},
+      {"f 1 2 3/1/2/4\n", "'3/1/2/4'"},
+      {"f 1 2 3/a\n", "'3/a'"},
+      {"f 1 2 99999999999\n", "out of range"},
+      {"v 1 2\n", "expected 3 coordinates"},
+      {"v 1 2 zero\n", "'zero'"},
+      {"v 1 2 nan\n", "NaN or infinite"},
+      {"v inf 0 0\n", "NaN or infinite"},
+      {"v 1e999 0 0\n", "out of range"},
+  };
+  for (const auto& [lines, needle] : cases) {
+    SCOPED_TRACE(lines);
+    write_bytes(dir / "bad.obj", head + "g part\n" + lines);
+    const std::size_t line = 6 + std::count(lines, lines + std::strlen(lines), '\n') - 1;
+    expect_error<InvalidInput>([&] { (void)load_mesh(dir / "bad.obj"); }, needle);
+    expect_error<InvalidInput>([&] { (void)load_mesh(dir / "bad.obj"); },
+                               "bad.obj: malformed OBJ at line " + std::to_string(line) + ":");
+  }
+  // A forward reference that is never defined is reported at its own line.
+  write_bytes(dir / "forward.obj", "f 1 2 7\n" + head + "f 1 2 3\n");
+  expect_error<InvalidInput>([&] { (void)load_mesh(dir / "forward.obj"); }, "forward.obj: malformed OBJ at line 1:");
+  // No face at all: the common "no triangles" error.
+  write_bytes(dir / "none.obj", head + "l 1 2 3\np 1\n");
+  expect_error<InvalidInput>([&] { (void)load_mesh(dir / "none.obj"); }, "contains no triangles");
 }
 
 TEST(MeshIo, Off) {
@@ -737,11 +918,13 @@ TEST(MeshIoRealMeshes, BunnyIsOpenTeapotHasNineteenParts) {
   EXPECT_GT(bunny.triangles, 60000U);
   const MeshReport teapot = report_mesh(load_mesh(data / "objects" / "teapot.obj", 10.0).mesh);
   EXPECT_FALSE(teapot.closed);
-  // The file's 19 parts are patches connected by edges of the file's own indexing; they share seam
-  // positions, so once identical positions are joined (and components counted as faces sharing a
-  // vertex, as report_mesh does) fewer, but still several, components remain.
-  EXPECT_GT(teapot.components, 1U);
-  EXPECT_LE(teapot.components, 19U);
+  EXPECT_GT(teapot.boundary_edges, 0U);
+  // The file's 19 parts are patches that touch along seams with repeated `v` lines; the OBJ reader
+  // keeps the file's vertex identity, so they stay 19 edge-connected components (joining by position
+  // would merge them into 4).
+  EXPECT_EQ(teapot.components, 19U);
+  const Eigen::Vector3d teapot_size = teapot.bbox_max - teapot.bbox_min;
+  EXPECT_NEAR(teapot_size.maxCoeff(), 64.0, 2.0);  // "about 6.4 wide", scaled by 10
   const MeshReport fandisk = report_mesh(load_mesh(data / "objects" / "fandisk.obj", 10.0).mesh);
   EXPECT_TRUE(fandisk.closed);
 }

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Mesh import (assimp, plus our own STL reader) and export (binary STL, 3MF, PLY).
+/// Mesh import (our own STL and OBJ readers, assimp for the rest) and export (binary STL, 3MF, PLY).
 
 #include "tipforge/core/mesh.hpp"
 #include "tipforge/core/point_cloud.hpp"
@@ -20,24 +20,29 @@ namespace tipforge {
 
 /// A mesh read from a file, with what the reader had to fix.
 struct MeshLoadResult {
-  TriangleMesh mesh;                         ///< triangulated, identical vertices joined, mm
+  TriangleMesh mesh;                         ///< triangulated, mm; vertices as described at load_mesh
   std::size_t degenerate_faces_dropped = 0;  ///< zero-area or repeated-vertex faces removed
   std::vector<std::string> warnings;         ///< e.g. "missing material file foo.mtl"
 };
 
 /// Reads STL (ASCII or binary, also binary files whose header starts with "solid"), OBJ, PLY,
-/// OFF, glTF/GLB and 3MF; triangulates, joins vertices with identical positions (exact float
-/// coordinates; normals and UVs are ignored, so OBJ seams close), applies scene-graph transforms
-/// (glTF nodes), multiplies coordinates by `scale_to_mm`, drops degenerate faces (a repeated vertex
-/// after joining, or zero area) and unreferenced vertices. Warnings (missing .mtl, ignored trailing
-/// bytes, dropped faces) are returned and also logged with log_warning. The format is chosen by the
-/// extension: ".stl" (any case) uses tipforge's own reader, everything else assimp.
+/// OFF, glTF/GLB and 3MF, triangulates (polygons as fans), multiplies coordinates by `scale_to_mm`
+/// and drops degenerate faces (a repeated vertex, or zero area) and unreferenced vertices.
+/// Vertex identity: an OBJ keeps the file's own vertices (its `v` lines, in file order; faces index
+/// them, so normals and UVs never split a vertex and parts that only touch stay separate). STL, a
+/// triangle soup, has no vertex identity: corners with identical positions (exact float
+/// coordinates) are joined. PLY, OFF, glTF/GLB and 3MF are read through assimp, which may split
+/// vertices, and are joined by position likewise; glTF node transforms are applied.
+/// Warnings (missing .mtl, ignored trailing bytes or statements, dropped faces) are returned and
+/// also logged with log_warning. The format is chosen by the extension (any case): ".stl" and
+/// ".obj" use tipforge's own readers, everything else assimp.
 /// Formats, units and errors: docs/mesh-formats.md.
 /// \pre scale_to_mm > 0 and finite (else InvalidInput)
 /// \throws IoError for a missing file, a folder or an unreadable file
 /// \throws InvalidInput for an empty file, a truncated binary STL (also when the header promises
-///         more triangles than the file holds), a file that is not a mesh, no triangles, or NaN /
-///         infinite coordinates; the message names the file
+///         more triangles than the file holds), a malformed OBJ line (bad number, bad or
+///         out-of-range index, face with fewer than 3 vertices; the message names the line), a file
+///         that is not a mesh, no triangles, or NaN / infinite coordinates; the message names the file
 [[nodiscard]] MeshLoadResult load_mesh(const std::filesystem::path& path, double scale_to_mm = 1.0);
 
 /// 8-bit RGB colour.
