@@ -237,7 +237,7 @@ double MatchedModel::evaluate(const BezierPatch::ControlPoints& control, Surface
   if (gradient) {
     if (parameterisation == SurfaceParameterisation::paper) {
       gradient->resize(48);
-      for (int c = 0; c < 16; ++c) gradient->segment<3>(3 * c) = g_p.row(c).transpose();
+      for (Eigen::Index c = 0; c < 16; ++c) gradient->segment<3>(3 * c) = g_p.row(c).transpose();
     } else {
       *gradient = g_p.col(2);
     }
@@ -279,11 +279,12 @@ int free_coordinate_count(SurfaceParameterisation parameterisation) {
 Eigen::VectorXd free_coordinates(const BezierPatch& surface, SurfaceParameterisation parameterisation) {
   Eigen::VectorXd x(free_coordinate_count(parameterisation));
   const BezierPatch::ControlPoints& control = surface.control_points();
-  for (int k = 0; k < 16; ++k) {
+  for (std::size_t k = 0; k < 16; ++k) {
+    const auto index = static_cast<Eigen::Index>(k);
     if (parameterisation == SurfaceParameterisation::paper) {
-      x.segment<3>(3 * k) = control[k];
+      x.segment<3>(3 * index) = control[k];
     } else {
-      x[k] = control[k].z();
+      x[index] = control[k].z();
     }
   }
   return x;
@@ -298,11 +299,12 @@ BezierPatch with_free_coordinates(const BezierPatch& base, SurfaceParameterisati
     throw InvalidInput(message.str());
   }
   BezierPatch::ControlPoints control = base.control_points();
-  for (int k = 0; k < 16; ++k) {
+  for (std::size_t k = 0; k < 16; ++k) {
+    const auto index = static_cast<Eigen::Index>(k);
     if (parameterisation == SurfaceParameterisation::paper) {
-      control[k] = coordinates.segment<3>(3 * k);
+      control[k] = coordinates.segment<3>(3 * index);
     } else {
-      control[k].z() = coordinates[k];
+      control[k].z() = coordinates[index];
     }
   }
   return BezierPatch(base.pad(), control);

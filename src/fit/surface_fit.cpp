@@ -18,26 +18,26 @@ namespace tipforge {
 namespace fit_detail {
 namespace {
 
-constexpr int kPaperSize = 48;
+constexpr std::ptrdiff_t paper_size = 48;
 
 int coordinate_index(int i, int j, int c) {
   return (i * 4 + j) * 3 + c;
 }
 
 /// C(n, k) for n ≤ 5.
-constexpr double kBinomial[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0}, {1, 2, 1, 0, 0, 0},
-                                    {1, 3, 3, 1, 0, 0}, {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
+constexpr double binomial_table[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0}, {1, 2, 1, 0, 0, 0},
+                                         {1, 3, 3, 1, 0, 0}, {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
 double binomial(int n, int k) {
-  return kBinomial[n][k];
+  return binomial_table[n][k];
 }
 
 }  // namespace
 
 void jacobian_coefficients(const double* x, double* coefficients, double* gradient) {
   std::fill(coefficients, coefficients + 36, 0.0);
-  if (gradient) std::fill(gradient, gradient + 36 * kPaperSize, 0.0);
-  const auto X = [x](int i, int j) { return x[coordinate_index(i, j, 0)]; };
-  const auto Y = [x](int i, int j) { return x[coordinate_index(i, j, 1)]; };
+  if (gradient) std::fill(gradient, gradient + 36 * paper_size, 0.0);
+  const auto x_at = [x](int i, int j) { return x[coordinate_index(i, j, 0)]; };
+  const auto y_at = [x](int i, int j) { return x[coordinate_index(i, j, 1)]; };
   // Term x_u · y_v (see BezierPatch::jacobian_bernstein_coefficients) ...
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 4; ++j) {
@@ -47,12 +47,12 @@ void jacobian_coefficients(const double* x, double* coefficients, double* gradie
           const int q = j + l;
           const double c =
               9 * binomial(2, i) * binomial(3, k) / binomial(5, p) * binomial(3, j) * binomial(2, l) / binomial(5, q);
-          const double xu = X(i + 1, j) - X(i, j);
-          const double yv = Y(k, l + 1) - Y(k, l);
+          const double xu = x_at(i + 1, j) - x_at(i, j);
+          const double yv = y_at(k, l + 1) - y_at(k, l);
           const int row = p * 6 + q;
           coefficients[row] += c * xu * yv;
           if (gradient) {
-            double* g = gradient + row * kPaperSize;
+            double* g = gradient + row * paper_size;
             g[coordinate_index(i + 1, j, 0)] += c * yv;
             g[coordinate_index(i, j, 0)] -= c * yv;
             g[coordinate_index(k, l + 1, 1)] += c * xu;
@@ -71,12 +71,12 @@ void jacobian_coefficients(const double* x, double* coefficients, double* gradie
           const int q = j + l;
           const double c =
               9 * binomial(3, i) * binomial(2, k) / binomial(5, p) * binomial(2, j) * binomial(3, l) / binomial(5, q);
-          const double xv = X(i, j + 1) - X(i, j);
-          const double yu = Y(k + 1, l) - Y(k, l);
+          const double xv = x_at(i, j + 1) - x_at(i, j);
+          const double yu = y_at(k + 1, l) - y_at(k, l);
           const int row = p * 6 + q;
           coefficients[row] -= c * xv * yu;
           if (gradient) {
-            double* g = gradient + row * kPaperSize;
+            double* g = gradient + row * paper_size;
             g[coordinate_index(i, j + 1, 0)] -= c * yu;
             g[coordinate_index(i, j, 0)] += c * yu;
             g[coordinate_index(k + 1, l, 1)] -= c * xv;
@@ -115,28 +115,28 @@ PaperConstraints::PaperConstraints(const PadSize& pad, const FitOptions& options
 }
 
 void PaperConstraints::equalities(const double* x, double* result, double* gradient) const {
-  if (gradient) std::fill(gradient, gradient + equalities_.size() * kPaperSize, 0.0);
+  if (gradient) std::fill(gradient, gradient + equalities_.size() * paper_size, 0.0);
   for (std::size_t r = 0; r < equalities_.size(); ++r) {
     result[r] = x[equalities_[r].index] - equalities_[r].value;
-    if (gradient) gradient[r * kPaperSize + equalities_[r].index] = 1.0;
+    if (gradient) gradient[r * paper_size + equalities_[r].index] = 1.0;
   }
 }
 
 void PaperConstraints::inequalities(const double* x, double* result, double* gradient) const {
   const std::size_t m = monotone_.size();
-  if (gradient) std::fill(gradient, gradient + m * kPaperSize, 0.0);
+  if (gradient) std::fill(gradient, gradient + m * paper_size, 0.0);
   for (std::size_t r = 0; r < m; ++r) {
     result[r] = monotone_margin_ - (x[monotone_[r].high] - x[monotone_[r].low]);
     if (gradient) {
-      gradient[r * kPaperSize + monotone_[r].high] = -1.0;
-      gradient[r * kPaperSize + monotone_[r].low] = 1.0;
+      gradient[r * paper_size + monotone_[r].high] = -1.0;
+      gradient[r * paper_size + monotone_[r].low] = 1.0;
     }
   }
   double d[36];
-  jacobian_coefficients(x, d, gradient ? gradient + m * kPaperSize : nullptr);
+  jacobian_coefficients(x, d, gradient ? gradient + m * paper_size : nullptr);
   for (int r = 0; r < 36; ++r) result[m + r] = jacobian_margin_ - d[r];
   if (gradient) {
-    for (int k = 0; k < 36 * kPaperSize; ++k) gradient[m * kPaperSize + k] = -gradient[m * kPaperSize + k];
+    for (int k = 0; k < 36 * paper_size; ++k) gradient[m * paper_size + k] = -gradient[m * paper_size + k];
   }
 }
 
@@ -160,7 +160,7 @@ double PaperConstraints::jacobian_violation(const Eigen::VectorXd& x) const {
 namespace {
 
 /// Feasibility tolerance of an accepted paper-mode point (eq. 8 and the monotone rows, mm).
-constexpr double kLinearTolerance = 1e-9;
+constexpr double linear_tolerance = 1e-9;
 
 struct InnerContext {
   const BezierPatch* base = nullptr;
@@ -189,7 +189,7 @@ double inner_objective(unsigned n, const double* x, double* gradient, void* data
     if (context->evaluations == 1) context->first_value = value;
     bool feasible = std::isfinite(value);
     if (feasible && context->constraints) {
-      feasible = context->constraints->linear_violation(coordinates) <= kLinearTolerance &&
+      feasible = context->constraints->linear_violation(coordinates) <= linear_tolerance &&
                  context->constraints->jacobian_violation(coordinates) <= context->jacobian_tolerance;
     }
     if (feasible && value < context->best_value) {
@@ -259,11 +259,11 @@ InnerResult inner_solve(const BezierPatch& base, const PrimitiveMatches& matches
   if (constraints) {
     std::vector<double> lower(n, -HUGE_VAL);
     std::vector<double> upper(n, HUGE_VAL);
-    for (int k = 0; k < 16; ++k) {
-      lower[3 * k] = std::max(-pad.width_mm, start[3 * k] - xy_step);
-      upper[3 * k] = std::min(pad.width_mm, start[3 * k] + xy_step);
-      lower[3 * k + 1] = std::max(-pad.length_mm, start[3 * k + 1] - xy_step);
-      upper[3 * k + 1] = std::min(pad.length_mm, start[3 * k + 1] + xy_step);
+    for (std::size_t k = 0; k < 16; ++k) {
+      lower[3 * k] = std::max(-pad.width_mm, start[static_cast<Eigen::Index>(3 * k)] - xy_step);
+      upper[3 * k] = std::min(pad.width_mm, start[static_cast<Eigen::Index>(3 * k)] + xy_step);
+      lower[3 * k + 1] = std::max(-pad.length_mm, start[static_cast<Eigen::Index>(3 * k + 1)] - xy_step);
+      upper[3 * k + 1] = std::min(pad.length_mm, start[static_cast<Eigen::Index>(3 * k + 1)] + xy_step);
     }
     check(nlopt_set_lower_bounds(optimizer.get(), lower.data()), "lower bounds");
     check(nlopt_set_upper_bounds(optimizer.get(), upper.data()), "upper bounds");

@@ -10,7 +10,7 @@
 namespace tipforge {
 namespace {
 
-const PadSize kPad{15.0, 20.0};
+const PadSize test_pad{15.0, 20.0};
 
 Eigen::Matrix4d cradle_heights() {
   Eigen::Matrix4d z;
@@ -23,7 +23,7 @@ Eigen::Matrix4d cradle_heights() {
 
 /// A patch with perturbed interior x, y (monotone rows, straight edges).
 BezierPatch warped_patch() {
-  BezierPatch::ControlPoints control = BezierPatch::from_heights(kPad, cradle_heights()).control_points();
+  BezierPatch::ControlPoints control = BezierPatch::from_heights(test_pad, cradle_heights()).control_points();
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> jitter(-0.8, 0.8);
   for (int i = 0; i < 4; ++i) {
@@ -32,7 +32,7 @@ BezierPatch warped_patch() {
       if (j != 0 && j != 3) control[i * 4 + j].y() += jitter(rng);
     }
   }
-  return BezierPatch(kPad, control);
+  return BezierPatch(test_pad, control);
 }
 
 /// Direct evaluation of eq. 6 with binomial coefficients.
@@ -48,7 +48,7 @@ Eigen::Vector3d reference_position(const BezierPatch& patch, double u, double v)
 }
 
 TEST(BezierPatch, FlatPatchIsZeroOnUniformGrid) {
-  const BezierPatch flat(kPad);
+  const BezierPatch flat(test_pad);
   EXPECT_TRUE(flat.has_uniform_xy());
   EXPECT_DOUBLE_EQ(flat.control_point(0, 0).x(), -7.5);
   EXPECT_DOUBLE_EQ(flat.control_point(3, 3).y(), 10.0);
@@ -85,7 +85,7 @@ TEST(BezierPatch, DerivativesMatchFiniteDifferences) {
 }
 
 TEST(BezierPatch, HeightFieldHasXLinearInU) {
-  const BezierPatch patch = BezierPatch::from_heights(kPad, cradle_heights());
+  const BezierPatch patch = BezierPatch::from_heights(test_pad, cradle_heights());
   EXPECT_TRUE(patch.has_uniform_xy());
   for (double u : {0.0, 0.3, 0.77, 1.0}) {
     for (double v : {0.0, 0.5, 0.9}) {
@@ -122,7 +122,7 @@ TEST(BezierPatch, OutsideTheImageHeightsAreClamped) {
   const Eigen::Vector2d uv = patch.parameters_at(20, 0);
   EXPECT_DOUBLE_EQ(uv.x(), 1.0);
   EXPECT_TRUE(std::isfinite(patch.height_at(-30, 40)));
-  const BezierPatch field = BezierPatch::from_heights(kPad, cradle_heights());
+  const BezierPatch field = BezierPatch::from_heights(test_pad, cradle_heights());
   EXPECT_NEAR(field.height_at(9, 0), field.height_at(7.5, 0), 1e-12);
 }
 
@@ -142,12 +142,12 @@ TEST(BezierPatch, JacobianBernsteinCoefficientsReproduceTheDeterminant) {
     }
   }
   // On the uniform grid every coefficient is w·l.
-  const std::array<double, 36> uniform = BezierPatch(kPad).jacobian_bernstein_coefficients();
+  const std::array<double, 36> uniform = BezierPatch(test_pad).jacobian_bernstein_coefficients();
   for (double c : uniform) EXPECT_NEAR(c, 300.0, 1e-9);
 }
 
 TEST(BezierPatch, DiscretisationSpacingAndCount) {
-  const BezierPatch patch = BezierPatch::from_heights(kPad, cradle_heights());
+  const BezierPatch patch = BezierPatch::from_heights(test_pad, cradle_heights());
   const SurfaceSamples tau = discretise_surface(patch, 0.25);
   EXPECT_EQ(tau.count_u, 61);
   EXPECT_EQ(tau.count_v, 81);
@@ -164,11 +164,11 @@ TEST(BezierPatch, DiscretisationSpacingAndCount) {
 TEST(BezierPatch, BadInputIsRejected) {
   EXPECT_THROW(BezierPatch(PadSize{0.0, 20.0}), InvalidInput);
   EXPECT_THROW(BezierPatch(PadSize{15.0, std::nan("")}), InvalidInput);
-  BezierPatch::ControlPoints control = BezierPatch(kPad).control_points();
+  BezierPatch::ControlPoints control = BezierPatch(test_pad).control_points();
   control[5].z() = std::numeric_limits<double>::infinity();
-  EXPECT_THROW(BezierPatch(kPad, control), InvalidInput);
-  EXPECT_THROW(discretise_surface(BezierPatch(kPad), 0.0), InvalidInput);
-  EXPECT_THROW(discretise_surface(BezierPatch(kPad), 1e-4), InvalidInput);
+  EXPECT_THROW(BezierPatch(test_pad, control), InvalidInput);
+  EXPECT_THROW((void)discretise_surface(BezierPatch(test_pad), 0.0), InvalidInput);
+  EXPECT_THROW((void)discretise_surface(BezierPatch(test_pad), 1e-4), InvalidInput);
 }
 
 }  // namespace

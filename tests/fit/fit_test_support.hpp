@@ -10,7 +10,7 @@
 
 namespace tipforge::fit_testing {
 
-inline const PadSize kPad{15.0, 20.0};
+inline const PadSize test_pad{15.0, 20.0};
 
 /// A concave cradle with about 1.5 mm of relief.
 inline Eigen::Matrix4d cradle_heights() {
@@ -25,7 +25,7 @@ inline Eigen::Matrix4d cradle_heights() {
 /// The cradle with interior control points moved in x and y (monotone rows, corners and edges on
 /// the pad): a surface of the paper parameterisation that no uniform-grid height field reproduces.
 inline BezierPatch warped_cradle() {
-  BezierPatch::ControlPoints control = BezierPatch::from_heights(kPad, cradle_heights()).control_points();
+  BezierPatch::ControlPoints control = BezierPatch::from_heights(test_pad, cradle_heights()).control_points();
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> jitter(-0.8, 0.8);
   for (int i = 0; i < 4; ++i) {
@@ -34,7 +34,7 @@ inline BezierPatch warped_cradle() {
       if (j != 0 && j != 3) control[i * 4 + j].y() += jitter(rng);
     }
   }
-  return BezierPatch(kPad, control);
+  return BezierPatch(test_pad, control);
 }
 
 /// `n` points of `truth` at uniformly random (u, v), with Gaussian z noise of `sigma` mm.
@@ -58,8 +58,8 @@ inline AreaPoints sample_patch(const BezierPatch& truth, int n, std::uint64_t se
 inline AreaPoints sample_groove(int n, std::uint64_t seed, double angle_deg, double offset_mm, double tilt,
                                 double sigma) {
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> x(-kPad.width_mm / 2, kPad.width_mm / 2);
-  std::uniform_real_distribution<double> y(-kPad.length_mm / 2, kPad.length_mm / 2);
+  std::uniform_real_distribution<double> x(-test_pad.width_mm / 2, test_pad.width_mm / 2);
+  std::uniform_real_distribution<double> y(-test_pad.length_mm / 2, test_pad.length_mm / 2);
   std::normal_distribution<double> noise(0.0, sigma > 0 ? sigma : 1.0);
   const double slope = std::tan(angle_deg * 3.14159265358979323846 / 180.0);
   AreaPoints area;

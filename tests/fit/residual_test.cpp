@@ -10,10 +10,10 @@
 namespace tipforge {
 namespace {
 
-using fit_testing::kPad;
+using fit_testing::test_pad;
 
 TEST(Residuals, StatisticsOfKnownOffsets) {
-  const BezierPatch surface = BezierPatch::from_heights(kPad, fit_testing::cradle_heights());
+  const BezierPatch surface = BezierPatch::from_heights(test_pad, fit_testing::cradle_heights());
   const AreaPoints area = {surface.position(0.2, 0.3) + Eigen::Vector3d(0, 0, 0.3),
                            surface.position(0.7, 0.1) + Eigen::Vector3d(0, 0, -0.4), surface.position(0.5, 0.9)};
   const ResidualStats stats = surface_residuals(surface, area);
@@ -44,7 +44,7 @@ TEST(Residuals, FlatTipResidualIsTheHeight) {
 
 TEST(Residuals, BadAreasAreRejected) {
   EXPECT_THROW((void)flat_residuals({}), InvalidInput);
-  EXPECT_THROW((void)surface_residuals(BezierPatch(kPad), {{0, 0, std::nan("")}}), InvalidInput);
+  EXPECT_THROW((void)surface_residuals(BezierPatch(test_pad), {{0, 0, std::nan("")}}), InvalidInput);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@
 namespace tipforge {
 namespace {
 
-using fit_testing::kPad;
+using fit_testing::test_pad;
 using ::testing::HasSubstr;
 
 FitOptions options_for(SurfaceParameterisation parameterisation) {
@@ -37,8 +37,8 @@ double overall_rms(const FitResult& result) {
 /// height_at consistent with the parameterisation.
 void expect_paper_height_field(const FitResult& result, const FitOptions& options) {
   const BezierPatch& s = result.surface;
-  const double w = kPad.width_mm;
-  const double l = kPad.length_mm;
+  const double w = test_pad.width_mm;
+  const double l = test_pad.length_mm;
   EXPECT_NEAR(s.control_point(0, 0).x(), -w / 2, 1e-9);
   EXPECT_NEAR(s.control_point(0, 3).x(), -w / 2, 1e-9);
   EXPECT_NEAR(s.control_point(3, 0).x(), w / 2, 1e-9);
@@ -75,7 +75,7 @@ void expect_paper_height_field(const FitResult& result, const FitOptions& option
 // --- γ and the cardinality rule --------------------------------------------------------------
 
 TEST(SurfaceDifference, MeanOverTheAreaWhenItIsSmaller) {
-  const BezierPatch flat(kPad);
+  const BezierPatch flat(test_pad);
   AreaPoints area;
   for (int k = 0; k < 10; ++k) area.emplace_back(-5.0 + k, 1.0, 1.0);
   EXPECT_NEAR(surface_difference(flat, area, 0.25), 1.0, 1e-12);
@@ -83,7 +83,7 @@ TEST(SurfaceDifference, MeanOverTheAreaWhenItIsSmaller) {
 
 TEST(SurfaceDifference, TiesUseTheSurfaceSamplesAsTheSmallerSet) {
   // Resolution 5 mm: τ has 4 × 5 = 20 samples at x ∈ {-7.5, -2.5, 2.5, 7.5}, y ∈ {-10, …, 10}.
-  const BezierPatch flat(kPad);
+  const BezierPatch flat(test_pad);
   const SurfaceSamples tau = discretise_surface(flat, 5.0);
   ASSERT_EQ(tau.points.size(), 20u);
   AreaPoints area(tau.points.begin(), tau.points.end() - 1);   // 19 points on samples 0 … 18
@@ -97,7 +97,7 @@ TEST(SurfaceDifference, TiesUseTheSurfaceSamplesAsTheSmallerSet) {
 }
 
 TEST(SurfaceDifference, PrimitiveObjectiveSumsTheMembers) {
-  const BezierPatch surface = BezierPatch::from_heights(kPad, fit_testing::cradle_heights());
+  const BezierPatch surface = BezierPatch::from_heights(test_pad, fit_testing::cradle_heights());
   const std::vector<AreaPoints> members = {fit_testing::sample_patch(surface, 300, 1, 0.1),
                                            fit_testing::sample_patch(surface, 200, 2, 0.2)};
   const PrimitiveMatches matches = match_primitive(surface, members, 0.25);
@@ -141,7 +141,7 @@ TEST(MatchedObjective, GradientEqualsFiniteDifferences) {
                                            fit_testing::sample_patch(truth, 150, 6, 0.1)};
   Eigen::Matrix4d z = fit_testing::cradle_heights() * 0.7;
   z(1, 2) += 0.3;
-  const BezierPatch field = BezierPatch::from_heights(kPad, z);
+  const BezierPatch field = BezierPatch::from_heights(test_pad, z);
   const PrimitiveMatches field_matches = match_primitive(field, members, 1.0);
   EXPECT_LE(gradient_error(field, field_matches, SurfaceParameterisation::height_field), 1e-6);
   EXPECT_LE(gradient_error(field, field_matches, SurfaceParameterisation::paper), 1e-6);
@@ -150,7 +150,7 @@ TEST(MatchedObjective, GradientEqualsFiniteDifferences) {
 }
 
 TEST(MatchedObjective, EqualsGammaWhenPointsSitOnTheirSamples) {
-  const BezierPatch surface = BezierPatch::from_heights(kPad, fit_testing::cradle_heights());
+  const BezierPatch surface = BezierPatch::from_heights(test_pad, fit_testing::cradle_heights());
   const SurfaceSamples tau = discretise_surface(surface, 0.25);
   AreaPoints area;
   for (std::size_t k = 0; k < tau.points.size(); k += 13) area.push_back(tau.points[k] + Eigen::Vector3d(0, 0, 0.01));
@@ -166,13 +166,13 @@ TEST(MatchedObjective, EqualsGammaWhenPointsSitOnTheirSamples) {
 TEST(PaperConstraints, JacobiansEqualFiniteDifferences) {
   FitOptions options = options_for(SurfaceParameterisation::paper);
   options.paper_fix_edges = true;
-  const fit_detail::PaperConstraints constraints(kPad, options);
+  const fit_detail::PaperConstraints constraints(test_pad, options);
   EXPECT_EQ(constraints.equality_count(), 16u);
   EXPECT_EQ(constraints.inequality_count(), 60u);
   const Eigen::VectorXd x = free_coordinates(fit_testing::warped_cradle(), SurfaceParameterisation::paper);
   const unsigned m = constraints.inequality_count();
   std::vector<double> c(m);
-  std::vector<double> g(m * 48);
+  std::vector<double> g(static_cast<std::size_t>(m) * 48);
   constraints.inequalities(x.data(), c.data(), g.data());
   double max_error = 0;
   double max_gradient = 0;
@@ -193,7 +193,7 @@ TEST(PaperConstraints, JacobiansEqualFiniteDifferences) {
   EXPECT_LE(max_error, 1e-6 * max_gradient);
   // The Jacobian rows agree with BezierPatch's coefficients.
   const std::array<double, 36> d = fit_testing::warped_cradle().jacobian_bernstein_coefficients();
-  const double margin = options.jacobian_margin_fraction * kPad.width_mm * kPad.length_mm;
+  const double margin = options.jacobian_margin_fraction * test_pad.width_mm * test_pad.length_mm;
   for (int r = 0; r < 36; ++r) EXPECT_NEAR(c[24 + r], margin - d[r], 1e-9);
 }
 
@@ -205,12 +205,12 @@ std::vector<AreaPoints> sampled_primitive(const BezierPatch& truth, double sigma
 }
 
 TEST(FitPrimitiveSurface, RecoversAHeightFieldPatch) {
-  const BezierPatch truth = BezierPatch::from_heights(kPad, fit_testing::cradle_heights());
+  const BezierPatch truth = BezierPatch::from_heights(test_pad, fit_testing::cradle_heights());
   for (SurfaceParameterisation mode : {SurfaceParameterisation::height_field, SurfaceParameterisation::paper}) {
     SCOPED_TRACE(to_string(mode));
-    const FitResult clean = fit_primitive_surface(sampled_primitive(truth, 0.0), kPad, options_for(mode));
+    const FitResult clean = fit_primitive_surface(sampled_primitive(truth, 0.0), test_pad, options_for(mode));
     EXPECT_LE(overall_rms(clean), 1e-3);
-    const FitResult noisy = fit_primitive_surface(sampled_primitive(truth, 0.05), kPad, options_for(mode));
+    const FitResult noisy = fit_primitive_surface(sampled_primitive(truth, 0.05), test_pad, options_for(mode));
     EXPECT_NEAR(overall_rms(noisy), 0.05, 0.005);
     EXPECT_LE(noisy.objective, noisy.objective_start);
   }
@@ -219,14 +219,14 @@ TEST(FitPrimitiveSurface, RecoversAHeightFieldPatch) {
 TEST(FitPrimitiveSurface, PaperModeRecoversAWarpedPatch) {
   const BezierPatch truth = fit_testing::warped_cradle();
   const FitOptions options = options_for(SurfaceParameterisation::paper);
-  const FitResult clean = fit_primitive_surface(sampled_primitive(truth, 0.0), kPad, options);
+  const FitResult clean = fit_primitive_surface(sampled_primitive(truth, 0.0), test_pad, options);
   EXPECT_LE(overall_rms(clean), 1e-3) << clean.stop_reason << ", NLopt " << clean.nlopt_status;
   expect_paper_height_field(clean, options);
   // The x-y freedom is used: the uniform-grid height field cannot represent the warped patch as well.
-  const FitResult field = fit_primitive_surface(sampled_primitive(truth, 0.0), kPad, FitOptions{});
+  const FitResult field = fit_primitive_surface(sampled_primitive(truth, 0.0), test_pad, FitOptions{});
   EXPECT_LT(overall_rms(clean), 0.5 * overall_rms(field));
   EXPECT_FALSE(clean.surface.has_uniform_xy());
-  const FitResult noisy = fit_primitive_surface(sampled_primitive(truth, 0.05), kPad, options);
+  const FitResult noisy = fit_primitive_surface(sampled_primitive(truth, 0.05), test_pad, options);
   EXPECT_NEAR(overall_rms(noisy), 0.05, 0.005);
   expect_paper_height_field(noisy, options);
 }
@@ -235,7 +235,7 @@ TEST(FitPrimitiveSurface, ReportsItsRun) {
   const std::vector<AreaPoints> members = fit_testing::groove_primitive();
   for (SurfaceParameterisation mode : {SurfaceParameterisation::height_field, SurfaceParameterisation::paper}) {
     SCOPED_TRACE(to_string(mode));
-    const FitResult result = fit_primitive_surface(members, kPad, options_for(mode));
+    const FitResult result = fit_primitive_surface(members, test_pad, options_for(mode));
     EXPECT_EQ(result.parameterisation, mode);
     EXPECT_GE(result.outer_rounds, 1);
     EXPECT_EQ(result.round_statuses.size(), static_cast<std::size_t>(result.outer_rounds));
@@ -245,8 +245,8 @@ TEST(FitPrimitiveSurface, ReportsItsRun) {
     EXPECT_EQ(result.member_objectives.size(), members.size());
     EXPECT_EQ(result.residuals.size(), members.size());
     EXPECT_NEAR(result.objective, primitive_objective(result.surface, members, 0.25), 1e-12);
-    EXPECT_NEAR(result.objective_start, primitive_objective(least_squares_height_field(members, kPad), members, 0.25),
-                1e-12);
+    EXPECT_NEAR(result.objective_start,
+                primitive_objective(least_squares_height_field(members, test_pad), members, 0.25), 1e-12);
     EXPECT_EQ(result.improved, result.objective < result.objective_start);
   }
 }
@@ -267,7 +267,7 @@ TEST(FitPrimitiveSurface, NeverEndsWorseThanItsStart) {
         FitOptions options = options_for(mode);
         options.resolution_mm = resolution;
         options.max_inner_evaluations = 40;  // stop inner solves early too
-        const FitResult result = fit_primitive_surface(problems[k], kPad, options);
+        const FitResult result = fit_primitive_surface(problems[k], test_pad, options);
         EXPECT_LE(result.objective, result.objective_start);
         if (mode == SurfaceParameterisation::paper) expect_paper_height_field(result, options);
       }
@@ -280,7 +280,7 @@ TEST(FitPrimitiveSurface, GrooveBeatsTheFlatTip) {
   for (SurfaceParameterisation mode : {SurfaceParameterisation::height_field, SurfaceParameterisation::paper}) {
     SCOPED_TRACE(to_string(mode));
     const FitOptions options = options_for(mode);
-    const FitResult result = fit_primitive_surface(members, kPad, options);
+    const FitResult result = fit_primitive_surface(members, test_pad, options);
     EXPECT_LT(result.objective, 0.1 * result.flat.objective);
     for (std::size_t i = 0; i < members.size(); ++i) {
       EXPECT_LT(result.residuals[i].rms_mm, result.flat.residuals[i].rms_mm);
@@ -294,7 +294,7 @@ TEST(FitPrimitiveSurface, GrooveBeatsTheFlatTip) {
 TEST(FitPrimitiveSurface, PaperModeWithFixedEdgesKeepsTheBoundaryStraight) {
   FitOptions options = options_for(SurfaceParameterisation::paper);
   options.paper_fix_edges = true;
-  const FitResult result = fit_primitive_surface(fit_testing::groove_primitive(800), kPad, options);
+  const FitResult result = fit_primitive_surface(fit_testing::groove_primitive(800), test_pad, options);
   for (int j = 0; j < 4; ++j) {
     EXPECT_NEAR(result.surface.control_point(0, j).x(), -7.5, 1e-9);
     EXPECT_NEAR(result.surface.control_point(3, j).x(), 7.5, 1e-9);
@@ -309,8 +309,8 @@ TEST(FitPrimitiveSurface, PaperModeWithFixedEdgesKeepsTheBoundaryStraight) {
 
 TEST(FlatTip, ObjectiveAndResidualsOfTheFlatSurface) {
   const std::vector<AreaPoints> members = fit_testing::groove_primitive(400);
-  const FlatTipEvaluation flat = evaluate_flat_tip(members, kPad);
-  EXPECT_NEAR(flat.objective, primitive_objective(BezierPatch(kPad), members, 0.25), 1e-15);
+  const FlatTipEvaluation flat = evaluate_flat_tip(members, test_pad);
+  EXPECT_NEAR(flat.objective, primitive_objective(BezierPatch(test_pad), members, 0.25), 1e-15);
   ASSERT_EQ(flat.residuals.size(), members.size());
   for (std::size_t i = 0; i < members.size(); ++i) {
     ASSERT_EQ(flat.residuals[i].residuals_mm.size(), members[i].size());
@@ -335,7 +335,7 @@ TEST(LeastSquaresStart, HandlesPartialCoverage) {
     const double py = y(rng);
     area.emplace_back(px, py, 0.2 * px + 0.05 * py + 1.0);
   }
-  const BezierPatch start = least_squares_height_field({area}, kPad);
+  const BezierPatch start = least_squares_height_field({area}, test_pad);
   EXPECT_TRUE(start.heights().allFinite());
   for (const Eigen::Vector3d& p : area) EXPECT_NEAR(start.height_at(p.x(), p.y()), p.z(), 1e-4);
   // Far from the data the plane continues (the regulariser's null space).
@@ -346,7 +346,7 @@ TEST(LeastSquaresStart, HandlesPartialCoverage) {
 
 void expect_invalid(const std::vector<AreaPoints>& members, const FitOptions& options, const std::string& text) {
   try {
-    (void)fit_primitive_surface(members, kPad, options);
+    (void)fit_primitive_surface(members, test_pad, options);
     ADD_FAILURE() << "expected InvalidInput mentioning \"" << text << "\"";
   } catch (const InvalidInput& e) {
     EXPECT_THAT(e.what(), HasSubstr(text));

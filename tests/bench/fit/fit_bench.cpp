@@ -14,14 +14,14 @@ namespace {
 
 using tipforge::AreaPoints;
 
-const tipforge::PadSize kPad{15.0, 20.0};
+const tipforge::PadSize bench_pad{15.0, 20.0};
 
 std::vector<AreaPoints> make_primitive(int areas, int points) {
   std::vector<AreaPoints> members;
   for (int a = 0; a < areas; ++a) {
     std::mt19937_64 rng(100 + static_cast<std::uint64_t>(a));
-    std::uniform_real_distribution<double> x(-kPad.width_mm / 2, kPad.width_mm / 2);
-    std::uniform_real_distribution<double> y(-kPad.length_mm / 2, kPad.length_mm / 2);
+    std::uniform_real_distribution<double> x(-bench_pad.width_mm / 2, bench_pad.width_mm / 2);
+    std::uniform_real_distribution<double> y(-bench_pad.length_mm / 2, bench_pad.length_mm / 2);
     std::normal_distribution<double> noise(0.0, 0.03);
     const double slope = std::tan((20.0 + a) * 3.14159265358979323846 / 180.0);
     const double offset = 0.2 * a - 0.4;
@@ -43,7 +43,7 @@ void run_fit(benchmark::State& state, tipforge::SurfaceParameterisation paramete
   options.parameterisation = parameterisation;
   tipforge::FitResult result;
   for (auto _ : state) {
-    result = tipforge::fit_primitive_surface(members, kPad, options);
+    result = tipforge::fit_primitive_surface(members, bench_pad, options);
     double objective = result.objective;
     benchmark::DoNotOptimize(objective);
   }
@@ -54,21 +54,21 @@ void run_fit(benchmark::State& state, tipforge::SurfaceParameterisation paramete
   state.counters["inner_evaluations"] = result.inner_evaluations;
 }
 
-void BM_FitHeightField(benchmark::State& state) {
+void fit_height_field(benchmark::State& state) {
   run_fit(state, tipforge::SurfaceParameterisation::height_field);
 }
-void BM_FitPaper(benchmark::State& state) {
+void fit_paper(benchmark::State& state) {
   run_fit(state, tipforge::SurfaceParameterisation::paper);
 }
 
-void BM_PrimitiveObjective(benchmark::State& state) {
+void primitive_objective_5x2000(benchmark::State& state) {
   const std::vector<AreaPoints> members = make_primitive(5, 2000);
-  const tipforge::BezierPatch start = tipforge::least_squares_height_field(members, kPad);
+  const tipforge::BezierPatch start = tipforge::least_squares_height_field(members, bench_pad);
   for (auto _ : state) benchmark::DoNotOptimize(tipforge::primitive_objective(start, members, 0.25));
 }
 
-BENCHMARK(BM_FitHeightField)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_FitPaper)->Unit(benchmark::kMillisecond)->MinTime(4.0);
-BENCHMARK(BM_PrimitiveObjective)->Unit(benchmark::kMillisecond);
+BENCHMARK(fit_height_field)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(fit_paper)->Unit(benchmark::kMillisecond)->MinTime(4.0);
+BENCHMARK(primitive_objective_5x2000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
