@@ -62,6 +62,37 @@ TEST(AabbTree, LineThroughSharedEdgeIsReportedOnce) {
   EXPECT_NEAR((corner[1].point - Eigen::Vector3d(2, 2, 2)).norm(), 0.0, 1e-9);
 }
 
+TEST(AabbTree, LineInAFacePlaneEntersAndLeavesThroughItsNeighbours) {
+  // The line lies in the bottom face z = 0: it touches those triangles without crossing them;
+  // it enters and leaves through the edges of the side faces x = 0 and x = 2.
+  const AabbTree tree(make_box({0, 0, 0}, {2, 3, 4}));
+  const auto hits = tree.line_intersections({-1, 1.3, 0}, {1, 0, 0});
+  ASSERT_EQ(hits.size(), 2u);
+  EXPECT_NEAR(hits[0].t, 1.0, 1e-9);
+  EXPECT_NEAR(hits[1].t, 3.0, 1e-9);
+}
+
+TEST(AabbTree, FaceIndicesSurviveSkippedDegenerateFaces) {
+  TriangleMesh mesh = make_box({0, 0, 0}, {2, 3, 4});
+  mesh.faces.insert(mesh.faces.begin() + 3, {0, 0, 1});  // zero area, skipped by the tree
+  mesh.faces.insert(mesh.faces.begin(), {1, 1, 1});
+  const AabbTree tree(mesh);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0.1, 1.9);
+  for (int i = 0; i < 50; ++i) {
+    for (const Eigen::Vector3d& d : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1)}) {
+      const Eigen::Vector3d origin = Eigen::Vector3d(u(rng), u(rng), u(rng)) - 10.0 * d;
+      for (const LineHit& h : tree.line_intersections(origin, d)) {
+        ASSERT_LT(h.face, mesh.faces.size());
+        EXPECT_TRUE(face_normal(mesh, h.face).isApprox(h.normal, 1e-12));
+        EXPECT_NEAR(face_normal(mesh, h.face).dot(h.point - mesh.corner(h.face, 0)), 0.0, 1e-9);
+      }
+    }
+  }
+  const ClosestPoint c = tree.closest_point({1, 1, 9});
+  EXPECT_TRUE(face_normal(mesh, c.face).isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
+}
+
 TEST(AabbTree, MissesGiveNothing) {
   const AabbTree tree(make_box({0, 0, 0}, {2, 3, 4}));
   EXPECT_TRUE(tree.line_intersections({-5, 3.5, 1}, {1, 0, 0}).empty());

@@ -45,8 +45,8 @@ class AabbTree {
   /// Every intersection of the infinite line origin + t·direction with the mesh, sorted by t
   /// (t in mm along the normalised direction, negative behind the origin). Hits of one crossing on
   /// a shared edge or vertex (t within 1e-9·(mesh diagonal + |origin − mesh centre|)) are reported
-  /// once, with the lowest face index. A line lying in a face's plane gives the two ends of its
-  /// overlap with that face.
+  /// once, with the lowest face index. A line lying in a face's plane touches that face without
+  /// crossing it and gets no hit from it (on a closed mesh its neighbours give the entry and exit).
   /// \pre |direction| > 0
   /// \throws InvalidInput when the origin or direction is not finite or the direction is zero
   [[nodiscard]] std::vector<LineHit> line_intersections(const Eigen::Vector3d& origin,
