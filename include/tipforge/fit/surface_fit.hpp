@@ -17,19 +17,20 @@
 ///   any three non-collinear points.
 /// - Outer loop: match every member to τ(ρ) by 3-D nearest neighbours exactly as γ does (k-d tree),
 ///   which also gives the exact objective (eq. 10). Inner solve: SLSQP on a smooth model of eq. 10
-///   with those matches fixed (matched_objective()); then re-match. The outer loop stops when a round
-///   improves eq. 10 by less than FitOptions::outer_relative_tolerance (relative), does not improve
-///   it, or after FitOptions::max_outer_rounds. In paper mode a round that does not improve halves the
-///   x-y trust region (FitOptions::paper_step_mm) and is retried instead. The best surface by the exact objective is
-///   returned, so the result is never worse than the start.
-/// - Inner model: for a data point d matched to the sample at fixed parameters (u, v), the z
-///   difference is measured to the sample's tangent plane, i.e. to the foot of d on that plane:
-///   e = ((d − ω)·N) N_z / |N|², N = ω_u × ω_v. At the sample itself this is the plain z difference
-///   of γ; for d beside the sample it removes the first-order error of the discretisation (as the
-///   resolution → 0 it tends to the z difference to the 3-D nearest surface point, which is what τ
-///   approximates). It is smooth in ρ, and it depends on the sample's position ω(u, v) — linear in
-///   ρ — so in paper mode the x, y control coordinates get a gradient (with the plain z difference
-///   at fixed (u, v) they would not: it depends on the z coordinates only).
+///   with those matches fixed (matched_objective()); then re-match. The outer loop stops when a
+///   round improves eq. 10 by less than FitOptions::outer_relative_tolerance (relative), does not
+///   improve it, or after FitOptions::max_outer_rounds. In paper mode a round that does not improve
+///   halves the x-y trust region (FitOptions::paper_step_mm) and is retried instead. The best
+///   surface by the exact objective is returned, so the result is never worse than the start.
+/// - Inner model: a data point d matched to the sample at fixed parameters (u, v) contributes the z
+///   component of d's offset from its foot on the sample's tangent plane,
+///   e = ((d − ω)·N) N_z / |N|², N = ω_u × ω_v. This is what γ's z difference tends to as the
+///   resolution → 0 (the 3-D nearest surface point of d is its foot on the surface), without γ's
+///   discretisation error (a point beside its sample no longer pays slope × offset). It is smooth in
+///   ρ and depends on the sample's position ω(u, v), which is linear in ρ, so in paper mode the x, y
+///   coordinates get a gradient (the plain z difference at fixed (u, v) depends on the z coordinates
+///   only). The model is only trusted near the surface its matches were made on: paper mode bounds
+///   the x-y moves of one inner solve, and every round is accepted or rejected by the exact eq. 10.
 
 #include "tipforge/fit/bezier_patch.hpp"
 #include "tipforge/fit/residual.hpp"
@@ -135,9 +136,10 @@ struct PrimitiveMatches {
 [[nodiscard]] BezierPatch with_free_coordinates(const BezierPatch& base, SurfaceParameterisation parameterisation,
                                                 const Eigen::VectorXd& coordinates);
 
-/// The smooth inner objective with fixed matches (see the file comment): Σ_pairs weight · e², e the
-/// z difference of the data point to the matched sample's tangent plane, mm². When `gradient` is not
-/// null it receives the analytic derivative with respect to the free coordinates, mm² per mm.
+/// The smooth inner objective with fixed matches (see the file comment): Σ_pairs weight · e², with
+/// e = ((d − ω)·N) N_z / |N|² the z difference between the data point d and its foot on the tangent
+/// plane of the matched sample ω(u, v), N = ω_u × ω_v, mm². When `gradient` is not null it receives
+/// the analytic derivative with respect to the free coordinates, mm² per mm.
 /// \pre every pair's sample indexes matches.sample_parameters
 [[nodiscard]] double matched_objective(const BezierPatch& surface, const PrimitiveMatches& matches,
                                        SurfaceParameterisation parameterisation, Eigen::VectorXd* gradient = nullptr);
@@ -163,12 +165,13 @@ struct FlatTipEvaluation {
 struct FitResult {
   BezierPatch surface{PadSize{}};  ///< the best surface found (never worse than the start)
   SurfaceParameterisation parameterisation = SurfaceParameterisation::height_field;  ///< as requested
-  double objective_start = 0;               ///< eq. 10 at the least-squares start, mm²
-  double objective = 0;                     ///< eq. 10 at `surface`, mm² (≤ objective_start)
-  std::vector<double> member_objectives;    ///< γ(τ(ρ*), C_i) of each member, mm²
-  std::vector<ResidualStats> residuals;     ///< per member: r_p = p_z − S(x_p, y_p)
-  FlatTipEvaluation flat;                   ///< the flat-tip baseline on the same members
-  std::string nlopt_status;                 ///< NLopt's result of the last inner solve, e.g. "FTOL_REACHED"
+  double objective_start = 0;             ///< eq. 10 at the least-squares start, mm²
+  double objective = 0;                   ///< eq. 10 at `surface`, mm² (≤ objective_start)
+  std::vector<double> member_objectives;  ///< γ(τ(ρ*), C_i) of each member, mm²
+  std::vector<ResidualStats> residuals;   ///< per member: r_p = p_z − S(x_p, y_p)
+  FlatTipEvaluation flat;                 ///< the flat-tip baseline on the same members
+  std::string
+      nlopt_status;  ///< NLopt's result of the last inner solve, e.g. "MAXEVAL_REACHED"; empty when no round ran
   std::vector<std::string> round_statuses;  ///< NLopt's result of every inner solve
   int inner_evaluations = 0;                ///< objective evaluations over all inner solves
   int outer_rounds = 0;                     ///< inner solves run
