@@ -251,6 +251,21 @@ TEST(FitPrimitiveSurface, ReportsItsRun) {
   }
 }
 
+/// Points of a tilted cylinder z = 0.05·(x + 3)² + 0.1·y covering only x ∈ [-7.5, 0], y ∈ [-4, 6].
+AreaPoints partial_area(int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> x(-7.5, 0.0);
+  std::uniform_real_distribution<double> y(-4.0, 6.0);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  AreaPoints area;
+  for (int k = 0; k < n; ++k) {
+    const double px = x(rng);
+    const double py = y(rng);
+    area.emplace_back(px, py, 0.05 * (px + 3) * (px + 3) + 0.1 * py + noise(rng));
+  }
+  return area;
+}
+
 TEST(FitPrimitiveSurface, NeverEndsWorseThanItsStart) {
   const BezierPatch truth = fit_testing::warped_cradle();
   std::vector<std::vector<AreaPoints>> problems = {
@@ -258,6 +273,7 @@ TEST(FitPrimitiveSurface, NeverEndsWorseThanItsStart) {
       {fit_testing::sample_patch(truth, 400, 31, 0.3), fit_testing::sample_patch(truth, 50, 32, 0.0)},
       // A single member; at resolution 1 mm (336 samples) the 600- and 400-point members are larger than τ.
       {fit_testing::sample_groove(300, 41, 35.0, 2.0, 0.0, 0.1)},
+      {partial_area(500, 51), partial_area(80, 52)},
   };
   for (std::size_t k = 0; k < problems.size(); ++k) {
     for (SurfaceParameterisation mode : {SurfaceParameterisation::height_field, SurfaceParameterisation::paper}) {
