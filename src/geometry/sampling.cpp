@@ -61,19 +61,19 @@ void parallel_jobs(std::size_t jobs, unsigned threads, const Body& body) {
   for (auto& th : pool) th.join();
 }
 
-/// Face areas as a cumulative table for area-weighted face choice by binary search.
+/// Face areas as a cumulative table for area-weighted face choice by binary search. (A guide
+/// table for O(1) picks measured no faster on a 1.3M-face mesh: the vertex fetches dominate.)
 struct AreaTable {
   std::vector<double> cumulative;  ///< cumulative[f] = area of faces 0..f, mm²
-  std::vector<Eigen::Vector3d> normals;
-  std::size_t last_positive = 0;  ///< last face of positive area (guards rounding at the top end)
+  std::size_t last_positive = 0;   ///< last face of positive area (guards rounding at the top end)
 
   [[nodiscard]] double total() const { return cumulative.back(); }
 
+  /// Face of the first cumulative area above u·total, u in [0, 1); never a zero-area face.
   [[nodiscard]] std::size_t pick(double u) const {
     const double target = u * total();
     const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), target);
-    const auto f = static_cast<std::size_t>(it - cumulative.begin());
-    return std::min(f, last_positive);
+    return std::min(static_cast<std::size_t>(it - cumulative.begin()), last_positive);
   }
 };
 
@@ -107,7 +107,6 @@ void validate(const TriangleMesh& mesh, const SamplingOptions& options) {
 AreaTable build_area_table(const TriangleMesh& mesh) {
   AreaTable table;
   table.cumulative.resize(mesh.faces.size());
-  table.normals.resize(mesh.faces.size());
   double sum = 0.0;
   bool any = false;
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
@@ -115,11 +114,8 @@ AreaTable build_area_table(const TriangleMesh& mesh) {
     const double twice_area = n.norm();
     if (twice_area > 0.0) {
       sum += 0.5 * twice_area;
-      table.normals[f] = n / twice_area;
       table.last_positive = f;
       any = true;
-    } else {
-      table.normals[f].setZero();
     }
     table.cumulative[f] = sum;
   }
@@ -148,7 +144,7 @@ PointCloud uniform_samples(const TriangleMesh& mesh, const AreaTable& table, std
       const Eigen::Vector3d& b = mesh.corner(f, 1);
       const Eigen::Vector3d& c = mesh.corner(f, 2);
       cloud.points[i] = (1.0 - s) * a + (s * (1.0 - r2)) * b + (s * r2) * c;
-      cloud.normals[i] = table.normals[f];
+      cloud.normals[i] = (b - a).cross(c - a).normalized();  // as face_normal()
     }
   });
   return cloud;
