@@ -38,4 +38,10 @@ void add_cluster_command(CLI::App& app, Context& context);
 /// `tipforge fit DIR`: Bézier surface per primitive, residual maps, design.json.
 void add_fit_command(CLI::App& app, Context& context);
 
+/// `tipforge design JOB --out DIR`: cluster, fit and solid in one go (the main job).
+void add_design_command(CLI::App& app, Context& context);
+
+/// `tipforge solid DIR`: the printable solids of DIR/design.json.
+void add_solid_command(CLI::App& app, Context& context);
+
 }  // namespace tipforge::cli

@@ -85,6 +85,8 @@ int run(int argc, char** argv) {
   add_shapes_command(app, context);
   add_cluster_command(app, context);
   add_fit_command(app, context);
+  add_solid_command(app, context);
+  add_design_command(app, context);
 
   try {
     app.parse(argc, argv);

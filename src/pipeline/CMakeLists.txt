@@ -1,3 +1,3 @@
 tipforge_add_module(pipeline
-  DEPS tipforge::core tipforge::io tipforge::geometry tipforge::contact tipforge::cluster tipforge::fit
+  DEPS tipforge::core tipforge::io tipforge::geometry tipforge::contact tipforge::cluster tipforge::fit tipforge::solid
   PRIVATE_DEPS nlohmann_json::nlohmann_json tipforge::report)

@@ -1,0 +1,57 @@
+#pragma once
+/// \file
+/// The solid stage (`tipforge solid DIR`): DIR/design.json → one printable solid per designed tip
+/// plus the flat baseline, each unioned with the gripper mount, validated, and written as
+/// DIR/tip_<name>.stl (binary) and DIR/tip_<name>.3mf in the mount's tip frame (Rethink's tip
+/// frame for the Baxter template), mm.
+
+#include "tipforge/pipeline/design_file.hpp"
+#include "tipforge/solid/solid.hpp"
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace tipforge {
+
+/// Options of run_solid_stage(); a job's `solid` section fills them.
+struct SolidStageOptions {
+  /// Mount template: a name under <templates>/mounts/ (without .yaml) or a path to a .yaml file.
+  std::string mount = "baxter_electric";
+  /// The templates/ folder (find_templates_dir); used to resolve a mount name.
+  std::filesystem::path templates_dir;
+  /// Template parameters to override: dotted key → YAML value text (see docs/mounts.md).
+  std::map<std::string, std::string> mount_overrides;
+  SolidOptions solid;     ///< resolution (default 0.2 mm), thin-wall policy, validation
+  bool write_3mf = true;  ///< also write tip_<name>.3mf
+};
+
+/// One written tip.
+struct SolidStageTip {
+  std::string name;                ///< I, II, … or flat
+  SolidResult solid;               ///< mesh in the tip frame, validation, volume
+  std::filesystem::path stl;       ///< written STL
+  std::filesystem::path three_mf;  ///< written 3MF (empty when not written)
+};
+
+/// Result of the solid stage.
+struct SolidStageResult {
+  std::vector<SolidStageTip> tips;   ///< designed tips in design order, then flat
+  std::filesystem::path mount_file;  ///< the template used
+};
+
+/// Builds, validates and writes every tip of `design_path`'s design into `out_dir`. All solids are
+/// built and validated before the first file is written, so a failure leaves earlier outputs as
+/// they were.
+/// \throws InvalidInput / IoError for a bad design.json or mount template; InvalidInput or
+///         SolverError from build_fingertip_solid (the message names the tip)
+[[nodiscard]] SolidStageResult run_solid_stage(const std::filesystem::path& design_path,
+                                               const std::filesystem::path& out_dir, const SolidStageOptions& options);
+
+/// Resolves a mount name or path to the template file.
+/// \throws InvalidInput when no such template exists (listing the available names)
+[[nodiscard]] std::filesystem::path resolve_mount_template(const std::string& mount,
+                                                           const std::filesystem::path& templates_dir);
+
+}  // namespace tipforge

@@ -1,0 +1,112 @@
+#include "tipforge/pipeline/design_stage.hpp"
+
+#include "tipforge/core/log.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+namespace tipforge {
+
+FitStageOptions fit_stage_options_from_job(const Job& job) {
+  FitStageOptions options;
+  options.fit.parameterisation =
+      job.fit.parameterisation == "paper" ? SurfaceParameterisation::paper : SurfaceParameterisation::height_field;
+  options.fit.resolution_mm = job.fit.resolution_mm;
+  options.fit.max_outer_rounds = job.fit.max_outer_rounds;
+  options.fit.max_inner_evaluations = job.fit.max_inner_evaluations;
+  options.fit.outer_relative_tolerance = job.fit.outer_tolerance;
+  return options;
+}
+
+SolidStageOptions solid_stage_options_from_job(const Job& job, const std::filesystem::path& templates_dir) {
+  SolidStageOptions options;
+  options.mount = job.solid.mount;
+  options.templates_dir = templates_dir;
+  for (const auto& [key, value] : job.solid.mount_overrides) options.mount_overrides[key] = value;
+  options.solid.resolution_mm = job.solid.resolution_mm;
+  options.solid.thin_wall = job.solid.thin_wall == "fail" ? ThinWallPolicy::fail : ThinWallPolicy::shift;
+  return options;
+}
+
+DesignStageResult run_design(const Job& job, const std::filesystem::path& out_dir, const DesignStageOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  DesignStageResult result;
+  // Mount problems are input errors: find them before minutes of work.
+  const SolidStageOptions solid_options = solid_stage_options_from_job(job, options.templates_dir);
+  (void)resolve_mount_template(solid_options.mount, solid_options.templates_dir);
+  result.cluster = run_cluster_stage(job, out_dir, options.cluster);
+  log_info("fitting " + std::to_string(result.cluster.k) + " fingertip surfaces");
+  result.fit = run_fit_stage(out_dir, fit_stage_options_from_job(job));
+  result.solid = run_solid_stage(out_dir / "design.json", out_dir, solid_options);
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+namespace {
+
+std::string label_counts(const std::vector<std::string>& labels) {
+  std::map<std::string, int> counts;
+  for (const auto& l : labels) ++counts[l.empty() ? "-" : l];
+  std::string text;
+  for (const auto& [label, count] : counts) text += (text.empty() ? "" : ", ") + std::to_string(count) + "x " + label;
+  return text;
+}
+
+const SolidStageTip* find_solid(const SolidStageResult& solid, const std::string& name) {
+  for (const auto& tip : solid.tips)
+    if (tip.name == name) return &tip;
+  return nullptr;
+}
+
+}  // namespace
+
+std::string format_design_summary(const DesignStageResult& result) {
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-5s %-7s %-26s %9s %9s %11s %9s  %s\n", "tip", "members", "labels", "rms mm",
+                "flat rms", "volume mm3", "triangles", "file");
+  out << line;
+  for (const DesignedTip& tip : result.fit.design.tips) {
+    double sum = 0, flat = 0;
+    for (const auto& r : tip.residual) {
+      sum += r.rms_mm * r.rms_mm;
+      flat += r.flat_rms_mm * r.flat_rms_mm;
+    }
+    const double n = static_cast<double>(std::max<std::size_t>(tip.residual.size(), 1));
+    const SolidStageTip* solid = find_solid(result.solid, tip.name);
+    std::snprintf(line, sizeof line, "%-5s %-7zu %-26s %9.3f %9.3f %11.1f %9zu  %s\n", tip.name.c_str(),
+                  tip.members.size(), label_counts(tip.labels).c_str(), std::sqrt(sum / n), std::sqrt(flat / n),
+                  solid ? solid->solid.volume_mm3 : 0.0, solid ? solid->solid.triangles : 0,
+                  solid ? solid->stl.filename().string().c_str() : "-");
+    out << line;
+  }
+  if (const SolidStageTip* flat = find_solid(result.solid, "flat")) {
+    std::snprintf(line, sizeof line, "%-5s %-7s %-26s %9s %9s %11.1f %9zu  %s\n", "flat", "-", "baseline", "-", "-",
+                  flat->solid.volume_mm3, flat->solid.triangles, flat->stl.filename().string().c_str());
+    out << line;
+  }
+  std::snprintf(line, sizeof line, "K = %d (%s), %zu contact areas, %.1f s\n", result.cluster.k,
+                result.cluster.k_source.c_str(), result.cluster.contacts.areas.size(), result.time_s);
+  out << line;
+  return out.str();
+}
+
+std::string format_solid_summary(const SolidStageResult& result) {
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-5s %11s %9s %9s %10s  %s\n", "tip", "volume mm3", "triangles", "valid",
+                "shift mm", "file");
+  out << line;
+  for (const SolidStageTip& tip : result.tips) {
+    std::snprintf(line, sizeof line, "%-5s %11.1f %9zu %9s %10.2f  %s\n", tip.name.c_str(), tip.solid.volume_mm3,
+                  tip.solid.triangles, tip.solid.valid ? "yes" : "NO", tip.solid.pad_shift_mm,
+                  tip.stl.string().c_str());
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace tipforge

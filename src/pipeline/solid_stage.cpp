@@ -1,0 +1,82 @@
+#include "tipforge/pipeline/solid_stage.hpp"
+
+#include "tipforge/core/errors.hpp"
+#include "tipforge/core/log.hpp"
+#include "tipforge/io/mesh_io.hpp"
+#include "tipforge/solid/mount.hpp"
+
+#include <algorithm>
+#include <system_error>
+
+namespace tipforge {
+
+std::filesystem::path resolve_mount_template(const std::string& mount, const std::filesystem::path& templates_dir) {
+  std::error_code ec;
+  const std::filesystem::path as_path(mount);
+  if (as_path.extension() == ".yaml" || as_path.extension() == ".yml") {
+    if (!std::filesystem::is_regular_file(as_path, ec)) {
+      throw InvalidInput("solid.mount: template file " + mount + " not found");
+    }
+    return as_path;
+  }
+  const std::filesystem::path dir = templates_dir / "mounts";
+  const std::filesystem::path file = dir / (mount + ".yaml");
+  if (std::filesystem::is_regular_file(file, ec)) return file;
+  std::string names;
+  if (std::filesystem::is_directory(dir, ec)) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+      if (entry.path().extension() == ".yaml") names += (names.empty() ? "" : ", ") + entry.path().stem().string();
+    }
+  }
+  throw InvalidInput("solid.mount: no mount template '" + mount + "' in " + dir.string() +
+                     (names.empty() ? "" : " (available: " + names + ")"));
+}
+
+SolidStageResult run_solid_stage(const std::filesystem::path& design_path, const std::filesystem::path& out_dir,
+                                 const SolidStageOptions& options) {
+  const Design design = load_design(design_path);
+  SolidStageResult result;
+  result.mount_file = resolve_mount_template(options.mount, options.templates_dir);
+  const MountTemplate mount = load_mount_template(result.mount_file, options.mount_overrides);
+
+  std::vector<DesignedTip> tips = design.tips;
+  tips.push_back(find_tip(design, "flat"));
+  for (const DesignedTip& tip : tips) {
+    log_info("building solid of tip " + tip.name);
+    PadSurface surface;
+    const BezierPatch patch = tip.surface;
+    // The contact areas only saw the object within |z| <= h/2 of the pad; where the fitted surface
+    // leaves that slab (it is unconstrained over pad regions no area covered) the object was never
+    // observed, so the printed pad stops at the slab instead of following the extrapolation.
+    const double half_depth = design.depth_mm / 2.0;
+    surface.height = [patch, half_depth](double x, double y) {
+      return std::clamp(patch.height_at(x, y), -half_depth, half_depth);
+    };
+    surface.width_mm = design.pad.width_mm;
+    surface.length_mm = design.pad.length_mm;
+    SolidStageTip out;
+    out.name = tip.name;
+    try {
+      out.solid = build_fingertip_solid(surface, mount, options.solid);
+    } catch (const SolverError& e) {
+      throw SolverError("tip " + tip.name + ": " + e.what());
+    } catch (const InvalidInput& e) {
+      throw InvalidInput("tip " + tip.name + ": " + e.what());
+    }
+    if (out.solid.pad_shift_mm > 0) {
+      log_warning("tip " + tip.name + ": pad surface shifted " + std::to_string(out.solid.pad_shift_mm) +
+                  " mm outward to keep the minimum wall over the slot");
+    }
+    out.stl = out_dir / ("tip_" + tip.name + ".stl");
+    if (options.write_3mf) out.three_mf = out_dir / ("tip_" + tip.name + ".3mf");
+    result.tips.push_back(std::move(out));
+  }
+  // Only once every solid is valid: a failed tip never leaves a partial set of files.
+  for (const SolidStageTip& tip : result.tips) {
+    write_stl(tip.stl, tip.solid.mesh);
+    if (!tip.three_mf.empty()) write_3mf(tip.three_mf, tip.solid.mesh);
+  }
+  return result;
+}
+
+}  // namespace tipforge
