@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace tipforge {
@@ -98,6 +99,50 @@ TriangleMesh make_prism(const std::vector<Eigen::Vector2d>& profile, double z0, 
     const int j = (i + 1) % n;
     mesh.faces.push_back({i, j, j + n});
     mesh.faces.push_back({i, j + n, i + n});
+  }
+  return mesh;
+}
+
+std::vector<double> box_levels(double lo, double hi, std::vector<double> inner) {
+  std::sort(inner.begin(), inner.end());
+  std::vector<double> out = {lo};
+  for (const double v : inner) {
+    if (v > out.back() + 1e-9 && v < hi - 1e-9) out.push_back(v);
+  }
+  out.push_back(hi);
+  return out;
+}
+
+TriangleMesh make_grid_box(const std::array<std::vector<double>, 3>& levels) {
+  TriangleMesh mesh;
+  std::map<std::array<std::size_t, 3>, int> index;
+  auto vertex = [&](const std::array<std::size_t, 3>& k) {
+    const auto [it, added] = index.emplace(k, static_cast<int>(mesh.vertices.size()));
+    if (added) mesh.vertices.emplace_back(levels[0][k[0]], levels[1][k[1]], levels[2][k[2]]);
+    return it->second;
+  };
+  for (std::size_t w = 0; w < 3; ++w) {
+    const std::size_t u = (w + 1) % 3, v = (w + 2) % 3;  // u × v = w
+    for (const bool at_max : {false, true}) {
+      const std::size_t kw = at_max ? levels[w].size() - 1 : 0;
+      for (std::size_t i = 0; i + 1 < levels[u].size(); ++i) {
+        for (std::size_t j = 0; j + 1 < levels[v].size(); ++j) {
+          auto corner = [&](std::size_t di, std::size_t dj) {
+            std::array<std::size_t, 3> k{};
+            k[w] = kw, k[u] = i + di, k[v] = j + dj;
+            return vertex(k);
+          };
+          const int a = corner(0, 0), b = corner(1, 0), c = corner(1, 1), d = corner(0, 1);
+          if (at_max) {
+            mesh.faces.push_back({a, b, c});
+            mesh.faces.push_back({a, c, d});
+          } else {
+            mesh.faces.push_back({a, c, b});
+            mesh.faces.push_back({a, d, c});
+          }
+        }
+      }
+    }
   }
   return mesh;
 }

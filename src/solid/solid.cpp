@@ -88,7 +88,17 @@ Samples sample(const PadSurface& surface, double resolution) {
 
 /// The pad block in T: the triangulated surface (each cell split along the diagonal whose midpoint
 /// is closer to S at the cell centre), vertical side walls and a flat floor at floor_y.
-TriangleMesh pad_block(const Samples& g, const RigidTransform& f_to_t, double floor_y) {
+/// Pad boundary coordinates closer than this to a body face plane are moved onto it (mm): faces
+/// that are nearly but not exactly coplanar make corefinement round its result into slivers.
+constexpr double kSnapTolerance = 0.01;
+
+double snap(double v, double a, double b) {
+  if (std::abs(v - a) < kSnapTolerance) return a;
+  if (std::abs(v - b) < kSnapTolerance) return b;
+  return v;
+}
+
+TriangleMesh pad_block(const Samples& g, const RigidTransform& f_to_t, double floor_y, const MountGeometry& body) {
   TriangleMesh mesh;
   const std::size_t row = g.nx + 1;
   const std::size_t n = row * (g.ny + 1);
@@ -97,10 +107,15 @@ TriangleMesh pad_block(const Samples& g, const RigidTransform& f_to_t, double fl
   for (std::size_t j = 0; j <= g.ny; ++j) {
     for (std::size_t i = 0; i <= g.nx; ++i) {
       const std::size_t k = j * row + i;
-      mesh.vertices[k] = f_to_t.apply({g.x(i), g.y(j), g.at(i, j)});
-      Eigen::Vector3d floor_point = f_to_t.apply({g.x(i), g.y(j), floor_f});
-      floor_point.y() = floor_y;
-      mesh.vertices[n + k] = floor_point;
+      Eigen::Vector3d top = f_to_t.apply({g.x(i), g.y(j), g.at(i, j)});
+      Eigen::Vector3d bottom = f_to_t.apply({g.x(i), g.y(j), floor_f});
+      for (Eigen::Vector3d* p : {&top, &bottom}) {
+        p->x() = snap(p->x(), body.min_x, body.max_x);
+        p->z() = snap(p->z(), body.bottom_z, body.top_z);
+      }
+      bottom.y() = floor_y;
+      mesh.vertices[k] = top;
+      mesh.vertices[n + k] = bottom;
     }
   }
   auto id = [&](std::size_t i, std::size_t j) { return static_cast<int>(j * row + i); };
@@ -248,19 +263,33 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
                 num(100 * (1 - overlap_area / pad_area), 1) + " % of its area)");
   }
 
-  // Meshes: body box, slot prism (through the back face and the open lower end), pad block.
-  const std::vector<Eigen::Vector2d> body_profile = {{geometry.min_x, geometry.back_y},
-                                                     {geometry.max_x, geometry.back_y},
-                                                     {geometry.max_x, geometry.front_y},
-                                                     {geometry.min_x, geometry.front_y}};
-  const TriangleMesh body = solid_detail::make_prism(body_profile, geometry.bottom_z, geometry.top_z);
+  // Meshes: pad block, slot prism (through the back face and the open lower end), and the body
+  // box with its faces split where the pad block and the slot meet them.
+  const TriangleMesh pad = pad_block(g, printed, floor_y, geometry);
+  std::vector<double> xs, ys = {floor_y}, zs;
+  for (const auto& p : geometry.slot_profile) {
+    ys.push_back(p.y());
+    if (std::abs(p.y() - geometry.back_y) < 1e-12) xs.push_back(p.x());
+  }
+  const Eigen::Matrix3d& R = printed.rotation;
+  const bool axis_aligned =
+      (std::abs(R(0, 0)) == 1.0 || std::abs(R(2, 0)) == 1.0) && (std::abs(R(0, 1)) == 1.0 || std::abs(R(2, 1)) == 1.0);
+  if (axis_aligned) {  // the pad's walls are planes x = const and z = const: put body edges there
+    const Eigen::Vector3d& first = pad.vertices.front();
+    const Eigen::Vector3d& last = pad.vertices[(g.nx + 1) * (g.ny + 1) - 1];
+    xs.insert(xs.end(), {first.x(), last.x()});
+    zs.insert(zs.end(), {first.z(), last.z()});
+  }
+  const TriangleMesh body =
+      solid_detail::make_grid_box({solid_detail::box_levels(geometry.min_x, geometry.max_x, xs),
+                                   solid_detail::box_levels(geometry.back_y, geometry.front_y, ys),
+                                   solid_detail::box_levels(geometry.bottom_z, geometry.top_z, zs)});
   std::vector<Eigen::Vector2d> slot_profile = geometry.slot_profile;
   const double slot_back = geometry.back_y - 1.0;
   for (auto& p : slot_profile) {
     if (std::abs(p.y() - geometry.back_y) < 1e-12) p.y() = slot_back;
   }
   const TriangleMesh slot = solid_detail::make_prism(slot_profile, geometry.bottom_z - 1.0, geometry.slot_top_z);
-  const TriangleMesh pad = pad_block(g, printed, floor_y);
 
   using Clock = std::chrono::steady_clock;
   const auto seconds_since = [](Clock::time_point t) {
@@ -299,7 +328,9 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
   double min_above_roof = std::numeric_limits<double>::infinity();
   for (const auto& v : result.mesh.vertices) {
     top = std::max(top, v.y());
-    const bool over_slot = v.x() > slot_min_x + 1e-6 && v.x() < slot_max_x - 1e-6 && v.z() >= geometry.bottom_z &&
+    // Vertices on the body's lower end face (where a flush pad's end wall merges with it) are
+    // on the outside, not in the wall.
+    const bool over_slot = v.x() > slot_min_x + 1e-6 && v.x() < slot_max_x - 1e-6 && v.z() > geometry.bottom_z + 1e-6 &&
                            v.z() <= geometry.slot_top_z;
     if (over_slot && v.y() > band_low) min_above_roof = std::min(min_above_roof, v.y() - geometry.slot_roof_y);
     if (over_slot && v.y() > band_low && v.y() < band_high) ++in_band;

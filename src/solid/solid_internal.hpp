@@ -26,6 +26,16 @@ namespace tipforge::solid_detail {
 /// Closed outward-oriented prism: `profile` (counter-clockwise in the x-y plane) from z0 to z1 > z0.
 [[nodiscard]] TriangleMesh make_prism(const std::vector<Eigen::Vector2d>& profile, double z0, double z1);
 
+/// Closed outward-oriented axis-aligned box from levels[a].front() to levels[a].back() along each
+/// axis a, every face divided into the grid of the levels (sorted, distinct), two triangles per
+/// cell. Splitting the body's faces along the lines where the pad block and the slot meet them keeps
+/// the booleans away from near-degenerate crossings (a face diagonal through a pad vertex).
+[[nodiscard]] TriangleMesh make_grid_box(const std::array<std::vector<double>, 3>& levels);
+
+/// Sorted distinct levels: lo, hi and the values strictly between them (values within 1e-9 of a
+/// kept level are dropped).
+[[nodiscard]] std::vector<double> box_levels(double lo, double hi, std::vector<double> inner);
+
 /// Area of the intersection of two convex counter-clockwise polygons (Sutherland–Hodgman).
 [[nodiscard]] double convex_intersection_area(const std::vector<Eigen::Vector2d>& subject,
                                               const std::vector<Eigen::Vector2d>& clip);

@@ -147,6 +147,22 @@ TEST(Solid, SmallerOffsetAndOverhangingPads) {
   expect_valid(build_fingertip_solid({[](double x, double) { return 0.2 * std::abs(x); }, 18, 20}, baxter_mount()));
 }
 
+TEST(Solid, PadsFlushWithTheBodysEdges) {
+  // Pad walls in the planes of the body's top, bottom and side faces (and, for the side, where a
+  // face diagonal of an unsplit body would run through a pad vertex).
+  struct Case {
+    double x_offset, z, width, length;
+  };
+  for (const Case& c :
+       {Case{0, -8.9, 15, 20}, Case{0, -24.9, 15, 20}, Case{2.5, -16.9, 10, 20}, Case{0, -16.9, 15, 36}}) {
+    MountTemplate mount = baxter_mount();
+    mount.fingertip_to_tip.translation.x() += c.x_offset;
+    mount.fingertip_to_tip.translation.z() = c.z;
+    SCOPED_TRACE("x offset " + std::to_string(c.x_offset) + ", z " + std::to_string(c.z));
+    expect_valid(build_fingertip_solid({[](double x, double) { return 0.3 * std::abs(x); }, c.width, c.length}, mount));
+  }
+}
+
 TEST(Solid, PressFitAndLooseClearances) {
   for (const char* clearance : {"-0.1", "0.3"}) {
     MountTemplate mount = baxter_mount();
