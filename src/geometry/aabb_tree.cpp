@@ -39,7 +39,7 @@ Eigen::Vector3d to_eigen(const Point& p) {
 }
 
 /// Relative tolerance on t under which two hits are one crossing (shared edge or vertex).
-constexpr double kMergeRelativeTolerance = 1e-9;
+constexpr double merge_relative_tolerance = 1e-9;
 
 /// A line (or the part t ∈ [t_min, t_max] of it) cast through the tree. CGAL's own line/ray
 /// queries test every node's box with interval arithmetic (rounding-mode switches), which made
@@ -136,7 +136,7 @@ struct AabbTree::Impl {
 
   /// Tolerance on t for a line through `origin`: relative to the mesh size and to the origin's distance.
   [[nodiscard]] double tolerance(const Eigen::Vector3d& origin) const {
-    return kMergeRelativeTolerance * (scale + (origin - center).norm());
+    return merge_relative_tolerance * (scale + (origin - center).norm());
   }
 
   [[nodiscard]] LineQuery make_query(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) const {

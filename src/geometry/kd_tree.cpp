@@ -48,9 +48,11 @@ class KnnResult {
 
   [[nodiscard]] std::size_t size() const { return best_.size(); }
   [[nodiscard]] bool full() const { return best_.size() == k_; }
+  // NOLINTNEXTLINE(readability-identifier-naming): nanoflann result-set interface
   [[nodiscard]] double worstDist() const {
     return full() ? just_above(best_.back().squared_distance) : std::numeric_limits<double>::infinity();
   }
+  // NOLINTNEXTLINE(readability-identifier-naming): nanoflann result-set interface
   bool addPoint(double dist, std::size_t index) {
     if (full() && !closer(dist, index, best_.back().squared_distance, best_.back().index)) return true;
     const auto pos =
@@ -75,7 +77,9 @@ class RadiusResult {
 
   [[nodiscard]] std::size_t size() const { return found_.size(); }
   [[nodiscard]] bool full() const { return true; }
+  // NOLINTNEXTLINE(readability-identifier-naming): nanoflann result-set interface
   [[nodiscard]] double worstDist() const { return just_above(squared_radius_); }
+  // NOLINTNEXTLINE(readability-identifier-naming): nanoflann result-set interface
   bool addPoint(double dist, std::size_t index) {
     if (dist <= squared_radius_) found_.push_back(Neighbor{index, dist});
     return true;

@@ -18,10 +18,10 @@ namespace {
 
 /// Samples per chunk: each chunk has its own generator seeded from (seed, chunk index), so the
 /// cloud does not depend on how chunks are spread over threads.
-constexpr std::size_t kChunkSize = 16384;
+constexpr std::size_t chunk_size = 16384;
 
 /// Refuse clouds that would not fit in memory rather than crash in an allocation.
-constexpr double kMaxSamples = 2.0e8;
+constexpr double max_samples = 2.0e8;
 
 /// SplitMix64 finaliser (Steele et al. 2014): decorrelates the per-chunk seeds.
 std::uint64_t split_mix(std::uint64_t x) {
@@ -131,11 +131,11 @@ PointCloud uniform_samples(const TriangleMesh& mesh, const AreaTable& table, std
   PointCloud cloud;
   cloud.points.resize(count);
   cloud.normals.resize(count);
-  const std::size_t chunks = (count + kChunkSize - 1) / kChunkSize;
+  const std::size_t chunks = (count + chunk_size - 1) / chunk_size;
   parallel_jobs(chunks, threads, [&](std::size_t chunk) {
     std::mt19937_64 rng(split_mix(seed ^ split_mix(chunk)));
-    const std::size_t end = std::min(count, (chunk + 1) * kChunkSize);
-    for (std::size_t i = chunk * kChunkSize; i < end; ++i) {
+    const std::size_t end = std::min(count, (chunk + 1) * chunk_size);
+    for (std::size_t i = chunk * chunk_size; i < end; ++i) {
       const std::size_t f = table.pick(unit_uniform(rng));
       // Uniform point in a triangle (Osada et al. 2002): p = (1−√r1)a + √r1(1−r2)b + √r1·r2·c.
       const double s = std::sqrt(unit_uniform(rng));
@@ -168,18 +168,18 @@ class EliminationHeap {
     const std::size_t top = heap_.front();
     move(heap_.size() - 1, 0);
     heap_.pop_back();
-    position_[top] = kRemoved;
+    position_[top] = not_in_heap;
     if (!heap_.empty()) sift_down(0);
     return top;
   }
 
   /// The weight of `item` decreased (weights only ever decrease during elimination).
   void decreased(std::size_t item) {
-    if (position_[item] != kRemoved) sift_down(position_[item]);
+    if (position_[item] != not_in_heap) sift_down(position_[item]);
   }
 
  private:
-  static constexpr std::size_t kRemoved = static_cast<std::size_t>(-1);
+  static constexpr std::size_t not_in_heap = static_cast<std::size_t>(-1);
 
   [[nodiscard]] bool above(std::size_t a, std::size_t b) const {
     return weights_[a] > weights_[b] || (weights_[a] == weights_[b] && a < b);
@@ -248,13 +248,14 @@ PointCloud eliminate(const PointCloud& input, std::size_t target, double area, u
   if (m > std::numeric_limits<std::uint32_t>::max()) {
     throw InvalidInput("sample_surface: blue noise supports at most 2^32 oversampled points, got " + std::to_string(m));
   }
-  constexpr double kAlpha = 8.0;
-  constexpr double kGamma = 1.5;
-  constexpr double kBeta = 0.65;
+  constexpr double wse_alpha = 8.0;
+  constexpr double wse_gamma = 1.5;
+  constexpr double wse_beta = 0.65;
   const double r_max = std::sqrt(area / (2.0 * std::sqrt(3.0) * static_cast<double>(target)));
-  const double r_min = r_max * (1.0 - std::pow(static_cast<double>(target) / static_cast<double>(m), kGamma)) * kBeta;
+  const double r_min =
+      r_max * (1.0 - std::pow(static_cast<double>(target) / static_cast<double>(m), wse_gamma)) * wse_beta;
   const double reach = 2.0 * r_max;
-  static_assert(kAlpha == 8.0, "weight() computes the 8th power by squaring");
+  static_assert(wse_alpha == 8.0, "weight() computes the 8th power by squaring");
   auto weight = [&](double squared_distance) {
     const double d = std::max(std::sqrt(squared_distance), r_min);
     const double x2 = (1.0 - d / reach) * (1.0 - d / reach);
@@ -276,13 +277,13 @@ PointCloud eliminate(const PointCloud& input, std::size_t target, double area, u
     std::vector<std::uint32_t> index;
     std::vector<float> contribution;
   };
-  const std::size_t chunks = (m + kChunkSize - 1) / kChunkSize;
+  const std::size_t chunks = (m + chunk_size - 1) / chunk_size;
   std::vector<ChunkNeighbours> lists(chunks);
   std::vector<double> weights(m, 0.0);
   parallel_jobs(chunks, threads, [&](std::size_t chunk) {
     ChunkNeighbours& list = lists[chunk];
-    const std::size_t first = chunk * kChunkSize;
-    const std::size_t end = std::min(m, first + kChunkSize);
+    const std::size_t first = chunk * chunk_size;
+    const std::size_t end = std::min(m, first + chunk_size);
     list.begin.reserve(end - first + 1);
     for (std::size_t i = first; i < end; ++i) {
       list.begin.push_back(list.index.size());
@@ -304,8 +305,8 @@ PointCloud eliminate(const PointCloud& input, std::size_t target, double area, u
   for (std::size_t remaining = m; remaining > target; --remaining) {
     const std::size_t worst = heap.pop();
     removed[worst] = true;
-    const ChunkNeighbours& list = lists[worst / kChunkSize];
-    const std::size_t local = worst % kChunkSize;
+    const ChunkNeighbours& list = lists[worst / chunk_size];
+    const std::size_t local = worst % chunk_size;
     for (std::size_t k = list.begin[local]; k < list.begin[local + 1]; ++k) {
       const std::size_t j = list.index[k];
       if (removed[j]) continue;
@@ -339,7 +340,7 @@ PointCloud sample_surface(const TriangleMesh& mesh, const SamplingOptions& optio
   const double area = table.total();
   const double wanted = std::ceil(area / (options.spacing_mm * options.spacing_mm));
   const double drawn = options.blue_noise ? std::ceil(wanted * options.blue_noise_oversampling) : wanted;
-  if (!(drawn <= kMaxSamples)) {
+  if (!(drawn <= max_samples)) {
     throw InvalidInput("sample_surface: spacing_mm " + std::to_string(options.spacing_mm) + " on " +
                        std::to_string(area) + " mm² would draw " + std::to_string(drawn) +
                        " samples (expected at most 2e8): increase spacing_mm");
