@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # tipforge quick start (README.md). On a fresh Debian 12 machine, as root:
 #   ./quickstart.sh example   install what is missing, build, design fingertips for examples/baxter
+#                             (printable STL and 3MF files in out/baxter)
 #   ./quickstart.sh test      install what is missing, build, run the whole test suite
 # Environment: BUILD_DIR (default build), OUT_DIR (default out/baxter), JOBS (default 2).
 set -euo pipefail
@@ -41,9 +42,8 @@ case "$mode" in
   example)
     install_missing
     build
-    "$BUILD_DIR/src/cli/tipforge" shapes --out "$OUT_DIR/shapes"
-    "$BUILD_DIR/src/cli/tipforge" inspect "$OUT_DIR/shapes/box.stl"
-    echo "quickstart: example outputs are in $OUT_DIR"
+    "$BUILD_DIR/src/cli/tipforge" design examples/baxter/job.yaml --out "$OUT_DIR"
+    echo "quickstart: printable fingertips (tip_*.stl, tip_*.3mf) are in $OUT_DIR"
     ;;
   test)
     install_missing

@@ -1,0 +1,197 @@
+// The bundled example end to end (paper §VI-A): cluster → fit → solid, and the stage files.
+
+#include "test_support.hpp"
+#include "tipforge/core/atomic_file.hpp"
+#include "tipforge/core/errors.hpp"
+#include "tipforge/core/mesh_report.hpp"
+#include "tipforge/io/job.hpp"
+#include "tipforge/io/mesh_io.hpp"
+#include "tipforge/pipeline/design_stage.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <set>
+
+namespace tipforge {
+namespace {
+
+std::filesystem::path example_job() {
+  return testing::source_dir() / "examples" / "baxter" / "job.yaml";
+}
+
+// One run of the whole example shared by the tests of one process (it takes about a second); its
+// folder belongs to the first test that asks, so parallel ctest processes never share it.
+const DesignStageResult& example_run(std::filesystem::path* out_dir = nullptr) {
+  static const std::filesystem::path dir = testing::fresh_temp_dir() / "example";
+  static const DesignStageResult result = [] {
+    DesignStageOptions options;
+    options.templates_dir = testing::source_dir() / "templates";
+    return run_design(load_job(example_job()), dir, options);
+  }();
+  if (out_dir != nullptr) *out_dir = dir;
+  return result;
+}
+
+nlohmann::json read_json(const std::filesystem::path& path) {
+  return nlohmann::json::parse(read_file(path));
+}
+
+TEST(BaxterExample, ClustersJsonHasTheDocumentedFields) {
+  std::filesystem::path dir;
+  const DesignStageResult& run = example_run(&dir);
+  const nlohmann::json doc = read_json(dir / "clusters.json");
+  EXPECT_EQ(doc["schema"], "tipforge.clusters/1");
+  ASSERT_EQ(doc["areas"].size(), 12u);
+  for (const auto& area : doc["areas"]) {
+    for (const char* key : {"id", "object", "grasp", "finger", "label", "points", "file"}) {
+      EXPECT_TRUE(area.contains(key)) << key;
+    }
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir / area["file"].get<std::string>()));
+    EXPECT_GE(area["points"].get<int>(), 50);
+  }
+  EXPECT_EQ(doc["difference"].size(), 12u);
+  EXPECT_EQ(doc["W"].size(), 6u);
+  EXPECT_EQ(doc["K"], 3);
+  EXPECT_EQ(doc["K_source"], "elbow");
+  EXPECT_EQ(doc["assignment"].size(), 12u);
+  EXPECT_TRUE(doc["optimal"].get<bool>());
+  EXPECT_GT(doc["search"]["nodes_expanded"].get<long long>(), 0);
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "elbow.svg"));
+  EXPECT_EQ(run.cluster.k, 3);
+}
+
+TEST(BaxterExample, EachLabelFormsItsOwnPrimitive) {
+  const DesignStageResult& run = example_run();
+  const auto& areas = run.cluster.contacts.areas;
+  const auto& assignment = run.cluster.sweep.results[static_cast<std::size_t>(run.cluster.k - 1)].assignment;
+  std::map<std::string, std::set<int>> classes_of_label;
+  std::map<int, std::set<std::string>> labels_of_class;
+  for (std::size_t i = 0; i < areas.size(); ++i) {
+    classes_of_label[areas[i].label].insert(assignment[i]);
+    labels_of_class[assignment[i]].insert(areas[i].label);
+  }
+  EXPECT_EQ(classes_of_label.size(), 3u);
+  for (const auto& [label, classes] : classes_of_label) EXPECT_EQ(classes.size(), 1u) << label;
+  for (const auto& [c, labels] : labels_of_class) EXPECT_EQ(labels.size(), 1u) << "class " << c;
+}
+
+TEST(BaxterExample, EveryTipBeatsTheFlatTipAndFitsItsOwnMembersBest) {
+  const DesignStageResult& run = example_run();
+  const FitStageResult& fit = run.fit;
+  ASSERT_EQ(fit.design.tips.size(), 3u);
+  for (std::size_t t = 0; t < fit.design.tips.size(); ++t) {
+    const DesignedTip& tip = fit.design.tips[t];
+    EXPECT_LT(tip.objective, tip.flat_objective) << "tip " << tip.name;
+    EXPECT_LE(tip.objective, tip.objective_start * (1 + 1e-12)) << "tip " << tip.name;
+    for (const MemberResidual& r : tip.residual) EXPECT_LT(r.rms_mm, r.flat_rms_mm) << tip.name << " " << r.area;
+  }
+  for (std::size_t a = 0; a < fit.area_ids.size(); ++a) {
+    const int own = fit.area_tip[a];
+    ASSERT_GE(own, 0);
+    for (std::size_t t = 0; t < fit.design.tips.size(); ++t) {
+      if (static_cast<int>(t) == own) continue;
+      EXPECT_LT(fit.rms_by_tip[a][static_cast<std::size_t>(own)], fit.rms_by_tip[a][t])
+          << fit.area_ids[a] << " fits tip " << fit.design.tips[t].name << " better than its own";
+    }
+  }
+}
+
+TEST(BaxterExample, DesignJsonRoundTrips) {
+  std::filesystem::path dir;
+  const DesignStageResult& run = example_run(&dir);
+  const Design design = load_design(dir / "design.json");
+  ASSERT_EQ(design.tips.size(), run.fit.design.tips.size());
+  EXPECT_EQ(design.tips[0].name, "I");
+  EXPECT_EQ(design.tips[1].name, "II");
+  EXPECT_FALSE(design.job_hash.empty());
+  for (std::size_t t = 0; t < design.tips.size(); ++t) {
+    const BezierPatch& a = design.tips[t].surface;
+    const BezierPatch& b = run.fit.design.tips[t].surface;
+    for (double x : {-5.0, 0.0, 6.0})
+      for (double y : {-8.0, 1.0, 9.0}) EXPECT_NEAR(a.height_at(x, y), b.height_at(x, y), 1e-9);
+    EXPECT_EQ(design.tips[t].members, run.fit.design.tips[t].members);
+  }
+  const nlohmann::json doc = read_json(dir / "design.json");
+  EXPECT_EQ(doc["tips"][0]["control_points"].size(), 4u);
+  EXPECT_EQ(doc["tips"][0]["control_points"][0].size(), 4u);
+  EXPECT_EQ(doc["tips"][0]["control_points"][0][0].size(), 3u);
+  EXPECT_TRUE(doc.contains("tipforge_version"));
+  EXPECT_TRUE(doc.contains("seed"));
+  const nlohmann::json residuals = read_json(dir / "residuals" / "residuals.json");
+  EXPECT_GT(residuals["scale_mm"].get<double>(), 0.0);
+  for (const auto& map : residuals["maps"]) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir / map["png"].get<std::string>()));
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir / map["ply"].get<std::string>()));
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir / map["flat_png"].get<std::string>()));
+  }
+  EXPECT_THROW((void)find_tip(design, "IX"), InvalidInput);
+  EXPECT_NEAR(find_tip(design, "flat").surface.height_at(1.0, 2.0), 0.0, 1e-12);
+}
+
+TEST(BaxterExample, EveryTipIsAWatertightPrintableSolid) {
+  std::filesystem::path dir;
+  const DesignStageResult& run = example_run(&dir);
+  ASSERT_EQ(run.solid.tips.size(), 4u);  // I, II, III and flat
+  std::set<std::string> names;
+  for (const SolidStageTip& tip : run.solid.tips) {
+    names.insert(tip.name);
+    EXPECT_TRUE(tip.solid.valid) << tip.name;
+    const MeshLoadResult stl = load_mesh(tip.stl);
+    const MeshReport report = report_mesh(stl.mesh);
+    EXPECT_TRUE(report.closed) << tip.name;
+    EXPECT_TRUE(report.manifold) << tip.name;
+    EXPECT_EQ(report.components, 1u) << tip.name;
+    ASSERT_TRUE(report.volume_mm3.has_value()) << tip.name;
+    EXPECT_NEAR(*report.volume_mm3, tip.solid.volume_mm3, 1e-3 * tip.solid.volume_mm3) << tip.name;
+    EXPECT_TRUE(std::filesystem::is_regular_file(tip.three_mf)) << tip.name;
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"I", "II", "III", "flat"}));
+}
+
+TEST(Pipeline, FitStageRejectsMissingOrBrokenClusters) {
+  const auto dir = testing::fresh_temp_dir();
+  EXPECT_THROW((void)run_fit_stage(dir), IoError);
+  write_text_file_atomically(dir / "clusters.json", "{\"schema\": \"other\"}");
+  try {
+    (void)run_fit_stage(dir);
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("clusters.json"), std::string::npos);
+  }
+  write_text_file_atomically(dir / "clusters.json", "{not json");
+  EXPECT_THROW((void)run_fit_stage(dir), InvalidInput);
+}
+
+TEST(Pipeline, FailedSolidStageKeepsEarlierOutputs) {
+  std::filesystem::path dir;
+  (void)example_run(&dir);
+  const auto copy = testing::fresh_temp_dir();
+  std::filesystem::copy_file(dir / "design.json", copy / "design.json");
+  SolidStageOptions options;
+  options.templates_dir = testing::source_dir() / "templates";
+  const SolidStageResult good = run_solid_stage(copy / "design.json", copy, options);
+  const std::string before = read_file(copy / "tip_I.stl");
+  // A template override that cannot hold the pad fails the run: nothing may be replaced.
+  options.mount_overrides["pad.max_height_mm"] = "0.01";
+  options.solid.thin_wall = ThinWallPolicy::fail;
+  EXPECT_ANY_THROW((void)run_solid_stage(copy / "design.json", copy, options));
+  EXPECT_EQ(read_file(copy / "tip_I.stl"), before);
+  for (const auto& entry : std::filesystem::directory_iterator(copy)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
+  EXPECT_EQ(good.tips.size(), 4u);
+}
+
+TEST(Pipeline, UnknownMountTemplateNamesTheChoices) {
+  try {
+    (void)resolve_mount_template("robotiq", testing::source_dir() / "templates");
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("baxter_electric"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace tipforge
