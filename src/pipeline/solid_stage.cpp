@@ -1,7 +1,10 @@
 #include "tipforge/pipeline/solid_stage.hpp"
 
+#include "json_util.hpp"
+#include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
+#include "tipforge/core/version.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "tipforge/solid/mount.hpp"
 
@@ -9,6 +12,40 @@
 #include <system_error>
 
 namespace tipforge {
+namespace {
+
+// DIR/solids.json (schema tipforge.solids/1): what was built and how it validated, so the design
+// review report (docs/report.md) shows these numbers from a file instead of recomputing them.
+void write_solids_json(const std::filesystem::path& path, const SolidStageResult& result) {
+  nlohmann::json tips = nlohmann::json::array();
+  for (const SolidStageTip& tip : result.tips) {
+    nlohmann::json checks = nlohmann::json::array();
+    for (const ValidationCheck& check : tip.solid.validation) {
+      checks.push_back({{"name", check.name}, {"passed", check.passed}, {"detail", check.detail}});
+    }
+    tips.push_back({{"name", tip.name},
+                    {"stl", tip.stl.filename().string()},
+                    {"three_mf", tip.three_mf.empty() ? "" : tip.three_mf.filename().string()},
+                    {"volume_mm3", tip.solid.volume_mm3},
+                    {"expected_volume_mm3", tip.solid.expected_volume_mm3},
+                    {"triangles", tip.solid.triangles},
+                    {"valid", tip.solid.valid},
+                    {"validation", checks},
+                    {"pad_shift_mm", tip.solid.pad_shift_mm},
+                    {"min_wall_over_slot_mm", tip.solid.min_wall_over_slot_mm},
+                    {"max_pad_height_mm", tip.solid.max_pad_height_mm},
+                    {"floor_y_mm", tip.solid.floor_y_mm},
+                    {"grid", {tip.solid.grid_x, tip.solid.grid_y}}});
+  }
+  const nlohmann::json doc = {{"schema", "tipforge.solids/1"},
+                              {"tipforge_version", version()},
+                              {"mount", result.mount_file.string()},
+                              {"frame", "mount template tip frame T, mm"},
+                              {"tips", tips}};
+  write_text_file_atomically(path, doc.dump(2) + "\n");
+}
+
+}  // namespace
 
 std::filesystem::path resolve_mount_template(const std::string& mount, const std::filesystem::path& templates_dir) {
   std::error_code ec;
@@ -76,6 +113,7 @@ SolidStageResult run_solid_stage(const std::filesystem::path& design_path, const
     write_stl(tip.stl, tip.solid.mesh);
     if (!tip.three_mf.empty()) write_3mf(tip.three_mf, tip.solid.mesh);
   }
+  write_solids_json(out_dir / "solids.json", result);
   return result;
 }
 

@@ -3,7 +3,7 @@
 /// The solid stage (`tipforge solid DIR`): DIR/design.json → one printable solid per designed tip
 /// plus the flat baseline, each unioned with the gripper mount, validated, and written as
 /// DIR/tip_<name>.stl (binary) and DIR/tip_<name>.3mf in the mount's tip frame (Rethink's tip
-/// frame for the Baxter template), mm.
+/// frame for the Baxter template), mm, plus DIR/solids.json (volumes, triangles, validation checks).
 
 #include "tipforge/pipeline/design_file.hpp"
 #include "tipforge/solid/solid.hpp"
