@@ -3,6 +3,8 @@
 #include "tipforge/core/errors.hpp"
 #include "tipforge/geometry/kd_tree.hpp"
 
+#include "morton_order.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -208,35 +210,6 @@ class EliminationHeap {
   std::vector<std::size_t> position_;
 };
 
-/// Spreads the 21 low bits of v to every third bit (for 63-bit Morton codes).
-std::uint64_t spread_bits(std::uint64_t v) {
-  v &= 0x1FFFFFULL;
-  v = (v | (v << 32U)) & 0x1F00000000FFFFULL;
-  v = (v | (v << 16U)) & 0x1F0000FF0000FFULL;
-  v = (v | (v << 8U)) & 0x100F00F00F00F00FULL;
-  v = (v | (v << 4U)) & 0x10C30C30C30C30C3ULL;
-  v = (v | (v << 2U)) & 0x1249249249249249ULL;
-  return v;
-}
-
-/// Indices of `points` sorted along a Z-order curve over their bounding box (ties by index).
-std::vector<std::size_t> morton_order(const std::vector<Eigen::Vector3d>& points) {
-  Eigen::AlignedBox3d box;
-  for (const auto& p : points) box.extend(p);
-  const double extent = std::max(box.sizes().maxCoeff(), 1e-300);
-  const double to_cell = static_cast<double>((1U << 21U) - 1U) / extent;
-  std::vector<std::pair<std::uint64_t, std::size_t>> keyed(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d q = (points[i] - box.min()) * to_cell;
-    const auto cell = [&](int axis) { return static_cast<std::uint64_t>(std::clamp(q[axis], 0.0, 2097151.0)); };
-    keyed[i] = {spread_bits(cell(0)) | (spread_bits(cell(1)) << 1U) | (spread_bits(cell(2)) << 2U), i};
-  }
-  std::sort(keyed.begin(), keyed.end());
-  std::vector<std::size_t> order(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) order[i] = keyed[i].second;
-  return order;
-}
-
 /// Weighted sample elimination (Yuksel 2015, "Sample Elimination for Generating Poisson Disk
 /// Sample Sets", §3–4): repeatedly removes the sample of largest weight
 /// W_i = Σ_j (1 − d̂_ij / (2 r_max))^α over neighbours closer than 2 r_max, until `target` remain.
@@ -265,7 +238,7 @@ PointCloud eliminate(const PointCloud& input, std::size_t target, double area, u
 
   // Work in Morton (Z-curve) order: neighbours are then close in memory, which makes the m radius
   // queries several times faster than on the randomly ordered input. Deterministic (ties by index).
-  const std::vector<std::size_t> order = morton_order(input.points);
+  const std::vector<std::size_t> order = detail::morton_order(input.points);
   std::vector<Eigen::Vector3d> points(m);
   for (std::size_t i = 0; i < m; ++i) points[i] = input.points[order[i]];
 
