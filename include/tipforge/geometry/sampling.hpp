@@ -16,7 +16,9 @@ struct SamplingOptions {
   /// Seed of the random generator; the same seed gives the same cloud on every machine.
   std::uint64_t seed = 1;
   /// Blue noise: draw `blue_noise_oversampling` times more uniform samples and thin them by
-  /// weighted sample elimination (Yuksel 2015) to the target count. Slower, more even.
+  /// weighted sample elimination (Yuksel 2015) to the target count. Slower, more even: the mean
+  /// nearest-neighbour distance is ≈ 0.8·spacing and the smallest ≈ 0.65·spacing, against
+  /// ≈ 0.5·spacing and ≈ 0 for uniform random samples.
   bool blue_noise = false;
   /// Oversampling factor for blue noise (≥ 1).
   double blue_noise_oversampling = 4.0;
