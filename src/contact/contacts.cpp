@@ -32,8 +32,8 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream, const std::s
   return z ^ (z >> 31);
 }
 
-constexpr std::uint64_t kSamplingStream = 1;
-constexpr std::uint64_t kPlannerStream = 2;
+constexpr std::uint64_t sampling_stream = 1;
+constexpr std::uint64_t planner_stream = 2;
 
 std::string object_location(const ObjectSpec& spec) {
   std::string where;
@@ -107,7 +107,7 @@ SamplingOptions object_sampling_options(const Job& job, const ObjectSpec& object
   SamplingOptions sampling;
   sampling.spacing_mm = job.fingertip.sampling_mm;
   sampling.blue_noise = job.fingertip.blue_noise;
-  sampling.seed = derive_seed(job.seed, kSamplingStream, object.name);
+  sampling.seed = derive_seed(job.seed, sampling_stream, object.name);
   return sampling;
 }
 
@@ -189,7 +189,7 @@ ContactSet extract_contact_areas(const std::vector<LoadedObject>& objects, const
                extract_contact_area(object.cloud, fingertip_frame(candidate, 2), options.pad).size() >= min_points;
       };
       const std::vector<Grasp> planned = automatic_grasps(tree, object.cloud, wanted, options.automatic,
-                                                          derive_seed(options.seed, kPlannerStream, spec.name), accept);
+                                                          derive_seed(options.seed, planner_stream, spec.name), accept);
       if (planned.empty()) {
         throw InvalidInput(
             object_location(spec) + ": no automatic grasp qualifies among " + std::to_string(options.automatic.lines) +

@@ -83,6 +83,7 @@ TEST(Difference, SymmetricWithTheLowerIndexAsSmallerOnTies) {
 
 TEST(Difference, MatrixDoesNotDependOnThreadCount) {
   std::vector<ContactArea> areas;
+  areas.reserve(12);
   for (int i = 0; i < 12; ++i) areas.push_back(synthetic_area(300 + 17 * i, 0.01 * i, 0.02 * (i % 3), 10 + i));
   DifferenceOptions one;
   one.threads = 1;

@@ -28,7 +28,7 @@ std::vector<ContactArea> make_areas(int count, std::uint64_t seed) {
     const int kind = a % 4;
     const double c = coefficient(rng);
     const int n = size(rng);
-    for (int i = 0; i < n; ++i) {
+    while (static_cast<int>(area.points.size()) < n) {
       const double x = ux(rng);
       const double y = uy(rng);
       double z = 0.0;
@@ -55,7 +55,7 @@ std::vector<ContactArea> make_areas(int count, std::uint64_t seed) {
   return areas;
 }
 
-void BM_DifferenceMatrix(benchmark::State& state) {
+void difference_matrix_100_areas(benchmark::State& state) {
   const std::vector<ContactArea> areas = make_areas(100, 42);
   std::size_t points = 0;
   for (const ContactArea& area : areas) points += area.size();
@@ -68,6 +68,6 @@ void BM_DifferenceMatrix(benchmark::State& state) {
   state.counters["areas"] = static_cast<double>(areas.size());
   state.counters["mean_points"] = static_cast<double>(points) / static_cast<double>(areas.size());
 }
-BENCHMARK(BM_DifferenceMatrix)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(difference_matrix_100_areas)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
