@@ -191,13 +191,13 @@ ContactSet extract_contact_areas(const std::vector<LoadedObject>& objects, const
       const std::vector<Grasp> planned = automatic_grasps(tree, object.cloud, wanted, options.automatic,
                                                           derive_seed(options.seed, planner_stream, spec.name), accept);
       if (planned.empty()) {
-        throw InvalidInput(
-            object_location(spec) + ": no automatic grasp qualifies among " + std::to_string(options.automatic.lines) +
-            " lines (expected an opening in [" + format_mm(options.automatic.min_opening_mm) + ", " +
-            format_mm(options.automatic.max_opening_mm) + "] mm with |n1 + n2| <= grasping.antipodal_tolerance = " +
-            format_mm(options.automatic.antipodal_tolerance) + "); give explicit grasps");
-      }
-      if (static_cast<int>(planned.size()) < wanted) {
+        log_warning(object_location(spec) + ": no automatic grasp qualifies among " +
+                    std::to_string(options.automatic.lines) + " lines (an opening in [" +
+                    format_mm(options.automatic.min_opening_mm) + ", " + format_mm(options.automatic.max_opening_mm) +
+                    "] mm with |n1 + n2| <= grasping.antipodal_tolerance = " +
+                    format_mm(options.automatic.antipodal_tolerance) +
+                    " and areas of at least grasping.min_area_points points); give explicit grasps");
+      } else if (static_cast<int>(planned.size()) < wanted) {
         log_warning(object_location(spec) + ": only " + std::to_string(planned.size()) + " of " +
                     std::to_string(wanted) + " automatic grasps qualify");
       }
@@ -209,7 +209,8 @@ ContactSet extract_contact_areas(const std::vector<LoadedObject>& objects, const
         result.areas.push_back(std::move(second));
       }
     }
-    if (grasps.grasps.empty()) log_warning(object_location(spec) + ": contributes no grasp (auto: 0 and no grasps)");
+    if (grasps.grasps.empty() && wanted == 0)
+      log_warning(object_location(spec) + ": contributes no contact area (auto: 0)");
     result.objects.push_back(std::move(grasps));
   }
   return result;

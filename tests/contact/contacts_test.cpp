@@ -134,11 +134,19 @@ TEST(ExtractContactAreas, AutomaticGraspsWhenNoneAreGiven) {
   for (std::size_t a = 0; a < set.areas.size(); ++a) EXPECT_EQ(again.areas[a].points, set.areas[a].points);
 }
 
-TEST(ExtractContactAreas, NoQualifyingAutomaticGraspIsAnInputError) {
+TEST(ExtractContactAreas, NoQualifyingAutomaticGraspIsAWarning) {
   LoadedObject sphere = sampled_object("ball", make_sphere(22), 1.0);
+  LoadedObject box = sampled_object("box", make_box(40, 30, 50), 1.0);
+  box.spec.grasps = {grasp_spec({-20, 0, 0}, {20, 0, 0}, {0, 0, 1})};
   ContactOptions options;
-  options.automatic.max_opening_mm = 20;
-  EXPECT_THROW((void)extract_contact_areas({sphere}, options), InvalidInput);
+  options.automatic.max_opening_mm = 20;  // the 44 mm sphere never fits
+  testing::LogCapture log;
+  const ContactSet set = extract_contact_areas({sphere, box}, options);
+  ASSERT_EQ(set.objects.size(), 2U);
+  EXPECT_TRUE(set.objects[0].grasps.empty());
+  EXPECT_EQ(set.areas.size(), 2U);
+  ASSERT_FALSE(log.warnings.empty());
+  EXPECT_NE(log.warnings[0].find("ball"), std::string::npos) << log.warnings[0];
 }
 
 TEST(ExtractContactAreas, DuplicateNamesAreRejected) {

@@ -70,11 +70,13 @@ struct ContactSet {
 /// The stage entry point: for every object, its explicit grasps snapped to the surface
 /// (snap_grasp), plus `auto: N` automatic grasps (or default_auto_grasps when it lists none),
 /// then the two contact areas of each grasp (extract_contact_area with the fingertip frames of
-/// DESIGN.md). Automatic grasps whose areas would be too small are skipped by the planner.
+/// DESIGN.md). Automatic grasps whose areas would be too small are skipped by the planner; an
+/// object for which fewer automatic grasps qualify than asked (possibly none: a cone has no
+/// antipodal pair) is a logged warning, not an error — the set may then hold fewer areas.
 /// Deterministic for the options' seed.
 /// \throws InvalidInput for a bad snap (see snap_grasp), an explicit grasp whose area has fewer
-///         than min_area_points points (naming the object, grasp and finger), an object for which
-///         no automatic grasp qualifies, an object without normals, or duplicate object names
+///         than min_area_points points (naming the object, grasp and finger), an object without
+///         normals, or duplicate object names
 [[nodiscard]] ContactSet extract_contact_areas(const std::vector<LoadedObject>& objects, const ContactOptions& options);
 
 }  // namespace tipforge
