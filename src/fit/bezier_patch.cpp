@@ -236,6 +236,50 @@ double BezierPatch::height_at(double x, double y) const {
   return position(uv.x(), uv.y()).z();
 }
 
+Eigen::Matrix<double, 16, 16> thin_plate_energy_matrix(const PadSize& pad) {
+  check_pad(pad);
+  const double w = pad.width_mm;
+  const double l = pad.length_mm;
+  // 4-point Gauss–Legendre on [0, 1]: exact up to degree 7 (the integrands have degree ≤ 6).
+  const double a = std::sqrt(3.0 / 7.0 - 2.0 / 7.0 * std::sqrt(6.0 / 5.0));
+  const double b = std::sqrt(3.0 / 7.0 + 2.0 / 7.0 * std::sqrt(6.0 / 5.0));
+  const double wa = (18.0 + std::sqrt(30.0)) / 36.0;
+  const double wb = (18.0 - std::sqrt(30.0)) / 36.0;
+  const std::array<double, 4> nodes = {(1 - b) / 2, (1 - a) / 2, (1 + a) / 2, (1 + b) / 2};
+  const std::array<double, 4> weights = {wb / 2, wa / 2, wa / 2, wb / 2};
+  const auto second = [](double t) { return std::array<double, 4>{6 * (1 - t), 18 * t - 12, 6 - 18 * t, 6 * t}; };
+  Eigen::Matrix<double, 16, 16> k = Eigen::Matrix<double, 16, 16>::Zero();
+  for (int p = 0; p < 4; ++p) {
+    const CubicBernstein bu(nodes[p]);
+    const std::array<double, 4> bu2 = second(nodes[p]);
+    for (int q = 0; q < 4; ++q) {
+      const CubicBernstein bv(nodes[q]);
+      const std::array<double, 4> bv2 = second(nodes[q]);
+      Eigen::Matrix<double, 16, 1> s_xx;
+      Eigen::Matrix<double, 16, 1> s_xy;
+      Eigen::Matrix<double, 16, 1> s_yy;
+      for (int i = 0; i < 4; ++i) {
+        for (int j = 0; j < 4; ++j) {
+          s_xx[i * 4 + j] = bu2[i] * bv.value[j] / (w * w);
+          s_xy[i * 4 + j] = bu.derivative[i] * bv.derivative[j] / (w * l);
+          s_yy[i * 4 + j] = bu.value[i] * bv2[j] / (l * l);
+        }
+      }
+      // dx dy = w·l du dv.
+      const double weight = weights[p] * weights[q] * w * l;
+      k.noalias() += weight * (s_xx * s_xx.transpose() + 2 * s_xy * s_xy.transpose() + s_yy * s_yy.transpose());
+    }
+  }
+  return (k + k.transpose()) / 2;
+}
+
+double thin_plate_energy(const BezierPatch& patch) {
+  const Eigen::Matrix<double, 16, 16> k = thin_plate_energy_matrix(patch.pad());
+  Eigen::Matrix<double, 16, 1> z;
+  for (int c = 0; c < 16; ++c) z[c] = patch.control_points()[static_cast<std::size_t>(c)].z();
+  return z.dot(k * z);
+}
+
 SurfaceSamples discretise_surface(const BezierPatch& patch, double resolution_mm) {
   const PadSize& pad = patch.pad();
   if (!std::isfinite(resolution_mm) || resolution_mm <= 0) {

@@ -56,6 +56,24 @@ class MatchedModel {
   std::vector<double> weight_;            // weight of each pair
 };
 
+/// The smoothness term λ·E = λ·zᵀKz of the regularised objective (surface_fit.hpp), with K computed
+/// once.
+class SmoothnessTerm {
+ public:
+  /// K = thin_plate_energy_matrix(pad); `lambda` in mm² (1 gives E itself).
+  SmoothnessTerm(const PadSize& pad, double lambda);
+  /// λ·E of the control heights and, when `gradient` is not null, its gradient w.r.t. the free
+  /// coordinates (x, y entries 0 in paper mode), mm² and mm² per mm.
+  [[nodiscard]] double evaluate(const BezierPatch::ControlPoints& control, SurfaceParameterisation parameterisation,
+                                Eigen::VectorXd* gradient) const;
+  /// λ, mm².
+  [[nodiscard]] double lambda() const { return lambda_; }
+
+ private:
+  Eigen::Matrix<double, 16, 16> k_;
+  double lambda_;
+};
+
 /// Paper-mode constraints on the 48 free coordinates (order of free_coordinate_count()):
 /// equalities h(x) = 0 — eq. 8, x and y of the four corner control points at the pad corners (and,
 /// with FitOptions::paper_fix_edges, x of rows i = 0, 3 and y of columns j = 0, 3 on the pad edges);

@@ -38,6 +38,8 @@ void validate_options(const FitOptions& o) {
   require(o.max_outer_rounds >= 0, "max_outer_rounds", "at least 0", o.max_outer_rounds);
   require(std::isfinite(o.outer_relative_tolerance) && o.outer_relative_tolerance >= 0, "outer_relative_tolerance",
           "a finite value >= 0", o.outer_relative_tolerance);
+  require(std::isfinite(o.smoothness_weight) && o.smoothness_weight >= 0, "smoothness_weight", "a finite value >= 0",
+          o.smoothness_weight);
   require(std::isfinite(o.start_regularisation) && o.start_regularisation >= 0, "start_regularisation",
           "a finite value >= 0", o.start_regularisation);
   require(o.min_member_points >= 1, "min_member_points", "at least 1", o.min_member_points);
@@ -156,6 +158,25 @@ PrimitiveMatches PrimitiveMatcher::match(const BezierPatch& surface) const {
   std::stable_sort(out.pairs.begin(), out.pairs.end(),
                    [](const MatchedPair& a, const MatchedPair& b) { return a.sample < b.sample; });
   return out;
+}
+
+SmoothnessTerm::SmoothnessTerm(const PadSize& pad, double lambda)
+    : k_(thin_plate_energy_matrix(pad)), lambda_(lambda) {}
+
+double SmoothnessTerm::evaluate(const BezierPatch::ControlPoints& control, SurfaceParameterisation parameterisation,
+                                Eigen::VectorXd* gradient) const {
+  Eigen::Matrix<double, 16, 1> z;
+  for (int c = 0; c < 16; ++c) z[c] = control[static_cast<std::size_t>(c)].z();
+  const Eigen::Matrix<double, 16, 1> kz = k_ * z;
+  if (gradient) {
+    if (parameterisation == SurfaceParameterisation::paper) {
+      gradient->setZero(48);
+      for (Eigen::Index c = 0; c < 16; ++c) (*gradient)[3 * c + 2] = 2 * lambda_ * kz[c];
+    } else {
+      *gradient = 2 * lambda_ * kz;
+    }
+  }
+  return lambda_ * z.dot(kz);
 }
 
 MatchedModel::MatchedModel(const PrimitiveMatches& matches) {
@@ -310,6 +331,24 @@ BezierPatch with_free_coordinates(const BezierPatch& base, SurfaceParameterisati
   return BezierPatch(base.pad(), control);
 }
 
+double smoothness_lambda(const PadSize& pad, std::size_t member_count, double smoothness_weight) {
+  if (!std::isfinite(smoothness_weight) || smoothness_weight < 0) {
+    std::ostringstream message;
+    message << "fit: FitOptions::smoothness_weight = " << smoothness_weight
+            << " is out of range; expected a finite value >= 0";
+    throw InvalidInput(message.str());
+  }
+  const BezierPatch pad_check(pad);  // throws for a bad pad size
+  (void)pad_check;
+  return smoothness_weight * static_cast<double>(member_count) * pad.width_mm * pad.length_mm;
+}
+
+double smoothness_energy(const BezierPatch& surface, SurfaceParameterisation parameterisation,
+                         Eigen::VectorXd* gradient) {
+  const fit_detail::SmoothnessTerm term(surface.pad(), 1.0);
+  return term.evaluate(surface.control_points(), parameterisation, gradient);
+}
+
 double matched_objective(const BezierPatch& surface, const PrimitiveMatches& matches,
                          SurfaceParameterisation parameterisation, Eigen::VectorXd* gradient) {
   const fit_detail::MatchedModel model(matches);
@@ -340,36 +379,12 @@ BezierPatch least_squares_height_field(const std::vector<AreaPoints>& members, c
     normal += weight * Eigen::Matrix<double, 16, 16>(area_normal.selfadjointView<Eigen::Lower>());
     rhs += weight * area_rhs;
   }
-  // Smoothness: second differences along i and j and the twists of the control heights.
-  std::vector<Eigen::Matrix<double, 16, 1>> rows;
+  // Smoothness: the thin-plate energy λ·E of the fit, plus a tiny multiple of E that keeps the
+  // system regular with smoothness_weight = 0 (E's null space, the planes, is fixed by the data).
   const auto index = [](int i, int j) { return i * 4 + j; };
-  for (int i = 0; i < 4; ++i) {
-    for (int j = 1; j < 3; ++j) {
-      Eigen::Matrix<double, 16, 1> r = Eigen::Matrix<double, 16, 1>::Zero();
-      r[index(i, j - 1)] = 1;
-      r[index(i, j)] = -2;
-      r[index(i, j + 1)] = 1;
-      rows.push_back(r);
-      Eigen::Matrix<double, 16, 1> t = Eigen::Matrix<double, 16, 1>::Zero();
-      t[index(j - 1, i)] = 1;
-      t[index(j, i)] = -2;
-      t[index(j + 1, i)] = 1;
-      rows.push_back(t);
-    }
-  }
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      Eigen::Matrix<double, 16, 1> r = Eigen::Matrix<double, 16, 1>::Zero();
-      r[index(i + 1, j + 1)] = 1;
-      r[index(i + 1, j)] = -1;
-      r[index(i, j + 1)] = -1;
-      r[index(i, j)] = 1;
-      rows.push_back(r);
-    }
-  }
-  Eigen::Matrix<double, 16, 16> smooth = Eigen::Matrix<double, 16, 16>::Zero();
-  for (const auto& r : rows) smooth += r * r.transpose();
-  const double lambda = options.start_regularisation * normal.trace() / smooth.trace();
+  const Eigen::Matrix<double, 16, 16> smooth = thin_plate_energy_matrix(pad);
+  const double lambda = smoothness_lambda(pad, members.size(), options.smoothness_weight) +
+                        options.start_regularisation * normal.trace() / smooth.trace();
   Eigen::Matrix<double, 16, 16> system = normal + lambda * smooth;
   Eigen::LDLT<Eigen::Matrix<double, 16, 16>> solver(system);
   Eigen::Matrix<double, 16, 1> z = solver.solve(rhs);

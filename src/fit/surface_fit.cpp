@@ -166,6 +166,7 @@ struct InnerContext {
   const BezierPatch* base = nullptr;
   SurfaceParameterisation parameterisation = SurfaceParameterisation::height_field;
   const MatchedModel* model = nullptr;
+  const SmoothnessTerm* smoothness = nullptr;
   const PaperConstraints* constraints = nullptr;  // paper mode only
   double jacobian_tolerance = 0;
   nlopt_opt optimizer = nullptr;
@@ -183,9 +184,15 @@ double inner_objective(unsigned n, const double* x, double* gradient, void* data
     const Eigen::Map<const Eigen::VectorXd> coordinates(x, n);
     const BezierPatch patch = with_free_coordinates(*context->base, context->parameterisation, coordinates);
     Eigen::VectorXd g;
+    Eigen::VectorXd g_smooth;
     const double value =
-        context->model->evaluate(patch.control_points(), context->parameterisation, gradient ? &g : nullptr);
-    if (gradient) std::copy(g.data(), g.data() + n, gradient);
+        context->model->evaluate(patch.control_points(), context->parameterisation, gradient ? &g : nullptr) +
+        context->smoothness->evaluate(patch.control_points(), context->parameterisation,
+                                      gradient ? &g_smooth : nullptr);
+    if (gradient) {
+      g += g_smooth;
+      std::copy(g.data(), g.data() + n, gradient);
+    }
     if (context->evaluations == 1) context->first_value = value;
     bool feasible = std::isfinite(value);
     if (feasible && context->constraints) {
@@ -231,15 +238,16 @@ struct InnerResult {
   Eigen::VectorXd x;
   std::string status;
   int evaluations = 0;
-  double model_start = 0;  // inner model at the start
-  double model_best = 0;   // inner model at x
+  double model_start = 0;  // inner model (with λ·E) at the start
+  double model_best = 0;   // inner model (with λ·E) at x
 };
 
-/// One SLSQP solve of the inner model with fixed matches, from `start`. Returns the best feasible
-/// evaluated point (the start when none is better). Paper mode: x, y stay within `xy_step` mm of
-/// the start (trust region: the matches are only valid near the surface they were made on).
-InnerResult inner_solve(const BezierPatch& base, const PrimitiveMatches& matches, const FitOptions& options,
-                        const PaperConstraints* constraints, const Eigen::VectorXd& start, double xy_step) {
+/// One SLSQP solve of the inner model with fixed matches plus the smoothness term, from `start`. Returns the best
+/// feasible evaluated point (the start when none is better). Paper mode: x, y stay within `xy_step` mm of the start
+/// (trust region: the matches are only valid near the surface they were made on).
+InnerResult inner_solve(const BezierPatch& base, const PrimitiveMatches& matches, const SmoothnessTerm& smoothness,
+                        const FitOptions& options, const PaperConstraints* constraints, const Eigen::VectorXd& start,
+                        double xy_step) {
   const MatchedModel model(matches);
   const unsigned n = static_cast<unsigned>(start.size());
   Optimizer optimizer(nlopt_create(NLOPT_LD_SLSQP, n));
@@ -248,6 +256,7 @@ InnerResult inner_solve(const BezierPatch& base, const PrimitiveMatches& matches
   context.base = &base;
   context.parameterisation = options.parameterisation;
   context.model = &model;
+  context.smoothness = &smoothness;
   context.constraints = constraints;
   context.optimizer = optimizer.get();
   const PadSize& pad = base.pad();
@@ -301,6 +310,12 @@ FitResult fit_primitive_surface(const std::vector<AreaPoints>& members, const Pa
   FitResult result;
   result.parameterisation = parameterisation;
   result.flat = evaluate_flat_tip(members, pad, options);
+  result.smoothness_lambda_mm2 = smoothness_lambda(pad, members.size(), options.smoothness_weight);
+  const fit_detail::SmoothnessTerm smoothness(pad, result.smoothness_lambda_mm2);
+  // F = eq. 10 + λ·E of a surface whose eq. 10 matches are `m`.
+  const auto total = [&](const BezierPatch& surface, const PrimitiveMatches& m) {
+    return m.objective + smoothness.evaluate(surface.control_points(), parameterisation, nullptr);
+  };
 
   const BezierPatch start = least_squares_height_field(members, pad, options);
   const fit_detail::PrimitiveMatcher matcher(members, pad, options.resolution_mm);
@@ -309,7 +324,10 @@ FitResult fit_primitive_surface(const std::vector<AreaPoints>& members, const Pa
 
   BezierPatch best = start;
   PrimitiveMatches best_matches = matcher.match(start);
+  double best_total = total(start, best_matches);
   result.objective_start = best_matches.objective;
+  result.smoothness_energy_start = smoothness_energy(start, parameterisation);
+  result.total_objective_start = best_total;
   Eigen::VectorXd current = free_coordinates(start, parameterisation);
   PrimitiveMatches matches = best_matches;
   result.stop_reason = "the round limit FitOptions::max_outer_rounds was reached";
@@ -317,50 +335,56 @@ FitResult fit_primitive_surface(const std::vector<AreaPoints>& members, const Pa
 
   double xy_step = options.paper_step_mm;
   for (int round = 1; round <= options.max_outer_rounds; ++round) {
-    if (best_matches.objective <= 0) {
+    if (best_total <= 0) {
       result.stop_reason = "the objective is zero";
       break;
     }
     const fit_detail::InnerResult inner =
-        fit_detail::inner_solve(start, matches, options, constraints.get(), current, xy_step);
+        fit_detail::inner_solve(start, matches, smoothness, options, constraints.get(), current, xy_step);
     result.outer_rounds = round;
     result.inner_evaluations += inner.evaluations;
     result.round_statuses.push_back(inner.status);
     result.nlopt_status = inner.status;
     const BezierPatch candidate = with_free_coordinates(start, parameterisation, inner.x);
     PrimitiveMatches candidate_matches = matcher.match(candidate);
+    const double candidate_total = total(candidate, candidate_matches);
     {
       std::ostringstream message;
-      message << "fit: round " << round << ": eq. 10 objective " << candidate_matches.objective << " mm^2 (best "
-              << best_matches.objective << "), NLopt " << inner.status << " after " << inner.evaluations
-              << " evaluations, inner model " << inner.model_start << " -> " << inner.model_best;
+      message << "fit: round " << round << ": eq. 10 objective " << candidate_matches.objective
+              << " mm^2, with smoothness " << candidate_total << " (best " << best_total << "), NLopt " << inner.status
+              << " after " << inner.evaluations << " evaluations, inner model " << inner.model_start << " -> "
+              << inner.model_best;
       if (paper) message << ", x-y step " << xy_step << " mm";
       log_debug(message.str());
     }
-    if (!(candidate_matches.objective < best_matches.objective)) {
+    if (!(candidate_total < best_total)) {
       // Paper mode: the x-y trust region was too wide for the fixed matches; retry it halved.
       if (paper && xy_step / 2 >= options.resolution_mm / 2) {
         xy_step /= 2;
         continue;
       }
-      result.stop_reason = "a round did not lower the eq. 10 objective";
+      result.stop_reason = "a round did not lower the objective (eq. 10 + smoothness)";
       break;
     }
-    const double relative = (best_matches.objective - candidate_matches.objective) / best_matches.objective;
+    const double relative = (best_total - candidate_total) / best_total;
     best = candidate;
     best_matches = candidate_matches;
+    best_total = candidate_total;
     current = inner.x;
     matches = std::move(candidate_matches);
     if (relative < options.outer_relative_tolerance) {
-      result.stop_reason = "a round lowered the eq. 10 objective by less than FitOptions::outer_relative_tolerance";
+      result.stop_reason =
+          "a round lowered the objective (eq. 10 + smoothness) by less than FitOptions::outer_relative_tolerance";
       break;
     }
   }
 
   result.surface = best;
   result.objective = best_matches.objective;
+  result.smoothness_energy = smoothness_energy(best, parameterisation);
+  result.total_objective = best_total;
   result.member_objectives = best_matches.member_objectives;
-  result.improved = result.objective < result.objective_start;
+  result.improved = result.total_objective < result.total_objective_start;
   for (const AreaPoints& area : members) result.residuals.push_back(surface_residuals(best, area));
   const std::array<double, 36> d = best.jacobian_bernstein_coefficients();
   result.min_jacobian_coefficient_mm2 = *std::min_element(d.begin(), d.end());

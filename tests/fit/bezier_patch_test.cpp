@@ -3,8 +3,11 @@
 #include "tipforge/core/errors.hpp"
 
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include <cmath>
+#include <functional>
 #include <random>
 
 namespace tipforge {
@@ -159,6 +162,113 @@ TEST(BezierPatch, DiscretisationSpacingAndCount) {
   }
   const SurfaceSamples coarse = discretise_surface(patch, 0.4);  // 15 / 0.4 is not whole: spacing below 0.4
   EXPECT_LE(15.0 / (coarse.count_u - 1), 0.4);
+}
+
+// --- thin-plate bending energy -------------------------------------------------------------------
+
+/// The height-field patch equal to f(x, y) when f is a polynomial of degree ≤ 3 in x and in y:
+/// interpolation at the 4 × 4 grid u, v ∈ {0, 1/3, 2/3, 1} (exact for such polynomials).
+BezierPatch interpolating_patch(const std::function<double(double, double)>& f) {
+  const double w = test_pad.width_mm;
+  const double l = test_pad.length_mm;
+  Eigen::Matrix<double, 16, 16> basis;
+  Eigen::Matrix<double, 16, 1> values;
+  for (int a = 0; a < 4; ++a) {
+    for (int b = 0; b < 4; ++b) {
+      const double u = a / 3.0;
+      const double v = b / 3.0;
+      const CubicBernstein bu(u);
+      const CubicBernstein bv(v);
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) basis(a * 4 + b, i * 4 + j) = bu.value[i] * bv.value[j];
+      values[a * 4 + b] = f(-w / 2 + u * w, -l / 2 + v * l);
+    }
+  }
+  const Eigen::Matrix<double, 16, 1> z = basis.fullPivLu().solve(values);
+  Eigen::Matrix4d heights;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) heights(i, j) = z[i * 4 + j];
+  return BezierPatch::from_heights(test_pad, heights);
+}
+
+TEST(ThinPlateEnergy, ExactForPolynomialSurfaces) {
+  const double w = test_pad.width_mm;
+  const double l = test_pad.length_mm;
+  const double area = w * l;
+  // ∫ x² dx over [-w/2, w/2] = w³/12, ∫ x⁴ dx = w⁵/80.
+  const auto m2 = [](double e) { return e * e * e / 12; };
+  const auto m4 = [](double e) { return e * e * e * e * e / 80; };
+  // Planes bend nothing.
+  EXPECT_NEAR(thin_plate_energy(interpolating_patch([](double x, double y) { return 1.0 + 0.3 * x - 0.2 * y; })), 0.0,
+              1e-12);
+  // S = a x² + b xy + c y²: S_xx = 2a, S_xy = b, S_yy = 2c.
+  const double a = 0.03;
+  const double b = -0.02;
+  const double c = 0.015;
+  const BezierPatch quadric =
+      interpolating_patch([&](double x, double y) { return a * x * x + b * x * y + c * y * y; });
+  const double quadric_energy = area * (4 * a * a + 2 * b * b + 4 * c * c);
+  EXPECT_NEAR(thin_plate_energy(quadric), quadric_energy, 1e-12 * quadric_energy);
+  // S = x³ / 100: S_xx = 6x / 100.
+  const BezierPatch cubic = interpolating_patch([](double x, double /*y*/) { return x * x * x / 100; });
+  const double cubic_energy = 36e-4 * m2(w) * l;
+  EXPECT_NEAR(thin_plate_energy(cubic), cubic_energy, 1e-11 * cubic_energy);
+  // S = x² y² / 1000: S_xx = 2y², S_yy = 2x², S_xy = 4xy (all / 1000).
+  const BezierPatch biquadratic = interpolating_patch([](double x, double y) { return x * x * y * y / 1000; });
+  const double biquadratic_energy = 1e-6 * (4 * w * m4(l) + 32 * m2(w) * m2(l) + 4 * m4(w) * l);
+  EXPECT_NEAR(thin_plate_energy(biquadratic), biquadratic_energy, 1e-11 * biquadratic_energy);
+}
+
+TEST(ThinPlateEnergy, MatchesNumericalIntegrationOfAnyPatch) {
+  // Random heights: midpoint rule over a 300 × 400 grid with second derivatives by central
+  // differences of height_at, independent of the Bernstein second derivatives of the matrix.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> height(-3.0, 3.0);
+  Eigen::Matrix4d z;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) z(i, j) = height(rng);
+  const BezierPatch patch = BezierPatch::from_heights(test_pad, z);
+  const double w = test_pad.width_mm;
+  const double l = test_pad.length_mm;
+  const int nx = 300;
+  const int ny = 400;
+  const double dx = w / nx;
+  const double dy = l / ny;
+  const double h = 1e-3;
+  double sum = 0;
+  for (int a = 0; a < nx; ++a) {
+    for (int b = 0; b < ny; ++b) {
+      const double x = -w / 2 + (a + 0.5) * dx;
+      const double y = -l / 2 + (b + 0.5) * dy;
+      const double s = patch.height_at(x, y);
+      const double sxx = (patch.height_at(x + h, y) - 2 * s + patch.height_at(x - h, y)) / (h * h);
+      const double syy = (patch.height_at(x, y + h) - 2 * s + patch.height_at(x, y - h)) / (h * h);
+      const double sxy = (patch.height_at(x + h, y + h) - patch.height_at(x + h, y - h) -
+                          patch.height_at(x - h, y + h) + patch.height_at(x - h, y - h)) /
+                         (4 * h * h);
+      sum += (sxx * sxx + 2 * sxy * sxy + syy * syy) * dx * dy;
+    }
+  }
+  EXPECT_NEAR(thin_plate_energy(patch), sum, 1e-4 * sum);
+}
+
+TEST(ThinPlateEnergy, MatrixIsSymmetricSemidefiniteWithThePlanesAsNullSpace) {
+  const Eigen::Matrix<double, 16, 16> k = thin_plate_energy_matrix(test_pad);
+  EXPECT_LE((k - k.transpose()).norm(), 1e-15 * k.norm());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 16, 16>> eigen(k);
+  const auto& values = eigen.eigenvalues();  // ascending
+  for (int e = 0; e < 3; ++e) EXPECT_LE(std::abs(values[e]), 1e-12 * values[15]);
+  EXPECT_GT(values[3], 1e-6 * values[15]);
+  // The heights of a plane are in the null space.
+  Eigen::Matrix<double, 16, 1> plane;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      const Eigen::Vector2d xy = BezierPatch::grid_xy(test_pad, i, j);
+      plane[i * 4 + j] = 2.0 - 0.4 * xy.x() + 0.7 * xy.y();
+    }
+  }
+  EXPECT_LE((k * plane).norm(), 1e-13 * k.norm() * plane.norm());
+  EXPECT_THROW((void)thin_plate_energy_matrix(PadSize{-1.0, 20.0}), InvalidInput);
 }
 
 TEST(BezierPatch, BadInputIsRejected) {

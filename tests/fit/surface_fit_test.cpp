@@ -17,9 +17,11 @@ namespace {
 using fit_testing::test_pad;
 using ::testing::HasSubstr;
 
-FitOptions options_for(SurfaceParameterisation parameterisation) {
+FitOptions options_for(SurfaceParameterisation parameterisation,
+                       double smoothness_weight = FitOptions{}.smoothness_weight) {
   FitOptions options;
   options.parameterisation = parameterisation;
+  options.smoothness_weight = smoothness_weight;
   return options;
 }
 
@@ -149,6 +151,74 @@ TEST(MatchedObjective, GradientEqualsFiniteDifferences) {
   EXPECT_LE(gradient_error(truth, warped_matches, SurfaceParameterisation::paper), 1e-6);
 }
 
+TEST(SmoothnessEnergy, GradientEqualsFiniteDifferences) {
+  // E = zᵀKz is quadratic: central differences are exact up to rounding.
+  const BezierPatch truth = fit_testing::warped_cradle();
+  for (SurfaceParameterisation mode : {SurfaceParameterisation::height_field, SurfaceParameterisation::paper}) {
+    SCOPED_TRACE(to_string(mode));
+    const BezierPatch surface = mode == SurfaceParameterisation::paper
+                                    ? truth
+                                    : BezierPatch::from_heights(test_pad, fit_testing::cradle_heights());
+    const Eigen::VectorXd x = free_coordinates(surface, mode);
+    Eigen::VectorXd analytic;
+    const double energy = smoothness_energy(surface, mode, &analytic);
+    EXPECT_NEAR(energy, thin_plate_energy(surface), 1e-12 * energy);
+    ASSERT_EQ(analytic.size(), x.size());
+    Eigen::VectorXd numeric(x.size());
+    for (Eigen::Index k = 0; k < x.size(); ++k) {
+      Eigen::VectorXd plus = x;
+      Eigen::VectorXd minus = x;
+      plus[k] += 1e-4;
+      minus[k] -= 1e-4;
+      numeric[k] = (smoothness_energy(with_free_coordinates(surface, mode, plus), mode) -
+                    smoothness_energy(with_free_coordinates(surface, mode, minus), mode)) /
+                   2e-4;
+    }
+    EXPECT_LE((analytic - numeric).norm(), 1e-7 * analytic.norm());
+  }
+}
+
+TEST(SmoothnessEnergy, RegularisedInnerObjectiveGradientEqualsFiniteDifferences) {
+  // The inner solve minimises matched_objective + λ·E (fit_detail::SmoothnessTerm).
+  const BezierPatch truth = fit_testing::warped_cradle();
+  const std::vector<AreaPoints> members = {fit_testing::sample_patch(truth, 500, 5, 0.1),
+                                           fit_testing::sample_patch(truth, 150, 6, 0.1)};
+  const double lambda = smoothness_lambda(test_pad, members.size(), 1e-4);
+  EXPECT_NEAR(lambda, 1e-4 * 2 * 300.0, 1e-15);
+  const fit_detail::SmoothnessTerm term(test_pad, lambda);
+  for (SurfaceParameterisation mode : {SurfaceParameterisation::height_field, SurfaceParameterisation::paper}) {
+    SCOPED_TRACE(to_string(mode));
+    const BezierPatch surface = mode == SurfaceParameterisation::paper
+                                    ? truth
+                                    : BezierPatch::from_heights(test_pad, fit_testing::cradle_heights() * 0.7);
+    const PrimitiveMatches matches = match_primitive(surface, members, 1.0);
+    const auto value = [&](const BezierPatch& patch, Eigen::VectorXd* gradient) {
+      Eigen::VectorXd g_model;
+      Eigen::VectorXd g_smooth;
+      const double v = matched_objective(patch, matches, mode, gradient ? &g_model : nullptr) +
+                       term.evaluate(patch.control_points(), mode, gradient ? &g_smooth : nullptr);
+      if (gradient) *gradient = g_model + g_smooth;
+      return v;
+    };
+    const Eigen::VectorXd x = free_coordinates(surface, mode);
+    Eigen::VectorXd analytic;
+    const double at_x = value(surface, &analytic);
+    EXPECT_NEAR(at_x - matched_objective(surface, matches, mode), lambda * thin_plate_energy(surface), 1e-12 * at_x);
+    Eigen::VectorXd numeric(x.size());
+    for (Eigen::Index k = 0; k < x.size(); ++k) {
+      const double h = 1e-5 * std::max(1.0, std::abs(x[k]));
+      Eigen::VectorXd plus = x;
+      Eigen::VectorXd minus = x;
+      plus[k] += h;
+      minus[k] -= h;
+      numeric[k] = (value(with_free_coordinates(surface, mode, plus), nullptr) -
+                    value(with_free_coordinates(surface, mode, minus), nullptr)) /
+                   (2 * h);
+    }
+    EXPECT_LE((analytic - numeric).norm(), 1e-6 * analytic.norm());
+  }
+}
+
 TEST(MatchedObjective, EqualsGammaWhenPointsSitOnTheirSamples) {
   const BezierPatch surface = BezierPatch::from_heights(test_pad, fit_testing::cradle_heights());
   const SurfaceSamples tau = discretise_surface(surface, 0.25);
@@ -208,22 +278,29 @@ TEST(FitPrimitiveSurface, RecoversAHeightFieldPatch) {
   const BezierPatch truth = BezierPatch::from_heights(test_pad, fit_testing::cradle_heights());
   for (SurfaceParameterisation mode : {SurfaceParameterisation::height_field, SurfaceParameterisation::paper}) {
     SCOPED_TRACE(to_string(mode));
-    const FitResult clean = fit_primitive_surface(sampled_primitive(truth, 0.0), test_pad, options_for(mode));
+    // Exact recovery is a property of eq. 10 alone; the default smoothness biases the 1.5 mm relief
+    // of the cradle by a few µm (the noisy case below runs with it).
+    const FitResult clean = fit_primitive_surface(sampled_primitive(truth, 0.0), test_pad, options_for(mode, 0.0));
     EXPECT_LE(overall_rms(clean), 1e-3);
+    const FitResult biased = fit_primitive_surface(sampled_primitive(truth, 0.0), test_pad, options_for(mode));
+    EXPECT_LE(overall_rms(biased), 0.01);
     const FitResult noisy = fit_primitive_surface(sampled_primitive(truth, 0.05), test_pad, options_for(mode));
     EXPECT_NEAR(overall_rms(noisy), 0.05, 0.005);
-    EXPECT_LE(noisy.objective, noisy.objective_start);
+    EXPECT_LE(noisy.total_objective, noisy.total_objective_start);
   }
 }
 
 TEST(FitPrimitiveSurface, PaperModeRecoversAWarpedPatch) {
   const BezierPatch truth = fit_testing::warped_cradle();
   const FitOptions options = options_for(SurfaceParameterisation::paper);
-  const FitResult clean = fit_primitive_surface(sampled_primitive(truth, 0.0), test_pad, options);
+  // Exact recovery without smoothness (see RecoversAHeightFieldPatch); the noisy case uses the default.
+  const FitOptions exact = options_for(SurfaceParameterisation::paper, 0.0);
+  const FitResult clean = fit_primitive_surface(sampled_primitive(truth, 0.0), test_pad, exact);
   EXPECT_LE(overall_rms(clean), 1e-3) << clean.stop_reason << ", NLopt " << clean.nlopt_status;
-  expect_paper_height_field(clean, options);
+  expect_paper_height_field(clean, exact);
   // The x-y freedom is used: the uniform-grid height field cannot represent the warped patch as well.
-  const FitResult field = fit_primitive_surface(sampled_primitive(truth, 0.0), test_pad, FitOptions{});
+  const FitResult field = fit_primitive_surface(sampled_primitive(truth, 0.0), test_pad,
+                                                options_for(SurfaceParameterisation::height_field, 0.0));
   EXPECT_LT(overall_rms(clean), 0.5 * overall_rms(field));
   EXPECT_FALSE(clean.surface.has_uniform_xy());
   const FitResult noisy = fit_primitive_surface(sampled_primitive(truth, 0.05), test_pad, options);
@@ -247,7 +324,18 @@ TEST(FitPrimitiveSurface, ReportsItsRun) {
     EXPECT_NEAR(result.objective, primitive_objective(result.surface, members, 0.25), 1e-12);
     EXPECT_NEAR(result.objective_start,
                 primitive_objective(least_squares_height_field(members, test_pad), members, 0.25), 1e-12);
-    EXPECT_EQ(result.improved, result.objective < result.objective_start);
+    EXPECT_EQ(result.improved, result.total_objective < result.total_objective_start);
+    // F = eq. 10 + λ·E, λ = smoothness_weight · N · w·l, with E the thin-plate energy of the heights.
+    const double lambda = options_for(mode).smoothness_weight * static_cast<double>(members.size()) *
+                          test_pad.width_mm * test_pad.length_mm;
+    EXPECT_NEAR(result.smoothness_lambda_mm2, lambda, 1e-12 * lambda);
+    EXPECT_NEAR(result.smoothness_energy, thin_plate_energy(result.surface), 1e-9 * result.smoothness_energy);
+    EXPECT_NEAR(result.total_objective, result.objective + lambda * result.smoothness_energy,
+                1e-12 * result.total_objective);
+    const BezierPatch start = least_squares_height_field(members, test_pad);
+    EXPECT_NEAR(result.smoothness_energy_start, thin_plate_energy(start), 1e-9 * result.smoothness_energy_start);
+    EXPECT_NEAR(result.total_objective_start, result.objective_start + lambda * result.smoothness_energy_start,
+                1e-12 * result.total_objective_start);
   }
 }
 
@@ -278,17 +366,82 @@ TEST(FitPrimitiveSurface, NeverEndsWorseThanItsStart) {
   for (std::size_t k = 0; k < problems.size(); ++k) {
     for (SurfaceParameterisation mode : {SurfaceParameterisation::height_field, SurfaceParameterisation::paper}) {
       for (double resolution : {0.25, 1.0}) {
-        SCOPED_TRACE("problem " + std::to_string(k) + ", " + to_string(mode) + ", resolution " +
-                     std::to_string(resolution));
-        FitOptions options = options_for(mode);
-        options.resolution_mm = resolution;
-        options.max_inner_evaluations = 40;  // stop inner solves early too
-        const FitResult result = fit_primitive_surface(problems[k], test_pad, options);
-        EXPECT_LE(result.objective, result.objective_start);
-        if (mode == SurfaceParameterisation::paper) expect_paper_height_field(result, options);
+        // With smoothness on (the default) and off (the paper's eq. 10 alone).
+        for (double smoothness : {FitOptions{}.smoothness_weight, 0.0}) {
+          SCOPED_TRACE("problem " + std::to_string(k) + ", " + to_string(mode) + ", resolution " +
+                       std::to_string(resolution) + ", smoothness " + std::to_string(smoothness));
+          FitOptions options = options_for(mode);
+          options.resolution_mm = resolution;
+          options.smoothness_weight = smoothness;
+          options.max_inner_evaluations = 40;  // stop inner solves early too
+          const FitResult result = fit_primitive_surface(problems[k], test_pad, options);
+          EXPECT_LE(result.total_objective, result.total_objective_start);
+          if (mode == SurfaceParameterisation::paper) expect_paper_height_field(result, options);
+        }
       }
     }
   }
+}
+
+/// A corner-like contact area: a rounded cone z = −3 + 0.8·sqrt((x + 5.5)² + (y + 7.5)² + 36) around a
+/// contact near the pad corner (−7.5, −10), with the points above h/2 = 5 mm outside the contact
+/// cuboid and absent, so the area is a blob over about 30 % of the pad; `n` points, z noise `sigma`.
+AreaPoints corner_blob(int n, std::uint64_t seed, double sigma) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> x(-test_pad.width_mm / 2, test_pad.width_mm / 2);
+  std::uniform_real_distribution<double> y(-test_pad.length_mm / 2, test_pad.length_mm / 2);
+  std::normal_distribution<double> noise(0.0, sigma);
+  AreaPoints area;
+  while (area.size() < static_cast<std::size_t>(n)) {
+    const double px = x(rng);
+    const double py = y(rng);
+    const double z = -3.0 + 0.8 * std::sqrt((px + 5.5) * (px + 5.5) + (py + 7.5) * (py + 7.5) + 36.0);
+    if (z > 5.0) continue;
+    area.emplace_back(px, py, z + noise(rng));
+  }
+  return area;
+}
+
+double max_abs_height(const BezierPatch& surface) {
+  return surface.heights().cwiseAbs().maxCoeff();
+}
+
+TEST(FitPrimitiveSurface, SmoothnessBoundsTheSurfaceOverUncoveredPad) {
+  const double h = 10.0;  // contact cuboid depth of the bundled example
+  const std::vector<AreaPoints> members = {corner_blob(200, 61, 0.2), corner_blob(130, 62, 0.2)};
+  // The blob covers about 30 % of the pad: count pad cells with a point nearby.
+  int covered = 0;
+  for (int a = 0; a < 30; ++a) {
+    for (int b = 0; b < 40; ++b) {
+      const Eigen::Vector2d cell(-7.25 + 0.5 * a, -9.75 + 0.5 * b);
+      const double z =
+          -3.0 + 0.8 * std::sqrt((cell.x() + 5.5) * (cell.x() + 5.5) + (cell.y() + 7.5) * (cell.y() + 7.5) + 36.0);
+      if (z <= 5.0) ++covered;
+    }
+  }
+  EXPECT_NEAR(covered / 1200.0, 0.3, 0.03);
+
+  FitOptions free_options;
+  free_options.smoothness_weight = 0;
+  const FitResult free_fit = fit_primitive_surface(members, test_pad, free_options);
+  const FitResult smooth_fit = fit_primitive_surface(members, test_pad, FitOptions{});
+  ASSERT_GT(FitOptions{}.smoothness_weight, 0.0);
+  // Without smoothness the heights over the uncovered pad run away; with it they stay within 3 h,
+  // close to the cone's own continuation (at most about 14 mm over the pad).
+  EXPECT_GT(max_abs_height(free_fit.surface), 3 * h);
+  EXPECT_LE(max_abs_height(smooth_fit.surface), 3 * h);
+  EXPECT_LE(max_abs_height(smooth_fit.surface), 2 * h);
+  EXPECT_LT(smooth_fit.smoothness_energy, 0.5 * free_fit.smoothness_energy);
+  // ... at a small price on the covered data: eq. 10 within a few % of the unregularised fit.
+  EXPECT_LE(smooth_fit.objective, 1.08 * free_fit.objective);
+  EXPECT_EQ(free_fit.smoothness_lambda_mm2, 0.0);
+  EXPECT_EQ(free_fit.total_objective, free_fit.objective);
+  // Where the data is, the surface still follows the cone.
+  for (const ResidualStats& stats : smooth_fit.residuals) EXPECT_LE(stats.rms_mm, 0.3);
+  // Paper mode applies the same energy to its z coordinates.
+  const FitResult paper_fit = fit_primitive_surface(members, test_pad, options_for(SurfaceParameterisation::paper));
+  EXPECT_LE(max_abs_height(paper_fit.surface), 2 * h);
+  EXPECT_LE(paper_fit.total_objective, paper_fit.total_objective_start);
 }
 
 TEST(FitPrimitiveSurface, GrooveBeatsTheFlatTip) {
@@ -318,7 +471,7 @@ TEST(FitPrimitiveSurface, PaperModeWithFixedEdgesKeepsTheBoundaryStraight) {
     EXPECT_NEAR(result.surface.control_point(j, 3).y(), 10.0, 1e-9);
   }
   expect_paper_height_field(result, options);
-  EXPECT_LE(result.objective, result.objective_start);
+  EXPECT_LE(result.total_objective, result.total_objective_start);
 }
 
 // --- flat baseline and start --------------------------------------------------------------------
@@ -389,6 +542,9 @@ TEST(FitPrimitiveSurface, BadInputGivesInvalidInput) {
   FitOptions bad = options;
   bad.resolution_mm = -1;
   expect_invalid(fit_testing::groove_primitive(100), bad, "resolution_mm");
+  bad = options;
+  bad.smoothness_weight = -1e-5;
+  expect_invalid(fit_testing::groove_primitive(100), bad, "smoothness_weight");
   bad = options;
   bad.monotone_margin_mm = 0;
   expect_invalid(fit_testing::groove_primitive(100), bad, "monotone_margin_mm");

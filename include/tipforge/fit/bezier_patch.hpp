@@ -101,6 +101,23 @@ class BezierPatch {
   bool uniform_xy_ = true;
 };
 
+/// Matrix of the thin-plate bending energy of a height-field patch over `pad` (beyond the paper; the
+/// smoothness term of the fit, see surface_fit.hpp): with control points on the uniform pad grid and
+/// heights z (index i·4 + j),
+///   E(z) = ∫∫_pad (S_xx² + 2 S_xy² + S_yy²) dx dy = zᵀ K z,
+/// where S_xx = S''_uu / w², S_xy = S''_uv / (w·l), S_yy = S''_vv / l². K is computed by 4 × 4-point
+/// Gauss–Legendre quadrature over (u, v) ∈ [0, 1]², exact because every integrand is a polynomial of
+/// degree ≤ 6 in u and in v. K is symmetric positive semi-definite; its null space is the planes
+/// z = a + b·x + c·y. Entries in mm⁻², so E (mm² height² · mm⁻⁴ curvature · mm² area) is dimensionless.
+/// \throws InvalidInput when the pad size is not finite and positive
+[[nodiscard]] Eigen::Matrix<double, 16, 16> thin_plate_energy_matrix(const PadSize& pad);
+
+/// Thin-plate bending energy zᵀ K z of `patch`'s control heights with K = thin_plate_energy_matrix(patch.pad()),
+/// dimensionless. Exact for a uniform-xy patch (a height field); for a paper-mode patch whose control
+/// x, y have moved it is the energy of the height field with the same heights on the uniform grid, an
+/// approximation of the true surface's bending (the fit uses it as such, see surface_fit.hpp).
+[[nodiscard]] double thin_plate_energy(const BezierPatch& patch);
+
 /// The discretised surface τ(ρ): patch points on a uniform (u, v) grid, u_k = k/n_u, v_m = m/n_v
 /// with n_u = ⌈w / resolution⌉ and n_v = ⌈l / resolution⌉, so neighbouring samples are at most
 /// `resolution` apart on a uniform-xy patch. Sample index = m·(n_u + 1) + k.
