@@ -1,2 +1,5 @@
-# cairo draws every plot and map (no hand-written image encoders).
-tipforge_add_module(report DEPS tipforge::core PRIVATE_DEPS PkgConfig::CAIRO)
+# cairo draws every plot, map and mesh view (no hand-written image encoders). The review page reads
+# the stage files (JSON via nlohmann-json, contact areas and STL solids via io) and evaluates the
+# fitted surfaces with fit's BezierPatch; it never depends on pipeline (pipeline uses report).
+tipforge_add_module(report DEPS tipforge::core tipforge::io
+                    PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json tipforge::fit)

@@ -1,0 +1,76 @@
+#pragma once
+// Private to the report module: RAII for cairo objects, PNG encoding into an atomic file, text.
+
+#include "tipforge/core/atomic_file.hpp"
+#include "tipforge/core/errors.hpp"
+
+#include <cairo.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <string>
+
+namespace tipforge::report_detail {
+
+struct CairoSurfaceDeleter {
+  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
+};
+struct CairoContextDeleter {
+  void operator()(cairo_t* c) const { cairo_destroy(c); }
+};
+using CairoSurface = std::unique_ptr<cairo_surface_t, CairoSurfaceDeleter>;
+using CairoContext = std::unique_ptr<cairo_t, CairoContextDeleter>;
+
+inline cairo_status_t write_png_chunk(void* closure, const unsigned char* data, unsigned int length) {
+  auto* out = static_cast<std::ostream*>(closure);
+  out->write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(length));
+  return *out ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+}
+
+inline void check_cairo(cairo_status_t status, const std::filesystem::path& path) {
+  if (status != CAIRO_STATUS_SUCCESS) {
+    throw IoError(path.string() + ": cairo failed: " + cairo_status_to_string(status));
+  }
+}
+
+/// Draws with `draw(cairo_t*)` on a white ARGB image of width × height pixels and writes it as PNG,
+/// atomically.
+template <typename Draw>
+void render_png(const std::filesystem::path& path, int width, int height, Draw draw) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    CairoSurface surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height));
+    check_cairo(cairo_surface_status(surface.get()), path);
+    {
+      CairoContext cr(cairo_create(surface.get()));
+      cairo_select_font_face(cr.get(), "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+      cairo_set_source_rgb(cr.get(), 1, 1, 1);
+      cairo_paint(cr.get());
+      draw(cr.get());
+      check_cairo(cairo_status(cr.get()), path);
+    }
+    cairo_surface_flush(surface.get());
+    check_cairo(cairo_surface_write_to_png_stream(surface.get(), write_png_chunk, &out), path);
+  });
+}
+
+/// `value` with `digits` significant digits.
+inline std::string short_number(double value, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return buffer;
+}
+
+/// Text at (x, y); align_x 0 left … 1 right, align_y 0 baseline … 1 text height below y (centred at 0.5).
+inline void draw_label(cairo_t* cr, double x, double y, const std::string& text, double size, double align_x = 0.0,
+                       double align_y = 0.0) {
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t extents;
+  cairo_text_extents(cr, text.c_str(), &extents);
+  cairo_move_to(cr, x - align_x * extents.width - extents.x_bearing, y + align_y * extents.height);
+  cairo_show_text(cr, text.c_str());
+}
+
+}  // namespace tipforge::report_detail

@@ -1,0 +1,404 @@
+#include "tipforge/report/render.hpp"
+
+#include "cairo_util.hpp"
+#include "tipforge/core/errors.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+
+namespace tipforge {
+namespace {
+
+using report_detail::check_cairo;
+using report_detail::draw_label;
+using report_detail::render_png;
+using report_detail::short_number;
+
+void set_source(cairo_t* cr, const Rgb& c, double scale = 1.0) {
+  cairo_set_source_rgb(cr, std::clamp(scale * c.r / 255.0, 0.0, 1.0), std::clamp(scale * c.g / 255.0, 0.0, 1.0),
+                       std::clamp(scale * c.b / 255.0, 0.0, 1.0));
+}
+
+void check_height_options(const std::filesystem::path& path, const HeightMapOptions& o) {
+  if (!(o.z_max_mm > o.z_min_mm) || !std::isfinite(o.z_min_mm) || !std::isfinite(o.z_max_mm)) {
+    throw InvalidInput(path.string() + ": height map scale needs finite z_min < z_max (got " +
+                       short_number(o.z_min_mm, 6) + ", " + short_number(o.z_max_mm, 6) + ")");
+  }
+  if (!(o.pad_width_mm > 0) || !(o.pad_length_mm > 0) || !(o.pixels_per_mm > 0) || !(o.dot_radius_mm >= 0) ||
+      !std::isfinite(o.pad_width_mm) || !std::isfinite(o.pad_length_mm) || !std::isfinite(o.pixels_per_mm)) {
+    throw InvalidInput(path.string() + ": height map pad size and resolution must be positive and finite");
+  }
+  if (o.pad_width_mm * o.pixels_per_mm > 8000 || o.pad_length_mm * o.pixels_per_mm > 8000) {
+    throw InvalidInput(path.string() + ": height map would be wider than 8000 pixels");
+  }
+}
+
+/// Geometry of a height map picture: pad rectangle and colour bar.
+struct HeightMapLayout {
+  double x0 = 0, y0 = 0;        // pad's top-left corner, pixels
+  double pad_w = 0, pad_h = 0;  // pad size, pixels
+  int width = 0, height = 0;    // image size
+};
+
+HeightMapLayout height_map_layout(const HeightMapOptions& o) {
+  HeightMapLayout layout;
+  const double margin = 10;
+  const double title_h = o.title.empty() ? 0 : 22;
+  layout.pad_w = std::round(o.pad_width_mm * o.pixels_per_mm);
+  layout.pad_h = std::round(o.pad_length_mm * o.pixels_per_mm);
+  layout.x0 = margin;
+  layout.y0 = margin + title_h;
+  const double bar_w = o.color_bar ? 74 : 0;
+  layout.width = static_cast<int>(std::ceil(2 * margin + layout.pad_w + bar_w));
+  layout.height = static_cast<int>(std::ceil(layout.y0 + layout.pad_h + margin + (o.color_bar ? 14 : 0)));
+  layout.height = std::max(layout.height, o.color_bar ? 150 : 0);
+  return layout;
+}
+
+void draw_height_frame(cairo_t* cr, const HeightMapLayout& l, const HeightMapOptions& o) {
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  if (!o.title.empty()) draw_label(cr, l.x0, 10, o.title, 12, 0.0, 1.0);
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, l.x0 + 0.5, l.y0 + 0.5, l.pad_w - 1, l.pad_h - 1);
+  cairo_stroke(cr);
+  if (!o.color_bar) return;
+  const double bx = l.x0 + l.pad_w + 14;
+  const double by = l.y0;
+  const double bh = std::max(l.pad_h, 110.0);
+  const int steps = 64;
+  for (int i = 0; i < steps; ++i) {
+    const double z = o.z_max_mm - (o.z_max_mm - o.z_min_mm) * (i + 0.5) / steps;
+    set_source(cr, height_color(z, o.z_min_mm, o.z_max_mm));
+    cairo_rectangle(cr, bx, by + bh * i / steps, 14, bh / steps + 0.6);
+    cairo_fill(cr);
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_rectangle(cr, bx, by, 14, bh);
+  cairo_stroke(cr);
+  for (int i = 0; i <= 4; ++i) {
+    const double z = o.z_max_mm - (o.z_max_mm - o.z_min_mm) * i / 4.0;
+    const double y = by + bh * i / 4.0;
+    cairo_move_to(cr, bx + 14, y);
+    cairo_line_to(cr, bx + 18, y);
+    cairo_stroke(cr);
+    draw_label(cr, bx + 21, y, short_number(z, 3), 10, 0.0, 0.5);
+  }
+  draw_label(cr, bx, by + bh + 12, "z, mm", 10);
+}
+
+/// Image surface pixels are premultiplied ARGB in native-endian 32-bit words.
+std::uint32_t argb(const Rgb& c) {
+  return 0xff000000u | (static_cast<std::uint32_t>(c.r) << 16) | (static_cast<std::uint32_t>(c.g) << 8) |
+         static_cast<std::uint32_t>(c.b);
+}
+
+Eigen::Vector3d to_screen(const Eigen::Vector3d& p, const MeshView& view, const Eigen::Vector3d& toward_viewer) {
+  return {p.dot(view.right), p.dot(view.up), p.dot(toward_viewer)};
+}
+
+/// A nice scale bar length (1, 2 or 5 × 10^k mm) near `target_mm`.
+double nice_length(double target_mm) {
+  const double p = std::pow(10.0, std::floor(std::log10(target_mm)));
+  for (double m : {5.0, 2.0, 1.0}) {
+    if (m * p <= target_mm) return m * p;
+  }
+  return p;
+}
+
+}  // namespace
+
+Rgb height_color(double z_mm, double z_min_mm, double z_max_mm) {
+  static constexpr std::array<std::array<double, 3>, 9> stops = {{{68, 1, 84},
+                                                                  {71, 44, 122},
+                                                                  {59, 82, 139},
+                                                                  {44, 114, 142},
+                                                                  {33, 145, 140},
+                                                                  {39, 173, 129},
+                                                                  {92, 200, 99},
+                                                                  {170, 220, 50},
+                                                                  {253, 231, 37}}};
+  double s = (z_mm - z_min_mm) / (z_max_mm - z_min_mm);
+  if (!std::isfinite(s)) s = 0.5;
+  s = std::clamp(s, 0.0, 1.0) * (stops.size() - 1);
+  const std::size_t i = std::min(static_cast<std::size_t>(s), stops.size() - 2);
+  const double t = s - static_cast<double>(i);
+  const auto mix = [&](std::size_t c) {
+    return static_cast<std::uint8_t>(std::lround((1 - t) * stops[i][c] + t * stops[i + 1][c]));
+  };
+  return {mix(0), mix(1), mix(2)};
+}
+
+void write_points_height_map_png(const std::filesystem::path& path, const std::vector<Eigen::Vector3d>& points_f,
+                                 const HeightMapOptions& options) {
+  check_height_options(path, options);
+  for (std::size_t i = 0; i < points_f.size(); ++i) {
+    if (!points_f[i].allFinite()) {
+      throw InvalidInput(path.string() + ": point " + std::to_string(i) + " of the height map is not finite");
+    }
+  }
+  const HeightMapLayout l = height_map_layout(options);
+  std::vector<std::size_t> order(points_f.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return points_f[a].z() > points_f[b].z(); });
+  render_png(path, l.width, l.height, [&](cairo_t* cr) {
+    cairo_set_source_rgb(cr, 0.94, 0.94, 0.94);
+    cairo_rectangle(cr, l.x0, l.y0, l.pad_w, l.pad_h);
+    cairo_fill(cr);
+    cairo_save(cr);
+    cairo_rectangle(cr, l.x0, l.y0, l.pad_w, l.pad_h);
+    cairo_clip(cr);
+    const double s = options.pixels_per_mm;
+    const double r = std::max(options.dot_radius_mm * s, 0.75);
+    for (std::size_t i : order) {
+      const Eigen::Vector3d& p = points_f[i];
+      set_source(cr, height_color(p.z(), options.z_min_mm, options.z_max_mm));
+      cairo_arc(cr, l.x0 + (p.x() + options.pad_width_mm / 2) * s, l.y0 + (options.pad_length_mm / 2 - p.y()) * s, r, 0,
+                2 * M_PI);
+      cairo_fill(cr);
+    }
+    cairo_restore(cr);
+    draw_height_frame(cr, l, options);
+  });
+}
+
+void write_surface_height_map_png(const std::filesystem::path& path,
+                                  const std::function<double(double, double)>& height, const HeightMapOptions& options,
+                                  double contour_step_mm) {
+  check_height_options(path, options);
+  if (!height) throw InvalidInput(path.string() + ": surface height map needs a height function");
+  if (!(contour_step_mm >= 0) || !std::isfinite(contour_step_mm)) {
+    throw InvalidInput(path.string() + ": contour step must be finite and >= 0 mm");
+  }
+  const HeightMapLayout l = height_map_layout(options);
+  const int pw = static_cast<int>(l.pad_w);
+  const int ph = static_cast<int>(l.pad_h);
+  // Heights at the pixel centres, NaN where the surface is undefined.
+  std::vector<double> z(static_cast<std::size_t>(pw) * static_cast<std::size_t>(ph));
+  for (int row = 0; row < ph; ++row) {
+    const double y = options.pad_length_mm / 2 - (row + 0.5) / options.pixels_per_mm;
+    for (int col = 0; col < pw; ++col) {
+      const double x = -options.pad_width_mm / 2 + (col + 0.5) / options.pixels_per_mm;
+      double value = std::nan("");
+      try {
+        value = height(x, y);
+      } catch (const Error&) {
+        value = std::nan("");
+      }
+      z[static_cast<std::size_t>(row) * static_cast<std::size_t>(pw) + static_cast<std::size_t>(col)] = value;
+    }
+  }
+  const auto at = [&](int row, int col) {
+    return z[static_cast<std::size_t>(row) * static_cast<std::size_t>(pw) + static_cast<std::size_t>(col)];
+  };
+  const auto band = [&](double v) { return std::floor(v / contour_step_mm); };
+  render_png(path, l.width, l.height, [&](cairo_t* cr) {
+    report_detail::CairoSurface image(cairo_image_surface_create(CAIRO_FORMAT_RGB24, pw, ph));
+    check_cairo(cairo_surface_status(image.get()), path);
+    cairo_surface_flush(image.get());
+    unsigned char* data = cairo_image_surface_get_data(image.get());
+    const int stride = cairo_image_surface_get_stride(image.get());
+    for (int row = 0; row < ph; ++row) {
+      auto* line = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(row) * stride);
+      for (int col = 0; col < pw; ++col) {
+        const double v = at(row, col);
+        if (!std::isfinite(v)) {
+          line[col] = argb({160, 160, 160});
+          continue;
+        }
+        Rgb c = height_color(v, options.z_min_mm, options.z_max_mm);
+        bool contour = false;
+        if (contour_step_mm > 0) {
+          const double b = band(v);
+          if (col + 1 < pw && std::isfinite(at(row, col + 1)) && band(at(row, col + 1)) != b) contour = true;
+          if (row + 1 < ph && std::isfinite(at(row + 1, col)) && band(at(row + 1, col)) != b) contour = true;
+        }
+        if (contour)
+          c = {static_cast<std::uint8_t>(c.r * 0.45), static_cast<std::uint8_t>(c.g * 0.45),
+               static_cast<std::uint8_t>(c.b * 0.45)};
+        line[col] = argb(c);
+      }
+    }
+    cairo_surface_mark_dirty(image.get());
+    cairo_set_source_surface(cr, image.get(), l.x0, l.y0);
+    cairo_paint(cr);
+    draw_height_frame(cr, l, options);
+  });
+}
+
+std::vector<MeshView> tip_frame_views() {
+  return {{"front (pad, from +y)", -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()},
+          {"side (from +x)", Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()},
+          {"top (from +z)", Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}};
+}
+
+void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh& mesh,
+                          const MeshRenderOptions& options) {
+  if (mesh.faces.empty()) throw InvalidInput(path.string() + ": cannot render a mesh without triangles");
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (!mesh.vertices[i].allFinite()) {
+      throw InvalidInput(path.string() + ": vertex " + std::to_string(i) + " is not finite");
+    }
+  }
+  const int n_vertices = static_cast<int>(mesh.vertices.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    for (int v : mesh.faces[f]) {
+      if (v < 0 || v >= n_vertices) {
+        throw InvalidInput(path.string() + ": face " + std::to_string(f) + " indexes missing vertex " +
+                           std::to_string(v));
+      }
+    }
+  }
+  const std::vector<MeshView> views = options.views.empty() ? tip_frame_views() : options.views;
+  for (const MeshView& view : views) {
+    if (std::abs(view.right.norm() - 1) > 1e-6 || std::abs(view.up.norm() - 1) > 1e-6 ||
+        std::abs(view.right.dot(view.up)) > 1e-6) {
+      throw InvalidInput(path.string() + ": view '" + view.name + "' needs unit, orthogonal right and up directions");
+    }
+  }
+  if (options.view_size_px < 32 || options.view_size_px > 4000) {
+    throw InvalidInput(path.string() + ": view size must be 32 … 4000 pixels");
+  }
+  const Eigen::Vector3d light = options.light.normalized();
+  const double ambient = std::clamp(options.ambient, 0.0, 1.0);
+  const double panel = options.view_size_px;
+  const double title_h = options.title.empty() ? 0 : 24;
+  const double caption_h = 20;
+  const double margin = 14;
+
+  // One scale for every panel: the largest screen extent over the views fits a panel.
+  double extent = 1e-9;
+  for (const MeshView& view : views) {
+    Eigen::AlignedBox2d box;
+    for (const Eigen::Vector3d& v : mesh.vertices) box.extend(Eigen::Vector2d(v.dot(view.right), v.dot(view.up)));
+    extent = std::max({extent, box.sizes().x(), box.sizes().y()});
+  }
+  const double scale = (panel - 2 * margin - caption_h) / extent;  // pixels per mm
+
+  const int width = static_cast<int>(panel * static_cast<double>(views.size()));
+  const int height = static_cast<int>(panel + title_h);
+  render_png(path, width, height, [&](cairo_t* cr) {
+    if (!options.title.empty()) {
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      draw_label(cr, 10, 8, options.title, 13, 0.0, 1.0);
+    }
+    for (std::size_t vi = 0; vi < views.size(); ++vi) {
+      const MeshView& view = views[vi];
+      const Eigen::Vector3d toward = view.right.cross(view.up);
+      std::vector<Eigen::Vector3d> screen(mesh.vertices.size());
+      Eigen::AlignedBox2d box;
+      for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+        screen[i] = to_screen(mesh.vertices[i], view, toward);
+        box.extend(screen[i].head<2>());
+      }
+      const double ox = panel * static_cast<double>(vi);
+      const double oy = title_h + caption_h;
+      const Eigen::Vector2d centre = box.center();
+      const double cx = ox + panel / 2;
+      const double cy = oy + (panel - caption_h) / 2;
+      const auto px = [&](double sx) { return cx + (sx - centre.x()) * scale; };
+      const auto py = [&](double sy) { return cy - (sy - centre.y()) * scale; };
+
+      // Depth-sorted items: faces (index ≥ 0) and markers (encoded as -1 - index).
+      struct Item {
+        double depth;
+        long index;
+      };
+      std::vector<Item> items;
+      items.reserve(mesh.faces.size() + options.markers.size());
+      for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+        const auto& face = mesh.faces[f];
+        const double depth =
+            (screen[static_cast<std::size_t>(face[0])].z() + screen[static_cast<std::size_t>(face[1])].z() +
+             screen[static_cast<std::size_t>(face[2])].z()) /
+            3.0;
+        items.push_back({depth, static_cast<long>(f)});
+      }
+      const double lift = 0.01 * extent;
+      for (std::size_t m = 0; m < options.markers.size(); ++m) {
+        const MeshMarker& marker = options.markers[m];
+        const Eigen::Vector3d n = marker.normal.norm() > 0 ? marker.normal.normalized() : Eigen::Vector3d::Zero();
+        items.push_back({(marker.position + lift * n).dot(toward) + lift, -1 - static_cast<long>(m)});
+      }
+      std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.depth < b.depth; });
+
+      cairo_save(cr);
+      cairo_rectangle(cr, ox, title_h, panel, panel);
+      cairo_clip(cr);
+      cairo_set_line_width(cr, 0.6);
+      cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+      for (const Item& item : items) {
+        if (item.index >= 0) {
+          const std::size_t f = static_cast<std::size_t>(item.index);
+          const Eigen::Vector3d n = face_normal(mesh, f);
+          const Eigen::Vector3d ns(n.dot(view.right), n.dot(view.up), n.dot(toward));
+          const double shade = ambient + (1 - ambient) * std::abs(ns.dot(light));
+          set_source(cr, options.color, shade);
+          const auto& face = mesh.faces[f];
+          for (int c = 0; c < 3; ++c) {
+            const Eigen::Vector3d& s = screen[static_cast<std::size_t>(face[static_cast<std::size_t>(c)])];
+            if (c == 0) {
+              cairo_move_to(cr, px(s.x()), py(s.y()));
+            } else {
+              cairo_line_to(cr, px(s.x()), py(s.y()));
+            }
+          }
+          cairo_close_path(cr);
+          cairo_fill_preserve(cr);
+          cairo_stroke(cr);  // same colour: hides the antialiasing seams between neighbours
+        } else {
+          const MeshMarker& marker = options.markers[static_cast<std::size_t>(-1 - item.index)];
+          const Eigen::Vector3d s = to_screen(marker.position, view, toward);
+          cairo_arc(cr, px(s.x()), py(s.y()), 6, 0, 2 * M_PI);
+          set_source(cr, marker.color);
+          cairo_fill_preserve(cr);
+          cairo_set_source_rgb(cr, 0, 0, 0);
+          cairo_set_line_width(cr, 1.5);
+          cairo_stroke(cr);
+          cairo_set_line_width(cr, 0.6);
+          if (!marker.label.empty()) draw_label(cr, px(s.x()) + 9, py(s.y()) - 7, marker.label, 12);
+        }
+      }
+      for (const MeshSegment& segment : options.segments) {
+        const Eigen::Vector3d a = to_screen(segment.a, view, toward);
+        const Eigen::Vector3d b = to_screen(segment.b, view, toward);
+        set_source(cr, segment.color);
+        cairo_set_line_width(cr, 1.5);
+        if (segment.dashed) {
+          const std::array<double, 2> dash = {6.0, 4.0};
+          cairo_set_dash(cr, dash.data(), 2, 0);
+        }
+        cairo_move_to(cr, px(a.x()), py(a.y()));
+        cairo_line_to(cr, px(b.x()), py(b.y()));
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0);
+      }
+      cairo_restore(cr);
+
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      draw_label(cr, ox + 8, title_h + 6, view.name, 12, 0.0, 1.0);
+      if (options.show_scale) {
+        const double bar_mm = nice_length(0.25 * (panel - 2 * margin) / scale);
+        const double x1 = ox + margin;
+        const double y1 = title_h + panel - 10;
+        cairo_set_line_width(cr, 2);
+        cairo_move_to(cr, x1, y1);
+        cairo_line_to(cr, x1 + bar_mm * scale, y1);
+        cairo_stroke(cr);
+        draw_label(cr, x1 + bar_mm * scale + 6, y1, short_number(bar_mm, 3) + " mm", 11, 0.0, 0.5);
+      }
+      if (vi > 0) {
+        cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
+        cairo_set_line_width(cr, 1);
+        cairo_move_to(cr, ox + 0.5, title_h);
+        cairo_line_to(cr, ox + 0.5, title_h + panel);
+        cairo_stroke(cr);
+      }
+    }
+  });
+}
+
+}  // namespace tipforge

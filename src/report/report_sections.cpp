@@ -1,0 +1,495 @@
+// Sections of the design review page built from the design stages' files: the job, the elbow,
+// the primitives (paper Fig. 6), the surfaces and residual maps (Fig. 7) and the solids (Fig. 8).
+
+#include "report_internal.hpp"
+#include "tipforge/core/errors.hpp"
+#include "tipforge/fit/bezier_patch.hpp"
+#include "tipforge/io/mesh_io.hpp"
+#include "tipforge/io/point_cloud_io.hpp"
+#include "tipforge/report/plots.hpp"
+#include "tipforge/report/render.hpp"
+
+#include <algorithm>
+#include <map>
+#include <system_error>
+
+namespace tipforge::report_detail {
+namespace {
+
+const Ptr root{};
+
+/// A file name safe for img/: letters, digits, '-', '_' and '.'; anything else becomes '_'.
+std::string safe_name(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_';
+    out += ok ? c : '_';
+  }
+  return out.empty() ? std::string("_") : out;
+}
+
+/// Generic "key: value" rows for the scalar members of an object (settings blocks).
+std::string settings_rows(Page& page, const JsonFile& file, const Ptr& ptr) {
+  std::string html;
+  const nlohmann::json& object = file.at(ptr);
+  if (!object.is_object()) return html;
+  for (const auto& item : object.items()) {
+    const Ptr p = ptr / item.key();
+    std::string value;
+    if (item.value().is_number_integer() || item.value().is_number_unsigned()) {
+      value = page.integer(file, p);
+    } else if (item.value().is_number()) {
+      value = page.general(file, p);
+    } else if (item.value().is_string()) {
+      value = page.text(file, p);
+    } else if (item.value().is_boolean()) {
+      value = page.flag(file, p);
+    } else {
+      continue;
+    }
+    html += "<dt><code>" + escape_html(item.key()) + "</code></dt><dd>" + value + "</dd>";
+  }
+  return html;
+}
+
+/// Index of every area id of clusters.json.
+std::map<std::string, std::size_t> area_indices(const JsonFile& clusters) {
+  std::map<std::string, std::size_t> index;
+  const std::size_t n = clusters.size(root / "areas");
+  for (std::size_t i = 0; i < n; ++i) index[clusters.string(root / "areas" / i / "id")] = i;
+  return index;
+}
+
+std::size_t find_area(const std::map<std::string, std::size_t>& index, const std::string& id, const JsonFile& file,
+                      const Ptr& ptr) {
+  const auto it = index.find(id);
+  if (it == index.end()) {
+    throw InvalidInput(file.path.string() + ": " + ptr.text + ": area '" + id + "' is not an area of clusters.json");
+  }
+  return it->second;
+}
+
+BezierPatch patch_from_json(const JsonFile& design, const Ptr& tip, const PadSize& pad) {
+  const Ptr cp = tip / "control_points";
+  if (design.size(cp) != 4) throw InvalidInput(design.path.string() + ": " + cp.text + ": expected 4 rows of 4 points");
+  BezierPatch::ControlPoints points;
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (design.size(cp / i) != 4) {
+      throw InvalidInput(design.path.string() + ": " + (cp / i).text + ": expected 4 control points");
+    }
+    for (std::size_t j = 0; j < 4; ++j) {
+      const Ptr p = cp / i / j;
+      if (design.size(p) != 3) throw InvalidInput(design.path.string() + ": " + p.text + ": expected [x, y, z]");
+      points[i * 4 + j] = Eigen::Vector3d(design.number(p / 0), design.number(p / 1), design.number(p / 2));
+    }
+  }
+  return BezierPatch(pad, points);
+}
+
+/// The residuals.json map of `area` against tip `tip`, or npos.
+std::size_t find_map(const JsonFile& residuals, const std::string& tip, const std::string& area) {
+  const std::size_t n = residuals.size(root / "maps");
+  for (std::size_t i = 0; i < n; ++i) {
+    const Ptr m = root / "maps" / i;
+    if (residuals.string(m / "area") == area && residuals.string(m / "tip") == tip) return i;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
+std::string job_section(Page& page, const JsonFile& clusters, const JsonFile* design) {
+  std::string html;
+  html +=
+      "<p>The training objects and their example grasps, the fingertip pad the contact areas are "
+      "cut with " +
+      ref("(eq. 1–2)") + ", and the settings of the run.</p>\n";
+
+  html +=
+      "<h3>Objects and example grasps</h3>\n<table><tr><th>object</th><th>label</th><th>grasp</th>"
+      "<th>" +
+      math("c<sub>1</sub>") + ", mm</th><th>" + math("c<sub>2</sub>") +
+      ", mm</th><th>finger direction t</th>"
+      "<th class=\"n\">width, mm</th><th>source</th></tr>\n";
+  const std::size_t n_grasps = clusters.size(root / "grasps");
+  for (std::size_t g = 0; g < n_grasps; ++g) {
+    const Ptr p = root / "grasps" / g;
+    html += "<tr><td>" + page.code(clusters, p / "object") + "</td><td>" + page.text(clusters, p / "label") +
+            "</td><td class=\"n\">" + page.integer(clusters, p / "grasp") + "</td><td>" +
+            page.vector3(clusters, p / "c1") + "</td><td>" + page.vector3(clusters, p / "c2") + "</td><td>" +
+            page.vector3_fixed(clusters, p / "t", 3) + "</td><td class=\"n\">" +
+            page.fixed(clusters, p / "width_mm", 2) + "</td><td>" +
+            page.choice(clusters, p / "automatic", "sampled", "given in the job") + "</td></tr>\n";
+  }
+  html += "</table>\n";
+
+  html += "<h3>Fingertip pad</h3>\n<dl class=\"kv\">";
+  html +=
+      "<dt>width w (across the finger)</dt><dd>" + page.general(clusters, root / "fingertip" / "width_mm") + " mm</dd>";
+  html += "<dt>length l (along the finger)</dt><dd>" + page.general(clusters, root / "fingertip" / "length_mm") +
+          " mm</dd>";
+  html += "<dt>contact depth h</dt><dd>" + page.general(clusters, root / "fingertip" / "depth_mm") + " mm</dd>";
+  html += "<dt>surface sampling</dt><dd>" + page.general(clusters, root / "fingertip" / "sampling_mm") + " mm</dd>";
+  html += "</dl>\n";
+
+  html += "<h3>Settings</h3>\n<dl class=\"kv\">";
+  if (clusters.has(root / "job")) html += settings_rows(page, clusters, root / "job");
+  html += "<dt>primitives K</dt><dd>" + page.integer(clusters, root / "K") + " (" +
+          page.text(clusters, root / "K_source") + ")</dd>";
+  if (clusters.has(root / "search" / "method")) {
+    html += "<dt>clustering search</dt><dd>" + page.text(clusters, root / "search" / "method") + "</dd>";
+  }
+  if (design != nullptr && design->has(root / "fit")) html += settings_rows(page, *design, root / "fit");
+  if (clusters.has(root / "tipforge_version")) {
+    html += "<dt>tipforge</dt><dd>" + page.code(clusters, root / "tipforge_version") + "</dd>";
+  }
+  html += "</dl>\n";
+
+  html +=
+      "<h3>Contact areas</h3>\n<table><tr><th>area</th><th>object</th><th class=\"n\">grasp</th>"
+      "<th class=\"n\">finger</th><th>label</th><th class=\"n\">points</th></tr>\n";
+  const std::size_t n_areas = clusters.size(root / "areas");
+  for (std::size_t a = 0; a < n_areas; ++a) {
+    const Ptr p = root / "areas" / a;
+    html += "<tr><td>" + page.code(clusters, p / "id") + "</td><td>" + page.code(clusters, p / "object") +
+            "</td><td class=\"n\">" + page.integer(clusters, p / "grasp") + "</td><td class=\"n\">" +
+            page.integer(clusters, p / "finger") + "</td><td>" + page.text(clusters, p / "label") +
+            "</td><td class=\"n\">" + page.integer(clusters, p / "points") + "</td></tr>\n";
+  }
+  html += "</table>\n";
+  return html;
+}
+
+std::string elbow_section(Page& page, const JsonFile& clusters) {
+  std::string html;
+  const std::size_t n = clusters.size(root / "W");
+  std::vector<double> w;
+  for (std::size_t k = 0; k < n; ++k) w.push_back(clusters.number(root / "W" / k));
+  const int chosen = static_cast<int>(clusters.number(root / "K"));
+  html += "<p>W(K), the mean in-class pairwise difference " + ref("(eq. 3–4)") +
+          " of the exact clustering with K classes; K is where the curve is farthest from the chord between "
+          "its end points. Chosen: K = " +
+          page.integer(clusters, root / "K") + " (" + page.text(clusters, root / "K_source") + ").</p>\n";
+  if (!w.empty() && chosen >= 1 && chosen <= static_cast<int>(w.size())) {
+    const std::filesystem::path file = page.img_dir / "elbow.svg";
+    write_elbow_plot(file, w, chosen);
+    html += "<div class=\"gallery\">" +
+            page.image(file, "W(K) elbow plot",
+                       "W(K) against K, the chosen K circled (drawn from <code>clusters.json</code>).") +
+            "</div>\n";
+  } else {
+    html += note("The chosen K is outside the W(K) curve of clusters.json; no plot.");
+  }
+  if (!clusters.has(root / "per_k")) return html;
+  html +=
+      "<table><tr><th class=\"n\">K</th><th class=\"n\">W(K), mm²</th><th class=\"n\">objective ΣΓ, mm²</th>"
+      "<th class=\"n\">lower bound</th><th>proven optimal</th><th class=\"n\">nodes expanded</th>"
+      "<th>class sizes</th><th class=\"n\">elbow distance</th><th class=\"n\">time, s</th></tr>\n";
+  const std::size_t rows = clusters.size(root / "per_k");
+  const bool has_distance = clusters.has(root / "elbow" / "distance");
+  for (std::size_t r = 0; r < rows; ++r) {
+    const Ptr p = root / "per_k" / r;
+    std::string sizes;
+    const std::size_t n_sizes = clusters.size(p / "class_sizes");
+    for (std::size_t s = 0; s < n_sizes; ++s) {
+      sizes += (s == 0 ? "" : ", ") + page.integer(clusters, p / "class_sizes" / s);
+    }
+    const bool is_chosen = static_cast<int>(clusters.number(p / "K")) == chosen;
+    html += std::string(is_chosen ? "<tr style=\"font-weight:600\">" : "<tr>") + "<td class=\"n\">" +
+            page.integer(clusters, p / "K") + "</td><td class=\"n\">" + page.fixed(clusters, p / "W", 4) +
+            "</td><td class=\"n\">" + page.fixed(clusters, p / "objective", 3) + "</td><td class=\"n\">" +
+            page.fixed(clusters, p / "lower_bound", 3) + "</td><td>" + page.flag(clusters, p / "optimal") +
+            "</td><td class=\"n\">" + page.integer(clusters, p / "nodes_expanded") + "</td><td>" + sizes +
+            "</td><td class=\"n\">" +
+            (has_distance && r < clusters.size(root / "elbow" / "distance")
+                 ? page.fixed(clusters, root / "elbow" / "distance" / r, 3)
+                 : std::string()) +
+            "</td><td class=\"n\">" + page.general(clusters, p / "time_s", 3) + "</td></tr>\n";
+  }
+  html += "</table>\n";
+  return html;
+}
+
+std::string primitives_section(Page& page, const JsonFile& clusters, const JsonFile* design) {
+  std::string html;
+  const double w = clusters.number(root / "fingertip" / "width_mm");
+  const double l = clusters.number(root / "fingertip" / "length_mm");
+  const double h = clusters.number(root / "fingertip" / "depth_mm");
+  html += "<p>Each primitive with its member contact areas " + ref("(Fig. 6)") +
+          ": the object's surface points inside the pad's cuboid, in the fingertip frame F, seen from the pad "
+          "(x to the right, y, the finger direction, up) and coloured by their height z over the pad on one "
+          "scale from " +
+          math("−h/2") + " to " + math("h/2") + " (h = " + page.general(clusters, root / "fingertip" / "depth_mm") +
+          " mm).</p>\n";
+  const std::size_t n_areas = clusters.size(root / "areas");
+  if (clusters.size(root / "assignment") != n_areas) {
+    throw InvalidInput(clusters.path.string() + ": /assignment: expected one class per area (" +
+                       std::to_string(n_areas) + ")");
+  }
+  const int k = static_cast<int>(clusters.number(root / "K"));
+  std::map<int, std::size_t> tip_index;
+  if (design != nullptr) {
+    const std::size_t n_tips = design->size(root / "tips");
+    for (std::size_t t = 0; t < n_tips; ++t) {
+      if (design->has(root / "tips" / t / "primitive")) {
+        tip_index[static_cast<int>(design->number(root / "tips" / t / "primitive"))] = t;
+      }
+    }
+  }
+  HeightMapOptions options;
+  options.pad_width_mm = w;
+  options.pad_length_mm = l;
+  options.z_min_mm = -h / 2;
+  options.z_max_mm = h / 2;
+  options.pixels_per_mm = page.options.pixels_per_mm;
+  // Discs about as wide as the sampling spacing, so the area reads as a surface.
+  options.dot_radius_mm = std::clamp(0.6 * clusters.number(root / "fingertip" / "sampling_mm"), 0.1, 2.0);
+  for (int c = 0; c < k; ++c) {
+    // The class number as stored: the assignment of its first member.
+    std::size_t first = n_areas;
+    for (std::size_t a = 0; a < n_areas && first == n_areas; ++a) {
+      if (static_cast<int>(clusters.number(root / "assignment" / a)) == c) first = a;
+    }
+    if (first == n_areas) continue;  // an empty class (never for an exact K-clustering)
+    html += "<div class=\"card\">\n<h3>Class " + page.integer(clusters, root / "assignment" / first);
+    if (const auto it = tip_index.find(c); it != tip_index.end()) {
+      html += " → tip " + page.text(*design, root / "tips" / it->second / "name");
+    }
+    html += "</h3>\n<div class=\"gallery\">";
+    for (std::size_t a = 0; a < n_areas; ++a) {
+      if (static_cast<int>(clusters.number(root / "assignment" / a)) != c) continue;
+      const Ptr p = root / "areas" / a;
+      const std::string id = clusters.string(p / "id");
+      const std::filesystem::path ply = page.dir / clusters.string(p / "file");
+      std::error_code ec;
+      const std::string caption = page.code(clusters, p / "id") + " " + page.text(clusters, p / "label") + ", " +
+                                  page.code(clusters, p / "object") + " grasp " + page.integer(clusters, p / "grasp") +
+                                  ", finger " + page.integer(clusters, p / "finger") + ", " +
+                                  page.integer(clusters, p / "points") + " points";
+      if (!std::filesystem::is_regular_file(ply, ec)) {
+        html +=
+            "<figure><figcaption>" + caption + "<br>(missing " + escape_html(ply.string()) + ")</figcaption></figure>";
+        page.notes.push_back("missing contact area " + ply.string());
+        continue;
+      }
+      const PointCloud cloud = load_point_cloud(ply);
+      const std::filesystem::path file = page.img_dir / ("contact_" + safe_name(id) + ".png");
+      options.title = id + " (" + clusters.string(p / "label") + ")";
+      write_points_height_map_png(file, cloud.points, options);
+      html += page.image(file, "contact area " + id, caption);
+    }
+    html += "</div>\n</div>\n";
+  }
+  return html;
+}
+
+std::string surfaces_section(Page& page, const JsonFile& clusters, const JsonFile* design, const JsonFile* residuals) {
+  if (design == nullptr) {
+    page.notes.push_back("no design.json");
+    return note(
+        "No <code>design.json</code> in the folder: the surfaces are not fitted yet (run "
+        "<code>tipforge fit DIR</code>).");
+  }
+  std::string html;
+  const PadSize pad{design->number(root / "pad" / "w"), design->number(root / "pad" / "l")};
+  const double h = design->number(root / "pad" / "h");
+  const std::map<std::string, std::size_t> areas = area_indices(clusters);
+  const std::size_t n_tips = design->size(root / "tips");
+  std::vector<std::string> tip_names;
+  for (std::size_t t = 0; t < n_tips; ++t) tip_names.push_back(design->string(root / "tips" / t / "name"));
+
+  html += "<p>Each fitted pad surface S(x, y) " + ref("(eq. 6–10)") +
+          " as a height map over the pad (same colours as the contact areas, iso-height lines every "
+          "millimetre; the printed pad is clamped to the contact slab " +
+          math("|z| ≤ h/2") + "), then its residual maps " + ref("(Fig. 7)") +
+          ": for every member contact area, the residual z − S(x, y) of each point against the designed "
+          "tip and against the flat tip S = 0, on one shared colour scale of ± " +
+          page.general(*design, root / "residual_scale_mm") + " mm (blue: object below the surface, red: above).</p>\n";
+
+  HeightMapOptions surface_options;
+  surface_options.pad_width_mm = pad.width_mm;
+  surface_options.pad_length_mm = pad.length_mm;
+  surface_options.z_min_mm = -h / 2;
+  surface_options.z_max_mm = h / 2;
+  surface_options.pixels_per_mm = page.options.pixels_per_mm;
+
+  HeatMapOptions heat_options;
+  heat_options.max_abs_mm = design->number(root / "residual_scale_mm");
+  heat_options.pixels_per_mm = page.options.pixels_per_mm;
+
+  for (std::size_t t = 0; t < n_tips; ++t) {
+    const Ptr tip = root / "tips" / t;
+    const std::string name = tip_names[t];
+    html += "<div class=\"card\">\n<h3>Tip " + page.text(*design, tip / "name") + "</h3>\n";
+    std::string members;
+    const std::size_t n_members = design->size(tip / "members");
+    for (std::size_t m = 0; m < n_members; ++m) {
+      members +=
+          (m == 0 ? "" : ", ") + page.code(*design, tip / "members" / m) + " " + page.text(*design, tip / "labels" / m);
+    }
+    html += "<p>Members: " + members + ".</p>\n";
+
+    const BezierPatch patch = patch_from_json(*design, tip, pad);
+    const std::filesystem::path surface_file = page.img_dir / ("surface_" + safe_name(name) + ".png");
+    surface_options.title = "S(x, y) of tip " + name;
+    // As printed (solid stage): the pad stops at the contact slab where the fit extrapolates.
+    write_surface_height_map_png(
+        surface_file, [&patch, h](double x, double y) { return std::clamp(patch.height_at(x, y), -h / 2, h / 2); },
+        surface_options, 1.0);
+    html += "<div class=\"gallery\">" +
+            page.image(surface_file, "surface of tip " + name,
+                       "Height map of S over the pad, from the control points in <code>design.json</code>.");
+
+    html += "<div><dl class=\"kv\">";
+    html += "<dt>objective " + ref("(eq. 10)") + " at the start</dt><dd>" +
+            page.general(*design, tip / "objective" / "start", 5) + "</dd>";
+    html += "<dt>objective, final</dt><dd>" + page.general(*design, tip / "objective" / "final", 5) + "</dd>";
+    html += "<dt>objective of the flat tip</dt><dd>" + page.general(*design, tip / "objective" / "flat", 5) + "</dd>";
+    if (design->has(tip / "nlopt")) html += settings_rows(page, *design, tip / "nlopt");
+    html += "</dl></div></div>\n";
+
+    html +=
+        "<table><tr><th>member</th><th>label</th><th class=\"n\">RMS, mm</th><th class=\"n\">mean |r|, mm</th>"
+        "<th class=\"n\">max |r|, mm</th><th class=\"n\">flat RMS</th><th class=\"n\">flat mean |r|</th>"
+        "<th class=\"n\">flat max |r|</th>";
+    for (const std::string& other : tip_names) html += "<th class=\"n\">RMS on tip " + escape_html(other) + "</th>";
+    html += "</tr>\n";
+    const std::size_t n_res = design->size(tip / "residual");
+    for (std::size_t r = 0; r < n_res; ++r) {
+      const Ptr p = tip / "residual" / r;
+      html += "<tr><td>" + page.code(*design, p / "area") + "</td><td>" + page.text(*design, p / "label") +
+              "</td><td class=\"n\">" + page.fixed(*design, p / "rms_mm", 3) + "</td><td class=\"n\">" +
+              page.fixed(*design, p / "mean_abs_mm", 3) + "</td><td class=\"n\">" +
+              page.fixed(*design, p / "max_mm", 3) + "</td><td class=\"n\">" +
+              page.fixed(*design, p / "flat" / "rms_mm", 3) + "</td><td class=\"n\">" +
+              page.fixed(*design, p / "flat" / "mean_abs_mm", 3) + "</td><td class=\"n\">" +
+              page.fixed(*design, p / "flat" / "max_mm", 3) + "</td>";
+      for (const std::string& other : tip_names) {
+        const Ptr q = p / "rms_mm_by_tip" / other;
+        html += "<td class=\"n\">" + (design->has(q) ? page.fixed(*design, q, 3) : std::string()) + "</td>";
+      }
+      html += "</tr>\n";
+    }
+    html += "</table>\n";
+
+    if (residuals == nullptr) {
+      html += note("No <code>residuals/residuals.json</code>: no residual maps.");
+      html += "</div>\n";
+      continue;
+    }
+    html += "<div class=\"gallery\">";
+    for (std::size_t m = 0; m < n_members; ++m) {
+      const std::string area = design->string(tip / "members" / m);
+      (void)find_area(areas, area, *design, tip / "members" / m);
+      const std::size_t map = find_map(*residuals, name, area);
+      if (map == std::string::npos) {
+        html += note("No residual map of " + escape_html(area) + " against tip " + escape_html(name) +
+                     " in residuals.json.");
+        continue;
+      }
+      const Ptr mp = root / "maps" / map;
+      const Ptr pts = mp / "points_x_y_designed_flat_mm";
+      const std::size_t n_points = residuals->size(pts);
+      HeatMap designed;
+      HeatMap flat;
+      designed.pad_width_mm = flat.pad_width_mm = pad.width_mm;
+      designed.pad_length_mm = flat.pad_length_mm = pad.length_mm;
+      for (std::size_t i = 0; i < n_points; ++i) {
+        const nlohmann::json& row = residuals->at(pts / i);
+        if (!row.is_array() || row.size() != 4 || !row[0].is_number() || !row[1].is_number() || !row[2].is_number() ||
+            !row[3].is_number()) {
+          throw InvalidInput(residuals->path.string() + ": " + (pts / i).text +
+                             ": expected [x, y, designed, flat] in mm");
+        }
+        const Eigen::Vector2d xy(row[0].get<double>(), row[1].get<double>());
+        designed.xy.push_back(xy);
+        flat.xy.push_back(xy);
+        designed.residual_mm.push_back(row[2].get<double>());
+        flat.residual_mm.push_back(row[3].get<double>());
+      }
+      designed.title = "tip " + name + " vs " + area;
+      flat.title = "flat tip vs " + area;
+      const std::filesystem::path designed_file =
+          page.img_dir / ("residual_" + safe_name(name) + "_" + safe_name(area) + ".png");
+      const std::filesystem::path flat_file = page.img_dir / ("residual_flat_" + safe_name(area) + ".png");
+      write_heat_map_png(designed_file, designed, heat_options);
+      write_heat_map_png(flat_file, flat, heat_options);
+      html += "<div class=\"pair\">";
+      html += page.image(designed_file, "residual map of tip " + name + " against " + area,
+                         "tip " + escape_html(name) + " vs " + page.code(*residuals, mp / "area") + ": RMS " +
+                             page.fixed(*residuals, mp / "designed" / "rms_mm", 3) + " mm, max " +
+                             page.fixed(*residuals, mp / "designed" / "max_mm", 3) + " mm");
+      html += page.image(flat_file, "residual map of the flat tip against " + area,
+                         "flat tip vs " + page.code(*residuals, mp / "area") + ": RMS " +
+                             page.fixed(*residuals, mp / "flat" / "rms_mm", 3) + " mm, max " +
+                             page.fixed(*residuals, mp / "flat" / "max_mm", 3) + " mm");
+      html += "</div>";
+    }
+    html += "</div>\n</div>\n";
+  }
+  return html;
+}
+
+std::string solids_section(Page& page, const JsonFile* solids) {
+  if (solids == nullptr) {
+    page.notes.push_back("no solids.json");
+    return note(
+        "No <code>solids.json</code> in the folder: the solids are not built yet (run "
+        "<code>tipforge solid DIR</code>).");
+  }
+  std::string html;
+  html += "<p>Each printable solid " + ref("(Fig. 8)") +
+          " in the mount's tip frame (x across the finger, y toward the object, z along the finger), rendered "
+          "from its STL file in three orthographic views on one scale, with the checks run before it was "
+          "written.";
+  if (solids->has(root / "mount")) html += " Mount template: " + page.code(*solids, root / "mount") + ".";
+  html += "</p>\n";
+  const std::size_t n = solids->size(root / "tips");
+  for (std::size_t t = 0; t < n; ++t) {
+    const Ptr tip = root / "tips" / t;
+    const std::string name = solids->string(tip / "name");
+    html += "<div class=\"card\">\n<h3>Tip " + page.text(*solids, tip / "name") + " — " +
+            page.code(*solids, tip / "stl") + "</h3>\n<div class=\"gallery\">";
+    const std::filesystem::path stl = page.dir / solids->string(tip / "stl");
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(stl, ec)) {
+      const MeshLoadResult mesh = load_mesh(stl);
+      const std::filesystem::path file = page.img_dir / ("solid_" + safe_name(name) + ".png");
+      MeshRenderOptions options;
+      options.views = tip_frame_views();
+      options.view_size_px = page.options.view_size_px;
+      write_mesh_views_png(file, mesh.mesh, options);
+      html += page.image(file, "solid of tip " + name, "Front, side and top views of the STL file.");
+    } else {
+      html += note("Missing " + escape_html(stl.string()) + ".");
+      page.notes.push_back("missing " + stl.string());
+    }
+    html += "<div><dl class=\"kv\">";
+    html += "<dt>volume</dt><dd>" + page.fixed(*solids, tip / "volume_mm3", 1) + " mm³</dd>";
+    if (solids->has(tip / "expected_volume_mm3")) {
+      html += "<dt>independent estimate</dt><dd>" + page.fixed(*solids, tip / "expected_volume_mm3", 1) + " mm³</dd>";
+    }
+    html += "<dt>triangles</dt><dd>" + page.integer(*solids, tip / "triangles") + "</dd>";
+    html += "<dt>valid</dt><dd>" + page.flag(*solids, tip / "valid", "yes", "NO") + "</dd>";
+    for (const char* key : {"pad_shift_mm", "min_wall_over_slot_mm", "max_pad_height_mm", "floor_y_mm"}) {
+      if (!solids->has(tip / key)) continue;
+      html += "<dt><code>" + std::string(key) + "</code></dt><dd>" + page.fixed(*solids, tip / key, 3) + "</dd>";
+    }
+    html += "</dl></div></div>\n";
+    if (solids->has(tip / "validation")) {
+      html += "<table><tr><th>check</th><th>result</th><th>measured</th></tr>\n";
+      const std::size_t checks = solids->size(tip / "validation");
+      for (std::size_t c = 0; c < checks; ++c) {
+        const Ptr p = tip / "validation" / c;
+        html += "<tr><td>" + page.code(*solids, p / "name") + "</td><td>" +
+                page.flag(*solids, p / "passed", "passed", "FAILED") + "</td><td>" + page.text(*solids, p / "detail") +
+                "</td></tr>\n";
+      }
+      html += "</table>\n";
+    }
+    html += "</div>\n";
+  }
+  return html;
+}
+
+}  // namespace tipforge::report_detail
