@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <vector>
 
 namespace tipforge::cli {
 
@@ -43,5 +44,13 @@ void add_design_command(CLI::App& app, Context& context);
 
 /// `tipforge solid DIR`: the printable solids of DIR/design.json.
 void add_solid_command(CLI::App& app, Context& context);
+
+/// `tipforge report DIR [--plan FILE]...`: the design review page DIR/report/index.html.
+void add_report_command(CLI::App& app, Context& context);
+
+/// Writes the review page of `dir` (the `--report` flag of design and plan); prints its path.
+/// \throws as write_report (tipforge/report/report_page.hpp)
+int write_design_report(const std::filesystem::path& dir, const std::vector<std::filesystem::path>& plan_files,
+                        const Context& context);
 
 }  // namespace tipforge::cli

@@ -17,6 +17,7 @@ struct DesignCommandOptions {
   std::string job;       ///< job file
   std::string out;       ///< output folder
   unsigned threads = 0;  ///< 0 = all cores
+  bool report = false;   ///< --report: also write DIR/report/index.html
 };
 
 struct SolidCommandOptions {
@@ -34,6 +35,7 @@ int run_design_command(const DesignCommandOptions& options, const Context& conte
   const DesignStageResult result = run_design(job, options.out, stage);
   std::cout << format_design_summary(result);
   std::cout << "printable fingertips in " << options.out << '\n';
+  if (options.report) return write_design_report(options.out, {}, context);
   return 0;
 }
 
@@ -63,6 +65,7 @@ void add_design_command(CLI::App& app, Context& context) {
   command->add_option("job", options->job, "Job file (YAML, see docs/job-file.md)")->required()->type_name("JOB");
   command->add_option("--out", options->out, "Output folder")->required()->type_name("DIR");
   command->add_option("--threads", options->threads, "Worker threads (default: all cores)")->type_name("N");
+  command->add_flag("--report", options->report, "Also write the design review page DIR/report/index.html");
   command->callback(
       [&context, options] { context.action = [&context, options] { return run_design_command(*options, context); }; });
 }
