@@ -167,7 +167,9 @@ TEST(Pipeline, FitStageRejectsMissingOrBrokenClusters) {
 TEST(Pipeline, FailedSolidStageKeepsEarlierOutputs) {
   std::filesystem::path dir;
   (void)example_run(&dir);
-  const auto copy = testing::fresh_temp_dir();
+  const auto copy = dir.parent_path() / "copy";
+  std::filesystem::remove_all(copy);
+  std::filesystem::create_directories(copy);
   std::filesystem::copy_file(dir / "design.json", copy / "design.json");
   SolidStageOptions options;
   options.templates_dir = testing::source_dir() / "templates";
