@@ -1,6 +1,7 @@
 // Surface fit (eq. 10) of one contact primitive: 5 synthetic box-edge areas of 2,000 points each
 // (z = |x − offset|·tan(angle) + tilt·y + N(0, 0.03 mm), angles 20° … 24°) over the 15 × 20 mm pad,
-// at the default resolution 0.25 mm. Targets: height field ≤ 0.5 s, paper mode ≤ 2 s.
+// at the default resolution 0.25 mm and the default smoothness weight (objective_mm2 is eq. 10,
+// total_mm2 adds the smoothness term). Targets: height field ≤ 0.5 s, paper mode ≤ 2 s.
 
 #include "tipforge/fit/surface_fit.hpp"
 
@@ -50,6 +51,8 @@ void run_fit(benchmark::State& state, tipforge::SurfaceParameterisation paramete
   state.counters["objective_start_mm2"] = result.objective_start;
   state.counters["objective_mm2"] = result.objective;
   state.counters["flat_mm2"] = result.flat.objective;
+  state.counters["smoothness_energy"] = result.smoothness_energy;
+  state.counters["total_mm2"] = result.total_objective;
   state.counters["outer_rounds"] = result.outer_rounds;
   state.counters["inner_evaluations"] = result.inner_evaluations;
 }
