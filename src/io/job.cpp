@@ -353,8 +353,8 @@ void parse_cluster(const Value& section, Job& job) {
 }
 
 void parse_fit(const Value& section, Job& job) {
-  const Map m =
-      section.map({"parameterisation", "resolution", "max_outer_rounds", "max_inner_evaluations", "outer_tolerance"});
+  const Map m = section.map(
+      {"parameterisation", "resolution", "max_outer_rounds", "max_inner_evaluations", "outer_tolerance", "smoothness"});
   FitSpec& f = job.fit;
   if (auto v = m.get("parameterisation")) f.parameterisation = v->choice({"height_field", "paper"});
   if (auto v = m.get("resolution")) {
@@ -367,6 +367,10 @@ void parse_fit(const Value& section, Job& job) {
     f.max_inner_evaluations = static_cast<int>(v->integer(1, 1000000, "a whole number in 1 … 1000000"));
   }
   if (auto v = m.get("outer_tolerance")) f.outer_tolerance = v->positive("(relative)");
+  if (auto v = m.get("smoothness")) {
+    f.smoothness = v->number("a number >= 0 (dimensionless smoothness weight)");
+    if (*f.smoothness < 0) v->fail("expected a number >= 0 (dimensionless smoothness weight), got " + v->describe());
+  }
 }
 
 void parse_solid(const Value& section, Job& job) {

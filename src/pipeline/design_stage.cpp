@@ -18,6 +18,7 @@ FitStageOptions fit_stage_options_from_job(const Job& job) {
   options.fit.max_outer_rounds = job.fit.max_outer_rounds;
   options.fit.max_inner_evaluations = job.fit.max_inner_evaluations;
   options.fit.outer_relative_tolerance = job.fit.outer_tolerance;
+  if (job.fit.smoothness) options.fit.smoothness_weight = *job.fit.smoothness;
   return options;
 }
 

@@ -84,6 +84,7 @@ struct FitSpec {
   int max_outer_rounds = 10;                      ///< re-matching rounds
   int max_inner_evaluations = 300;                ///< SLSQP evaluations per round
   double outer_tolerance = 1e-4;                  ///< stop when a round improves eq. 10 by less (relative)
+  std::optional<double> smoothness;  ///< FitOptions::smoothness_weight (≥ 0, 0 = eq. 10 alone); unset = its default
 };
 
 /// `solid` section: the printable solid (docs/mounts.md).
