@@ -30,7 +30,12 @@
 /// best. Because γ matches by 3-D nearest neighbours, eq. 10 alone also rewards steep walls through
 /// the data (small z differences to the nearest sample, large height residuals); the smoothness term
 /// limits that too. Paper mode, with its extra x-y freedom, exploits this more: on the example it
-/// needs smoothness_weight ≥ 3e-5 for every member to fit its own tip best.
+/// needs smoothness_weight ≥ 3e-5 for every member to fit its own tip best. The residual maps' z
+/// RMS is not what eq. 10 measures (γ discounts steep regions): on the example (`tipforge design`)
+/// the own-member RMS rises with the default, tips I/II/III 0.58/1.21/0.75 → 0.73/1.62/0.83 mm. For
+/// tip I that is mostly the price of a sane extension (the wild surface fitted the covered data more
+/// closely); for II and III it is SLSQP, which accepted no round from the unregularised starts and
+/// now lowers eq. 10 (II 2.06 → 1.36, III 0.94 → 0.72 mm²) at the expense of z RMS.
 /// In paper mode E is applied to the z coordinates with the same matrix K, an approximation that
 /// ignores the x-y displacement of the control points (bounded by the constraints below; exact
 /// when they sit on the uniform grid).
@@ -59,7 +64,7 @@
 ///   ρ and depends on the sample's position ω(u, v), which is linear in ρ, so in paper mode the x, y
 ///   coordinates get a gradient (the plain z difference at fixed (u, v) depends on the z coordinates
 ///   only). The model is only trusted near the surface its matches were made on: paper mode bounds
-///   the x-y moves of one inner solve, and every round is accepted or rejected by the exact eq. 10.
+///   the x-y moves of one inner solve, and every round is accepted or rejected by the exact F.
 
 #include "tipforge/fit/bezier_patch.hpp"
 #include "tipforge/fit/residual.hpp"
