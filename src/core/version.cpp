@@ -7,7 +7,9 @@
 namespace tipforge {
 namespace fs = std::filesystem;
 
-std::string version() { return TIPFORGE_VERSION; }
+std::string version() {
+  return TIPFORGE_VERSION;
+}
 
 fs::path find_templates_dir(const std::optional<fs::path>& override_dir, const fs::path& executable) {
   std::error_code ec;
@@ -20,10 +22,10 @@ fs::path find_templates_dir(const std::optional<fs::path>& override_dir, const f
   if (!executable.empty()) {
     // <prefix>/bin/tipforge → <prefix>/share/tipforge/templates
     const fs::path exe = fs::weakly_canonical(executable, ec);
-    const fs::path installed = exe.parent_path().parent_path() / TIPFORGE_INSTALL_TEMPLATES_DIR;
+    fs::path installed = exe.parent_path().parent_path() / TIPFORGE_INSTALL_TEMPLATES_DIR;
     if (!ec && fs::is_directory(installed, ec)) return installed;
   }
-  const fs::path source = TIPFORGE_SOURCE_TEMPLATES_DIR;
+  fs::path source = TIPFORGE_SOURCE_TEMPLATES_DIR;
   if (fs::is_directory(source, ec)) return source;
   throw InvalidInput("templates: no templates folder found (looked next to the executable and in " + source.string() +
                      "); pass --templates DIR");

@@ -24,7 +24,7 @@ BezierPatch read_patch(const nlohmann::json& rows, const PadSize& pad, const std
         throw InvalidInput(file + ": " + where + "[" + std::to_string(i) + "][" + std::to_string(j) +
                            "]: expected [x, y, z] numbers (mm)");
       }
-      points[static_cast<std::size_t>(i * 4 + j)] =
+      points[static_cast<std::size_t>(i) * 4 + static_cast<std::size_t>(j)] =
           Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
     }
   }

@@ -49,7 +49,7 @@ void write_solids_json(const std::filesystem::path& path, const SolidStageResult
 
 std::filesystem::path resolve_mount_template(const std::string& mount, const std::filesystem::path& templates_dir) {
   std::error_code ec;
-  const std::filesystem::path as_path(mount);
+  std::filesystem::path as_path(mount);
   if (as_path.extension() == ".yaml" || as_path.extension() == ".yml") {
     if (!std::filesystem::is_regular_file(as_path, ec)) {
       throw InvalidInput("solid.mount: template file " + mount + " not found");
@@ -57,7 +57,7 @@ std::filesystem::path resolve_mount_template(const std::string& mount, const std
     return as_path;
   }
   const std::filesystem::path dir = templates_dir / "mounts";
-  const std::filesystem::path file = dir / (mount + ".yaml");
+  std::filesystem::path file = dir / (mount + ".yaml");
   if (std::filesystem::is_regular_file(file, ec)) return file;
   std::string names;
   if (std::filesystem::is_directory(dir, ec)) {
