@@ -303,8 +303,9 @@ std::string surfaces_section(Page& page, const JsonFile& clusters, const JsonFil
           "millimetre; the printed pad is clamped to the contact slab " +
           math("|z| ≤ h/2") + "), then its residual maps " + ref("(Fig. 7)") +
           ": for every member contact area, the residual z − S(x, y) of each point against the designed "
-          "tip and against the flat tip S = 0, on one shared colour scale of ± " +
-          page.general(*design, root / "residual_scale_mm") + " mm (blue: object below the surface, red: above).</p>\n";
+          "tip and against the flat tip " +
+          math("S = 0") + ", on one shared colour scale of ± " + page.general(*design, root / "residual_scale_mm") +
+          " mm (blue: object below the surface, red: above).</p>\n";
 
   HeightMapOptions surface_options;
   surface_options.pad_width_mm = pad.width_mm;

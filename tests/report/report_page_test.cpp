@@ -1,0 +1,265 @@
+#include "tipforge/report/report_page.hpp"
+
+#include "html_scan.hpp"
+#include "test_support.hpp"
+#include "tipforge/core/errors.hpp"
+#include "tipforge/io/job.hpp"
+#include "tipforge/pipeline/design_stage.hpp"
+
+#include <cairo.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace tipforge {
+namespace {
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Runs the bundled Baxter example (cluster, fit, solid: a few seconds) into dir.
+void design_example(const std::filesystem::path& dir) {
+  DesignStageOptions options;
+  options.templates_dir = testing::source_dir() / "templates";
+  options.cluster.threads = 1;
+  (void)run_design(load_job(testing::source_dir() / "examples" / "baxter" / "job.yaml"), dir, options);
+}
+
+ReportOptions report_options() {
+  ReportOptions options;
+  options.templates_dir = testing::source_dir() / "templates";
+  return options;
+}
+
+/// Every src= and href= of the page is a relative file inside the report folder (or an anchor).
+void expect_local_assets(const std::string& html, const std::filesystem::path& report_dir) {
+  std::size_t local = 0;
+  for (const testing::HtmlElement& e : testing::html_elements(html)) {
+    for (const char* attr : {"src", "href"}) {
+      const auto it = e.attrs.find(attr);
+      if (it == e.attrs.end()) continue;
+      const std::string& url = it->second;
+      if (!url.empty() && url.front() == '#') continue;
+      EXPECT_EQ(url.find(':'), std::string::npos) << "not a relative URL: " << url;
+      EXPECT_NE(url.substr(0, 2), "//") << url;
+      EXPECT_NE(url.substr(0, 3), "../") << "outside the report folder: " << url;
+      EXPECT_TRUE(std::filesystem::is_regular_file(report_dir / url)) << "missing asset " << url;
+      ++local;
+    }
+  }
+  EXPECT_GT(local, 20u);
+  EXPECT_EQ(html.find("http://"), std::string::npos);
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+}
+
+TEST(ReportPage, ExampleDesignEveryNumberFromItsJson) {
+  const auto dir = testing::fresh_temp_dir();
+  design_example(dir);
+  const ReportResult result = write_report(dir, report_options());
+  ASSERT_TRUE(std::filesystem::is_regular_file(result.index_html));
+  EXPECT_EQ(result.index_html, dir / "report" / "index.html");
+  const std::vector<std::string> expected_sections = {"job",      "elbow",  "primitives",
+                                                      "surfaces", "solids", "verification"};
+  EXPECT_EQ(result.sections, expected_sections);
+  const std::string html = slurp(result.index_html);
+
+  // Pictures: elbow, 12 contact areas, 3 surfaces, 12 designed + 12 flat residual maps, 4 solids.
+  EXPECT_GE(result.images.size(), 40u);
+  for (const auto& image : result.images) {
+    EXPECT_EQ(image.parent_path(), dir / "report" / "img");
+    ASSERT_TRUE(std::filesystem::is_regular_file(image)) << image;
+    if (image.extension() == ".png") {
+      EXPECT_EQ(slurp(image).substr(1, 3), "PNG") << image;
+    }
+  }
+  expect_local_assets(html, dir / "report");
+
+  // Every value carries its source and matches it.
+  const testing::DataSourceCheck check = testing::check_data_sources(html, dir);
+  for (const std::string& m : check.mismatches) ADD_FAILURE() << m;
+  EXPECT_EQ(check.numbers, result.numbers);
+  EXPECT_GT(check.numbers, 300u);
+  EXPECT_GT(check.strings, 50u);
+  EXPECT_GT(check.booleans, 40u);
+  // The brief's example: a residual RMS of design.json.
+  EXPECT_NE(html.find("data-src=\"design.json#/tips/0/residual/2/rms_mm\""), std::string::npos);
+  EXPECT_NE(html.find("data-src=\"solids.json#/tips/0/volume_mm3\""), std::string::npos);
+  EXPECT_NE(html.find("data-src=\"clusters.json#/K\""), std::string::npos);
+
+  // No number is typed into the page by hand: outside data-src, code, notation and references no
+  // digit appears.
+  const std::string rest = testing::text_outside_sources(html);
+  const std::size_t digit = rest.find_first_of("0123456789");
+  EXPECT_EQ(digit, std::string::npos) << "digit outside a data-src element: ..."
+                                      << rest.substr(digit > 60 ? digit - 60 : 0, 120) << "...";
+
+  // No plan in the folder: the verification section says so.
+  EXPECT_NE(html.find("No verification run"), std::string::npos);
+  EXPECT_NE(std::find(result.notes.begin(), result.notes.end(), "no verification run"), result.notes.end());
+
+  // Rewriting is idempotent and removes pictures the page no longer shows.
+  const auto stale = dir / "report" / "img" / "stale.png";
+  { std::ofstream(stale) << "x"; }
+  const ReportResult again = write_report(dir, report_options());
+  EXPECT_EQ(again.numbers, result.numbers);
+  EXPECT_FALSE(std::filesystem::exists(stale));
+  EXPECT_EQ(slurp(again.index_html), html);
+}
+
+TEST(ReportPage, MissingStagesAreNotedAndBadFilesNamed) {
+  const auto dir = testing::fresh_temp_dir();
+  design_example(dir);
+  // A folder after 'tipforge cluster' only.
+  std::filesystem::remove(dir / "design.json");
+  std::filesystem::remove(dir / "solids.json");
+  std::filesystem::remove_all(dir / "residuals");
+  const ReportResult result = write_report(dir, report_options());
+  const std::string html = slurp(result.index_html);
+  ReportOptions bad_templates = report_options();
+  bad_templates.templates_dir = dir;  // no report/page.html there
+  EXPECT_THROW((void)write_report(dir, bad_templates), IoError);
+  EXPECT_NE(html.find("not fitted yet"), std::string::npos);
+  EXPECT_NE(html.find("not built yet"), std::string::npos);
+  EXPECT_EQ(result.notes.size(), 3u);
+  const testing::DataSourceCheck check = testing::check_data_sources(html, dir);
+  EXPECT_TRUE(check.mismatches.empty());
+  EXPECT_GT(check.numbers, 50u);
+
+  // Broken JSON: the message names the file.
+  { std::ofstream(dir / "solids.json") << "{ \"tips\": [ "; }
+  try {
+    (void)write_report(dir, report_options());
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("solids.json"), std::string::npos) << e.what();
+  }
+  // A missing field: the message names the file and the JSON pointer.
+  { std::ofstream(dir / "solids.json") << R"({"schema": "tipforge.solids/1", "tips": [{"name": "I"}]})"; }
+  try {
+    (void)write_report(dir, report_options());
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("solids.json: /tips/0/stl"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(dir / "solids.json");
+  std::filesystem::remove(dir / "clusters.json");
+  EXPECT_THROW((void)write_report(dir, report_options()), IoError);
+  EXPECT_THROW((void)write_report(dir / "nowhere", report_options()), IoError);
+}
+
+// --- In a real browser -----------------------------------------------------------------------
+
+const char* chromium_path() {
+  return "/usr/bin/chromium";
+}
+
+struct BrowserRun {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+/// Runs headless Chromium with a fresh profile on the page; `mode` is e.g. "--dump-dom".
+BrowserRun run_chromium(const std::filesystem::path& page, const std::filesystem::path& work, const std::string& mode) {
+  static int run = 0;
+  const auto profile = work / ("profile_" + std::to_string(run));
+  const auto out = work / ("out_" + std::to_string(run) + ".txt");
+  const auto err = work / ("err_" + std::to_string(run) + ".txt");
+  ++run;
+  std::filesystem::create_directories(profile);
+  const std::string command =
+      "timeout 150 " + std::string(chromium_path()) +
+      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking"
+      " --disable-component-update --disable-sync --enable-logging=stderr --v=0 --virtual-time-budget=10000"
+      " --user-data-dir='" +
+      profile.string() + "' " + mode + " 'file://" + std::filesystem::absolute(page).string() + "' > '" + out.string() +
+      "' 2> '" + err.string() + "'";
+  BrowserRun result;
+  result.status = std::system(command.c_str());
+  result.out = slurp(out);
+  result.err = slurp(err);
+  return result;
+}
+
+TEST(ReportPage, RendersInHeadlessChromium) {
+  if (!std::filesystem::exists(chromium_path())) {
+    GTEST_SKIP() << chromium_path() << " is absent (apt-get install chromium): browser test skipped";
+  }
+  const auto dir = testing::fresh_temp_dir();
+  design_example(dir);
+  ReportOptions options = report_options();
+  options.image_check_script = true;
+  const ReportResult result = write_report(dir, options);
+  const auto work = dir / "browser";
+  std::filesystem::create_directories(work);
+
+  // The DOM after load: every picture decoded, no script error, every number still matches.
+  const BrowserRun dom = run_chromium(result.index_html, work, "--dump-dom");
+  ASSERT_EQ(dom.status, 0) << dom.err.substr(0, 2000);
+  const std::vector<testing::HtmlElement> elements = testing::html_elements(dom.out);
+  const testing::HtmlElement* body = nullptr;
+  std::size_t images = 0;
+  for (const auto& e : elements) {
+    if (e.tag == "body") body = &e;
+    if (e.tag != "img") continue;
+    ++images;
+    const auto loaded = e.attrs.find("data-loaded");
+    ASSERT_NE(loaded, e.attrs.end()) << "image " << e.attrs.at("src") << " not checked";
+    EXPECT_EQ(loaded->second, "yes") << "image did not load: " << e.attrs.at("src");
+  }
+  ASSERT_NE(body, nullptr);
+  EXPECT_EQ(body->attrs.count("data-checked"), 1u) << "the load handler did not run";
+  EXPECT_EQ(body->attrs.count("data-script-errors"), 0u) << body->attrs.at("data-script-errors");
+  EXPECT_EQ(images, result.images.size());
+  if (body->attrs.count("data-images-ok") != 0) {
+    EXPECT_EQ(body->attrs.at("data-images-ok"), std::to_string(result.images.size()));
+    EXPECT_EQ(body->attrs.at("data-images-total"), std::to_string(result.images.size()));
+  }
+  EXPECT_EQ(dom.err.find("Uncaught"), std::string::npos);
+  EXPECT_EQ(dom.err.find("ERR_FILE_NOT_FOUND"), std::string::npos);
+  const testing::DataSourceCheck check = testing::check_data_sources(dom.out, dir);
+  for (const std::string& m : check.mismatches) ADD_FAILURE() << m;
+  EXPECT_EQ(check.numbers, result.numbers);
+
+  // A screenshot that is not blank.
+  const auto png = work / "page.png";
+  const BrowserRun shot =
+      run_chromium(result.index_html, work, "--screenshot='" + png.string() + "' --window-size=1280,2000");
+  ASSERT_EQ(shot.status, 0) << shot.err.substr(0, 2000);
+  EXPECT_EQ(shot.err.find("Uncaught"), std::string::npos);
+  EXPECT_EQ(shot.err.find("ERR_FILE_NOT_FOUND"), std::string::npos);
+  cairo_surface_t* image = cairo_image_surface_create_from_png(png.string().c_str());
+  ASSERT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS) << "screenshot " << png << " is not a PNG";
+  const int width = cairo_image_surface_get_width(image);
+  const int height = cairo_image_surface_get_height(image);
+  EXPECT_EQ(width, 1280);
+  EXPECT_EQ(height, 2000);
+  const unsigned char* data = cairo_image_surface_get_data(image);
+  const int stride = cairo_image_surface_get_stride(image);
+  std::set<std::uint32_t> colours;
+  std::size_t non_white = 0;
+  for (int y = 0; y < height; y += 2) {
+    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < width; x += 2) {
+      colours.insert(row[x] & 0xffffffu);
+      if ((row[x] & 0xffffffu) != 0xffffffu) ++non_white;
+    }
+  }
+  cairo_surface_destroy(image);
+  EXPECT_GT(colours.size(), 50u) << "the screenshot is (nearly) one colour";
+  EXPECT_GT(non_white, static_cast<std::size_t>(width * height / 4 / 20)) << "the screenshot is mostly blank";
+}
+
+}  // namespace
+}  // namespace tipforge
