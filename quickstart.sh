@@ -16,7 +16,7 @@ packages=(build-essential cmake pkg-config ccache git
   libassimp-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libnanoflann-dev
   libcairo2-dev fonts-dejavu-core libzip-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev)
 if [ "$mode" = test ]; then
-  packages+=(admesh prusa-slicer)
+  packages+=(admesh prusa-slicer chromium)
 fi
 
 install_missing() {
