@@ -60,7 +60,8 @@ void write_file_atomically(const fs::path& path, const std::function<void(std::o
 }
 
 void write_text_file_atomically(const fs::path& path, const std::string& contents) {
-  write_file_atomically(path, [&](std::ostream& out) { out.write(contents.data(), static_cast<std::streamsize>(contents.size())); });
+  write_file_atomically(
+      path, [&](std::ostream& out) { out.write(contents.data(), static_cast<std::streamsize>(contents.size())); });
 }
 
 std::string read_file(const fs::path& path) {

@@ -28,16 +28,26 @@ void emit(LogLevel level, const std::string& message) {
 
 }  // namespace
 
-void set_log_level(LogLevel level) { current_level.store(static_cast<int>(level)); }
+void set_log_level(LogLevel level) {
+  current_level.store(static_cast<int>(level));
+}
 
 void set_log_sink(LogSink new_sink) {
   const std::lock_guard<std::mutex> lock(sink_mutex);
   sink() = new_sink ? std::move(new_sink) : LogSink(default_sink);
 }
 
-void log_debug(const std::string& message) { emit(LogLevel::debug, message); }
-void log_info(const std::string& message) { emit(LogLevel::info, message); }
-void log_warning(const std::string& message) { emit(LogLevel::warning, message); }
-void log_error(const std::string& message) { emit(LogLevel::error, message); }
+void log_debug(const std::string& message) {
+  emit(LogLevel::debug, message);
+}
+void log_info(const std::string& message) {
+  emit(LogLevel::info, message);
+}
+void log_warning(const std::string& message) {
+  emit(LogLevel::warning, message);
+}
+void log_error(const std::string& message) {
+  emit(LogLevel::error, message);
+}
 
 }  // namespace tipforge

@@ -7,8 +7,8 @@ namespace {
 
 TriangleMesh tetrahedron(const Eigen::Vector3d& offset) {
   TriangleMesh m;
-  for (const Eigen::Vector3d& v : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0),
-                                   Eigen::Vector3d(0, 0, 1)})
+  for (const Eigen::Vector3d& v :
+       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1)})
     m.vertices.push_back(v + offset);
   m.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   return m;

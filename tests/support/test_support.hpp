@@ -11,7 +11,9 @@
 namespace tipforge::testing {
 
 /// The project's source tree.
-inline std::filesystem::path source_dir() { return TIPFORGE_SOURCE_DIR; }
+inline std::filesystem::path source_dir() {
+  return TIPFORGE_SOURCE_DIR;
+}
 
 /// ../shared/data next to the project (or $TIPFORGE_SHARED_DATA); empty when absent.
 inline std::filesystem::path shared_data_dir() {
@@ -23,8 +25,9 @@ inline std::filesystem::path shared_data_dir() {
 /// A new empty folder for the running test, under the build tree.
 inline std::filesystem::path fresh_temp_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::filesystem::path base = std::getenv("TIPFORGE_TEST_TMP") ? std::getenv("TIPFORGE_TEST_TMP")
-                                                                 : std::filesystem::temp_directory_path() / "tipforge-tests";
+  std::filesystem::path base = std::getenv("TIPFORGE_TEST_TMP")
+                                   ? std::getenv("TIPFORGE_TEST_TMP")
+                                   : std::filesystem::temp_directory_path() / "tipforge-tests";
   const std::filesystem::path dir = base / (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
@@ -34,6 +37,6 @@ inline std::filesystem::path fresh_temp_dir() {
 }  // namespace tipforge::testing
 
 /// Skips the current test with a message when ../shared/data is absent; sets `var` to the folder.
-#define TIPFORGE_REQUIRE_SHARED_DATA(var)                                                          \
-  const std::filesystem::path var = ::tipforge::testing::shared_data_dir();                       \
+#define TIPFORGE_REQUIRE_SHARED_DATA(var)                                   \
+  const std::filesystem::path var = ::tipforge::testing::shared_data_dir(); \
   if ((var).empty()) GTEST_SKIP() << "../shared/data is absent: reference meshes not available, test skipped"

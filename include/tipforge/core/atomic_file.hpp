@@ -15,8 +15,7 @@ namespace tipforge {
 /// temporary file is removed, `path` is left as it was and the error propagates.
 /// The parent folder is created when missing.
 /// \throws IoError when the file cannot be created, written or renamed
-void write_file_atomically(const std::filesystem::path& path,
-                           const std::function<void(std::ostream&)>& writer);
+void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& writer);
 
 /// Convenience: writes `contents` atomically.
 /// \throws IoError as write_file_atomically

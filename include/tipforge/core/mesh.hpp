@@ -13,8 +13,8 @@ namespace tipforge {
 /// Indexed triangle mesh. Vertices in millimetres (double); faces index `vertices`,
 /// counter-clockwise seen from outside for closed meshes.
 struct TriangleMesh {
-  std::vector<Eigen::Vector3d> vertices;   ///< positions, mm
-  std::vector<std::array<int, 3>> faces;   ///< vertex indices of each triangle
+  std::vector<Eigen::Vector3d> vertices;  ///< positions, mm
+  std::vector<std::array<int, 3>> faces;  ///< vertex indices of each triangle
 
   /// Position of corner `corner` (0..2) of face `face`.
   /// \pre face < faces.size(), corner < 3
@@ -43,7 +43,6 @@ void append_mesh(TriangleMesh& mesh, const TriangleMesh& other);
 
 /// Applies x ↦ rotation·x + translation to every vertex; flips face orientation when
 /// det(rotation) < 0 so that outward normals stay outward.
-void transform_mesh(TriangleMesh& mesh, const Eigen::Matrix3d& rotation,
-                    const Eigen::Vector3d& translation);
+void transform_mesh(TriangleMesh& mesh, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation);
 
 }  // namespace tipforge

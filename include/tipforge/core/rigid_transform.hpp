@@ -22,9 +22,7 @@ struct RigidTransform {
     return rotation.transpose() * (p - translation);
   }
   /// The inverse transform (parent → local).
-  [[nodiscard]] RigidTransform inverse() const {
-    return {rotation.transpose(), -(rotation.transpose() * translation)};
-  }
+  [[nodiscard]] RigidTransform inverse() const { return {rotation.transpose(), -(rotation.transpose() * translation)}; }
   /// Composition: (this ∘ other)(p) = this(other(p)).
   [[nodiscard]] RigidTransform operator*(const RigidTransform& other) const {
     return {rotation * other.rotation, rotation * other.translation + translation};
