@@ -2,10 +2,16 @@
 // flat-tip baseline, residual maps and DIR/design.json (paper §IV).
 
 #include "commands.hpp"
+#include "tipforge/core/atomic_file.hpp"
+#include "tipforge/io/job.hpp"
+#include "tipforge/pipeline/design_stage.hpp"
 #include "tipforge/pipeline/fit_stage.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace tipforge::cli {

@@ -259,7 +259,8 @@ FitStageResult run_fit_stage(const std::filesystem::path& dir, const FitStageOpt
   doc["fit"] = {{"parameterisation", to_string(options.fit.parameterisation)},
                 {"resolution_mm", options.fit.resolution_mm},
                 {"max_outer_rounds", options.fit.max_outer_rounds},
-                {"max_inner_evaluations", options.fit.max_inner_evaluations}};
+                {"max_inner_evaluations", options.fit.max_inner_evaluations},
+                {"smoothness_weight", options.fit.smoothness_weight}};
   doc["residual_scale_mm"] = design.residual_scale_mm;
   nlohmann::json tips = nlohmann::json::array();
   for (std::size_t t = 0; t < design.tips.size(); ++t) {

@@ -37,7 +37,7 @@ body:
 pad:
   width_mm: 15.0
   length_mm: 20.0
-  max_height_mm: 10.0        # highest pad point above the body's front face
+  max_height_mm: 12.0        # highest pad point above the body's front face (>= the job's cuboid depth h + pad.min_height_mm)
   min_height_mm: 0.1         # lowest pad point above the body's front face
 
 # Fingertip frame F in T: Z^F (pad normal, toward the object) = +y, Y^F (finger direction t) = +z,

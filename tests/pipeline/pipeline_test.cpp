@@ -84,7 +84,8 @@ TEST(BaxterExample, EveryTipBeatsTheFlatTipAndFitsItsOwnMembersBest) {
   for (std::size_t t = 0; t < fit.design.tips.size(); ++t) {
     const DesignedTip& tip = fit.design.tips[t];
     EXPECT_LT(tip.objective, tip.flat_objective) << "tip " << tip.name;
-    EXPECT_LE(tip.objective, tip.objective_start * (1 + 1e-12)) << "tip " << tip.name;
+    // The fit minimises eq. 10 plus the smoothness term; that total never ends above its start.
+    EXPECT_LE(fit.fits[t].total_objective, fit.fits[t].total_objective_start * (1 + 1e-12)) << "tip " << tip.name;
     for (const MemberResidual& r : tip.residual) EXPECT_LT(r.rms_mm, r.flat_rms_mm) << tip.name << " " << r.area;
   }
   for (std::size_t a = 0; a < fit.area_ids.size(); ++a) {

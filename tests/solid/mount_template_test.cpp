@@ -143,10 +143,10 @@ TEST(MountTemplate, InconsistentTemplatesAreRejected) {
 TEST(MountTemplate, Overrides) {
   const fs::path path = testing::source_dir() / "templates/mounts/baxter_electric.yaml";
   const MountTemplate m = load_mount_template(path, {{"slot.clearance_mm", "-0.1"},
-                                                     {"pad.max_height_mm", "12"},
+                                                     {"pad.max_height_mm", "14"},
                                                      {"fingertip_frame.origin_mm", "[-0.545, 9.5, -15]"}});
   EXPECT_DOUBLE_EQ(m.slot.clearance_mm, -0.1);
-  EXPECT_DOUBLE_EQ(m.pad.max_height_mm, 12);
+  EXPECT_DOUBLE_EQ(m.pad.max_height_mm, 14);
   EXPECT_TRUE(m.fingertip_to_tip.translation.isApprox(Eigen::Vector3d(-0.545, 9.5, -15)));
   const MountGeometry g = mount_geometry(m);
   EXPECT_NEAR(g.slot_roof_y, m.rail.flange_top_y_mm + m.rail.ridge_height_mm - 0.1, 1e-12);

@@ -109,7 +109,7 @@ TEST(Solid, DeepGrooveIsShiftedToKeepTheMinimumWall) {
 }
 
 TEST(Solid, VeryDeepGrooveThatWouldExceedTheMaxHeightIsAClearError) {
-  const PadSurface very_deep{[](double x, double) { return 1.6 * std::abs(x) - 10.0; }, 15, 20};
+  const PadSurface very_deep{[](double x, double) { return 2.0 * std::abs(x) - 10.0; }, 15, 20};
   try {
     (void)build_fingertip_solid(very_deep, baxter_mount());
     FAIL() << "expected InvalidInput";
@@ -120,7 +120,7 @@ TEST(Solid, VeryDeepGrooveThatWouldExceedTheMaxHeightIsAClearError) {
   }
   // A template that allows a taller pad builds it.
   MountTemplate tall = baxter_mount();
-  apply_mount_overrides(tall, {{"pad.max_height_mm", "15"}});
+  apply_mount_overrides(tall, {{"pad.max_height_mm", "18"}});  // the groove spans 15 mm
   expect_valid(build_fingertip_solid(very_deep, tall));
 }
 

@@ -82,7 +82,7 @@ struct FitSpec {
   std::string parameterisation = "height_field";  ///< "height_field" (16 heights) or "paper" (48 coordinates)
   double resolution_mm = 0.25;                    ///< spacing of the discretised surface τ(ρ)
   int max_outer_rounds = 10;                      ///< re-matching rounds
-  int max_inner_evaluations = 300;                ///< SLSQP evaluations per round
+  int max_inner_evaluations = 40;                 ///< SLSQP evaluations per round (FitOptions default)
   double outer_tolerance = 1e-4;                  ///< stop when a round improves eq. 10 by less (relative)
   std::optional<double> smoothness;  ///< FitOptions::smoothness_weight (≥ 0, 0 = eq. 10 alone); unset = its default
 };
