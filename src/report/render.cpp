@@ -7,7 +7,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <numeric>
+#include <utility>
 
 namespace tipforge {
 namespace {
@@ -106,6 +108,46 @@ double nice_length(double target_mm) {
     if (m * p <= target_mm) return m * p;
   }
   return p;
+}
+
+constexpr std::size_t npos = static_cast<std::size_t>(-1);
+
+/// An edge drawn as a line: a crease (adjacent face normals differ by more than the feature angle)
+/// or a boundary edge (one face).
+struct FeatureEdge {
+  std::size_t a = 0, b = 0;                      ///< vertex indices
+  std::array<std::size_t, 2> faces{npos, npos};  ///< adjacent faces (second npos on a boundary)
+};
+
+std::vector<FeatureEdge> feature_edges(const TriangleMesh& mesh, double angle_deg) {
+  std::map<std::pair<int, int>, FeatureEdge> by_key;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    for (int c = 0; c < 3; ++c) {
+      int u = mesh.faces[f][static_cast<std::size_t>(c)];
+      int v = mesh.faces[f][static_cast<std::size_t>((c + 1) % 3)];
+      if (u > v) std::swap(u, v);
+      FeatureEdge& edge = by_key[{u, v}];
+      edge.a = static_cast<std::size_t>(u);
+      edge.b = static_cast<std::size_t>(v);
+      if (edge.faces[0] == npos) {
+        edge.faces[0] = f;
+      } else if (edge.faces[1] == npos) {
+        edge.faces[1] = f;
+      }
+    }
+  }
+  const double cos_limit = std::cos(angle_deg * M_PI / 180.0);
+  std::vector<FeatureEdge> edges;
+  for (const auto& [key, edge] : by_key) {
+    if (edge.faces[1] == npos) {
+      edges.push_back(edge);
+      continue;
+    }
+    const Eigen::Vector3d n0 = face_normal(mesh, edge.faces[0]);
+    const Eigen::Vector3d n1 = face_normal(mesh, edge.faces[1]);
+    if (n0.dot(n1) < cos_limit) edges.push_back(edge);
+  }
+  return edges;
 }
 
 }  // namespace
@@ -278,6 +320,9 @@ void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh&
   }
   const double scale = (panel - 2 * margin - caption_h) / extent;  // pixels per mm
 
+  const std::vector<FeatureEdge> edges =
+      options.feature_angle_deg > 0 ? feature_edges(mesh, options.feature_angle_deg) : std::vector<FeatureEdge>{};
+
   const int width = static_cast<int>(panel * static_cast<double>(views.size()));
   const int height = static_cast<int>(panel + title_h);
   render_png(path, width, height, [&](cairo_t* cr) {
@@ -303,65 +348,102 @@ void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh&
       const auto py = [&](double sy) { return cy - (sy - centre.y()) * scale; };
 
       // Depth-sorted items: faces (index ≥ 0) and markers (encoded as -1 - index).
+      enum class Kind { face, marker, edge };
       struct Item {
         double depth;
-        long index;
+        Kind kind;
+        std::size_t index;
       };
       std::vector<Item> items;
-      items.reserve(mesh.faces.size() + options.markers.size());
+      items.reserve(mesh.faces.size() + options.markers.size() + edges.size());
+      std::vector<double> face_depth(mesh.faces.size());
       for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
         const auto& face = mesh.faces[f];
-        const double depth =
-            (screen[static_cast<std::size_t>(face[0])].z() + screen[static_cast<std::size_t>(face[1])].z() +
-             screen[static_cast<std::size_t>(face[2])].z()) /
-            3.0;
-        items.push_back({depth, static_cast<long>(f)});
+        face_depth[f] = (screen[static_cast<std::size_t>(face[0])].z() + screen[static_cast<std::size_t>(face[1])].z() +
+                         screen[static_cast<std::size_t>(face[2])].z()) /
+                        3.0;
+        items.push_back({face_depth[f], Kind::face, f});
       }
       const double lift = 0.01 * extent;
       for (std::size_t m = 0; m < options.markers.size(); ++m) {
         const MeshMarker& marker = options.markers[m];
         const Eigen::Vector3d n = marker.normal.norm() > 0 ? marker.normal.normalized() : Eigen::Vector3d::Zero();
-        items.push_back({(marker.position + lift * n).dot(toward) + lift, -1 - static_cast<long>(m)});
+        items.push_back({(marker.position + lift * n).dot(toward) + lift, Kind::marker, m});
+      }
+      // A feature edge right after the nearer of its faces: faces in front of it still cover it.
+      for (std::size_t e = 0; e < edges.size(); ++e) {
+        double depth = face_depth[edges[e].faces[0]];
+        if (edges[e].faces[1] != npos) depth = std::max(depth, face_depth[edges[e].faces[1]]);
+        items.push_back({depth + 1e-9 * extent, Kind::edge, e});
       }
       std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.depth < b.depth; });
 
+      // The depth-ordered items go to a layer at twice the resolution, triangles without
+      // antialiasing (no seams between neighbours, and fast), then the layer is scaled down onto the
+      // panel, which smooths the edges.
+      constexpr int supersample = 2;
+      const int layer_px = static_cast<int>(panel) * supersample;
+      report_detail::CairoSurface layer(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, layer_px, layer_px));
+      check_cairo(cairo_surface_status(layer.get()), path);
+      {
+        report_detail::CairoContext lc(cairo_create(layer.get()));
+        cairo_t* l = lc.get();
+        cairo_select_font_face(l, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+        cairo_scale(l, supersample, supersample);
+        cairo_translate(l, -ox, -title_h);
+        for (const Item& item : items) {
+          if (item.kind == Kind::edge) {
+            const Eigen::Vector3d& a = screen[edges[item.index].a];
+            const Eigen::Vector3d& b = screen[edges[item.index].b];
+            set_source(l, options.color, 0.3);
+            cairo_set_line_width(l, 0.9);
+            cairo_move_to(l, px(a.x()), py(a.y()));
+            cairo_line_to(l, px(b.x()), py(b.y()));
+            cairo_stroke(l);
+          } else if (item.kind == Kind::face) {
+            const std::size_t f = item.index;
+            const Eigen::Vector3d n = face_normal(mesh, f);
+            const Eigen::Vector3d ns(n.dot(view.right), n.dot(view.up), n.dot(toward));
+            const double shade = ambient + (1 - ambient) * std::abs(ns.dot(light));
+            set_source(l, options.color, shade);
+            const auto& face = mesh.faces[f];
+            for (int c = 0; c < 3; ++c) {
+              const Eigen::Vector3d& s = screen[static_cast<std::size_t>(face[static_cast<std::size_t>(c)])];
+              if (c == 0) {
+                cairo_move_to(l, px(s.x()), py(s.y()));
+              } else {
+                cairo_line_to(l, px(s.x()), py(s.y()));
+              }
+            }
+            cairo_close_path(l);
+            cairo_set_antialias(l, CAIRO_ANTIALIAS_NONE);
+            cairo_fill(l);
+            cairo_set_antialias(l, CAIRO_ANTIALIAS_DEFAULT);
+          } else {
+            const MeshMarker& marker = options.markers[item.index];
+            const Eigen::Vector3d s = to_screen(marker.position, view, toward);
+            cairo_arc(l, px(s.x()), py(s.y()), 6, 0, 2 * M_PI);
+            set_source(l, marker.color);
+            cairo_fill_preserve(l);
+            cairo_set_source_rgb(l, 0, 0, 0);
+            cairo_set_line_width(l, 1.5);
+            cairo_stroke(l);
+            if (!marker.label.empty()) draw_label(l, px(s.x()) + 9, py(s.y()) - 7, marker.label, 12);
+          }
+        }
+        check_cairo(cairo_status(l), path);
+      }
+      cairo_surface_flush(layer.get());
       cairo_save(cr);
       cairo_rectangle(cr, ox, title_h, panel, panel);
       cairo_clip(cr);
-      cairo_set_line_width(cr, 0.6);
-      cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-      for (const Item& item : items) {
-        if (item.index >= 0) {
-          const std::size_t f = static_cast<std::size_t>(item.index);
-          const Eigen::Vector3d n = face_normal(mesh, f);
-          const Eigen::Vector3d ns(n.dot(view.right), n.dot(view.up), n.dot(toward));
-          const double shade = ambient + (1 - ambient) * std::abs(ns.dot(light));
-          set_source(cr, options.color, shade);
-          const auto& face = mesh.faces[f];
-          for (int c = 0; c < 3; ++c) {
-            const Eigen::Vector3d& s = screen[static_cast<std::size_t>(face[static_cast<std::size_t>(c)])];
-            if (c == 0) {
-              cairo_move_to(cr, px(s.x()), py(s.y()));
-            } else {
-              cairo_line_to(cr, px(s.x()), py(s.y()));
-            }
-          }
-          cairo_close_path(cr);
-          cairo_fill_preserve(cr);
-          cairo_stroke(cr);  // same colour: hides the antialiasing seams between neighbours
-        } else {
-          const MeshMarker& marker = options.markers[static_cast<std::size_t>(-1 - item.index)];
-          const Eigen::Vector3d s = to_screen(marker.position, view, toward);
-          cairo_arc(cr, px(s.x()), py(s.y()), 6, 0, 2 * M_PI);
-          set_source(cr, marker.color);
-          cairo_fill_preserve(cr);
-          cairo_set_source_rgb(cr, 0, 0, 0);
-          cairo_set_line_width(cr, 1.5);
-          cairo_stroke(cr);
-          cairo_set_line_width(cr, 0.6);
-          if (!marker.label.empty()) draw_label(cr, px(s.x()) + 9, py(s.y()) - 7, marker.label, 12);
-        }
-      }
+      cairo_save(cr);
+      cairo_translate(cr, ox, title_h);
+      cairo_scale(cr, 1.0 / supersample, 1.0 / supersample);
+      cairo_set_source_surface(cr, layer.get(), 0, 0);
+      cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_GOOD);
+      cairo_paint(cr);
+      cairo_restore(cr);
       for (const MeshSegment& segment : options.segments) {
         const Eigen::Vector3d a = to_screen(segment.a, view, toward);
         const Eigen::Vector3d b = to_screen(segment.b, view, toward);

@@ -89,6 +89,9 @@ struct MeshRenderOptions {
   std::vector<MeshMarker> markers;    ///< points to mark (contacts)
   std::vector<MeshSegment> segments;  ///< segments to draw on top (grasp axes)
   bool show_scale = true;             ///< a scale bar in mm in each view
+  /// Draw creases (adjacent faces' normals more than this apart, degrees) and boundary edges as
+  /// dark lines, in depth order; 0: none.
+  double feature_angle_deg = 30;
 };
 
 /// The three views of a fingertip solid in the tip frame T (x across, y toward the object, z
@@ -97,7 +100,8 @@ struct MeshRenderOptions {
 
 /// Writes a PNG with one panel per view of `mesh` (one shared scale in mm across the panels):
 /// triangles sorted back to front by their centroid's depth (painter's algorithm), each filled in
-/// one colour shaded by |n · light| (flat Lambert, two-sided), markers and segments on top. Atomic.
+/// one colour shaded by |n · light| (flat Lambert, two-sided), feature edges and markers in the
+/// same depth order, segments on top; drawn at twice the resolution and scaled down. Atomic.
 /// \pre the mesh has at least one triangle; every view's right and up are unit and orthogonal
 /// \throws InvalidInput for an empty mesh, a non-finite vertex, a bad index or view, IoError when the
 ///         file cannot be written
