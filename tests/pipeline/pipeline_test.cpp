@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <fstream>
 #include <set>
 
@@ -149,6 +150,59 @@ TEST(BaxterExample, EveryTipIsAWatertightPrintableSolid) {
     EXPECT_TRUE(std::filesystem::is_regular_file(tip.three_mf)) << tip.name;
   }
   EXPECT_EQ(names, (std::set<std::string>{"I", "II", "III", "flat"}));
+}
+
+bool have_tool(const std::string& tool) {
+  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
+}
+
+// Runs `command` with its output in `log`; returns the exit status and the output.
+int run_tool(const std::string& command, const std::filesystem::path& log, std::string& output) {
+  const int status = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
+  output = std::filesystem::exists(log) ? read_file(log) : std::string();
+  return status;
+}
+
+// The integer after `label :` in admesh's report (first column: the file as written).
+long admesh_field(const std::string& text, const std::string& label) {
+  const std::size_t at = text.find(label);
+  if (at == std::string::npos) return -1;
+  const std::size_t colon = text.find(':', at);
+  return colon == std::string::npos ? -1 : std::strtol(text.c_str() + colon + 1, nullptr, 10);
+}
+
+TEST(BaxterExample, AdmeshAcceptsEveryGeneratedTip) {
+  if (!have_tool("admesh")) GTEST_SKIP() << "admesh not installed: independent STL check skipped";
+  std::filesystem::path dir;
+  const DesignStageResult& run = example_run(&dir);
+  for (const SolidStageTip& tip : run.solid.tips) {
+    std::string out;
+    ASSERT_EQ(run_tool("admesh '" + tip.stl.string() + "'", dir / ("admesh_" + tip.name + ".txt"), out), 0) << out;
+    EXPECT_EQ(admesh_field(out, "Total disconnected facets"), 0) << tip.name << "\n" << out;
+    EXPECT_EQ(admesh_field(out, "Backwards edges"), 0) << tip.name << "\n" << out;
+    EXPECT_EQ(admesh_field(out, "Number of parts"), 1) << tip.name << "\n" << out;
+  }
+}
+
+TEST(BaxterExample, PrusaSlicerSeesOneManifoldPartPerTipAndSlicesOne) {
+  if (!have_tool("prusa-slicer")) GTEST_SKIP() << "prusa-slicer not installed: slicer check skipped";
+  std::filesystem::path dir;
+  const DesignStageResult& run = example_run(&dir);
+  for (const SolidStageTip& tip : run.solid.tips) {
+    std::string info;
+    ASSERT_EQ(run_tool("prusa-slicer --info '" + tip.stl.string() + "'", dir / ("info_" + tip.name + ".txt"), info), 0)
+        << info;
+    EXPECT_NE(info.find("manifold = yes"), std::string::npos) << tip.name << "\n" << info;
+    EXPECT_NE(info.find("number_of_parts =  1"), std::string::npos) << tip.name << "\n" << info;
+  }
+  std::string log;
+  const std::filesystem::path gcode = dir / "tip_I.gcode";
+  ASSERT_EQ(run_tool("prusa-slicer --export-gcode '" + run.solid.tips.front().stl.string() + "' --output '" +
+                         gcode.string() + "'",
+                     dir / "slice.txt", log),
+            0)
+      << log;
+  EXPECT_GT(std::filesystem::file_size(gcode), 10000u);
 }
 
 TEST(Pipeline, FitStageRejectsMissingOrBrokenClusters) {
