@@ -1,7 +1,7 @@
 // Exact min-sum clustering by repetitive depth-first branch-and-bound.
 //
-// The areas are put in a static order (round-robin over the classes of the initial partition,
-// most central member first). Stage d solves the problem restricted to the suffix d … N−1 of that
+// The areas are put in a static order (decreasing total difference to the other areas: the most
+// distant first). Stage d solves the problem restricted to the suffix d … N−1 of that
 // order with min(K, N−d) classes, for d = N−1 down to 0; the optimum opt[d] of every stage is a
 // lower bound on what the unassigned areas of a later stage cost among themselves (with D ≥ 0,
 // splitting a class never costs more, so "at most K classes" and "exactly min(K, r) classes" have
@@ -28,29 +28,21 @@ namespace {
 constexpr double infinity = std::numeric_limits<double>::infinity();
 constexpr double relative_tolerance = 1e-12;
 
-// Static variable order: round-robin over the classes of `initial`, each class most central first.
-std::vector<int> variable_order(const Eigen::MatrixXd& s, int k, const std::vector<int>& initial) {
+// Static variable order: decreasing total difference to all other areas (the most distant areas
+// first, ties by input index). Outlying areas assigned first make the attachment costs of the
+// unassigned areas large early, and the suffixes solved first are the central, cheap areas, so the
+// bound is tight near the root. On the real 30-area instance of the benchmark (K = 4) this order
+// needs 9.3 M nodes where the round-robin order over the heuristic classes (most central first)
+// did not finish in 50 M.
+std::vector<int> variable_order(const Eigen::MatrixXd& s) {
   const int n = static_cast<int>(s.rows());
-  std::vector<std::vector<int>> members(static_cast<std::size_t>(k));
-  for (int u = 0; u < n; ++u) members[static_cast<std::size_t>(initial[static_cast<std::size_t>(u)])].push_back(u);
-  for (auto& m : members) {
-    std::vector<double> spread(m.size(), 0.0);
-    for (std::size_t i = 0; i < m.size(); ++i)
-      for (int j : m) spread[i] += s(m[i], j);
-    std::vector<std::size_t> idx(m.size());
-    std::iota(idx.begin(), idx.end(), std::size_t{0});
-    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t x, std::size_t y) { return spread[x] < spread[y]; });
-    std::vector<int> sorted;
-    sorted.reserve(idx.size());
-    for (std::size_t i : idx) sorted.push_back(m[i]);
-    m = sorted;
-  }
-  std::stable_sort(members.begin(), members.end(),
-                   [](const std::vector<int>& x, const std::vector<int>& y) { return x.size() > y.size(); });
-  std::vector<int> order;
-  for (std::size_t round = 0; static_cast<int>(order.size()) < n; ++round)
-    for (const auto& m : members)
-      if (round < m.size()) order.push_back(m[round]);
+  std::vector<double> spread(static_cast<std::size_t>(n), 0.0);
+  for (int u = 0; u < n; ++u) spread[static_cast<std::size_t>(u)] = s.row(u).sum();
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+    return spread[static_cast<std::size_t>(x)] > spread[static_cast<std::size_t>(y)];
+  });
   return order;
 }
 
@@ -224,7 +216,7 @@ SearchOutcome branch_and_bound(const Eigen::MatrixXd& s, int k, const std::vecto
     return out;
   }
 
-  const std::vector<int> order = variable_order(s, k, initial);
+  const std::vector<int> order = variable_order(s);
   Eigen::MatrixXd p(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) p(i, j) = s(order[static_cast<std::size_t>(i)], order[static_cast<std::size_t>(j)]);

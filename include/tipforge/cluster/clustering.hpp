@@ -31,8 +31,8 @@ enum class ClusteringSearch {
   /// far + for each unassigned area the cheapest cost against the current members of one class
   /// (0 while a class is still unopened) + the proven optimum of the unassigned areas among
   /// themselves (computed first, for every suffix of the variable order: "repetitive"
-  /// branch-and-bound). Areas are ordered round-robin over the classes of the initial heuristic
-  /// partition, most central first, so all K classes open early.
+  /// branch-and-bound). Areas are ordered by decreasing total difference to the other areas (the
+  /// most distant first), so the bound is tight near the root.
   branch_and_bound,
   /// The paper's Algorithm 1: uniform-cost search with symmetry breaking and no heuristic. Its
   /// memory grows with the number of partial assignments cheaper than the optimum.

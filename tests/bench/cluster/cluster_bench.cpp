@@ -1,6 +1,8 @@
 // Exact clustering benchmarks (paper §III-B, Algorithm 1).
 //   sweep12: 12 areas with 3 planted groups, exact clustering for every K = 1 … 6 (target ≤ 20 ms).
 //   exact30: 30 areas with 4 planted groups + noise, K = 4 (target ≤ 5 s, proven optimal).
+//   real30: the difference matrix of a real run (30 contact areas from automatic grasps on training
+//           shapes and YCB objects), K = 4 (target ≤ 5 s, proven optimal; optimum 423.08601…).
 // Counters: nodes = nodes expanded, optimal = 1 when proven, rel_gap = relative gap at the limit.
 
 #include <benchmark/benchmark.h>
@@ -33,6 +35,20 @@ Eigen::MatrixXd structured_matrix(int n, int groups, std::uint64_t seed, double 
     for (int j = i + 1; j < n; ++j)
       d(i, j) = d(j, i) =
           (x[static_cast<std::size_t>(i)] - x[static_cast<std::size_t>(j)]).squaredNorm() + noise * u(rng);
+  return d;
+}
+
+// The real 30-area instance (tests/bench/cluster/real30_upper.inc: strict upper triangle, row-major).
+Eigen::MatrixXd real_matrix() {
+  static const double upper[] = {
+#include "real30_upper.inc"
+  };
+  constexpr int n = 30;
+  static_assert(sizeof(upper) / sizeof(upper[0]) == n * (n - 1) / 2, "real30_upper.inc: expected 435 entries");
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(n, n);
+  std::size_t at = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) d(i, j) = d(j, i) = upper[at++];
   return d;
 }
 
@@ -91,5 +107,23 @@ BENCHMARK(exact30)
     ->Args({1, 2'000'000, 50})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+// Arg 0: search (0 = branch_and_bound, 1 = uniform_cost); arg 1: node limit (0 = unlimited).
+void real30(benchmark::State& state) {
+  const Eigen::MatrixXd d = real_matrix();
+  const auto o = options_for(static_cast<int>(state.range(0)), state.range(1));
+  tipforge::ClusteringResult r;
+  for (auto _ : state) {
+    r = tipforge::cluster_areas(d, 4, o);
+    benchmark::DoNotOptimize(r.assignment.data());
+  }
+  state.counters["nodes"] = static_cast<double>(r.nodes_expanded);
+  state.counters["optimal"] = r.optimal ? 1.0 : 0.0;
+  state.counters["rel_gap"] = r.relative_gap;
+  state.counters["objective"] = r.objective;
+  state.counters["lower_bound"] = r.lower_bound;
+  state.SetLabel(std::string(tipforge::to_string(r.search)) + " " + r.stop_reason);
+}
+BENCHMARK(real30)->Args({0, 50'000'000})->Args({1, 20'000'000})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
