@@ -208,6 +208,28 @@ TEST(ClusterAreas, PermutingTheInputKeepsTheOptimum) {
   }
 }
 
+// The real 30-area instance of the benchmark (contact areas of automatic grasps on training shapes
+// and YCB objects); the node limit bounds the test's run time should the search regress.
+TEST(ClusterAreas, ProvesTheRealThirtyAreaInstanceOptimal) {
+  static const double upper[] = {
+#include "../bench/cluster/real30_upper.inc"
+  };
+  constexpr int n = 30;
+  ASSERT_EQ(sizeof(upper) / sizeof(upper[0]), static_cast<std::size_t>(n * (n - 1) / 2));
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(n, n);
+  std::size_t at = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) d(i, j) = d(j, i) = upper[at++];
+  ClusteringOptions o = with_search(ClusteringSearch::branch_and_bound);
+  o.node_limit = 30'000'000;
+  const ClusteringResult r = cluster_areas(d, 4, o);
+  expect_valid(d, r, 4);
+  ASSERT_TRUE(r.optimal) << r.stop_reason << ", lower bound " << r.lower_bound;
+  EXPECT_LE(r.objective, r.initial_upper_bound * (1.0 + 1e-12));
+  // Best value found by both searches (and by k-medoids + local search) before the bound proved it.
+  EXPECT_TRUE(near_relative(r.objective, 423.0860100498104, 1e-9)) << r.objective;
+}
+
 TEST(ClusterAreas, DegenerateMatrices) {
   for (ClusteringSearch search : {ClusteringSearch::branch_and_bound, ClusteringSearch::uniform_cost}) {
     const Eigen::MatrixXd zero = Eigen::MatrixXd::Zero(7, 7);  // identical areas
