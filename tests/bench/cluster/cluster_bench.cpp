@@ -108,13 +108,13 @@ BENCHMARK(exact30)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
-// Arg 0: search (0 = branch_and_bound, 1 = uniform_cost); arg 1: node limit (0 = unlimited).
+// Arg 0: search (0 = branch_and_bound, 1 = uniform_cost); arg 1: node limit (0 = unlimited); arg 2: K.
 void real30(benchmark::State& state) {
   const Eigen::MatrixXd d = real_matrix();
   const auto o = options_for(static_cast<int>(state.range(0)), state.range(1));
   tipforge::ClusteringResult r;
   for (auto _ : state) {
-    r = tipforge::cluster_areas(d, 4, o);
+    r = tipforge::cluster_areas(d, static_cast<int>(state.range(2)), o);
     benchmark::DoNotOptimize(r.assignment.data());
   }
   state.counters["nodes"] = static_cast<double>(r.nodes_expanded);
@@ -124,6 +124,13 @@ void real30(benchmark::State& state) {
   state.counters["lower_bound"] = r.lower_bound;
   state.SetLabel(std::string(tipforge::to_string(r.search)) + " " + r.stop_reason);
 }
-BENCHMARK(real30)->Args({0, 50'000'000})->Args({1, 20'000'000})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(real30)
+    ->Args({0, 50'000'000, 4})
+    ->Args({1, 20'000'000, 4})
+    ->Args({0, 50'000'000, 3})
+    ->Args({0, 50'000'000, 5})
+    ->Args({0, 50'000'000, 6})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
