@@ -2,7 +2,8 @@
 //   sweep12: 12 areas with 3 planted groups, exact clustering for every K = 1 … 6 (target ≤ 20 ms).
 //   exact30: 30 areas with 4 planted groups + noise, K = 4 (target ≤ 5 s, proven optimal).
 //   real30: the difference matrix of a real run (30 contact areas from automatic grasps on training
-//           shapes and YCB objects), K = 4 (target ≤ 5 s, proven optimal; optimum 423.08601…).
+//           shapes and YCB objects), K = 4 (target ≤ 5 s, proven optimal; optimum 423.08601…);
+//           K = 3, 5, 6 show the rest of the sweep.
 // Counters: nodes = nodes expanded, optimal = 1 when proven, rel_gap = relative gap at the limit.
 
 #include <benchmark/benchmark.h>
