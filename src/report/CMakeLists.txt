@@ -2,4 +2,5 @@
 # the stage files (JSON via nlohmann-json, contact areas and STL solids via io) and evaluates the
 # fitted surfaces with fit's BezierPatch; it never depends on pipeline (pipeline uses report).
 tipforge_add_module(report DEPS tipforge::core tipforge::io
-                    PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json tipforge::fit)
+                    PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json tipforge::fit
+                                 tipforge::geometry)

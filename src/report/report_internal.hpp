@@ -24,9 +24,10 @@ struct Ptr {
 
 /// A stage file: its name relative to the design folder (as data-src names it) and its contents.
 struct JsonFile {
-  std::string name;            ///< e.g. "design.json", "residuals/residuals.json"
-  std::filesystem::path path;  ///< full path, for messages
-  nlohmann::json doc;          ///< parsed contents
+  std::string name;              ///< e.g. "design.json", "residuals/residuals.json"
+  std::filesystem::path path;    ///< full path, for messages
+  nlohmann::json doc;            ///< parsed contents
+  std::filesystem::path origin;  ///< where a copied file came from (plan files outside the folder), else empty
 
   /// The value at `ptr`. \throws InvalidInput naming the file and pointer when absent
   [[nodiscard]] const nlohmann::json& at(const Ptr& ptr) const;
@@ -99,6 +100,6 @@ std::string solids_section(Page& page, const JsonFile* solids);
 /// The verification files: options.plan_files, else dir/plan.json when present. Files outside the
 /// design folder are copied into dir/report/ so data-src can name them relative to the folder.
 [[nodiscard]] std::vector<JsonFile> load_plan_files(Page& page, const std::vector<std::filesystem::path>& plan_files);
-std::string verification_section(Page& page, const std::vector<JsonFile>& plans);
+std::string verification_section(Page& page, const std::vector<JsonFile>& plans, const JsonFile* design);
 
 }  // namespace tipforge::report_detail

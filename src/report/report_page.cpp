@@ -312,7 +312,7 @@ ReportResult write_report(const std::filesystem::path& dir, const ReportOptions&
       {"surfaces", "Fingertip surfaces and residuals",
        surfaces_section(page, clusters, design ? &*design : nullptr, residuals ? &*residuals : nullptr)});
   sections.push_back({"solids", "Printable solids", solids_section(page, solids ? &*solids : nullptr)});
-  sections.push_back({"verification", "Verification", verification_section(page, plans)});
+  sections.push_back({"verification", "Verification", verification_section(page, plans, design ? &*design : nullptr)});
 
   std::string nav;
   std::string content;

@@ -63,6 +63,14 @@ void expect_local_assets(const std::string& html, const std::filesystem::path& r
   EXPECT_EQ(html.find("https://"), std::string::npos);
 }
 
+/// No digit in the page's text outside data-src elements, code, notation and paper references.
+void expect_no_stray_digits(const std::string& html) {
+  const std::string rest = testing::text_outside_sources(html);
+  const std::size_t digit = rest.find_first_of("0123456789");
+  EXPECT_EQ(digit, std::string::npos) << "digit outside a data-src element: ..."
+                                      << rest.substr(digit > 60 ? digit - 60 : 0, 120) << "...";
+}
+
 TEST(ReportPage, ExampleDesignEveryNumberFromItsJson) {
   const auto dir = testing::fresh_temp_dir();
   design_example(dir);
@@ -99,10 +107,7 @@ TEST(ReportPage, ExampleDesignEveryNumberFromItsJson) {
 
   // No number is typed into the page by hand: outside data-src, code, notation and references no
   // digit appears.
-  const std::string rest = testing::text_outside_sources(html);
-  const std::size_t digit = rest.find_first_of("0123456789");
-  EXPECT_EQ(digit, std::string::npos) << "digit outside a data-src element: ..."
-                                      << rest.substr(digit > 60 ? digit - 60 : 0, 120) << "...";
+  expect_no_stray_digits(html);
 
   // No plan in the folder: the verification section says so.
   EXPECT_NE(html.find("No verification run"), std::string::npos);
@@ -115,6 +120,73 @@ TEST(ReportPage, ExampleDesignEveryNumberFromItsJson) {
   EXPECT_EQ(again.numbers, result.numbers);
   EXPECT_FALSE(std::filesystem::exists(stale));
   EXPECT_EQ(slurp(again.index_html), html);
+}
+
+// A verification file in the layout the report reads (docs/report.md): planned grasps are the
+// objects with a boolean `feasible`, their contacts in `grasp`, per-finger metrics in `fingers`.
+// The contacts are the job's box grasp (clusters.json); the metrics are arbitrary test values.
+std::string plan_fixture(const nlohmann::json& box_grasp) {
+  nlohmann::json finger = {{"finger", 1},
+                           {"tip", "I"},
+                           {"residual_rms_mm", 0.6931},
+                           {"residual_max_mm", 2.5},
+                           {"contact_fraction", 0.4213},
+                           {"penetration_mm", 0.125}};
+  nlohmann::json finger2 = finger;
+  finger2["finger"] = 2;
+  nlohmann::json flat = {{"tips", {"flat", "flat"}},
+                         {"feasible", false},
+                         {"reason", "no antipodal pair"},
+                         {"fingers", nlohmann::json::array()}};
+  nlohmann::json designed = {{"tips", {"I", "I"}},
+                             {"feasible", true},
+                             {"grasp",
+                              {{"c1", box_grasp["c1"]},
+                               {"c2", box_grasp["c2"]},
+                               {"n1", box_grasp["n1"]},
+                               {"n2", box_grasp["n2"]},
+                               {"t", box_grasp["t"]}}},
+                             {"width_mm", box_grasp["width_mm"]},
+                             {"cost_mm2", 0.3521},
+                             {"fingers", {finger, finger2}},
+                             // The search trace also has c1, c2 and must not count as planned grasps.
+                             {"levels", {{{"lines", {{{"c1", {0, 0, 0}}, {"c2", {1, 0, 0}}, {"feasible", true}}}}}}}};
+  const nlohmann::json plan = {
+      {"schema", "tipforge.plan/1"}, {"object", {{"file", "box"}, {"unit", "mm"}}}, {"pairs", {designed, flat}}};
+  return plan.dump(2);
+}
+
+TEST(ReportPage, VerificationFromAPlanFile) {
+  const auto dir = testing::fresh_temp_dir();
+  design_example(dir);
+  const nlohmann::json clusters = nlohmann::json::parse(slurp(dir / "clusters.json"));
+  const auto outside = dir.parent_path() / (dir.filename().string() + ".plan");
+  std::filesystem::remove_all(outside);
+  std::filesystem::create_directories(outside);
+  { std::ofstream(outside / "plan.json") << plan_fixture(clusters["grasps"][0]); }
+  ReportOptions options = report_options();
+  options.plan_files = {outside / "plan.json"};
+  const ReportResult result = write_report(dir, options);
+  const std::string html = slurp(result.index_html);
+  EXPECT_EQ(html.find("No verification run"), std::string::npos);
+  // Copied beside the page, and named relative to the folder.
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "report" / "plan_0.json"));
+  EXPECT_NE(html.find("data-src=\"report/plan_0.json#/pairs/0/fingers/1/contact_fraction\""), std::string::npos);
+  EXPECT_NE(html.find("data-src=\"report/plan_0.json#/pairs/1/feasible\""), std::string::npos);
+  EXPECT_EQ(html.find("/pairs/0/levels"), std::string::npos) << "the search trace is not a planned grasp";
+  // One picture of the feasible grasp on the box.
+  std::size_t grasp_pictures = 0;
+  for (const auto& image : result.images) grasp_pictures += image.filename().string().rfind("grasp_", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(grasp_pictures, 1u);
+  const testing::DataSourceCheck check = testing::check_data_sources(html, dir);
+  for (const std::string& m : check.mismatches) ADD_FAILURE() << m;
+  expect_local_assets(html, dir / "report");
+  expect_no_stray_digits(html);
+
+  // DIR/plan.json is the default.
+  std::filesystem::copy_file(outside / "plan.json", dir / "plan.json");
+  const ReportResult in_folder = write_report(dir, report_options());
+  EXPECT_NE(slurp(in_folder.index_html).find("data-src=\"plan.json#/pairs/0/cost_mm2\""), std::string::npos);
 }
 
 TEST(ReportPage, MissingStagesAreNotedAndBadFilesNamed) {
