@@ -33,7 +33,7 @@ std::filesystem::path inside(const std::filesystem::path& dir, const std::filesy
   std::error_code ec;
   const std::filesystem::path d = std::filesystem::weakly_canonical(dir, ec);
   const std::filesystem::path p = std::filesystem::weakly_canonical(path, ec);
-  const std::filesystem::path rel = p.lexically_relative(d);
+  std::filesystem::path rel = p.lexically_relative(d);
   if (rel.empty() || *rel.begin() == "..") return {};
   return rel;
 }
