@@ -1,0 +1,125 @@
+#pragma once
+/// \file
+/// A fingertip as the grasp planner sees it (paper §V): the printed pad surface S(x, y) in the
+/// fingertip frame F sampled on a regular grid (its discretisation τ(ρ) of eq. 12), where F sits on
+/// the tip (frame T of the mount template), and the tip body as a convex collision piece. Built
+/// once per tip, from a fitted Bézier surface (design.json) or from a printed STL.
+///
+/// Conventions (DESIGN.md): F's origin is the contact point, Z^F the pad normal toward the object,
+/// Y^F the finger direction t; pad material lies at z ≤ S(x, y) over x ∈ [−w/2, w/2],
+/// y ∈ [−l/2, l/2]. The printed surface is clamp(S, −h/2, h/2) (the solid stage prints that).
+
+#include "tipforge/core/mesh.hpp"
+#include "tipforge/core/rigid_transform.hpp"
+#include "tipforge/fit/bezier_patch.hpp"
+#include "tipforge/solid/mount.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tipforge {
+
+/// Nearest-neighbour search structure over a tip's τ grid (private to the planner).
+struct TipSurfaceIndex;
+
+/// One fingertip ready for planning. Immutable once built; cheap to copy (the search index is shared).
+struct PlanTip {
+  std::string name;      ///< "I", "II", …, "flat", or the STL's file stem
+  std::string source;    ///< where it came from: "design.json tip II", an STL path, "flat baseline"
+  PadSize pad;           ///< w × l, mm
+  double depth_mm = 10;  ///< h: contact cuboid depth (eq. 1) and the printed surface's range ±h/2, mm
+  /// Spacing of τ (mm): the grid has count_x = ⌈w/r⌉ + 1 nodes along X^F, count_y = ⌈l/r⌉ + 1 along
+  /// Y^F, x_i = −w/2 + i·w/(count_x − 1), y_j likewise — the (u, v) grid of discretise_surface() on a
+  /// height-field patch.
+  double resolution_mm = 0.25;
+  int count_x = 0;              ///< grid nodes along X^F
+  int count_y = 0;              ///< grid nodes along Y^F
+  std::vector<double> heights;  ///< S at node (i, j), index j·count_x + i, frame F, mm (printed: clamped)
+  bool flat = false;            ///< every height equal (the flat baseline): γ is computed in closed form
+  /// F → T of the printed pad (mm): the mount template's fingertip frame moved by pad_shift_mm along Z^F.
+  RigidTransform fingertip_to_tip;
+  double pad_shift_mm = 0;  ///< how far the pad sits above the template's reference along Z^F, mm
+  /// The tip body below the pad (slot, cap, walls), as one convex piece: an axis-aligned box in T, mm.
+  Eigen::AlignedBox3d body_box_tip;
+  /// z in F of the body's front face (the pad block sits on it): object points in the pad footprint
+  /// between this and S count as pad penetration; deeper ones are body collisions. mm, < 0.
+  double body_front_z_mm = -1;
+  std::shared_ptr<const TipSurfaceIndex> index;  ///< τ search structure, built with the tip
+
+  /// S(x, y), mm: bilinear interpolation of the grid (exact at the nodes); outside the pad the
+  /// border values extend.
+  [[nodiscard]] double height_at(double x, double y) const;
+  /// τ: the grid nodes (x_i, y_j, S_ij) in F, mm, index j·count_x + i.
+  [[nodiscard]] std::vector<Eigen::Vector3d> samples() const;
+  /// Number of τ samples, count_x · count_y.
+  [[nodiscard]] std::size_t sample_count() const { return heights.size(); }
+  /// Lowest and highest S, mm.
+  [[nodiscard]] double min_height() const;
+  /// Highest S, mm.
+  [[nodiscard]] double max_height() const;
+};
+
+/// Options shared by the tip builders.
+struct PlanTipOptions {
+  /// τ spacing, mm. Coarser than the fit's 0.25 mm: a nearest-node search costs about the number of
+  /// nodes within the query's distance, so 0.5 mm makes the planner about 3× faster, while γ changes
+  /// by at most about (slope · r / 2)² per point.
+  double resolution_mm = 0.5;
+  /// Print resolution of the solid stage, mm: the grid on which it finds the lowest pad point to
+  /// decide the pad shift (SolidOptions::resolution_mm, default 0.2).
+  double print_resolution_mm = 0.2;
+};
+
+/// A tip from a fitted surface (design.json): S = clamp(patch.height_at(x, y), −h/2, h/2) exactly as
+/// the solid stage prints it, on `mount`. The pad shift is the solid stage's (ThinWallPolicy::shift):
+/// the lowest S on the print grid must stay pad.min_height_mm above the body's front face, else the
+/// whole surface moves out along +Z^F by the missing amount (docs/mounts.md, step 2); F's origin
+/// (the contact reference) moves with it, so S itself is unchanged. The body box is the mount's body.
+/// \pre depth_mm > 0; mount valid
+/// \throws InvalidInput for a non-positive depth or resolution, or a mount that does not validate
+[[nodiscard]] PlanTip plan_tip_from_patch(const std::string& name, const BezierPatch& patch, double depth_mm,
+                                          const MountTemplate& mount, const PlanTipOptions& options = {});
+
+/// The flat tip S ≡ 0 (paper baseline) of size `pad` on `mount`.
+/// \throws InvalidInput as plan_tip_from_patch
+[[nodiscard]] PlanTip flat_plan_tip(const PadSize& pad, double depth_mm, const MountTemplate& mount,
+                                    const PlanTipOptions& options = {});
+
+/// How check finds the contact reference (S = 0) of a tip read from an STL.
+struct StlPadReference {
+  /// Height of the contact reference above the mount template's fingertip-frame origin along Z^F,
+  /// mm: 0 for a tip printed without pad shift; the shift `tipforge solid` reported for a shifted
+  /// one (an STL cannot tell: a shifted pad touches the minimum height above the body's front face,
+  /// and so may an unshifted one). Ignored when `at_pad_centre` is set.
+  double offset_mm = 0;
+  /// Put the reference at the pad's centre height, S(0, 0) = 0 (for foreign tips whose pad face is
+  /// not where the template puts F, e.g. Rethink's stock tips).
+  bool at_pad_centre = false;
+};
+
+/// A tip from a printed solid in the mount's tip frame T (mm): the pad surface is recovered as a
+/// height field by casting rays along −Z^F onto the STL from above the pad (AabbTree first hit) at
+/// every τ node (nodes on the pad's border are moved 1 µm inward so rays never graze a side wall),
+/// H(x, y) = z of the hit in the template's F; S = H − reference, clamped to ±h/2. The body box is
+/// the bounding box of the STL's vertices more than 0.05 mm below the lowest pad point.
+/// \param name tip name for reports; \param source file path for messages
+/// \throws InvalidInput when a ray misses the STL (naming the point and suggesting a smaller pad),
+///         the mesh has no positive-area face, or an option is out of range
+[[nodiscard]] PlanTip plan_tip_from_stl(const std::string& name, const std::string& source, const TriangleMesh& stl,
+                                        const MountTemplate& mount, const PadSize& pad, double depth_mm,
+                                        const StlPadReference& reference = {}, const PlanTipOptions& options = {});
+
+/// Where the solid stage puts the pad: the shift along +Z^F of docs/mounts.md step 2 for surface
+/// `height` (mm, before clamping is the caller's business) on `mount`, evaluated on the print grid
+/// of `print_resolution_mm` (cells ⌈w/r⌉ × ⌈l/r⌉, nodes only, as src/solid does).
+/// \throws InvalidInput for a bad resolution or a mount that does not validate
+[[nodiscard]] double solid_pad_shift(const std::function<double(double, double)>& height, const PadSize& pad,
+                                     const MountTemplate& mount, double print_resolution_mm);
+
+}  // namespace tipforge

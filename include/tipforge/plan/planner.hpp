@@ -1,0 +1,236 @@
+#pragma once
+/// \file
+/// Hierarchical grasp planning for a parallel gripper with a pair of fingertips (paper §V,
+/// Algorithm 2, eq. 11–12), with the collision check and the contact metrics of the verification
+/// mode (docs/verification.md).
+///
+/// Search (Algorithm 2). Grasp centres g_c are the object cloud's centroid and `centres − 1` seeded
+/// points in a ball around it. For each centre and level l = 1 … L the directions
+/// d(α, β) = (cos β cos α, cos β sin α, sin β) sweep α, β over linspace(α* ± π/(2κ^(l−1)), iter)
+/// (level 1: [−π/2, π/2]); the line g_c + s·d meets the mesh (CGAL AABB tree, built once per
+/// object) and its two extreme intersections are c1 (smallest s) and c2 with contact normals n1, n2.
+/// Lines failing eq. 11 (Ω1 ≤ |c1 − c2| ≤ Ω2, |n1 + n2| ≤ ε) are skipped. The finger direction
+/// t(θ) = cos θ·e_β + sin θ·e_α (e_α, e_β the spherical unit vectors, orthogonal to d) sweeps
+/// θ ∈ linspace(θ* ± π/κ^(l−1), iter) (level 1: iter values over the full turn, the duplicate end
+/// of [−π, π] dropped). Each (c1, c2, t) gives the contact areas C1, C2 of eq. 1–2 in the two
+/// fingertip frames, and the cost of eq. 12 with the finger swap,
+/// min(γ(τ1, C1) + γ(τ2, C2), γ(τ1, C2) + γ(τ2, C1)). Each level narrows the ranges around the best
+/// collision-free grasp of that centre so far (α*, β*, θ*), as Algorithm 2 keeps cost* across levels.
+///
+/// Collisions: a candidate whose cost could enter its centre's ranking is checked (gripper boxes,
+/// tip bodies and the two pads, see CollisionReport) and dropped when it collides, so the ranking
+/// holds only collision-free grasps and the next level narrows around the best of them; both finger
+/// assignments (the swap) are kept as separate candidates, since only one of them may collide.
+///
+/// Determinism: the lines of a level are evaluated in parallel in fixed chunks; candidates whose
+/// cost provably exceeds the K-th best collision-free cost of their centre (K = ranked_candidates,
+/// known before the chunk) stop early; everything else is exact and merged in a fixed order, so
+/// results do not depend on the thread count.
+
+#include "tipforge/contact/grasp.hpp"
+#include "tipforge/core/mesh.hpp"
+#include "tipforge/core/point_cloud.hpp"
+#include "tipforge/core/rigid_transform.hpp"
+#include "tipforge/plan/collision.hpp"
+#include "tipforge/plan/gripper.hpp"
+#include "tipforge/plan/plan_tip.hpp"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tipforge {
+
+/// Options of PlanObject: how the object cloud P is sampled.
+struct PlanObjectOptions {
+  double sampling_mm = 1.5;  ///< spacing of the sampled cloud P (sample_surface), mm
+  std::uint64_t seed = 1;    ///< sampling seed
+  unsigned threads = 0;      ///< sampling threads, 0 = all cores (the cloud does not depend on it)
+};
+
+/// An object prepared once for planning: the mesh (mm), its AABB tree, the sampled cloud P with
+/// normals and a grid over it, and the collision mesh. Shared by every tip pair planned on it.
+class PlanObject {
+ public:
+  /// \param mesh the object, mm (load_mesh with its unit)
+  /// \param name label for reports (e.g. the file stem)
+  /// \throws InvalidInput when the mesh has no face of positive area or bad coordinates
+  PlanObject(TriangleMesh mesh, std::string name = "object", const PlanObjectOptions& options = {});
+  ~PlanObject();
+  PlanObject(PlanObject&& other) noexcept;
+  PlanObject& operator=(PlanObject&& other) noexcept;
+  PlanObject(const PlanObject&) = delete;
+  PlanObject& operator=(const PlanObject&) = delete;
+
+  [[nodiscard]] const std::string& name() const;     ///< label
+  [[nodiscard]] const TriangleMesh& mesh() const;    ///< the mesh, mm
+  [[nodiscard]] const PointCloud& cloud() const;     ///< the sampled cloud P, mm, with unit outward normals
+  [[nodiscard]] Eigen::Vector3d centroid() const;    ///< mean of P, mm
+  [[nodiscard]] bool closed() const;                 ///< the mesh is closed (no boundary or non-manifold edge)
+  [[nodiscard]] double sampling_mm() const;          ///< spacing of P
+  [[nodiscard]] double preparation_seconds() const;  ///< wall time spent preparing
+  /// Opaque search structures (tree, grids); used by the planner.
+  struct Impl;
+  [[nodiscard]] const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// A gripper model with the chosen configuration.
+struct GripperSetup {
+  GripperModel model;                  ///< templates/grippers/<name>.yaml
+  GripperConfiguration configuration;  ///< slot and finger type
+};
+
+/// Options of plan_grasp(). Defaults: the paper's L = 3, iter = 10 and κ = 4 (the paper asks κ ∈ N;
+/// with iter = 10, level 1 samples every 20°, so level 2 must span at least ±10°: π/(2κ) ≥ π/18
+/// means κ ≤ 9; κ = 4 gives ±22.5° / 5° steps at level 2 and ±5.6° / 1.25° at level 3).
+struct PlanOptions {
+  int levels = 3;       ///< L, ≥ 1
+  int iterations = 10;  ///< iter, samples per range and level, ≥ 2
+  double kappa = 4;     ///< κ, range reduction per level, ≥ 1
+  /// ε of eq. 11, |n1 + n2| ≤ ε (0.35 ≈ the normals 20° from antipodal).
+  double antipodal_tolerance = 0.35;
+  int centres = 3;              ///< grasp centres g_c, ≥ 1 (the first is the centroid)
+  double centre_spread = 0.05;  ///< radius of the ball of centres, fraction of the object's bounding-box diagonal
+  /// Ω1, Ω2 of eq. 11 (mm). When unset they come from the gripper (opening_range()); without a
+  /// gripper both must be set.
+  std::optional<double> min_opening_mm;
+  std::optional<double> max_opening_mm;  ///< Ω2, see min_opening_mm
+  /// Contact normal n_i: mean outward normal of the cloud points within this radius of c_i that
+  /// face finger i (the hit face's normal when there are none), mm. A pad touches a patch, not a
+  /// point: at an edge the normal is the bisector, so edges can pass eq. 11's antipodal test.
+  double normal_radius_mm = 3.0;
+  /// A contact area needs at least this fraction of the points a flat contact filling the pad
+  /// would have (w·l / sampling²): slivers at a rim are not contacts.
+  double min_area_fraction = 0.1;
+  /// K: collision-free candidates ranked per centre, ≥ 1. A candidate is checked for collisions only
+  /// when its cost could enter its centre's K best; the K-th best bounds the early stop of γ.
+  int ranked_candidates = 1;
+  double contact_tolerance_mm = 0.5;  ///< δ of the contact fraction
+  double contact_grid_mm = 0.5;       ///< pad grid spacing of the contact fraction
+  bool check_collisions = true;       ///< with a gripper: reject grasps whose gripper or tips collide
+  std::uint64_t seed = 1;             ///< seeds the grasp centres
+  unsigned threads = 0;               ///< worker threads, 0 = all cores; results do not depend on it
+};
+
+/// One finger of a planned grasp: where it touches and how well the tip matches there.
+struct PlannedFinger {
+  int finger = 1;                                     ///< 1 or 2 (finger 1 at c1: Rethink's right finger, on −y of G)
+  std::string tip;                                    ///< tip name
+  Eigen::Vector3d contact = Eigen::Vector3d::Zero();  ///< c_i, object frame, mm
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();   ///< n_i (averaged contact normal), unit
+  RigidTransform frame;                               ///< fingertip frame F_i → object, mm
+  std::size_t area_points = 0;                        ///< |C_i|
+  double gamma_mm2 = 0;                               ///< γ(τ(tip), C_i), mm²
+  double residual_rms_mm = 0;                         ///< RMS of r_p = p_z − S(x_p, y_p) over C_i
+  double residual_max_mm = 0;                         ///< max |r_p|
+  double contact_fraction = 0;                        ///< pad grid nodes within δ of the object surface / all nodes
+  /// Largest penetration of the pad into the object: max over cloud points in the pad footprint,
+  /// between the body's front face and S, of S(x, y) − z; 0 when none (what the soft pad absorbs), mm.
+  double penetration_mm = 0;
+};
+
+/// One line of the search (a point of the paper's Fig. 5).
+struct SearchedLine {
+  int centre = 0;                                ///< index of the grasp centre
+  double alpha_rad = 0;                          ///< α
+  double beta_rad = 0;                           ///< β
+  bool hit = false;                              ///< the line met the mesh twice or more
+  bool reachable = false;                        ///< eq. 11 held
+  Eigen::Vector3d c1 = Eigen::Vector3d::Zero();  ///< first intersection (when hit), mm
+  Eigen::Vector3d c2 = Eigen::Vector3d::Zero();  ///< last intersection (when hit), mm
+  double width_mm = 0;                           ///< |c1 − c2| (when hit)
+  double antipodal = 0;                          ///< |n1 + n2| (when hit)
+};
+
+/// One level of the hierarchy over all centres.
+struct SearchLevel {
+  int level = 1;                     ///< l, 1 … L
+  double alpha_half_range_rad = 0;   ///< π/(2κ^(l−1))
+  double theta_half_range_rad = 0;   ///< π/κ^(l−1)
+  std::vector<SearchedLine> lines;   ///< every line tried, centre-major
+  std::size_t candidates = 0;        ///< (c1, c2, t) triples evaluated with both areas large enough
+  std::size_t pruned = 0;            ///< of those, stopped early (provably not among the K best)
+  std::size_t collision_checks = 0;  ///< grasps checked for collisions (those good enough to rank)
+  std::size_t collisions = 0;        ///< of those, rejected
+  double best_cost_mm2 = 0;          ///< best cost found at this level (+∞ when none)
+};
+
+/// The collision check of one grasp.
+struct CollisionReport {
+  bool checked = false;    ///< a gripper was given and checks were on
+  bool collides = false;   ///< some piece meets the object, or the tips meet each other
+  std::string piece;       ///< the first piece found colliding ("finger 1: knuckle", "tips", …)
+  double depth_mm = 0;     ///< its MPR penetration depth (0 for containment or tip contact)
+  std::size_t pieces = 0;  ///< pieces tested
+};
+
+/// Result of plan_grasp(): the best reachable, collision-free grasp, or why there is none.
+struct GraspPlan {
+  bool feasible = false;  ///< a grasp satisfying eq. 11 and the collision check was found
+  std::string reason;     ///< when infeasible: one sentence (too large, too small, no antipodal pair, collisions)
+  std::array<std::string, 2> tips;  ///< tip on finger 1 (the pair's first) and finger 2
+  Grasp grasp;                      ///< c1, c2, n1, n2, t (tips[0] at c1); label "planned"
+  double width_mm = 0;              ///< |c1 − c2|
+  double cost_mm2 = 0;              ///< eq. 12 for tips[0] at c1 and tips[1] at c2, mm²
+  bool swapped = false;             ///< the finger swap won: tips[0] went to the line's far intersection
+  double antipodal = 0;             ///< |n1 + n2|
+  double alpha_rad = 0;             ///< α of the line
+  double beta_rad = 0;              ///< β
+  double theta_rad = 0;             ///< θ of t
+  int centre = 0;                   ///< index of the grasp centre
+  Eigen::Vector3d grasp_centre = Eigen::Vector3d::Zero();  ///< g_c, mm
+  int level = 0;                                           ///< level that found it
+  std::array<PlannedFinger, 2> fingers;                    ///< per finger
+  OpeningRange range;  ///< Ω1 … Ω2 used (and the gripper's misalignment when known)
+  /// Gripper frame G → object (mm): y_G along c1 → c2, z_G = t, origin such that the midpoint of the
+  /// two pads' contact references is the midpoint of c1 and c2 (each pad then sits
+  /// range.misalignment_mm / 2 across its contact). Identity without a gripper.
+  RigidTransform gripper_pose;
+  double finger_travel_mm = 0;           ///< travel of each finger for width_mm (within the gripper's limits)
+  CollisionReport collision;             ///< of the returned grasp (the best one tried when none was free)
+  std::size_t collision_checks = 0;      ///< grasps checked for collisions
+  std::size_t collision_rejections = 0;  ///< of those, rejected
+  std::vector<Eigen::Vector3d> centres;  ///< the grasp centres g_c, mm
+  std::vector<SearchLevel> levels;       ///< the searched lines per level (the paper's Fig. 5)
+  double min_width_mm = 0;               ///< narrowest |c1 − c2| over the lines that hit (+∞ when none)
+  double max_width_mm = 0;               ///< widest
+  std::size_t evaluations = 0;           ///< candidates evaluated over all levels
+  double search_seconds = 0;             ///< wall time of the search
+  double collision_seconds = 0;          ///< time spent in collision checks, summed over the worker threads
+  double total_seconds = 0;              ///< wall time of plan_grasp
+};
+
+/// Plans the best grasp of `tip1` (finger 1) and `tip2` (finger 2) on `object` (Algorithm 2).
+/// Expected failures (object too large or small for Ω1 … Ω2, no antipodal pair, every candidate
+/// colliding) are results with feasible = false and a reason, not exceptions.
+/// \param gripper may be null: no collision check, options must give Ω1 and Ω2
+/// \throws InvalidInput for options out of range (naming the option), Ω1 > Ω2, no gripper and no
+///         opening range, or tips whose depth differs
+[[nodiscard]] GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTip& tip2,
+                                   const GripperSetup* gripper, const PlanOptions& options = {});
+
+/// The metrics of one given grasp (tip1 at c1, tip2 at c2): contact areas (extract_contact_area on
+/// the object cloud), γ, residuals, contact fraction, penetration, normals; and, with a gripper, the
+/// gripper pose and the collision check. Used by plan_grasp for its result; public for tests and for
+/// checking a grasp from elsewhere.
+/// \throws InvalidInput for a degenerate grasp (c1 = c2, t parallel to the axis)
+[[nodiscard]] GraspPlan evaluate_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTip& tip2,
+                                       const Grasp& grasp, const GripperSetup* gripper,
+                                       const PlanOptions& options = {});
+
+/// The convex collision pieces of a grasp in the object frame: for each finger its tip's body box
+/// and the finger boxes of the configuration, then the base boxes. `tip1` on finger 1.
+/// \throws InvalidInput as the gripper functions
+[[nodiscard]] std::vector<OrientedBox> gripper_pieces(const GripperSetup& gripper, const PlanTip& tip1,
+                                                      const PlanTip& tip2, const RigidTransform& gripper_pose,
+                                                      double finger_travel_mm);
+
+}  // namespace tipforge

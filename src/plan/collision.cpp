@@ -1,0 +1,249 @@
+// CollisionMesh: oriented boxes against an object's triangles (uniform-grid broad phase, a
+// separating-axis rejection on the box's face normals, libccd GJK / MPR narrow phase).
+
+#include "tipforge/plan/collision.hpp"
+
+#include "tipforge/core/errors.hpp"
+
+#include <ccd/ccd.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace tipforge {
+namespace {
+
+struct CcdBox {
+  Eigen::Vector3d centre;
+  Eigen::Matrix3d axes;  // columns: the box's local axes in the object frame
+  Eigen::Vector3d half;
+};
+
+struct CcdTriangle {
+  std::array<Eigen::Vector3d, 3> v;
+};
+
+void box_support(const void* object, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+  const auto* box = static_cast<const CcdBox*>(object);
+  const Eigen::Vector3d d(dir->v[0], dir->v[1], dir->v[2]);
+  Eigen::Vector3d p = box->centre;
+  for (int k = 0; k < 3; ++k) {
+    const double s = box->axes.col(k).dot(d) >= 0 ? 1.0 : -1.0;
+    p += s * box->half[k] * box->axes.col(k);
+  }
+  out->v[0] = p.x();
+  out->v[1] = p.y();
+  out->v[2] = p.z();
+}
+
+void box_centre(const void* object, ccd_vec3_t* out) {
+  const auto* box = static_cast<const CcdBox*>(object);
+  out->v[0] = box->centre.x();
+  out->v[1] = box->centre.y();
+  out->v[2] = box->centre.z();
+}
+
+void triangle_support(const void* object, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+  const auto* tri = static_cast<const CcdTriangle*>(object);
+  const Eigen::Vector3d d(dir->v[0], dir->v[1], dir->v[2]);
+  std::size_t best = 0;
+  double best_dot = tri->v[0].dot(d);
+  for (std::size_t k = 1; k < 3; ++k) {
+    const double dot = tri->v[k].dot(d);
+    if (dot > best_dot) best_dot = dot, best = k;
+  }
+  out->v[0] = tri->v[best].x();
+  out->v[1] = tri->v[best].y();
+  out->v[2] = tri->v[best].z();
+}
+
+void triangle_centre(const void* object, ccd_vec3_t* out) {
+  const auto* tri = static_cast<const CcdTriangle*>(object);
+  const Eigen::Vector3d c = (tri->v[0] + tri->v[1] + tri->v[2]) / 3.0;
+  out->v[0] = c.x();
+  out->v[1] = c.y();
+  out->v[2] = c.z();
+}
+
+ccd_t make_ccd() {
+  ccd_t ccd;
+  CCD_INIT(&ccd);
+  ccd.support1 = box_support;
+  ccd.support2 = triangle_support;
+  ccd.center1 = box_centre;
+  ccd.center2 = triangle_centre;
+  ccd.max_iterations = 200;
+  ccd.mpr_tolerance = 1e-6;
+  ccd.epa_tolerance = 1e-6;
+  return ccd;
+}
+
+}  // namespace
+
+struct CollisionMesh::Impl {
+  std::vector<std::array<Eigen::Vector3d, 3>> triangles;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  double cell = 1;
+  std::array<int, 3> cells{1, 1, 1};
+  std::vector<std::uint32_t> start;  // CSR: cell c holds members[start[c] … start[c + 1])
+  std::vector<std::uint32_t> members;
+
+  [[nodiscard]] int cell_of(double v, int axis) const {
+    const double f = std::floor((v - origin[axis]) / cell);
+    return static_cast<int>(std::clamp(f, 0.0, static_cast<double>(cells[static_cast<std::size_t>(axis)] - 1)));
+  }
+  [[nodiscard]] std::size_t flat(int i, int j, int k) const {
+    return (static_cast<std::size_t>(k) * static_cast<std::size_t>(cells[1]) + static_cast<std::size_t>(j)) *
+               static_cast<std::size_t>(cells[0]) +
+           static_cast<std::size_t>(i);
+  }
+};
+
+CollisionMesh::CollisionMesh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+  if (mesh.faces.empty()) throw InvalidInput("collision: the object mesh has no face");
+  if (mesh.faces.size() >= std::numeric_limits<std::uint32_t>::max()) {
+    throw InvalidInput("collision: the object mesh has too many faces");
+  }
+  Impl& m = *impl_;
+  m.triangles.reserve(mesh.faces.size());
+  Eigen::AlignedBox3d box;
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    std::array<Eigen::Vector3d, 3> t;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const int v = mesh.faces[f][c];
+      if (v < 0 || static_cast<std::size_t>(v) >= mesh.vertices.size()) {
+        throw InvalidInput("collision: face " + std::to_string(f) + " indexes missing vertex " + std::to_string(v));
+      }
+      t[c] = mesh.vertices[static_cast<std::size_t>(v)];
+      if (!t[c].allFinite()) throw InvalidInput("collision: vertex " + std::to_string(v) + " is not finite");
+      box.extend(t[c]);
+    }
+    m.triangles.push_back(t);
+  }
+  // About two triangles per cell, at most 2e6 cells.
+  const Eigen::Vector3d size = (box.max() - box.min()).cwiseMax(Eigen::Vector3d::Constant(1e-6));
+  const double volume = size.prod();
+  const double target = std::clamp(static_cast<double>(m.triangles.size()) / 2.0, 1.0, 2e6);
+  m.cell = std::max(std::cbrt(volume / target), 1e-3 * size.maxCoeff());
+  for (std::size_t a = 0; a < 3; ++a) {
+    m.cells[a] = std::max(1, static_cast<int>(std::ceil(size[static_cast<Eigen::Index>(a)] / m.cell)));
+  }
+  while (static_cast<double>(m.cells[0]) * m.cells[1] * m.cells[2] > 2e6) {
+    m.cell *= 1.25;
+    for (std::size_t a = 0; a < 3; ++a) {
+      m.cells[a] = std::max(1, static_cast<int>(std::ceil(size[static_cast<Eigen::Index>(a)] / m.cell)));
+    }
+  }
+  m.origin = box.min();
+  const std::size_t cell_count = m.flat(m.cells[0] - 1, m.cells[1] - 1, m.cells[2] - 1) + 1;
+  std::vector<std::uint32_t> counts(cell_count + 1, 0);
+  const auto for_cells = [&m](const std::array<Eigen::Vector3d, 3>& t, auto&& fn) {
+    Eigen::Vector3d lo = t[0].cwiseMin(t[1]).cwiseMin(t[2]);
+    Eigen::Vector3d hi = t[0].cwiseMax(t[1]).cwiseMax(t[2]);
+    const int i0 = m.cell_of(lo.x(), 0), i1 = m.cell_of(hi.x(), 0);
+    const int j0 = m.cell_of(lo.y(), 1), j1 = m.cell_of(hi.y(), 1);
+    const int k0 = m.cell_of(lo.z(), 2), k1 = m.cell_of(hi.z(), 2);
+    for (int k = k0; k <= k1; ++k) {
+      for (int j = j0; j <= j1; ++j) {
+        for (int i = i0; i <= i1; ++i) fn(m.flat(i, j, k));
+      }
+    }
+  };
+  for (const auto& t : m.triangles) for_cells(t, [&counts](std::size_t c) { ++counts[c + 1]; });
+  for (std::size_t c = 0; c < cell_count; ++c) counts[c + 1] += counts[c];
+  m.start = counts;
+  m.members.resize(counts.back());
+  std::vector<std::uint32_t> fill(counts.begin(), counts.end() - 1);
+  for (std::uint32_t f = 0; f < m.triangles.size(); ++f) {
+    for_cells(m.triangles[f], [&](std::size_t c) { m.members[fill[c]++] = f; });
+  }
+}
+
+CollisionMesh::~CollisionMesh() = default;
+CollisionMesh::CollisionMesh(CollisionMesh&& other) noexcept = default;
+CollisionMesh& CollisionMesh::operator=(CollisionMesh&& other) noexcept = default;
+
+std::size_t CollisionMesh::size() const {
+  return impl_->triangles.size();
+}
+
+BoxCollision CollisionMesh::test(const OrientedBox& box, bool want_depth) const {
+  if (!box.half_extents_mm.allFinite() || !(box.half_extents_mm.minCoeff() > 0) || !box.pose.translation.allFinite() ||
+      !box.pose.rotation.allFinite()) {
+    throw InvalidInput("collision: box '" + box.name + "' needs finite, positive extents and a finite pose");
+  }
+  const Impl& m = *impl_;
+  CcdBox ccd_box{box.pose.translation, box.pose.rotation, box.half_extents_mm};
+  // The box's bounding box in the object frame.
+  const Eigen::Vector3d reach = box.pose.rotation.cwiseAbs() * box.half_extents_mm;
+  const Eigen::Vector3d lo = box.pose.translation - reach;
+  const Eigen::Vector3d hi = box.pose.translation + reach;
+  const Eigen::Vector3d mesh_hi = m.origin + Eigen::Vector3d(m.cells[0], m.cells[1], m.cells[2]) * m.cell;
+  BoxCollision result;
+  if ((lo.array() > mesh_hi.array()).any() || (hi.array() < m.origin.array()).any()) return result;
+  const int i0 = m.cell_of(lo.x(), 0), i1 = m.cell_of(hi.x(), 0);
+  const int j0 = m.cell_of(lo.y(), 1), j1 = m.cell_of(hi.y(), 1);
+  const int k0 = m.cell_of(lo.z(), 2), k1 = m.cell_of(hi.z(), 2);
+  const ccd_t ccd = make_ccd();
+  const Eigen::Matrix3d to_box = box.pose.rotation.transpose();
+  const Eigen::Vector3d cell_half = Eigen::Vector3d::Constant(0.5 * m.cell);
+  double deepest = -1;
+  std::vector<bool> seen(want_depth ? m.triangles.size() : 0);  // triangles already tested (depth only)
+  for (int k = k0; k <= k1; ++k) {
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        const std::size_t cell = m.flat(i, j, k);
+        if (m.start[cell] == m.start[cell + 1]) continue;
+        // Skip cells the box does not reach (separating axes: the box's face normals).
+        const Eigen::Vector3d centre = m.origin + (Eigen::Vector3d(i, j, k) + Eigen::Vector3d::Constant(0.5)) * m.cell;
+        const Eigen::Vector3d rel = to_box * (centre - box.pose.translation);
+        const Eigen::Vector3d cell_reach = to_box.cwiseAbs() * cell_half;
+        if ((rel.cwiseAbs() - cell_reach).cwiseMax(0.0).cwiseQuotient(box.half_extents_mm).maxCoeff() > 1.0) continue;
+        for (std::uint32_t s_index = m.start[cell]; s_index < m.start[cell + 1]; ++s_index) {
+          const std::uint32_t f = m.members[s_index];
+          const auto& t = m.triangles[f];
+          std::array<Eigen::Vector3d, 3> local;
+          for (std::size_t c = 0; c < 3; ++c) local[c] = to_box * (t[c] - box.pose.translation);
+          bool separated = false;
+          for (int a = 0; a < 3 && !separated; ++a) {
+            const double mn = std::min({local[0][a], local[1][a], local[2][a]});
+            const double mx = std::max({local[0][a], local[1][a], local[2][a]});
+            separated = mn > box.half_extents_mm[a] || mx < -box.half_extents_mm[a];
+          }
+          if (separated) continue;
+          if (want_depth) {
+            if (seen[f]) continue;
+            seen[f] = true;
+          }
+          ++result.triangles_tested;
+          const CcdTriangle tri{{t[0], t[1], t[2]}};
+          if (ccdGJKIntersect(&ccd_box, &tri, &ccd) == 0) continue;
+          result.intersects = true;
+          if (!want_depth) {
+            result.triangle = f;
+            return result;
+          }
+          ccd_real_t depth = 0;
+          ccd_vec3_t dir;
+          ccd_vec3_t pos;
+          if (ccdMPRPenetration(&ccd_box, &tri, &ccd, &depth, &dir, &pos) == 0 && depth > deepest) {
+            deepest = depth;
+            result.triangle = f;
+          } else if (deepest < 0) {
+            deepest = 0;
+            result.triangle = f;
+          }
+        }
+      }
+    }
+  }
+  result.depth_mm = std::max(0.0, deepest);
+  return result;
+}
+
+}  // namespace tipforge

@@ -1,0 +1,66 @@
+#pragma once
+// Private to the plan module: the τ nearest-neighbour index and γ (eq. 3) against a PlanTip.
+
+#include "tipforge/plan/plan_tip.hpp"
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <vector>
+
+namespace tipforge {
+
+/// Exact 3-D nearest-neighbour search over a tip's τ grid (a height field on a regular x-y grid).
+/// Nodes are grouped in blocks of kBlock × kBlock with their height range; a query starts at the
+/// x-y nearest node and its 3 × 3 neighbours, then visits the blocks within the current best
+/// distance in x-y whose lower bound (x-y distance to the block, z distance to its height range)
+/// does not exceed the best, scanning their nodes. Ties go to the lowest node index, as KdTree.
+struct TipSurfaceIndex {
+  static constexpr int kBlock = 4;  ///< block side, nodes
+
+  int nx = 0;                     ///< nodes along x
+  int ny = 0;                     ///< nodes along y
+  double x0 = 0;                  ///< x of node column 0, mm
+  double y0 = 0;                  ///< y of node row 0, mm
+  double dx = 1;                  ///< node spacing along x, mm
+  double dy = 1;                  ///< node spacing along y, mm
+  std::vector<double> xs;         ///< x of each column
+  std::vector<double> ys;         ///< y of each row
+  std::vector<double> z;          ///< height of node (i, j) at j·nx + i
+  int bnx = 0;                    ///< blocks along x
+  int bny = 0;                    ///< blocks along y
+  std::vector<double> block_min;  ///< lowest height per block, index bj·bnx + bi
+  std::vector<double> block_max;  ///< highest height per block
+  bool flat = false;              ///< all heights equal
+  double flat_z = 0;              ///< that height
+
+  /// Builds the index over a tip's grid.
+  explicit TipSurfaceIndex(const PlanTip& tip);
+
+  /// Height of the τ node nearest to p in 3-D (ties: lowest index), mm.
+  [[nodiscard]] double nearest_z(double px, double py, double pz) const;
+  /// Height of the node nearest to (px, py) in x-y, mm (a cheap proxy).
+  [[nodiscard]] double z_under(double px, double py) const;
+  /// Index of that node.
+  [[nodiscard]] std::size_t nearest_index(double px, double py, double pz) const;
+};
+
+namespace plan_detail {
+
+/// γ(τ, C) of eq. 3 / eq. 9 with τ the tip's grid and C an area in F (mm²), and whether it is exact.
+struct BoundedGamma {
+  double value = 0;   ///< γ, or a lower bound of it when !exact
+  bool exact = true;  ///< false when the sum exceeded the limit and the loop stopped early
+};
+
+/// γ(τ(tip), area): mean over the smaller set of the squared z difference to the 3-D nearest point
+/// of the other set (equal sizes: over τ, the first argument). Stops early, returning a lower bound
+/// with exact = false, once the running mean is certain to exceed `limit` (pass +∞ for no limit).
+/// \pre area not empty
+[[nodiscard]] BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit);
+
+/// γ(τ(tip), area) without a limit, mm². \pre area not empty
+[[nodiscard]] double gamma(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area);
+
+}  // namespace plan_detail
+}  // namespace tipforge

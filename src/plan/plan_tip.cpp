@@ -1,0 +1,419 @@
+// PlanTip builders (design.json surfaces, the flat baseline, printed STLs), the τ grid index and γ.
+
+#include "tipforge/plan/plan_tip.hpp"
+
+#include "plan_internal.hpp"
+#include "tipforge/core/errors.hpp"
+#include "tipforge/geometry/aabb_tree.hpp"
+#include "tipforge/geometry/kd_tree.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+
+namespace tipforge {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(5);
+  s << v;
+  return s.str();
+}
+
+void check_common(const PadSize& pad, double depth_mm, const PlanTipOptions& options) {
+  if (!(std::isfinite(pad.width_mm) && pad.width_mm > 0 && std::isfinite(pad.length_mm) && pad.length_mm > 0)) {
+    throw InvalidInput("plan tip: expected a positive pad size, got " + num(pad.width_mm) + " × " + num(pad.length_mm) +
+                       " mm");
+  }
+  if (!(std::isfinite(depth_mm) && depth_mm > 0)) {
+    throw InvalidInput("plan tip: depth_mm (the contact cuboid depth h) expected > 0, got " + num(depth_mm));
+  }
+  if (!(std::isfinite(options.resolution_mm) && options.resolution_mm >= 0.01 && options.resolution_mm <= 5)) {
+    throw InvalidInput("plan tip: resolution_mm expected in [0.01, 5] mm, got " + num(options.resolution_mm));
+  }
+  if (!(std::isfinite(options.print_resolution_mm) && options.print_resolution_mm >= 0.02 &&
+        options.print_resolution_mm <= 5)) {
+    throw InvalidInput("plan tip: print_resolution_mm expected in [0.02, 5] mm, got " +
+                       num(options.print_resolution_mm));
+  }
+}
+
+/// Grid nodes of τ: the (u, v) grid of discretise_surface().
+void set_grid(PlanTip& tip) {
+  const double nu = std::ceil(tip.pad.width_mm / tip.resolution_mm - 1e-9);
+  const double nv = std::ceil(tip.pad.length_mm / tip.resolution_mm - 1e-9);
+  if ((nu + 1) * (nv + 1) > 4e6) {
+    throw InvalidInput("plan tip: resolution_mm = " + num(tip.resolution_mm) +
+                       " gives more than 4e6 surface samples; expected a coarser resolution");
+  }
+  tip.count_x = std::max(1, static_cast<int>(nu)) + 1;
+  tip.count_y = std::max(1, static_cast<int>(nv)) + 1;
+  tip.heights.assign(static_cast<std::size_t>(tip.count_x) * static_cast<std::size_t>(tip.count_y), 0.0);
+}
+
+double node_x(const PlanTip& tip, int i) {
+  return i == tip.count_x - 1 ? 0.5 * tip.pad.width_mm
+                              : -0.5 * tip.pad.width_mm + tip.pad.width_mm * i / (tip.count_x - 1);
+}
+double node_y(const PlanTip& tip, int j) {
+  return j == tip.count_y - 1 ? 0.5 * tip.pad.length_mm
+                              : -0.5 * tip.pad.length_mm + tip.pad.length_mm * j / (tip.count_y - 1);
+}
+
+/// Body box, F → T with the shift, index, flatness: everything but the heights.
+void finish(PlanTip& tip, const MountTemplate& mount, const MountGeometry& geometry) {
+  tip.fingertip_to_tip = mount.fingertip_to_tip;
+  tip.fingertip_to_tip.translation += mount.fingertip_to_tip.rotation.col(2) * tip.pad_shift_mm;
+  const double lo = *std::min_element(tip.heights.begin(), tip.heights.end());
+  const double hi = *std::max_element(tip.heights.begin(), tip.heights.end());
+  tip.flat = lo == hi;
+  // The front face in F: T's y of the front minus the reference's y (Z^F is T's +y).
+  tip.body_front_z_mm = geometry.front_y - tip.fingertip_to_tip.translation.y();
+  tip.index = std::make_shared<const TipSurfaceIndex>(tip);
+}
+
+MountGeometry checked_geometry(const MountTemplate& mount) {
+  try {
+    return mount_geometry(mount);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput("plan tip: mount template " + mount.path.string() + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+double solid_pad_shift(const std::function<double(double, double)>& height, const PadSize& pad,
+                       const MountTemplate& mount, double print_resolution_mm) {
+  if (!(std::isfinite(print_resolution_mm) && print_resolution_mm >= 0.02 && print_resolution_mm <= 5)) {
+    throw InvalidInput("plan tip: print_resolution_mm expected in [0.02, 5] mm, got " + num(print_resolution_mm));
+  }
+  const MountGeometry geometry = checked_geometry(mount);
+  // The solid stage's grid (src/solid/solid.cpp, sample()): nodes only, last node exactly on the edge.
+  const auto nx =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(pad.width_mm / print_resolution_mm - 1e-9)));
+  const auto ny =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(pad.length_mm / print_resolution_mm - 1e-9)));
+  const double dx = pad.width_mm / static_cast<double>(nx);
+  const double dy = pad.length_mm / static_cast<double>(ny);
+  const double x0 = -pad.width_mm / 2;
+  const double y0 = -pad.length_mm / 2;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j <= ny; ++j) {
+    const double y = j == ny ? -y0 : y0 + dy * static_cast<double>(j);
+    for (std::size_t i = 0; i <= nx; ++i) {
+      const double x = i == nx ? -x0 : x0 + dx * static_cast<double>(i);
+      lowest = std::min(lowest, height(x, y));
+    }
+  }
+  const double needed = geometry.front_y + mount.pad.min_height_mm;
+  return std::max(0.0, needed - (mount.fingertip_to_tip.translation.y() + lowest));
+}
+
+PlanTip plan_tip_from_patch(const std::string& name, const BezierPatch& patch, double depth_mm,
+                            const MountTemplate& mount, const PlanTipOptions& options) {
+  check_common(patch.pad(), depth_mm, options);
+  const MountGeometry geometry = checked_geometry(mount);
+  PlanTip tip;
+  tip.name = name;
+  tip.source = "fitted surface of tip " + name;
+  tip.pad = patch.pad();
+  tip.depth_mm = depth_mm;
+  tip.resolution_mm = options.resolution_mm;
+  set_grid(tip);
+  const double half = depth_mm / 2;
+  if (patch.has_uniform_xy()) {
+    // Exactly τ(ρ) of the fit (discretise_surface), clamped as printed.
+    const SurfaceSamples samples = discretise_surface(patch, options.resolution_mm);
+    for (std::size_t k = 0; k < samples.points.size(); ++k) {
+      tip.heights[k] = std::clamp(samples.points[k].z(), -half, half);
+    }
+  } else {
+    for (int j = 0; j < tip.count_y; ++j) {
+      for (int i = 0; i < tip.count_x; ++i) {
+        tip.heights[static_cast<std::size_t>(j * tip.count_x + i)] =
+            std::clamp(patch.height_at(node_x(tip, i), node_y(tip, j)), -half, half);
+      }
+    }
+  }
+  tip.pad_shift_mm =
+      solid_pad_shift([&patch, half](double x, double y) { return std::clamp(patch.height_at(x, y), -half, half); },
+                      tip.pad, mount, options.print_resolution_mm);
+  tip.body_box_tip = Eigen::AlignedBox3d(Eigen::Vector3d(geometry.min_x, geometry.back_y, geometry.bottom_z),
+                                         Eigen::Vector3d(geometry.max_x, geometry.front_y, geometry.top_z));
+  finish(tip, mount, geometry);
+  return tip;
+}
+
+PlanTip flat_plan_tip(const PadSize& pad, double depth_mm, const MountTemplate& mount, const PlanTipOptions& options) {
+  PlanTip tip = plan_tip_from_patch("flat", BezierPatch(pad), depth_mm, mount, options);
+  tip.source = "flat baseline";
+  return tip;
+}
+
+PlanTip plan_tip_from_stl(const std::string& name, const std::string& source, const TriangleMesh& stl,
+                          const MountTemplate& mount, const PadSize& pad, double depth_mm,
+                          const StlPadReference& reference, const PlanTipOptions& options) {
+  check_common(pad, depth_mm, options);
+  if (!std::isfinite(reference.offset_mm)) throw InvalidInput("check: " + source + ": the pad offset is not finite");
+  (void)checked_geometry(mount);
+  const AabbTree tree(stl);
+  PlanTip tip;
+  tip.name = name;
+  tip.source = source;
+  tip.pad = pad;
+  tip.depth_mm = depth_mm;
+  tip.resolution_mm = options.resolution_mm;
+  set_grid(tip);
+
+  const RigidTransform& f_to_t = mount.fingertip_to_tip;
+  const Eigen::Vector3d down = -f_to_t.rotation.col(2);
+  const Eigen::AlignedBox3d box = bounding_box(stl);
+  // Start every ray above the whole mesh along Z^F.
+  const double above = (box.max() - f_to_t.translation).dot(-down) + (box.max() - box.min()).norm() + 1.0;
+  constexpr double inset = 1e-3;
+  std::vector<double> raw(tip.heights.size());
+  for (int j = 0; j < tip.count_y; ++j) {
+    const double y = std::clamp(node_y(tip, j), -0.5 * pad.length_mm + inset, 0.5 * pad.length_mm - inset);
+    for (int i = 0; i < tip.count_x; ++i) {
+      const double x = std::clamp(node_x(tip, i), -0.5 * pad.width_mm + inset, 0.5 * pad.width_mm - inset);
+      const Eigen::Vector3d start = f_to_t.apply(Eigen::Vector3d(x, y, above));
+      const std::optional<LineHit> hit = tree.first_hit(start, down);
+      if (!hit) {
+        throw InvalidInput("check: " + source + ": no pad surface under (x, y) = (" + num(x) + ", " + num(y) +
+                           ") mm of the fingertip frame (expected the tip's pad to cover the " + num(pad.width_mm) +
+                           " × " + num(pad.length_mm) +
+                           " mm pad; give a smaller --pad, the right --mount or --tip-unit)");
+      }
+      raw[static_cast<std::size_t>(j * tip.count_x + i)] = f_to_t.apply_inverse(hit->point).z();
+    }
+  }
+  const double centre = [&] {
+    const Eigen::Vector3d start = f_to_t.apply(Eigen::Vector3d(0, 0, above));
+    const std::optional<LineHit> hit = tree.first_hit(start, down);
+    if (!hit) throw InvalidInput("check: " + source + ": no pad surface under the pad's centre");
+    return f_to_t.apply_inverse(hit->point).z();
+  }();
+  tip.pad_shift_mm = reference.at_pad_centre ? centre : reference.offset_mm;
+  const double half = depth_mm / 2;
+  double lowest_pad = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    tip.heights[k] = std::clamp(raw[k] - tip.pad_shift_mm, -half, half);
+    lowest_pad = std::min(lowest_pad, raw[k]);
+  }
+  // The body: every vertex clearly below the pad (in T: y below the lowest pad point).
+  const double limit_y = f_to_t.apply(Eigen::Vector3d(0, 0, lowest_pad)).y() - 0.05;
+  Eigen::AlignedBox3d body;
+  for (const Eigen::Vector3d& v : stl.vertices) {
+    if (v.y() < limit_y) body.extend(v);
+  }
+  if (body.isEmpty()) {
+    body = Eigen::AlignedBox3d(Eigen::Vector3d(box.min().x(), box.min().y(), box.min().z()),
+                               Eigen::Vector3d(box.max().x(), limit_y, box.max().z()));
+  }
+  tip.body_box_tip = body;
+  tip.fingertip_to_tip = f_to_t;
+  tip.fingertip_to_tip.translation += f_to_t.rotation.col(2) * tip.pad_shift_mm;
+  const double lo = *std::min_element(tip.heights.begin(), tip.heights.end());
+  const double hi = *std::max_element(tip.heights.begin(), tip.heights.end());
+  tip.flat = lo == hi;
+  tip.body_front_z_mm = body.max().y() - tip.fingertip_to_tip.translation.y();
+  tip.index = std::make_shared<const TipSurfaceIndex>(tip);
+  return tip;
+}
+
+double PlanTip::height_at(double x, double y) const {
+  if (heights.empty()) return 0.0;
+  const double fx = std::clamp((x + 0.5 * pad.width_mm) / pad.width_mm, 0.0, 1.0) * (count_x - 1);
+  const double fy = std::clamp((y + 0.5 * pad.length_mm) / pad.length_mm, 0.0, 1.0) * (count_y - 1);
+  const int i = std::min(static_cast<int>(fx), std::max(0, count_x - 2));
+  const int j = std::min(static_cast<int>(fy), std::max(0, count_y - 2));
+  const double a = fx - i;
+  const double b = fy - j;
+  const auto at = [this](int ii, int jj) {
+    return heights[static_cast<std::size_t>(std::min(jj, count_y - 1) * count_x + std::min(ii, count_x - 1))];
+  };
+  return (1 - a) * (1 - b) * at(i, j) + a * (1 - b) * at(i + 1, j) + (1 - a) * b * at(i, j + 1) +
+         a * b * at(i + 1, j + 1);
+}
+
+std::vector<Eigen::Vector3d> PlanTip::samples() const {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(heights.size());
+  for (int j = 0; j < count_y; ++j) {
+    for (int i = 0; i < count_x; ++i) {
+      out.emplace_back(node_x(*this, i), node_y(*this, j), heights[static_cast<std::size_t>(j * count_x + i)]);
+    }
+  }
+  return out;
+}
+
+double PlanTip::min_height() const {
+  return heights.empty() ? 0.0 : *std::min_element(heights.begin(), heights.end());
+}
+
+double PlanTip::max_height() const {
+  return heights.empty() ? 0.0 : *std::max_element(heights.begin(), heights.end());
+}
+
+// ---------------------------------------------------------------------------------------------
+// τ index
+
+TipSurfaceIndex::TipSurfaceIndex(const PlanTip& tip) : nx(tip.count_x), ny(tip.count_y), z(tip.heights) {
+  x0 = -0.5 * tip.pad.width_mm;
+  y0 = -0.5 * tip.pad.length_mm;
+  dx = nx > 1 ? tip.pad.width_mm / (nx - 1) : 1.0;
+  dy = ny > 1 ? tip.pad.length_mm / (ny - 1) : 1.0;
+  xs.resize(static_cast<std::size_t>(nx));
+  ys.resize(static_cast<std::size_t>(ny));
+  for (int i = 0; i < nx; ++i) xs[static_cast<std::size_t>(i)] = node_x(tip, i);
+  for (int j = 0; j < ny; ++j) ys[static_cast<std::size_t>(j)] = node_y(tip, j);
+  bnx = (nx + kBlock - 1) / kBlock;
+  bny = (ny + kBlock - 1) / kBlock;
+  block_min.assign(static_cast<std::size_t>(bnx * bny), std::numeric_limits<double>::infinity());
+  block_max.assign(static_cast<std::size_t>(bnx * bny), -std::numeric_limits<double>::infinity());
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const double h = z[static_cast<std::size_t>(j * nx + i)];
+      const auto b = static_cast<std::size_t>((j / kBlock) * bnx + i / kBlock);
+      block_min[b] = std::min(block_min[b], h);
+      block_max[b] = std::max(block_max[b], h);
+    }
+  }
+  const double lo = *std::min_element(z.begin(), z.end());
+  const double hi = *std::max_element(z.begin(), z.end());
+  flat = lo == hi;
+  flat_z = lo;
+}
+
+std::size_t TipSurfaceIndex::nearest_index(double px, double py, double pz) const {
+  const int i0 = std::clamp(static_cast<int>(std::lround((px - x0) / dx)), 0, nx - 1);
+  const int j0 = std::clamp(static_cast<int>(std::lround((py - y0) / dy)), 0, ny - 1);
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t best_index = 0;
+  const auto visit = [&](int i, int j) {
+    const std::size_t k = static_cast<std::size_t>(j * nx + i);
+    const double ex = xs[static_cast<std::size_t>(i)] - px;
+    const double ey = ys[static_cast<std::size_t>(j)] - py;
+    const double ez = z[k] - pz;
+    const double d = ex * ex + ey * ey + ez * ez;
+    if (d < best || (d == best && k < best_index)) {
+      best = d;
+      best_index = k;
+    }
+  };
+  for (int j = std::max(0, j0 - 1); j <= std::min(ny - 1, j0 + 1); ++j) {
+    for (int i = std::max(0, i0 - 1); i <= std::min(nx - 1, i0 + 1); ++i) visit(i, j);
+  }
+  const double r = std::sqrt(best);
+  // Node range that can hold a closer node (one node of slack for rounding).
+  const int ilo = std::clamp(static_cast<int>(std::floor((px - r - x0) / dx)) - 1, 0, nx - 1);
+  const int ihi = std::clamp(static_cast<int>(std::ceil((px + r - x0) / dx)) + 1, 0, nx - 1);
+  const int jlo = std::clamp(static_cast<int>(std::floor((py - r - y0) / dy)) - 1, 0, ny - 1);
+  const int jhi = std::clamp(static_cast<int>(std::ceil((py + r - y0) / dy)) + 1, 0, ny - 1);
+  // If the 3 × 3 start already covers the whole range, it is exact.
+  if (ilo >= i0 - 1 && ihi <= i0 + 1 && jlo >= j0 - 1 && jhi <= j0 + 1) return best_index;
+  for (int bj = jlo / kBlock; bj <= jhi / kBlock; ++bj) {
+    const int nj0 = std::max(jlo, bj * kBlock);
+    const int nj1 = std::min(jhi, bj * kBlock + kBlock - 1);
+    const double gy = py < ys[static_cast<std::size_t>(nj0)]   ? ys[static_cast<std::size_t>(nj0)] - py
+                      : py > ys[static_cast<std::size_t>(nj1)] ? py - ys[static_cast<std::size_t>(nj1)]
+                                                               : 0.0;
+    if (gy * gy > best) continue;
+    for (int bi = ilo / kBlock; bi <= ihi / kBlock; ++bi) {
+      const int ni0 = std::max(ilo, bi * kBlock);
+      const int ni1 = std::min(ihi, bi * kBlock + kBlock - 1);
+      const double gx = px < xs[static_cast<std::size_t>(ni0)]   ? xs[static_cast<std::size_t>(ni0)] - px
+                        : px > xs[static_cast<std::size_t>(ni1)] ? px - xs[static_cast<std::size_t>(ni1)]
+                                                                 : 0.0;
+      const auto b = static_cast<std::size_t>(bj * bnx + bi);
+      const double gz = pz < block_min[b] ? block_min[b] - pz : pz > block_max[b] ? pz - block_max[b] : 0.0;
+      if (gx * gx + gy * gy + gz * gz > best) continue;
+      for (int j = nj0; j <= nj1; ++j) {
+        for (int i = ni0; i <= ni1; ++i) visit(i, j);
+      }
+    }
+  }
+  return best_index;
+}
+
+double TipSurfaceIndex::z_under(double px, double py) const {
+  const int i = std::clamp(static_cast<int>(std::lround((px - x0) / dx)), 0, nx - 1);
+  const int j = std::clamp(static_cast<int>(std::lround((py - y0) / dy)), 0, ny - 1);
+  return z[static_cast<std::size_t>(j * nx + i)];
+}
+
+double TipSurfaceIndex::nearest_z(double px, double py, double pz) const {
+  if (flat) return flat_z;
+  return z[nearest_index(px, py, pz)];
+}
+
+namespace plan_detail {
+
+BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit) {
+  const TipSurfaceIndex& index = *tip.index;
+  BoundedGamma out;
+  if (area.size() < tip.sample_count()) {
+    // Mean over the area: each point's nearest τ node.
+    const double n = static_cast<double>(area.size());
+    const double stop = limit * n;
+    double sum = 0;
+    if (!std::isfinite(limit) || index.flat) {
+      for (const Eigen::Vector3d& p : area) {
+        const double dz = p.z() - index.nearest_z(p.x(), p.y(), p.z());
+        sum += dz * dz;
+      }
+      out.value = sum / n;
+      out.exact = !(sum > stop);
+      return out;
+    }
+    // With a limit, the points whose height is farthest from the node under them go first (their
+    // terms are likely the largest), so a hopeless candidate stops after few nearest-node searches.
+    thread_local std::vector<std::pair<double, std::uint32_t>> order;
+    order.clear();
+    for (std::size_t k = 0; k < area.size(); ++k) {
+      const Eigen::Vector3d& p = area[k];
+      order.emplace_back(-std::abs(p.z() - index.z_under(p.x(), p.y())), static_cast<std::uint32_t>(k));
+    }
+    const auto head = order.begin() + static_cast<std::ptrdiff_t>(order.size() / 4);
+    std::nth_element(order.begin(), head, order.end());
+    for (const auto& [key, k] : order) {
+      const Eigen::Vector3d& p = area[k];
+      const double dz = p.z() - index.nearest_z(p.x(), p.y(), p.z());
+      sum += dz * dz;
+      if (sum > stop) {
+        out.value = sum / n;
+        out.exact = false;
+        return out;
+      }
+    }
+    out.value = sum / n;
+    return out;
+  }
+  // Mean over τ (equal sizes too: τ is the first argument): each node's nearest area point.
+  const KdTree tree(area);
+  const std::vector<Eigen::Vector3d> nodes = tip.samples();
+  const double n = static_cast<double>(nodes.size());
+  const double stop = limit * n;
+  double sum = 0;
+  for (const Eigen::Vector3d& q : nodes) {
+    const double dz = q.z() - area[tree.nearest(q).index].z();
+    sum += dz * dz;
+    if (sum > stop) {
+      out.value = sum / n;
+      out.exact = false;
+      return out;
+    }
+  }
+  out.value = sum / n;
+  return out;
+}
+
+double gamma(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area) {
+  return gamma_bounded(tip, area, std::numeric_limits<double>::infinity()).value;
+}
+
+}  // namespace plan_detail
+}  // namespace tipforge

@@ -1,0 +1,97 @@
+#pragma once
+// Shared helpers of the plan tests: templates, tips fitted to analytic shapes, the bundled Baxter
+// design generated once per test program.
+
+#include "test_support.hpp"
+#include "tipforge/contact/contact_area.hpp"
+#include "tipforge/contact/grasp.hpp"
+#include "tipforge/core/errors.hpp"
+#include "tipforge/fit/surface_fit.hpp"
+#include "tipforge/geometry/sampling.hpp"
+#include "tipforge/io/job.hpp"
+#include "tipforge/pipeline/design_stage.hpp"
+#include "tipforge/plan/gripper.hpp"
+#include "tipforge/plan/plan_tip.hpp"
+#include "tipforge/plan/planner.hpp"
+#include "tipforge/solid/mount.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace tipforge::plan_testing {
+
+inline const MountTemplate& baxter_mount() {
+  static const MountTemplate mount =
+      load_mount_template(testing::source_dir() / "templates" / "mounts" / "baxter_electric.yaml");
+  return mount;
+}
+
+inline GripperSetup baxter_gripper(int slot = 2, const std::string& fingers = "narrow") {
+  static const GripperModel model =
+      load_gripper_model(testing::source_dir() / "templates" / "grippers" / "baxter_electric.yaml");
+  return GripperSetup{model, GripperConfiguration{slot, fingers}};
+}
+
+/// Fits a height-field tip to the contact areas of the given grasps on `mesh` (both fingers).
+inline BezierPatch fit_tip(const TriangleMesh& mesh, const std::vector<Grasp>& grasps, const PadSize& pad = {},
+                           double depth = 10.0) {
+  SamplingOptions sampling;
+  sampling.spacing_mm = 0.5;
+  sampling.seed = 3;
+  const PointCloud cloud = sample_surface(mesh, sampling);
+  std::vector<AreaPoints> members;
+  for (const Grasp& g : grasps) {
+    for (int finger = 1; finger <= 2; ++finger) {
+      members.push_back(
+          extract_contact_area(cloud, fingertip_frame(g, finger), PadBox{pad.width_mm, pad.length_mm, depth}).points);
+    }
+  }
+  return fit_primitive_surface(members, pad).surface;
+}
+
+/// Options small enough for fast tests.
+inline PlanOptions fast_options(int iterations = 6, int centres = 2) {
+  PlanOptions o;
+  o.iterations = iterations;
+  o.centres = centres;
+  o.threads = 2;
+  return o;
+}
+
+/// The bundled Baxter design (examples/baxter/job.yaml: cluster, fit, solid), generated once.
+struct BundledDesign {
+  std::filesystem::path dir;
+  Design design;
+  SolidStageResult solids;
+};
+
+inline const BundledDesign& bundled_design() {
+  static std::once_flag once;
+  static std::unique_ptr<BundledDesign> made;
+  std::call_once(once, [] {
+    made = std::make_unique<BundledDesign>();
+    const char* tmp = std::getenv("TIPFORGE_TEST_TMP");
+    made->dir = std::filesystem::path(tmp != nullptr ? tmp : std::filesystem::temp_directory_path().string()) /
+                "plan-bundled-design";
+    std::filesystem::remove_all(made->dir);
+    const Job job = load_job(testing::source_dir() / "examples" / "baxter" / "job.yaml");
+    DesignStageOptions options;
+    options.templates_dir = testing::source_dir() / "templates";
+    const DesignStageResult result = run_design(job, made->dir, options);
+    made->design = load_design(made->dir / "design.json");
+    made->solids = result.solid;
+  });
+  return *made;
+}
+
+/// A PlanTip of the bundled design ("I", "II", … or "flat").
+inline PlanTip bundled_tip(const std::string& name) {
+  const BundledDesign& b = bundled_design();
+  if (name == "flat") return flat_plan_tip(b.design.pad, b.design.depth_mm, baxter_mount());
+  return plan_tip_from_patch(name, find_tip(b.design, name).surface, b.design.depth_mm, baxter_mount());
+}
+
+}  // namespace tipforge::plan_testing
