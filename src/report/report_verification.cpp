@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <system_error>
 
@@ -141,7 +142,7 @@ std::optional<PlanObjectMesh> plan_object_mesh(Page& page, const JsonFile& plan,
       if (!std::filesystem::is_regular_file(file, ec)) continue;
       PlanObjectMesh out;
       out.mesh = load_mesh(file, scale).mesh;
-      out.caption = "object " + page.code(plan, p);
+      out.caption = page.code(plan, p);
       return out;
     }
     // A built-in training shape by name (tipforge shapes).
@@ -200,10 +201,33 @@ void write_grasp_picture(const std::filesystem::path& file, const TriangleMesh& 
 }  // namespace
 
 std::vector<JsonFile> load_plan_files(Page& page, const std::vector<std::filesystem::path>& plan_files) {
-  std::vector<std::filesystem::path> files = plan_files;
   std::error_code ec;
-  if (files.empty() && std::filesystem::is_regular_file(page.dir / "plan.json", ec)) {
-    files.push_back(page.dir / "plan.json");
+  // Folders stand for their summary.json or plan.json; a summary (several objects) for the plan
+  // files it lists.
+  std::vector<std::filesystem::path> given = plan_files;
+  if (given.empty() && std::filesystem::is_regular_file(page.dir / "plan.json", ec))
+    given.push_back(page.dir / "plan.json");
+  std::vector<std::filesystem::path> files;
+  for (const std::filesystem::path& item : given) {
+    std::filesystem::path file = item;
+    if (std::filesystem::is_directory(item, ec)) {
+      file = std::filesystem::is_regular_file(item / "summary.json", ec) ? item / "summary.json" : item / "plan.json";
+    }
+    if (!std::filesystem::is_regular_file(file, ec)) {
+      throw IoError(file.string() + ": no such file (expected a plan.json or summary.json written by tipforge plan)");
+    }
+    const JsonFile probe = load_json_file(file.parent_path(), file.filename().string());
+    if (probe.has(root / "schema") && probe.at(root / "schema").is_string() &&
+        probe.string(root / "schema") == "tipforge.plan-summary/1") {
+      const std::size_t n = probe.size(root / "results");
+      std::set<std::string> seen;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::string plan = probe.string(root / "results" / i / "plan");
+        if (seen.insert(plan).second) files.push_back(file.parent_path() / plan);
+      }
+      continue;
+    }
+    files.push_back(file);
   }
   std::vector<JsonFile> plans;
   for (std::size_t i = 0; i < files.size(); ++i) {
@@ -269,17 +293,30 @@ std::string verification_section(Page& page, const std::vector<JsonFile>& plans,
 
     // Fig. 11: one row per planned grasp and finger.
     html +=
-        "<table><tr><th>plan</th><th>tips</th><th>feasible</th><th class=\"n\">width, mm</th>"
+        "<table><tr><th>block</th><th>tips</th><th>feasible</th><th>collision</th><th class=\"n\">width, mm</th>"
         "<th class=\"n\">cost, mm²</th><th class=\"n\">finger</th><th>tip</th><th class=\"n\">RMS, mm</th>"
         "<th class=\"n\">max |r|, mm</th><th class=\"n\">contact fraction</th>"
         "<th class=\"n\">penetration, mm</th></tr>\n";
     for (const Ptr& block : blocks) {
       const std::optional<Ptr> grasp = grasp_of(plan, block);
-      const std::string head = "<td><code>" + escape_html(block.text.empty() ? "/" : block.text) + "</code></td><td>" +
-                               tips_of(page, plan, block) + "</td><td>" + page.flag(plan, block / "feasible") +
-                               "</td><td class=\"n\">" + cell(page, plan, block, {"width_mm", "grasp/width_mm"}, 2) +
-                               "</td><td class=\"n\">" +
-                               cell(page, plan, block, {"cost_mm2", "cost", "grasp/cost_mm2"}, 3) + "</td>";
+      std::string feasible = page.flag(plan, block / "feasible");
+      if (!plan.at(block / "feasible").get<bool>() && plan.has(block / "reason") &&
+          plan.at(block / "reason").is_string()) {
+        feasible += ": " + page.text(plan, block / "reason");
+      }
+      const Ptr collision = block / "collision";
+      const auto is_true = [&](const Ptr& p) {
+        return plan.has(p) && plan.at(p).is_boolean() && plan.at(p).get<bool>();
+      };
+      const std::string collision_html = is_true(collision / "checked") && plan.has(collision / "collides") &&
+                                                 plan.at(collision / "collides").is_boolean()
+                                             ? page.choice(plan, collision / "collides", "collides", "free")
+                                             : std::string("not checked");
+      const std::string head =
+          "<td>" + (block.text.empty() ? std::string("top level") : "<code>" + escape_html(block.text) + "</code>") +
+          "</td><td>" + tips_of(page, plan, block) + "</td><td>" + feasible + "</td><td>" + collision_html +
+          "</td><td class=\"n\">" + cell(page, plan, block, {"width_mm", "grasp/width_mm"}, 2) +
+          "</td><td class=\"n\">" + cell(page, plan, block, {"cost_mm2", "cost", "grasp/cost_mm2"}, 3) + "</td>";
       const Ptr fingers = block / "fingers";
       const std::size_t n_fingers =
           plan.has(fingers) && plan.at(fingers).is_array() ? plan.size(fingers) : static_cast<std::size_t>(0);
@@ -293,8 +330,8 @@ std::string verification_section(Page& page, const std::vector<JsonFile>& plans,
       for (std::size_t f = 0; f < n_fingers; ++f) {
         const Ptr finger = fingers / f;
         const std::optional<Ptr> tip = first_of(plan, finger, {"tip"}, false);
-        html += "<tr>" + (f == 0 ? head : "<td></td><td></td><td></td><td></td><td></td>") + "<td class=\"n\">" +
-                cell(page, plan, finger, {"finger"}, 0) + "</td><td>" +
+        html += "<tr>" + (f == 0 ? head : "<td></td><td></td><td></td><td></td><td></td><td></td>") +
+                "<td class=\"n\">" + cell(page, plan, finger, {"finger"}, 0) + "</td><td>" +
                 (tip && plan.at(*tip).is_string() ? page.text(plan, *tip) : std::string()) + "</td><td class=\"n\">" +
                 cell(page, plan, finger, {"residual_rms_mm", "residual/rms_mm", "rms_mm"}, 3) +
                 "</td><td class=\"n\">" +

@@ -122,37 +122,55 @@ TEST(ReportPage, ExampleDesignEveryNumberFromItsJson) {
   EXPECT_EQ(slurp(again.index_html), html);
 }
 
-// A verification file in the layout the report reads (docs/report.md): planned grasps are the
-// objects with a boolean `feasible`, their contacts in `grasp`, per-finger metrics in `fingers`.
-// The contacts are the job's box grasp (clusters.json); the metrics are arbitrary test values.
+// A verification file in the layout of `tipforge plan` (src/plan/verify.cpp): the first pair's
+// block at the top level, the flat baseline under "flat", further pairs under "other_pairs"; each
+// block has feasible, grasp (null when none), cost_mm2, fingers[] and a search trace whose lines
+// also carry c1, c2. The contacts are the job's box grasp (clusters.json); the metrics are
+// arbitrary test values.
 std::string plan_fixture(const nlohmann::json& box_grasp) {
-  nlohmann::json finger = {{"finger", 1},
-                           {"tip", "I"},
-                           {"residual_rms_mm", 0.6931},
-                           {"residual_max_mm", 2.5},
-                           {"contact_fraction", 0.4213},
-                           {"penetration_mm", 0.125}};
-  nlohmann::json finger2 = finger;
-  finger2["finger"] = 2;
-  nlohmann::json flat = {{"tips", {"flat", "flat"}},
-                         {"feasible", false},
-                         {"reason", "no antipodal pair"},
-                         {"fingers", nlohmann::json::array()}};
-  nlohmann::json designed = {{"tips", {"I", "I"}},
-                             {"feasible", true},
-                             {"grasp",
-                              {{"c1", box_grasp["c1"]},
-                               {"c2", box_grasp["c2"]},
-                               {"n1", box_grasp["n1"]},
-                               {"n2", box_grasp["n2"]},
-                               {"t", box_grasp["t"]}}},
-                             {"width_mm", box_grasp["width_mm"]},
-                             {"cost_mm2", 0.3521},
-                             {"fingers", {finger, finger2}},
-                             // The search trace also has c1, c2 and must not count as planned grasps.
-                             {"levels", {{{"lines", {{{"c1", {0, 0, 0}}, {"c2", {1, 0, 0}}, {"feasible", true}}}}}}}};
-  const nlohmann::json plan = {
-      {"schema", "tipforge.plan/1"}, {"object", {{"file", "box"}, {"unit", "mm"}}}, {"pairs", {designed, flat}}};
+  const auto finger = [](int index, const std::string& tip) {
+    return nlohmann::json{{"finger", index},
+                          {"tip", tip},
+                          {"residual_rms_mm", 0.6931},
+                          {"residual_max_mm", 2.5},
+                          {"contact_fraction", 0.4213},
+                          {"penetration_mm", 0.125},
+                          {"contact", {0, 0, 0}},
+                          {"normal", {0, 0, 1}}};
+  };
+  const auto block = [&](const std::string& a, const std::string& b) {
+    return nlohmann::json{
+        {"tips", {a, b}},
+        {"feasible", true},
+        {"reason", ""},
+        {"grasp",
+         {{"c1", box_grasp["c1"]},
+          {"c2", box_grasp["c2"]},
+          {"n1", box_grasp["n1"]},
+          {"n2", box_grasp["n2"]},
+          {"t", box_grasp["t"]},
+          {"width_mm", box_grasp["width_mm"]}}},
+        {"cost_mm2", 0.3521},
+        {"residual", {{"finger1", {{"tip", a}, {"rms_mm", 0.6931}, {"max_mm", 2.5}}}}},
+        {"contact_fraction", {{"finger1", 0.4213}, {"finger2", 0.4213}, {"mean", 0.4213}}},
+        {"fingers", {finger(1, a), finger(2, b)}},
+        {"collision", {{"checked", true}, {"collides", false}, {"piece", ""}}},
+        {"search",
+         {{"centres", {{0, 0, 0}}},
+          {"levels", {{{"level", 1}, {"points", {{{"c1", {0, 0, 0}}, {"c2", {1, 0, 0}}, {"reachable", true}}}}}}}}}};
+  };
+  nlohmann::json plan = block("I", "I");
+  plan["schema"] = "tipforge.plan/1";
+  plan["pair"] = "I,I";
+  plan["object"] = {{"path", "box"}, {"unit", "mm"}, {"scale_to_mm", 1.0}};
+  plan["flat"] = {{"tips", {"flat", "flat"}},
+                  {"feasible", false},
+                  {"reason", "no antipodal pair"},
+                  {"grasp", nullptr},
+                  {"cost_mm2", nullptr}};
+  nlohmann::json other = block("II", "II");
+  other["pair"] = "II,II";
+  plan["other_pairs"] = {other};
   return plan.dump(2);
 }
 
@@ -171,13 +189,15 @@ TEST(ReportPage, VerificationFromAPlanFile) {
   EXPECT_EQ(html.find("No verification run"), std::string::npos);
   // Copied beside the page, and named relative to the folder.
   EXPECT_TRUE(std::filesystem::is_regular_file(dir / "report" / "plan_0.json"));
-  EXPECT_NE(html.find("data-src=\"report/plan_0.json#/pairs/0/fingers/1/contact_fraction\""), std::string::npos);
-  EXPECT_NE(html.find("data-src=\"report/plan_0.json#/pairs/1/feasible\""), std::string::npos);
-  EXPECT_EQ(html.find("/pairs/0/levels"), std::string::npos) << "the search trace is not a planned grasp";
-  // One picture of the feasible grasp on the box.
+  EXPECT_NE(html.find("data-src=\"report/plan_0.json#/fingers/1/contact_fraction\""), std::string::npos);
+  EXPECT_NE(html.find("data-src=\"report/plan_0.json#/other_pairs/0/fingers/0/residual_rms_mm\""), std::string::npos);
+  EXPECT_NE(html.find("data-src=\"report/plan_0.json#/flat/feasible\""), std::string::npos);
+  EXPECT_NE(html.find("no antipodal pair"), std::string::npos);
+  EXPECT_EQ(html.find("/search/levels"), std::string::npos) << "the search trace is not a planned grasp";
+  // One picture per feasible grasp on the box.
   std::size_t grasp_pictures = 0;
   for (const auto& image : result.images) grasp_pictures += image.filename().string().rfind("grasp_", 0) == 0 ? 1 : 0;
-  EXPECT_EQ(grasp_pictures, 1u);
+  EXPECT_EQ(grasp_pictures, 2u);
   const testing::DataSourceCheck check = testing::check_data_sources(html, dir);
   for (const std::string& m : check.mismatches) ADD_FAILURE() << m;
   expect_local_assets(html, dir / "report");
@@ -186,7 +206,12 @@ TEST(ReportPage, VerificationFromAPlanFile) {
   // DIR/plan.json is the default.
   std::filesystem::copy_file(outside / "plan.json", dir / "plan.json");
   const ReportResult in_folder = write_report(dir, report_options());
-  EXPECT_NE(slurp(in_folder.index_html).find("data-src=\"plan.json#/pairs/0/cost_mm2\""), std::string::npos);
+  EXPECT_NE(slurp(in_folder.index_html).find("data-src=\"plan.json#/cost_mm2\""), std::string::npos);
+  // A folder given as --plan stands for its plan.json.
+  options.plan_files = {outside};
+  EXPECT_NE(slurp(write_report(dir, options).index_html).find("report/plan_0.json#/cost_mm2"), std::string::npos);
+  options.plan_files = {outside / "missing.json"};
+  EXPECT_THROW((void)write_report(dir, options), IoError);
 }
 
 TEST(ReportPage, MissingStagesAreNotedAndBadFilesNamed) {
