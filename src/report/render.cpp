@@ -368,7 +368,8 @@ void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh&
       for (std::size_t m = 0; m < options.markers.size(); ++m) {
         const MeshMarker& marker = options.markers[m];
         const Eigen::Vector3d n = marker.normal.norm() > 0 ? marker.normal.normalized() : Eigen::Vector3d::Zero();
-        items.push_back({(marker.position + lift * n).dot(toward) + lift, Kind::marker, m});
+        // Slightly toward the viewer too, so a contact on the silhouette is not lost among its faces.
+        items.push_back({(marker.position + lift * n).dot(toward) + 3 * lift, Kind::marker, m});
       }
       // A feature edge right after the nearer of its faces: faces in front of it still cover it.
       for (std::size_t e = 0; e < edges.size(); ++e) {
