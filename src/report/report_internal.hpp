@@ -91,6 +91,7 @@ struct Page {
 /// A figure or equation reference of the paper (digits allowed outside data-src).
 [[nodiscard]] std::string ref(const std::string& text);
 
+std::string summary_section(Page& page, const JsonFile& clusters, const JsonFile* design, const JsonFile* solids);
 std::string job_section(Page& page, const JsonFile& clusters, const JsonFile* design);
 std::string elbow_section(Page& page, const JsonFile& clusters);
 std::string primitives_section(Page& page, const JsonFile& clusters, const JsonFile* design);

@@ -304,6 +304,8 @@ ReportResult write_report(const std::filesystem::path& dir, const ReportOptions&
     std::string html;
   };
   std::vector<Section> sections;
+  sections.push_back({"summary", "Summary",
+                      summary_section(page, clusters, design ? &*design : nullptr, solids ? &*solids : nullptr)});
   sections.push_back({"job", "The job", job_section(page, clusters, design ? &*design : nullptr)});
   sections.push_back({"elbow", "Number of primitives", elbow_section(page, clusters)});
   sections.push_back(

@@ -98,6 +98,57 @@ std::size_t find_map(const JsonFile& residuals, const std::string& tip, const st
 
 }  // namespace
 
+std::string summary_section(Page& page, const JsonFile& clusters, const JsonFile* design, const JsonFile* solids) {
+  std::string html;
+  // The number of areas as the file states it: the one class of K = 1.
+  const Ptr one_class = root / "per_k" / 0;
+  std::string areas;
+  if (clusters.has(one_class / "K") && clusters.number(one_class / "K") == 1 &&
+      clusters.has(one_class / "class_sizes" / 0)) {
+    areas = " from " + page.integer(clusters, one_class / "class_sizes" / 0) + " contact areas";
+  }
+  html += "<p>" + page.integer(clusters, root / "K") + " contact primitives chosen by " +
+          page.text(clusters, root / "K_source") + areas +
+          "; clustering proven optimal: " + page.flag(clusters, root / "optimal") + ".</p>\n";
+  if (design == nullptr) return html;
+  // Solids by tip name.
+  std::map<std::string, std::size_t> solid_of;
+  if (solids != nullptr) {
+    const std::size_t n = solids->size(root / "tips");
+    for (std::size_t i = 0; i < n; ++i) solid_of[solids->string(root / "tips" / i / "name")] = i;
+  }
+  html += "<table><tr><th>tip</th><th>members</th><th class=\"n\">objective " + ref("(eq. 10)") +
+          "</th><th class=\"n\">flat tip's objective</th><th class=\"n\">volume, mm³</th><th>valid solid</th>"
+          "<th>file</th></tr>\n";
+  const auto solid_cells = [&](const std::string& name) {
+    const auto it = solid_of.find(name);
+    if (solids == nullptr || it == solid_of.end()) return std::string("<td></td><td></td><td></td>");
+    const Ptr t = root / "tips" / it->second;
+    return "<td class=\"n\">" + page.fixed(*solids, t / "volume_mm3", 1) + "</td><td>" +
+           page.flag(*solids, t / "valid", "yes", "NO") + "</td><td>" + page.code(*solids, t / "stl") + "</td>";
+  };
+  const std::size_t n_tips = design->size(root / "tips");
+  for (std::size_t t = 0; t < n_tips; ++t) {
+    const Ptr tip = root / "tips" / t;
+    std::string members;
+    const std::size_t n = design->size(tip / "members");
+    for (std::size_t m = 0; m < n; ++m) {
+      members +=
+          (m == 0 ? "" : ", ") + page.code(*design, tip / "members" / m) + " " + page.text(*design, tip / "labels" / m);
+    }
+    html += "<tr><td>" + page.text(*design, tip / "name") + "</td><td>" + members + "</td><td class=\"n\">" +
+            page.general(*design, tip / "objective" / "final", 5) + "</td><td class=\"n\">" +
+            page.general(*design, tip / "objective" / "flat", 5) + "</td>" + solid_cells(design->string(tip / "name")) +
+            "</tr>\n";
+  }
+  if (design->has(root / "flat" / "name")) {
+    html += "<tr><td>" + page.text(*design, root / "flat" / "name") + "</td><td>baseline</td><td></td><td></td>" +
+            solid_cells(design->string(root / "flat" / "name")) + "</tr>\n";
+  }
+  html += "</table>\n";
+  return html;
+}
+
 std::string job_section(Page& page, const JsonFile& clusters, const JsonFile* design) {
   std::string html;
   html +=

@@ -77,7 +77,7 @@ TEST(ReportPage, ExampleDesignEveryNumberFromItsJson) {
   const ReportResult result = write_report(dir, report_options());
   ASSERT_TRUE(std::filesystem::is_regular_file(result.index_html));
   EXPECT_EQ(result.index_html, dir / "report" / "index.html");
-  const std::vector<std::string> expected_sections = {"job",      "elbow",  "primitives",
+  const std::vector<std::string> expected_sections = {"summary",  "job",    "elbow",       "primitives",
                                                       "surfaces", "solids", "verification"};
   EXPECT_EQ(result.sections, expected_sections);
   const std::string html = slurp(result.index_html);
