@@ -4,7 +4,7 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(tipforge ${cli_sources})
 target_include_directories(tipforge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tipforge PRIVATE tipforge::pipeline tipforge::report tipforge::io tipforge::geometry
+target_link_libraries(tipforge PRIVATE tipforge::pipeline tipforge::report tipforge::plan tipforge::io tipforge::geometry
                       tipforge::core CLI11::CLI11 nlohmann_json::nlohmann_json tipforge_warnings)
 set_target_properties(tipforge PROPERTIES OUTPUT_NAME tipforge)
 install(TARGETS tipforge RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -45,6 +45,12 @@ void add_design_command(CLI::App& app, Context& context);
 /// `tipforge solid DIR`: the printable solids of DIR/design.json.
 void add_solid_command(CLI::App& app, Context& context);
 
+/// `tipforge plan --design DIR/design.json --object MESH --out OUT`: grasp planning with a design's tips.
+void add_plan_command(CLI::App& app, Context& context);
+
+/// `tipforge check --tip A.stl [--tip B.stl] --object MESH --out OUT`: the same for printed tips.
+void add_check_command(CLI::App& app, Context& context);
+
 /// `tipforge report DIR [--plan FILE]...`: the design review page DIR/report/index.html.
 void add_report_command(CLI::App& app, Context& context);
 

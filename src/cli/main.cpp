@@ -87,6 +87,8 @@ int run(int argc, char** argv) {
   add_fit_command(app, context);
   add_solid_command(app, context);
   add_design_command(app, context);
+  add_plan_command(app, context);
+  add_check_command(app, context);
   add_report_command(app, context);
 
   try {

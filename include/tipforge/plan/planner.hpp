@@ -98,7 +98,7 @@ struct PlanOptions {
   /// ε of eq. 11, |n1 + n2| ≤ ε (0.35 ≈ the normals 20° from antipodal).
   double antipodal_tolerance = 0.35;
   int centres = 3;              ///< grasp centres g_c, ≥ 1 (the first is the centroid)
-  double centre_spread = 0.05;  ///< radius of the ball of centres, fraction of the object's bounding-box diagonal
+  double centre_spread = 0.15;  ///< radius of the ball of centres, fraction of the object's bounding-box diagonal
   /// Ω1, Ω2 of eq. 11 (mm). When unset they come from the gripper (opening_range()); without a
   /// gripper both must be set.
   std::optional<double> min_opening_mm;

@@ -1,0 +1,95 @@
+#pragma once
+/// \file
+/// The verification stage behind `tipforge plan` and `tipforge check` (docs/verification.md): for
+/// every object and every tip pair, the planned grasp of the pair and of the flat-tip baseline,
+/// written as OUT/plan.json and coloured PLY point clouds, with a summary table.
+
+#include "tipforge/plan/planner.hpp"
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tipforge {
+
+/// An object to verify on.
+struct VerifyObject {
+  std::filesystem::path path;  ///< mesh file
+  double scale_to_mm = 1.0;    ///< file units → mm (parse_length_unit)
+  std::string unit = "mm";     ///< the unit as given, for the report
+};
+
+/// A pair of tips, by index into the tips given to run_verification (first on finger 1).
+struct VerifyPair {
+  std::size_t first = 0;   ///< tip on finger 1
+  std::size_t second = 0;  ///< tip on finger 2
+};
+
+/// Options of run_verification().
+struct VerifyOptions {
+  PlanOptions plan;                     ///< planner options (shared by every pair and the baseline)
+  PlanObjectOptions object;             ///< cloud sampling of each object
+  std::optional<GripperSetup> gripper;  ///< gripper model and configuration (collisions, Ω1 … Ω2)
+  bool write_ply = true;                ///< also write the PLY point clouds
+  std::string command = "plan";         ///< "plan" or "check", recorded in plan.json
+  std::string design;                   ///< design.json path (plan) or empty (check), recorded
+  /// Called before each object and pair (done, total, what), e.g. for a progress bar; may be empty.
+  std::function<void(std::size_t, std::size_t, const std::string&)> progress;
+};
+
+/// One pair on one object: the designed pair and the flat baseline.
+struct PairVerification {
+  std::array<std::string, 2> tips;  ///< names of the pair's tips
+  GraspPlan designed;               ///< the pair's plan
+  GraspPlan flat;                   ///< the flat-tip pair's plan (the same for every pair of an object)
+  std::filesystem::path ply;        ///< PLY of the pair's grasp (empty when not written)
+};
+
+/// Everything verified on one object.
+struct ObjectVerification {
+  VerifyObject object;                  ///< the input
+  std::string name;                     ///< file stem
+  std::size_t triangles = 0;            ///< faces of the mesh
+  bool closed = false;                  ///< the mesh is closed
+  std::size_t cloud_points = 0;         ///< points of the sampled cloud P
+  std::vector<PairVerification> pairs;  ///< in the order given
+  std::filesystem::path json;           ///< the plan.json written
+  std::filesystem::path flat_ply;       ///< PLY of the flat baseline's grasp (empty when not written)
+  double prepare_seconds = 0;           ///< loading and preparing the object (tree, cloud, grids)
+  double total_seconds = 0;             ///< everything for this object
+};
+
+/// Result of run_verification().
+struct VerificationResult {
+  std::vector<ObjectVerification> objects;  ///< in the order given
+  std::filesystem::path summary;            ///< OUT/summary.json for several objects (empty for one)
+};
+
+/// Plans every pair and the flat baseline on every object and writes the reports: for one object
+/// OUT/plan.json, OUT/plan_<A>_<B>.ply per pair and OUT/plan_flat.ply; for several objects the same
+/// in OUT/<object stem>/ (numbered when stems repeat) and OUT/summary.json. All files atomically.
+/// An infeasible grasp is a result (feasible: false with the reason), not an error.
+/// \throws InvalidInput when there is no object, no pair, a pair indexes a missing tip, or a mesh
+///         cannot be read (the message names the file); IoError when a file cannot be written
+[[nodiscard]] VerificationResult run_verification(const std::vector<VerifyObject>& objects,
+                                                  const std::vector<PlanTip>& tips,
+                                                  const std::vector<VerifyPair>& pairs, const PlanTip& flat,
+                                                  const VerifyOptions& options, const std::filesystem::path& out_dir);
+
+/// The summary table (one row per object and pair: feasible, cost, residual RMS per finger,
+/// contact fraction, penetration, designed vs flat).
+[[nodiscard]] std::string format_verification_summary(const VerificationResult& result);
+
+/// 0 when every designed pair has a feasible grasp on every object, else 4 (DESIGN.md: a
+/// verification found the design wanting).
+[[nodiscard]] int verification_exit_code(const VerificationResult& result);
+
+/// The JSON block of one plan (feasible, reason, grasp with the gripper pose, cost, residuals,
+/// contact fractions, penetration, collision, the searched points per level, timings), as text.
+[[nodiscard]] std::string plan_block_json(const GraspPlan& plan, bool with_search = true);
+
+}  // namespace tipforge

@@ -1,0 +1,105 @@
+// tipforge check --tip A.stl [--tip B.stl] --object MESH … --out OUT: the verification of
+// `tipforge plan` for printed tips read from STL files in the mount's tip frame (ours, or any design
+// in Rethink's tip frame): the pad surface is recovered by casting rays onto the STL, then planned
+// against the flat-tip baseline on the same mount.
+
+#include "tipforge/core/errors.hpp"
+#include "tipforge/io/mesh_io.hpp"
+#include "verify_cli.hpp"
+
+#include <memory>
+#include <sstream>
+
+namespace tipforge::cli {
+namespace {
+
+struct CheckCommandOptions {
+  VerifyCliOptions verify;
+  std::vector<std::string> tips;        ///< --tip (one or two STL files)
+  std::string tip_unit = "mm";          ///< --tip-unit
+  std::vector<std::string> pad_offset;  ///< --pad-offset, per tip: mm or "centre"
+  std::vector<double> pad;              ///< --pad W,L
+  double depth = 10;                    ///< --depth
+};
+
+StlPadReference parse_reference(const std::string& text, const std::string& tip) {
+  StlPadReference reference;
+  if (text == "centre" || text == "center") {
+    reference.at_pad_centre = true;
+    return reference;
+  }
+  std::istringstream in(text);
+  double value = 0;
+  if (!(in >> value) || !(in >> std::ws).eof() || !std::isfinite(value)) {
+    throw InvalidInput("--pad-offset: expected a number (mm) or 'centre' for tip " + tip + ", got '" + text + "'");
+  }
+  reference.offset_mm = value;
+  return reference;
+}
+
+int run_check(const CheckCommandOptions& options, const Context& context) {
+  if (options.tips.empty() || options.tips.size() > 2) {
+    throw InvalidInput("--tip: expected one or two tip STL files (finger 1, finger 2), got " +
+                       std::to_string(options.tips.size()));
+  }
+  if (!options.pad_offset.empty() && options.pad_offset.size() != options.tips.size()) {
+    throw InvalidInput("--pad-offset: expected one value per --tip (" + std::to_string(options.tips.size()) +
+                       "), got " + std::to_string(options.pad_offset.size()));
+  }
+  const GripperSetup gripper = gripper_setup(options.verify, context);
+  const std::string mount_name = options.verify.mount.empty() ? gripper.model.mount : options.verify.mount;
+  const MountTemplate mount = load_mount_template(resolve_template(mount_name, "mounts", "--mount", context));
+  PadSize pad{mount.pad.width_mm, mount.pad.length_mm};
+  if (!options.pad.empty()) {
+    if (options.pad.size() != 2 || !(options.pad[0] > 0) || !(options.pad[1] > 0)) {
+      throw InvalidInput("--pad: expected the pad's width and length in mm, e.g. 15,20");
+    }
+    pad = PadSize{options.pad[0], options.pad[1]};
+  }
+  if (!(options.depth > 0)) throw InvalidInput("--depth: expected a positive contact depth in mm");
+  const double tip_scale = parse_length_unit(options.tip_unit, "--tip-unit");
+  PlanTipOptions tip_options;
+  tip_options.resolution_mm = options.verify.resolution;
+  std::vector<PlanTip> tips;
+  for (std::size_t k = 0; k < options.tips.size(); ++k) {
+    const std::filesystem::path path = options.tips[k];
+    const MeshLoadResult loaded = load_mesh(path, tip_scale);
+    std::string name = path.stem().string();
+    if (name.rfind("tip_", 0) == 0 && name.size() > 4) name = name.substr(4);
+    if (k == 1 && name == tips.front().name) name += "'";
+    const StlPadReference reference =
+        options.pad_offset.empty() ? StlPadReference{} : parse_reference(options.pad_offset[k], name);
+    tips.push_back(
+        plan_tip_from_stl(name, path.string(), loaded.mesh, mount, pad, options.depth, reference, tip_options));
+  }
+  std::vector<VerifyPair> pairs{VerifyPair{0, tips.size() > 1 ? 1U : 0U}};
+  const PlanTip flat = flat_plan_tip(pad, options.depth, mount, tip_options);
+  return run_verify(options.verify, tips, pairs, flat, gripper, "check", "");
+}
+
+}  // namespace
+
+void add_check_command(CLI::App& app, Context& context) {
+  auto options = std::make_shared<CheckCommandOptions>();
+  CLI::App* command = app.add_subcommand(
+      "check", "Plan grasps for printed tips read from STL (tip frame of the mount), against flat tips");
+  command->add_option("--tip", options->tips, "Tip STL for finger 1, then finger 2 (one: the same tip on both)")
+      ->required()
+      ->type_name("STL");
+  command->add_option("--tip-unit", options->tip_unit, "Unit of the tip STLs (default mm; Rethink's stock tips: m)");
+  command
+      ->add_option("--pad-offset", options->pad_offset,
+                   "Per tip: height of its contact reference above the mount's fingertip frame, mm (the pad "
+                   "shift 'tipforge solid' reported; default 0), or 'centre' for the pad's centre")
+      ->delimiter(',')
+      ->type_name("MM|centre");
+  command->add_option("--pad", options->pad, "Pad width,length in mm (default: the mount template's)")
+      ->delimiter(',')
+      ->type_name("W,L");
+  command->add_option("--depth", options->depth, "Contact cuboid depth h, mm (default 10)");
+  add_verify_options(command, options->verify);
+  command->callback(
+      [&context, options] { context.action = [&context, options] { return run_check(*options, context); }; });
+}
+
+}  // namespace tipforge::cli

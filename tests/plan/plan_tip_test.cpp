@@ -1,0 +1,143 @@
+// PlanTip builders: the printed surface of design.json tips (clamp, the solid stage's pad shift),
+// the flat baseline, tips recovered from STL by ray casting, and γ against the fit's definition.
+
+#include "../../src/plan/plan_internal.hpp"
+#include "plan_test_support.hpp"
+#include "tipforge/fit/surface_fit.hpp"
+#include "tipforge/geometry/kd_tree.hpp"
+#include "tipforge/geometry/shapes.hpp"
+#include "tipforge/io/mesh_io.hpp"
+#include "tipforge/solid/solid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace tipforge {
+namespace {
+
+using plan_testing::baxter_mount;
+using plan_testing::bundled_design;
+using plan_testing::bundled_tip;
+using plan_testing::BundledDesign;
+
+BezierPatch saddle(const PadSize& pad = {}) {
+  Eigen::Matrix4d h;
+  h << 2.0, 0.5, 0.5, 2.0,   //
+      0.4, -0.6, -0.6, 0.4,  //
+      0.4, -0.6, -0.6, 0.4,  //
+      2.0, 0.5, 0.5, 2.0;
+  return BezierPatch::from_heights(pad, h);
+}
+
+TEST(PlanTip, PatchTipIsTheClampedFitSurfaceOnTheFitGrid) {
+  const BezierPatch patch = saddle();
+  const PlanTip tip = plan_tip_from_patch("s", patch, 10.0, baxter_mount(), PlanTipOptions{0.25, 0.2});
+  const SurfaceSamples tau = discretise_surface(patch, 0.25);
+  ASSERT_EQ(tip.sample_count(), tau.points.size());
+  EXPECT_EQ(tip.count_x, tau.count_u);
+  EXPECT_EQ(tip.count_y, tau.count_v);
+  const std::vector<Eigen::Vector3d> samples = tip.samples();
+  for (std::size_t k = 0; k < samples.size(); k += 97) {
+    EXPECT_NEAR((samples[k] - tau.points[k]).norm(), 0.0, 1e-9);
+  }
+  for (const double x : {-7.5, -3.1, 0.0, 2.2, 7.5}) {
+    for (const double y : {-10.0, -4.4, 0.3, 9.9}) EXPECT_NEAR(tip.height_at(x, y), patch.height_at(x, y), 0.01);
+  }
+  EXPECT_FALSE(tip.flat);
+  // Heights beyond ±h/2 are printed flat at the limit.
+  Eigen::Matrix4d steep = Eigen::Matrix4d::Constant(8.0);
+  steep(1, 1) = steep(1, 2) = steep(2, 1) = steep(2, 2) = 0.0;
+  const PlanTip clamped = plan_tip_from_patch("c", BezierPatch::from_heights(PadSize{}, steep), 10.0, baxter_mount());
+  EXPECT_LE(clamped.max_height(), 5.0 + 1e-12);
+  EXPECT_NEAR(clamped.height_at(-7.5, -10), 5.0, 1e-12);
+}
+
+TEST(PlanTip, FlatTipAndItsBody) {
+  const MountTemplate& mount = baxter_mount();
+  const PlanTip flat = flat_plan_tip(PadSize{}, 10.0, mount);
+  EXPECT_TRUE(flat.flat);
+  EXPECT_EQ(flat.pad_shift_mm, 0.0);
+  EXPECT_NEAR(flat.height_at(1, 2), 0.0, 0.0);
+  const MountGeometry g = mount_geometry(mount);
+  EXPECT_NEAR(flat.body_box_tip.max().y(), g.front_y, 1e-12);
+  EXPECT_NEAR(flat.body_front_z_mm, g.front_y - mount.fingertip_to_tip.translation.y(), 1e-12);
+  EXPECT_LT(flat.body_front_z_mm, 0.0);
+}
+
+TEST(PlanTip, PadShiftIsTheSolidStages) {
+  const BundledDesign& b = bundled_design();
+  for (const SolidStageTip& printed : b.solids.tips) {
+    const PlanTip tip = bundled_tip(printed.name);
+    EXPECT_NEAR(tip.pad_shift_mm, printed.solid.pad_shift_mm, 1e-9) << printed.name;
+    EXPECT_NEAR((tip.fingertip_to_tip.translation - printed.solid.fingertip_to_tip.translation).norm(), 0.0, 1e-9)
+        << printed.name;
+  }
+}
+
+TEST(PlanTip, StlTipRecoversThePrintedSurface) {
+  const BundledDesign& b = bundled_design();
+  for (const SolidStageTip& printed : b.solids.tips) {
+    const PlanTip planned = bundled_tip(printed.name);
+    const TriangleMesh stl = load_mesh(printed.stl).mesh;
+    StlPadReference reference;
+    reference.offset_mm = printed.solid.pad_shift_mm;
+    const PlanTip read = plan_tip_from_stl(printed.name, printed.stl.string(), stl, baxter_mount(), b.design.pad,
+                                           b.design.depth_mm, reference);
+    ASSERT_EQ(read.sample_count(), planned.sample_count());
+    double worst = 0;
+    for (std::size_t k = 0; k < read.heights.size(); ++k) {
+      worst = std::max(worst, std::abs(read.heights[k] - planned.heights[k]));
+    }
+    // Within the print resolution: the STL is the surface triangulated on a 0.2 mm grid (float); the
+    // largest errors are where the clamp at ±h/2 bends the surface inside a print cell.
+    EXPECT_LT(worst, 0.1) << printed.name;
+    EXPECT_NEAR(read.pad_shift_mm, planned.pad_shift_mm, 1e-12);
+    EXPECT_NEAR((read.body_box_tip.min() - planned.body_box_tip.min()).norm(), 0.0, 1e-3) << printed.name;
+    EXPECT_NEAR((read.body_box_tip.max() - planned.body_box_tip.max()).norm(), 0.0, 1e-3) << printed.name;
+  }
+}
+
+TEST(PlanTip, StlTipErrors) {
+  // A box that covers only part of the pad: rays miss.
+  const TriangleMesh small = make_box(4, 4, 4);
+  EXPECT_THROW((void)plan_tip_from_stl("x", "small.stl", small, baxter_mount(), PadSize{}, 10.0), InvalidInput);
+  StlPadReference bad;
+  bad.offset_mm = std::nan("");
+  EXPECT_THROW((void)plan_tip_from_stl("x", "x.stl", small, baxter_mount(), PadSize{}, 10.0, bad), InvalidInput);
+}
+
+TEST(PlanTip, GammaIsTheFitsDifferenceAndNearestNodesAreExact) {
+  const BezierPatch patch = saddle();
+  const PlanTip tip = plan_tip_from_patch("s", patch, 10.0, baxter_mount(), PlanTipOptions{0.25, 0.2});
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(-7.5, 7.5);
+  std::uniform_real_distribution<double> uy(-10, 10);
+  std::uniform_real_distribution<double> uz(-5, 5);
+  std::vector<Eigen::Vector3d> area;
+  for (int k = 0; k < 800; ++k) area.emplace_back(ux(rng), uy(rng), uz(rng));
+  // Nearest nodes agree with a k-d tree over τ (the heights stay within ±h/2, so no clamping).
+  const KdTree tree(tip.samples());
+  for (const Eigen::Vector3d& p : area) {
+    EXPECT_EQ(tip.index->nearest_index(p.x(), p.y(), p.z()), tree.nearest(p).index);
+  }
+  // γ(τ, C) is eq. 9's surface_difference at the same resolution.
+  EXPECT_NEAR(plan_detail::gamma(tip, area), surface_difference(patch, area, 0.25), 1e-9);
+  // The bounded version stops early with a lower bound, and is exact below the limit.
+  const double g = plan_detail::gamma(tip, area);
+  const plan_detail::BoundedGamma low = plan_detail::gamma_bounded(tip, area, 0.5 * g);
+  EXPECT_FALSE(low.exact);
+  EXPECT_GT(low.value, 0.5 * g);
+  EXPECT_LE(low.value, g + 1e-12);
+  const plan_detail::BoundedGamma high = plan_detail::gamma_bounded(tip, area, 2 * g);
+  EXPECT_TRUE(high.exact);
+  EXPECT_NEAR(high.value, g, 1e-9);
+  // More area points than τ nodes: the mean runs over τ.
+  const PlanTip coarse = plan_tip_from_patch("s", patch, 10.0, baxter_mount(), PlanTipOptions{2.5, 0.2});
+  ASSERT_LT(coarse.sample_count(), area.size());
+  EXPECT_NEAR(plan_detail::gamma(coarse, area), surface_difference(patch, area, 2.5), 1e-9);
+}
+
+}  // namespace
+}  // namespace tipforge
