@@ -484,4 +484,76 @@ void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh&
   });
 }
 
+void write_bar_chart_png(const std::filesystem::path& path, const BarChart& chart, int width_px, int height_px) {
+  if (chart.groups.empty() || chart.series.empty() || chart.values.size() != chart.series.size()) {
+    throw InvalidInput(path.string() + ": bar chart needs groups and one row of values per series");
+  }
+  if (width_px < 100 || height_px < 100 || width_px > 8000 || height_px > 8000) {
+    throw InvalidInput(path.string() + ": bar chart size must be 100 … 8000 pixels");
+  }
+  double top = 0;
+  for (const std::vector<double>& row : chart.values) {
+    if (row.size() != chart.groups.size()) throw InvalidInput(path.string() + ": bar chart row has the wrong length");
+    for (double v : row) {
+      if (std::isnan(v)) continue;
+      if (!std::isfinite(v) || v < 0) throw InvalidInput(path.string() + ": bar values must be finite and >= 0");
+      top = std::max(top, v);
+    }
+  }
+  top = top > 0 ? nice_length(top) * std::ceil(top / nice_length(top) - 1e-9) : 1.0;
+  static const std::array<Rgb, 4> palette = {{{31, 95, 168}, {190, 190, 190}, {214, 120, 40}, {90, 160, 90}}};
+  render_png(path, width_px, height_px, [&](cairo_t* cr) {
+    const double left = 62, right = 12, title_h = chart.title.empty() ? 10.0 : 30.0, bottom = 58;
+    const double w = width_px - left - right;
+    const double h = height_px - title_h - bottom;
+    const auto py = [&](double v) { return title_h + h * (1 - v / top); };
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    if (!chart.title.empty()) draw_label(cr, left, 8, chart.title, 13, 0.0, 1.0);
+    cairo_set_line_width(cr, 1);
+    for (int i = 0; i <= 4; ++i) {
+      const double v = top * i / 4.0;
+      cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+      cairo_move_to(cr, left, py(v) + 0.5);
+      cairo_line_to(cr, left + w, py(v) + 0.5);
+      cairo_stroke(cr);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      draw_label(cr, left - 6, py(v), short_number(v, 3), 10, 1.0, 0.5);
+    }
+    cairo_save(cr);
+    cairo_translate(cr, 14, title_h + h / 2);
+    cairo_rotate(cr, -M_PI / 2);
+    draw_label(cr, 0, 0, chart.y_label, 11, 0.5, 0.0);
+    cairo_restore(cr);
+    const double group_w = w / static_cast<double>(chart.groups.size());
+    const double bar_w = 0.8 * group_w / static_cast<double>(chart.series.size());
+    for (std::size_t g = 0; g < chart.groups.size(); ++g) {
+      const double gx = left + group_w * static_cast<double>(g) + 0.1 * group_w;
+      for (std::size_t k = 0; k < chart.series.size(); ++k) {
+        const double v = chart.values[k][g];
+        if (std::isnan(v)) continue;
+        set_source(cr, palette[k % palette.size()]);
+        cairo_rectangle(cr, gx + bar_w * static_cast<double>(k), py(v), bar_w - 1, py(0) - py(v));
+        cairo_fill(cr);
+      }
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      draw_label(cr, gx + 0.4 * group_w, title_h + h + 14, chart.groups[g], 10, 0.5, 0.0);
+    }
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_move_to(cr, left, py(0) + 0.5);
+    cairo_line_to(cr, left + w, py(0) + 0.5);
+    cairo_stroke(cr);
+    double lx = left;
+    for (std::size_t k = 0; k < chart.series.size(); ++k) {
+      set_source(cr, palette[k % palette.size()]);
+      cairo_rectangle(cr, lx, height_px - 20, 12, 12);
+      cairo_fill(cr);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      draw_label(cr, lx + 16, height_px - 14, chart.series[k], 11, 0.0, 0.5);
+      cairo_text_extents_t extents;
+      cairo_text_extents(cr, chart.series[k].c_str(), &extents);
+      lx += 16 + extents.x_advance + 18;
+    }
+  });
+}
+
 }  // namespace tipforge

@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <set>
@@ -198,6 +199,78 @@ void write_grasp_picture(const std::filesystem::path& file, const TriangleMesh& 
   write_mesh_views_png(file, object, options);
 }
 
+/// The tip names of a block's "tips" array (empty when absent).
+std::vector<std::string> tip_names(const JsonFile& file, const Ptr& block) {
+  std::vector<std::string> names;
+  if (!file.has(block / "tips") || !file.at(block / "tips").is_array()) return names;
+  for (const nlohmann::json& t : file.at(block / "tips")) {
+    if (t.is_string()) names.push_back(t.get<std::string>());
+  }
+  return names;
+}
+
+/// The number at base/name, NaN when absent or not a number.
+double number_or_nan(const JsonFile& file, const Ptr& p) {
+  return file.has(p) && file.at(p).is_number() ? file.number(p) : std::nan("");
+}
+
+/// Bar charts of the residual RMS and the contact fraction per designed pair and finger against
+/// the flat baseline (the block whose tips are all "flat"); empty when there is nothing to compare.
+std::string comparison_charts(Page& page, const JsonFile& plan, const std::vector<Ptr>& blocks) {
+  std::optional<Ptr> baseline;
+  std::vector<Ptr> designed;
+  for (const Ptr& block : blocks) {
+    const std::vector<std::string> tips = tip_names(plan, block);
+    const bool flat =
+        !tips.empty() && std::all_of(tips.begin(), tips.end(), [](const std::string& t) { return t == "flat"; });
+    if (flat && !baseline) {
+      baseline = block;
+    } else if (!flat) {
+      designed.push_back(block);
+    }
+  }
+  if (designed.empty()) return {};
+  BarChart rms;
+  rms.title = "Residual RMS per finger, designed vs flat";
+  rms.y_label = "RMS residual, mm";
+  rms.series = {"designed", "flat"};
+  rms.values.assign(2, {});
+  BarChart fraction = rms;
+  fraction.title = "Contact fraction per finger, designed vs flat";
+  fraction.y_label = "contact fraction";
+  for (const Ptr& block : designed) {
+    const std::vector<std::string> tips = tip_names(plan, block);
+    for (int f = 0; f < 2; ++f) {
+      const Ptr finger = block / "fingers" / f;
+      std::string label = f < static_cast<int>(tips.size()) ? tips[static_cast<std::size_t>(f)] : "?";
+      label += " on finger " + std::to_string(f + 1);
+      rms.groups.push_back(label);
+      fraction.groups.push_back(label);
+      rms.values[0].push_back(number_or_nan(plan, finger / "residual_rms_mm"));
+      fraction.values[0].push_back(number_or_nan(plan, finger / "contact_fraction"));
+      const Ptr flat_finger = baseline ? *baseline / "fingers" / f : Ptr{"/-"};
+      rms.values[1].push_back(baseline ? number_or_nan(plan, flat_finger / "residual_rms_mm") : std::nan(""));
+      fraction.values[1].push_back(baseline ? number_or_nan(plan, flat_finger / "contact_fraction") : std::nan(""));
+    }
+  }
+  const auto all_nan = [](const BarChart& c) {
+    for (const auto& row : c.values) {
+      for (double v : row) {
+        if (!std::isnan(v)) return false;
+      }
+    }
+    return true;
+  };
+  std::string html = "<div class=\"gallery\">";
+  for (BarChart* c : {&rms, &fraction}) {
+    if (all_nan(*c)) continue;
+    const std::filesystem::path file = page.img_dir / ("compare_" + std::to_string(page.images.size()) + ".png");
+    write_bar_chart_png(file, *c, std::max(360, 120 * static_cast<int>(c->groups.size()) + 80), 280);
+    html += page.image(file, c->title, escape_html(c->title) + " (values of the table above).");
+  }
+  return html + "</div>\n";
+}
+
 }  // namespace
 
 std::vector<JsonFile> load_plan_files(Page& page, const std::vector<std::filesystem::path>& plan_files) {
@@ -342,6 +415,9 @@ std::string verification_section(Page& page, const std::vector<JsonFile>& plans,
       (void)grasp;
     }
     html += "</table>\n";
+
+    // Fig. 11: per designed pair and finger, the designed tip against the flat baseline.
+    html += comparison_charts(page, plan, blocks);
 
     // Fig. 10: each feasible grasp drawn on the object.
     if (object) {

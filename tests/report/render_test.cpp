@@ -164,5 +164,25 @@ TEST(MeshViews, PaintersAlgorithmHidesMarkersBehindTheMesh) {
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 
+TEST(BarChart, BarsAndBadInput) {
+  const auto dir = testing::fresh_temp_dir();
+  BarChart chart;
+  chart.title = "t";
+  chart.groups = {"a", "b", "c"};
+  chart.series = {"designed", "flat"};
+  chart.values = {{1.0, 2.0, std::nan("")}, {0.5, 0.0, 3.0}};
+  write_bar_chart_png(dir / "chart.png", chart, 400, 240);
+  const Picture p = decode(dir / "chart.png");
+  EXPECT_EQ(p.width, 400);
+  EXPECT_EQ(p.height, 240);
+  // The first series' colour (dark blue) covers a visible area.
+  EXPECT_GT(p.count([](int r, int g, int b) { return r < 60 && g > 80 && g < 110 && b > 150; }), 500u);
+  chart.values[0].pop_back();
+  EXPECT_THROW(write_bar_chart_png(dir / "bad.png", chart), InvalidInput);
+  chart.values[0] = {1.0, -2.0, 0.0};
+  EXPECT_THROW(write_bar_chart_png(dir / "bad.png", chart), InvalidInput);
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
+}
+
 }  // namespace
 }  // namespace tipforge

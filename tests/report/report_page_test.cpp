@@ -198,6 +198,10 @@ TEST(ReportPage, VerificationFromAPlanFile) {
   std::size_t grasp_pictures = 0;
   for (const auto& image : result.images) grasp_pictures += image.filename().string().rfind("grasp_", 0) == 0 ? 1 : 0;
   EXPECT_EQ(grasp_pictures, 2u);
+  // Fig. 11 charts: residual RMS and contact fraction, designed vs flat.
+  std::size_t charts = 0;
+  for (const auto& image : result.images) charts += image.filename().string().rfind("compare_", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(charts, 2u);
   const testing::DataSourceCheck check = testing::check_data_sources(html, dir);
   for (const std::string& m : check.mismatches) ADD_FAILURE() << m;
   expect_local_assets(html, dir / "report");

@@ -108,4 +108,20 @@ struct MeshRenderOptions {
 void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh& mesh,
                           const MeshRenderOptions& options = {});
 
+/// A grouped bar chart: one group per label, one bar per series in each group.
+struct BarChart {
+  std::string title;                        ///< caption over the chart; empty for none
+  std::string y_label;                      ///< axis label, e.g. "RMS residual, mm"
+  std::vector<std::string> groups;          ///< group labels along the x axis
+  std::vector<std::string> series;          ///< series names (legend), e.g. designed, flat
+  std::vector<std::vector<double>> values;  ///< values[series][group]; NaN: no bar
+};
+
+/// Writes `chart` as a PNG of width × height pixels, bars from 0 (values ≥ 0), atomically.
+/// \pre values has one row per series and one entry per group
+/// \throws InvalidInput for mismatched sizes, a negative or infinite value or a bad size; IoError
+///         when the file cannot be written
+void write_bar_chart_png(const std::filesystem::path& path, const BarChart& chart, int width_px = 640,
+                         int height_px = 300);
+
 }  // namespace tipforge
