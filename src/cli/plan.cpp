@@ -169,6 +169,7 @@ struct PlanCommandOptions {
   VerifyCliOptions verify;
   std::string design;              ///< --design
   std::vector<std::string> pairs;  ///< --pair A,B (repeatable)
+  bool report = false;             ///< --report: the design folder's review page with these results
 };
 
 /// Splits "I,II" into two names.
@@ -222,7 +223,12 @@ int run_plan(const PlanCommandOptions& options, const Context& context) {
   };
   for (const auto& [a, b] : wanted) pairs.push_back(VerifyPair{tip_index(a), tip_index(b)});
   const PlanTip flat = flat_plan_tip(design.pad, design.depth_mm, mount, tip_options);
-  return run_verify(options.verify, tips, pairs, flat, gripper, "plan", options.design);
+  const int code = run_verify(options.verify, tips, pairs, flat, gripper, "plan", options.design);
+  if (options.report) {
+    const std::filesystem::path design_dir = std::filesystem::path(options.design).parent_path();
+    (void)write_design_report(design_dir.empty() ? "." : design_dir, {options.verify.out}, context);
+  }
+  return code;
 }
 
 }  // namespace
@@ -237,6 +243,8 @@ void add_plan_command(CLI::App& app, Context& context) {
   command->add_option("--pair", options->pairs, "Tip pair, e.g. I,II (repeatable; default: the first tip twice)")
       ->type_name("A,B");
   add_verify_options(command, options->verify);
+  command->add_flag("--report", options->report,
+                    "Also write the design review page (design.json's folder/report/index.html) with these results");
   command->callback(
       [&context, options] { context.action = [&context, options] { return run_plan(*options, context); }; });
 }
