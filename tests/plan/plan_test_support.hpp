@@ -15,7 +15,10 @@
 #include "tipforge/plan/planner.hpp"
 #include "tipforge/solid/mount.hpp"
 
+#include <unistd.h>
+
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -61,28 +64,56 @@ inline PlanOptions fast_options(int iterations = 6, int centres = 2) {
   return o;
 }
 
-/// The bundled Baxter design (examples/baxter/job.yaml: cluster, fit, solid), generated once.
+/// The bundled Baxter design (examples/baxter/job.yaml: cluster, fit, solid), generated once per
+/// build of the test program and shared by its test processes (ctest runs each test alone): the
+/// folder is keyed by the program's modification time and published by an atomic rename.
 struct BundledDesign {
   std::filesystem::path dir;
   Design design;
-  SolidStageResult solids;
+  SolidStageResult solids;  ///< name, stl, solid.pad_shift_mm and solid.fingertip_to_tip of every tip
 };
 
 inline const BundledDesign& bundled_design() {
   static std::once_flag once;
   static std::unique_ptr<BundledDesign> made;
   std::call_once(once, [] {
+    namespace fs = std::filesystem;
     made = std::make_unique<BundledDesign>();
     const char* tmp = std::getenv("TIPFORGE_TEST_TMP");
-    made->dir = std::filesystem::path(tmp != nullptr ? tmp : std::filesystem::temp_directory_path().string()) /
-                "plan-bundled-design";
-    std::filesystem::remove_all(made->dir);
-    const Job job = load_job(testing::source_dir() / "examples" / "baxter" / "job.yaml");
-    DesignStageOptions options;
-    options.templates_dir = testing::source_dir() / "templates";
-    const DesignStageResult result = run_design(job, made->dir, options);
+    const fs::path base = tmp != nullptr ? fs::path(tmp) : fs::temp_directory_path() / "tipforge-tests";
+    fs::create_directories(base);
+    std::error_code ec;
+    const auto stamp = fs::last_write_time("/proc/self/exe", ec).time_since_epoch().count();
+    made->dir = base / ("plan-bundled-design-" + std::to_string(stamp));
+    const fs::path index = made->dir / "solids.txt";
+    if (!fs::is_regular_file(index, ec)) {
+      const fs::path work = base / ("plan-bundled-design-tmp-" + std::to_string(::getpid()));
+      fs::remove_all(work, ec);
+      const Job job = load_job(testing::source_dir() / "examples" / "baxter" / "job.yaml");
+      DesignStageOptions options;
+      options.templates_dir = testing::source_dir() / "templates";
+      const DesignStageResult result = run_design(job, work, options);
+      std::ofstream out(work / "solids.txt");
+      out.precision(17);
+      for (const SolidStageTip& t : result.solid.tips) {
+        const Eigen::Vector3d& o = t.solid.fingertip_to_tip.translation;
+        out << t.name << ' ' << t.solid.pad_shift_mm << ' ' << o.x() << ' ' << o.y() << ' ' << o.z() << '\n';
+      }
+      out.close();
+      fs::rename(work, made->dir, ec);  // fails when another process published first: use theirs
+      if (ec) fs::remove_all(work, ec);
+    }
     made->design = load_design(made->dir / "design.json");
-    made->solids = result.solid;
+    std::ifstream in(index);
+    SolidStageTip t;
+    Eigen::Vector3d o;
+    while (in >> t.name >> t.solid.pad_shift_mm >> o.x() >> o.y() >> o.z()) {
+      t.stl = made->dir / ("tip_" + t.name + ".stl");
+      t.solid.fingertip_to_tip = baxter_mount().fingertip_to_tip;
+      t.solid.fingertip_to_tip.translation = o;
+      made->solids.tips.push_back(t);
+    }
+    if (made->solids.tips.empty()) throw IoError("bundled design: no solids listed in " + index.string());
   });
   return *made;
 }

@@ -1,0 +1,184 @@
+// `tipforge plan` and `tipforge check` run through the built executable: plan.json contents, PLY
+// files, batches, exit codes (0, 2, 4) and check reproducing plan on our own printed STLs.
+
+#include "plan_test_support.hpp"
+#include "tipforge/core/atomic_file.hpp"
+#include "tipforge/geometry/shapes.hpp"
+#include "tipforge/io/mesh_io.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <sstream>
+
+#ifdef TIPFORGE_EXECUTABLE
+
+namespace tipforge {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using plan_testing::bundled_design;
+using plan_testing::BundledDesign;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+RunResult run(const fs::path& dir, const std::string& arguments) {
+  const std::string command = "cd '" + dir.string() + "' && '" + std::string(TIPFORGE_EXECUTABLE) + "' " + arguments +
+                              " > stdout.txt 2> stderr.txt";
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_file(dir / "stdout.txt");
+  r.err = read_file(dir / "stderr.txt");
+  return r;
+}
+
+json read_json(const fs::path& file) {
+  return json::parse(read_file(file));
+}
+
+const char* const kFast = " --iterations 6 --centres 2 --threads 2";
+
+/// A bottle-sized cylinder (r 16, 90 long) written as STL in mm.
+fs::path cylinder_stl(const fs::path& dir) {
+  const fs::path file = dir / "cylinder.stl";
+  write_stl(file, make_cylinder(16, 90, 96, 2.0));
+  return file;
+}
+
+TEST(PlanCli, PlanWritesTheReport) {
+  const fs::path dir = testing::fresh_temp_dir();
+  const fs::path design = bundled_design().dir / "design.json";
+  const fs::path object = cylinder_stl(dir);
+  const RunResult r = run(dir, "plan --design '" + design.string() + "' --object '" + object.string() +
+                                   "' --pair I,II --pair II,III --out out" + kFast);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("I,II"), std::string::npos) << r.out;
+  const json plan = read_json(dir / "out" / "plan.json");
+  EXPECT_EQ(plan["schema"], "tipforge.plan/1");
+  EXPECT_EQ(plan["pair"], "I,II");
+  EXPECT_TRUE(plan["feasible"].get<bool>());
+  for (const char* key : {"grasp", "cost_mm2", "residual", "contact_fraction", "penetration_mm", "search", "timings",
+                          "flat", "collision", "fingers"}) {
+    EXPECT_TRUE(plan.contains(key)) << key;
+  }
+  const json& grasp = plan["grasp"];
+  for (const char* key : {"c1", "c2", "t", "width_mm", "gripper_pose"}) EXPECT_TRUE(grasp.contains(key)) << key;
+  EXPECT_EQ(grasp["gripper_pose"]["matrix"].size(), 4U);
+  EXPECT_EQ(grasp["gripper_pose"]["quaternion_wxyz"].size(), 4U);
+  EXPECT_EQ(grasp["gripper_pose"]["position_mm"].size(), 3U);
+  // The pose's rotation is the quaternion's.
+  const json& m = grasp["gripper_pose"]["matrix"];
+  const json& q = grasp["gripper_pose"]["quaternion_wxyz"];
+  const Eigen::Quaterniond quat(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(), q[3].get<double>());
+  EXPECT_NEAR(quat.toRotationMatrix()(0, 1), m[0][1].get<double>(), 1e-9);
+  EXPECT_NEAR(quat.toRotationMatrix()(2, 0), m[2][0].get<double>(), 1e-9);
+  for (const char* f : {"finger1", "finger2"}) {
+    EXPECT_TRUE(plan["residual"][f].contains("rms_mm"));
+    EXPECT_TRUE(plan["residual"][f].contains("max_mm"));
+  }
+  EXPECT_EQ(plan["search"]["levels"].size(), 3U);
+  EXPECT_FALSE(plan["search"]["levels"][0]["points"].empty());
+  EXPECT_TRUE(plan["flat"]["feasible"].get<bool>());
+  EXPECT_EQ(plan["flat"]["tips"][0], "flat");
+  ASSERT_EQ(plan["other_pairs"].size(), 1U);
+  EXPECT_EQ(plan["other_pairs"][0]["pair"], "II,III");
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "plan_I_II.ply"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "plan_II_III.ply"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "plan_flat.ply"));
+}
+
+TEST(PlanCli, TooLargeIsExitCodeFourWithAReason) {
+  const fs::path dir = testing::fresh_temp_dir();
+  write_stl(dir / "big.stl", make_sphere(60, 64, 4.0));
+  const fs::path design = bundled_design().dir / "design.json";
+  const RunResult r = run(dir, "plan --design '" + design.string() + "' --object big.stl --out out --no-ply" + kFast);
+  EXPECT_EQ(r.exit_code, 4) << r.out << r.err;
+  const json plan = read_json(dir / "out" / "plan.json");
+  EXPECT_FALSE(plan["feasible"].get<bool>());
+  EXPECT_NE(plan["reason"].get<std::string>().find("too large"), std::string::npos) << plan["reason"];
+  EXPECT_FALSE(fs::exists(dir / "out" / "plan_I_I.ply"));
+}
+
+TEST(PlanCli, BatchWritesOneFolderPerObjectAndASummary) {
+  const fs::path dir = testing::fresh_temp_dir();
+  const fs::path object = cylinder_stl(dir);
+  write_stl(dir / "box.stl", make_box(30, 40, 60, 2.0));
+  const fs::path design = bundled_design().dir / "design.json";
+  const RunResult r = run(dir, "plan --design '" + design.string() + "' --objects '" + object.string() +
+                                   "' box.stl --pair II,II --out out --no-ply" + kFast);
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "cylinder" / "plan.json"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "box" / "plan.json"));
+  const json summary = read_json(dir / "out" / "summary.json");
+  EXPECT_EQ(summary["results"].size(), 2U);
+  EXPECT_NE(r.out.find("cylinder"), std::string::npos);
+  EXPECT_NE(r.out.find("box"), std::string::npos);
+}
+
+TEST(PlanCli, BadInputIsExitCodeTwo) {
+  const fs::path dir = testing::fresh_temp_dir();
+  const fs::path object = cylinder_stl(dir);
+  const fs::path design = bundled_design().dir / "design.json";
+  const std::string base = "plan --design '" + design.string() + "' --object '" + object.string() + "' --out out";
+  RunResult r = run(dir, base + " --pair I,IX");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("IX"), std::string::npos) << r.err;
+  r = run(dir, base + " --slot 7");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("slot"), std::string::npos) << r.err;
+  r = run(dir, base + " --fingers medium");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("medium"), std::string::npos) << r.err;
+  r = run(dir, "plan --design missing.json --object '" + object.string() + "' --out out");
+  EXPECT_EQ(r.exit_code, 2);
+  r = run(dir, "check --tip missing.stl --object '" + object.string() + "' --out out");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(PlanCli, CheckOnOurOwnStlsReproducesPlan) {
+  const fs::path dir = testing::fresh_temp_dir();
+  const BundledDesign& b = bundled_design();
+  const fs::path object = cylinder_stl(dir);
+  double shift_ii = 0;
+  for (const SolidStageTip& t : b.solids.tips) {
+    if (t.name == "II") shift_ii = t.solid.pad_shift_mm;
+  }
+  RunResult r = run(dir, "plan --design '" + (b.dir / "design.json").string() + "' --object '" + object.string() +
+                             "' --pair I,II --out planned --no-ply" + kFast);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ostringstream offsets;
+  offsets << "0," << shift_ii;
+  r = run(dir, "check --tip '" + (b.dir / "tip_I.stl").string() + "' --tip '" + (b.dir / "tip_II.stl").string() +
+                   "' --pad-offset " + offsets.str() + " --object '" + object.string() + "' --out checked --no-ply" +
+                   kFast);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json planned = read_json(dir / "planned" / "plan.json");
+  const json checked = read_json(dir / "checked" / "plan.json");
+  EXPECT_EQ(checked["command"], "check");
+  ASSERT_TRUE(checked["feasible"].get<bool>());
+  const auto point = [](const json& v) {
+    return Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  };
+  for (const char* key : {"c1", "c2"}) {
+    EXPECT_LT((point(planned["grasp"][key]) - point(checked["grasp"][key])).norm(), 0.2) << key;
+  }
+  EXPECT_LT((point(planned["grasp"]["t"]) - point(checked["grasp"]["t"])).norm(), 0.02);
+  // The same cost within the print resolution (heights agree to < 0.1 mm).
+  const double a = planned["cost_mm2"].get<double>();
+  const double c = checked["cost_mm2"].get<double>();
+  EXPECT_NEAR(c, a, 0.02 * a + 0.01);
+  EXPECT_NEAR(checked["flat"]["cost_mm2"].get<double>(), planned["flat"]["cost_mm2"].get<double>(), 1e-9);
+}
+
+}  // namespace
+}  // namespace tipforge
+
+#endif
