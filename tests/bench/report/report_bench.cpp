@@ -16,7 +16,7 @@ namespace {
 
 const std::filesystem::path& work_dir() {
   static const std::filesystem::path dir = [] {
-    const auto d = std::filesystem::temp_directory_path() / "tipforge-report-bench";
+    auto d = std::filesystem::temp_directory_path() / "tipforge-report-bench";
     std::filesystem::remove_all(d);
     std::filesystem::create_directories(d);
     return d;
