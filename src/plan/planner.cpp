@@ -613,6 +613,7 @@ void validate(const PlanOptions& o, const PlanTip& tip1, const PlanTip& tip2) {
     fail("antipodal_tolerance (epsilon) expected in [0, 2], got " + num(o.antipodal_tolerance));
   }
   if (o.centres < 1 || o.centres > 1000) fail("centres expected in 1 … 1000, got " + std::to_string(o.centres));
+  if (o.restarts < 0 || o.restarts > 100) fail("restarts expected in 0 … 100, got " + std::to_string(o.restarts));
   if (!(o.centre_spread >= 0 && o.centre_spread <= 1))
     fail("centre_spread expected in [0, 1], got " + num(o.centre_spread));
   if (!(o.normal_radius_mm > 0 && std::isfinite(o.normal_radius_mm))) {
@@ -806,22 +807,15 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
   const unsigned threads = thread_count(options.threads);
   const auto keep = static_cast<std::size_t>(options.ranked_candidates);
 
-  // Grasp centres: the centroid, then seeded points in a ball around it.
-  std::vector<Eigen::Vector3d> centres{ctx.object->centroid};
-  {
-    std::mt19937_64 rng(options.seed);
-    const double radius = options.centre_spread * (ctx.object->box.max() - ctx.object->box.min()).norm();
-    while (static_cast<int>(centres.size()) < options.centres) {
-      const Eigen::Vector3d u(2 * unit_random(rng) - 1, 2 * unit_random(rng) - 1, 2 * unit_random(rng) - 1);
-      if (u.squaredNorm() > 1.0) continue;
-      centres.push_back(ctx.object->centroid + radius * u);
-    }
-  }
-  const std::size_t centre_count = centres.size();
-  std::vector<std::vector<Candidate>> ranked(centre_count);
-  std::vector<std::array<double, 3>> star(centre_count, {0.0, 0.0, 0.0});  // α*, β*, θ*
+  // Grasp centres: the centroid, then seeded points in a ball around it; a restart adds as many
+  // fresh points from the same generator.
+  std::mt19937_64 rng(options.seed);
+  const double radius = options.centre_spread * (ctx.object->box.max() - ctx.object->box.min()).norm();
+  std::vector<Eigen::Vector3d> centres;
+  std::vector<std::vector<Candidate>> ranked;
+  std::vector<std::array<double, 3>> star;  // α*, β*, θ* per centre
+  std::vector<std::optional<Candidate>> centre_colliding;
   std::optional<Candidate> best_colliding;
-  std::vector<std::optional<Candidate>> centre_colliding(centre_count);
   double collision_seconds = 0;
   std::size_t checks = 0;
   std::size_t rejections = 0;
@@ -831,83 +825,106 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
   plan.max_width_mm = 0;
   std::size_t reachable_lines = 0;
   std::size_t hit_lines = 0;
-  for (int level = 1; level <= options.levels; ++level) {
-    SearchLevel info;
-    info.level = level;
-    info.alpha_half_range_rad = kPi / (2 * std::pow(options.kappa, level - 1));
-    info.theta_half_range_rad = kPi / std::pow(options.kappa, level - 1);
-    info.best_cost_mm2 = kInf;
-    std::vector<LineTask> tasks;
-    for (std::size_t c = 0; c < centre_count; ++c) {
-      const auto& [a_star, b_star, t_star] = star[c];
-      const std::vector<double> alphas =
-          linspace(a_star - info.alpha_half_range_rad, a_star + info.alpha_half_range_rad, options.iterations);
-      const std::vector<double> betas =
-          linspace(b_star - info.alpha_half_range_rad, b_star + info.alpha_half_range_rad, options.iterations);
-      std::vector<double> thetas;
-      if (level == 1) {
-        for (int k = 0; k < options.iterations; ++k) thetas.push_back(-kPi + 2 * kPi * k / options.iterations);
-      } else {
-        thetas = linspace(t_star - info.theta_half_range_rad, t_star + info.theta_half_range_rad, options.iterations);
-      }
-      for (const double a : alphas) {
-        for (const double b : betas) tasks.push_back(LineTask{static_cast<int>(c), a, b, thetas});
-      }
+  const auto any_free = [&ranked] {
+    return std::any_of(ranked.begin(), ranked.end(), [](const std::vector<Candidate>& l) { return !l.empty(); });
+  };
+  for (int attempt = 0; attempt <= options.restarts; ++attempt) {
+    // Restart only when nothing collision-free was found and the opening range does not rule the
+    // object out altogether.
+    if (attempt > 0 &&
+        (any_free() || (hit_lines > 0 && (plan.min_width_mm > ctx.omega2 || plan.max_width_mm < ctx.omega1)))) {
+      break;
     }
-    std::vector<LineResult> results(tasks.size());
-    for (std::size_t first = 0; first < tasks.size(); first += kChunk) {
-      const std::size_t last = std::min(tasks.size(), first + kChunk);
-      std::vector<double> bounds(centre_count, kInf);
-      std::vector<char> have_free(centre_count, 0);
-      for (std::size_t c = 0; c < centre_count; ++c) {
-        if (ranked[c].size() >= keep) bounds[c] = ranked[c][keep - 1].cost;
-        have_free[c] = ranked[c].empty() ? 0 : 1;
-      }
-      parallel_for(last - first, threads, [&](std::size_t i) {
-        const LineTask& task = tasks[first + i];
-        const auto c = static_cast<std::size_t>(task.centre);
-        results[first + i] = run_line(ctx, task, centres[c], bounds[c], have_free[c] != 0, level, first + i);
-      });
-      for (std::size_t i = first; i < last; ++i) {
-        LineResult& r = results[i];
-        auto& list = ranked[static_cast<std::size_t>(r.line.centre)];
-        for (Candidate& cand : r.candidates) {
-          info.best_cost_mm2 = std::min(info.best_cost_mm2, cand.cost);
-          if (list.size() >= keep && !before(cand, list.back())) continue;
-          list.insert(std::upper_bound(list.begin(), list.end(), cand, before), cand);
-          if (list.size() > keep) list.pop_back();
-        }
-        if (r.best_colliding) {
-          if (!best_colliding || less_severe(*r.best_colliding, *best_colliding)) best_colliding = r.best_colliding;
-          auto& mine = centre_colliding[static_cast<std::size_t>(r.line.centre)];
-          if (!mine || less_severe(*r.best_colliding, *mine)) mine = r.best_colliding;
-        }
-        info.candidates += r.evaluated;
-        info.pruned += r.pruned;
-        info.collision_checks += r.checks;
-        info.collisions += r.collided;
-        checks += r.checks;
-        rejections += r.collided;
-        collision_seconds += r.collision_seconds;
-        if (r.line.hit) {
-          ++hit_lines;
-          plan.min_width_mm = std::min(plan.min_width_mm, r.line.width_mm);
-          plan.max_width_mm = std::max(plan.max_width_mm, r.line.width_mm);
-        }
-        if (r.line.reachable) ++reachable_lines;
-        info.lines.push_back(r.line);
-        r.candidates.clear();
-      }
+    const std::size_t begin = centres.size();
+    if (attempt == 0) centres.push_back(ctx.object->centroid);
+    while (centres.size() < begin + static_cast<std::size_t>(options.centres)) {
+      const Eigen::Vector3d u(2 * unit_random(rng) - 1, 2 * unit_random(rng) - 1, 2 * unit_random(rng) - 1);
+      if (u.squaredNorm() > 1.0) continue;
+      centres.push_back(ctx.object->centroid + radius * u);
     }
-    plan.evaluations += info.candidates;
-    plan.levels.push_back(std::move(info));
-    // The next level narrows around each centre's best collision-free grasp so far; while there is
-    // none, around its best colliding one (a finer angle may clear the collision).
-    for (std::size_t c = 0; c < centre_count; ++c) {
-      const Candidate* pick = !ranked[c].empty()    ? &ranked[c].front()
-                              : centre_colliding[c] ? &*centre_colliding[c]
-                                                    : nullptr;
-      if (pick != nullptr) star[c] = {pick->alpha, pick->beta, pick->theta};
+    const std::size_t centre_count = centres.size();
+    ranked.resize(centre_count);
+    star.resize(centre_count, {0.0, 0.0, 0.0});
+    centre_colliding.resize(centre_count);
+    for (int level = 1; level <= options.levels; ++level) {
+      SearchLevel info;
+      info.level = level;
+      info.attempt = attempt;
+      info.alpha_half_range_rad = kPi / (2 * std::pow(options.kappa, level - 1));
+      info.theta_half_range_rad = kPi / std::pow(options.kappa, level - 1);
+      info.best_cost_mm2 = kInf;
+      std::vector<LineTask> tasks;
+      for (std::size_t c = begin; c < centre_count; ++c) {
+        const auto& [a_star, b_star, t_star] = star[c];
+        const std::vector<double> alphas =
+            linspace(a_star - info.alpha_half_range_rad, a_star + info.alpha_half_range_rad, options.iterations);
+        const std::vector<double> betas =
+            linspace(b_star - info.alpha_half_range_rad, b_star + info.alpha_half_range_rad, options.iterations);
+        std::vector<double> thetas;
+        if (level == 1) {
+          for (int k = 0; k < options.iterations; ++k) thetas.push_back(-kPi + 2 * kPi * k / options.iterations);
+        } else {
+          thetas = linspace(t_star - info.theta_half_range_rad, t_star + info.theta_half_range_rad, options.iterations);
+        }
+        for (const double a : alphas) {
+          for (const double b : betas) tasks.push_back(LineTask{static_cast<int>(c), a, b, thetas});
+        }
+      }
+      std::vector<LineResult> results(tasks.size());
+      for (std::size_t first = 0; first < tasks.size(); first += kChunk) {
+        const std::size_t last = std::min(tasks.size(), first + kChunk);
+        std::vector<double> bounds(centre_count, kInf);
+        std::vector<char> have_free(centre_count, 0);
+        for (std::size_t c = begin; c < centre_count; ++c) {
+          if (ranked[c].size() >= keep) bounds[c] = ranked[c][keep - 1].cost;
+          have_free[c] = ranked[c].empty() ? 0 : 1;
+        }
+        parallel_for(last - first, threads, [&](std::size_t i) {
+          const LineTask& task = tasks[first + i];
+          const auto c = static_cast<std::size_t>(task.centre);
+          results[first + i] = run_line(ctx, task, centres[c], bounds[c], have_free[c] != 0, level, first + i);
+        });
+        for (std::size_t i = first; i < last; ++i) {
+          LineResult& r = results[i];
+          auto& list = ranked[static_cast<std::size_t>(r.line.centre)];
+          for (Candidate& cand : r.candidates) {
+            info.best_cost_mm2 = std::min(info.best_cost_mm2, cand.cost);
+            if (list.size() >= keep && !before(cand, list.back())) continue;
+            list.insert(std::upper_bound(list.begin(), list.end(), cand, before), cand);
+            if (list.size() > keep) list.pop_back();
+          }
+          if (r.best_colliding) {
+            if (!best_colliding || less_severe(*r.best_colliding, *best_colliding)) best_colliding = r.best_colliding;
+            auto& mine = centre_colliding[static_cast<std::size_t>(r.line.centre)];
+            if (!mine || less_severe(*r.best_colliding, *mine)) mine = r.best_colliding;
+          }
+          info.candidates += r.evaluated;
+          info.pruned += r.pruned;
+          info.collision_checks += r.checks;
+          info.collisions += r.collided;
+          checks += r.checks;
+          rejections += r.collided;
+          collision_seconds += r.collision_seconds;
+          if (r.line.hit) {
+            ++hit_lines;
+            plan.min_width_mm = std::min(plan.min_width_mm, r.line.width_mm);
+            plan.max_width_mm = std::max(plan.max_width_mm, r.line.width_mm);
+          }
+          if (r.line.reachable) ++reachable_lines;
+          info.lines.push_back(r.line);
+          r.candidates.clear();
+        }
+      }
+      plan.evaluations += info.candidates;
+      plan.levels.push_back(std::move(info));
+      // The next level narrows around each centre's best collision-free grasp so far; while there
+      // is none, around its least colliding one (a finer angle may clear the collision).
+      for (std::size_t c = begin; c < centre_count; ++c) {
+        const Candidate* pick = !ranked[c].empty()    ? &ranked[c].front()
+                                : centre_colliding[c] ? &*centre_colliding[c]
+                                                      : nullptr;
+        if (pick != nullptr) star[c] = {pick->alpha, pick->beta, pick->theta};
+      }
     }
   }
   plan.search_seconds = seconds_since(start);
@@ -937,8 +954,9 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
     plan.grasp_centre = centres[static_cast<std::size_t>(shown->centre)];
     if (chosen == nullptr) {
       plan.feasible = false;
-      reason = "every reachable grasp good enough to rank collides with the gripper or the other tip (" +
-               std::to_string(rejections) + " rejected; the best: " + shown->collision.piece + ")";
+      reason = "every reachable grasp tried collides with the gripper or the other tip (" + std::to_string(rejections) +
+               " rejected from " + std::to_string(centres.size()) +
+               " grasp centres; the least colliding: " + shown->collision.piece + ")";
     }
   } else {
     plan.tips = {tip1.name, tip2.name};

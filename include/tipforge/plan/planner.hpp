@@ -97,7 +97,10 @@ struct PlanOptions {
   double kappa = 4;     ///< κ, range reduction per level, ≥ 1
   /// ε of eq. 11, |n1 + n2| ≤ ε (0.35 ≈ the normals 20° from antipodal).
   double antipodal_tolerance = 0.35;
-  int centres = 3;              ///< grasp centres g_c, ≥ 1 (the first is the centroid)
+  int centres = 3;  ///< grasp centres g_c, ≥ 1 (the first is the centroid)
+  /// When no collision-free grasp was found (and the opening range does not rule the object out),
+  /// the hierarchy runs again from `centres` fresh seeded centres, at most this many times, ≥ 0.
+  int restarts = 2;
   double centre_spread = 0.15;  ///< radius of the ball of centres, fraction of the object's bounding-box diagonal
   /// Ω1, Ω2 of eq. 11 (mm). When unset they come from the gripper (opening_range()); without a
   /// gripper both must be set.
@@ -153,6 +156,7 @@ struct SearchedLine {
 /// One level of the hierarchy over all centres.
 struct SearchLevel {
   int level = 1;                     ///< l, 1 … L
+  int attempt = 0;                   ///< 0, or the restart that ran this level (PlanOptions::restarts)
   double alpha_half_range_rad = 0;   ///< π/(2κ^(l−1))
   double theta_half_range_rad = 0;   ///< π/κ^(l−1)
   std::vector<SearchedLine> lines;   ///< every line tried, centre-major
