@@ -3,12 +3,18 @@
 // in Rethink's tip frame): the pad surface is recovered by casting rays onto the STL, then planned
 // against the flat-tip baseline on the same mount.
 
+#include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/log.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "verify_cli.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <memory>
+#include <optional>
 #include <sstream>
+#include <system_error>
 
 namespace tipforge::cli {
 namespace {
@@ -17,13 +23,38 @@ struct CheckCommandOptions {
   VerifyCliOptions verify;
   std::vector<std::string> tips;        ///< --tip (one or two STL files)
   std::string tip_unit = "mm";          ///< --tip-unit
-  std::vector<std::string> pad_offset;  ///< --pad-offset, per tip: mm or "centre"
+  std::vector<std::string> pad_offset;  ///< --pad-offset, per tip: mm, "centre" or "auto"
   std::vector<double> pad;              ///< --pad W,L
   double depth = 10;                    ///< --depth
 };
 
-StlPadReference parse_reference(const std::string& text, const std::string& tip) {
+/// The pad shift `tipforge solid` recorded for this STL in solids.json beside it, if any.
+std::optional<double> recorded_shift(const std::filesystem::path& stl) {
+  std::error_code ec;
+  const std::filesystem::path file = stl.parent_path() / "solids.json";
+  if (!std::filesystem::is_regular_file(file, ec)) return std::nullopt;
+  try {
+    const nlohmann::json doc = nlohmann::json::parse(read_file(file));
+    for (const nlohmann::json& tip : doc.at("tips")) {
+      if (tip.at("stl").get<std::string>() == stl.filename().string()) return tip.at("pad_shift_mm").get<double>();
+    }
+  } catch (const nlohmann::json::exception& e) {
+    log_warning(file.string() + ": not a readable solids.json (" + e.what() + "); pad shift of " + stl.string() +
+                " not taken from it");
+  }
+  return std::nullopt;
+}
+
+StlPadReference parse_reference(const std::string& text, const std::string& tip, const std::filesystem::path& stl) {
   StlPadReference reference;
+  if (text == "auto") {
+    if (const std::optional<double> shift = recorded_shift(stl)) {
+      reference.offset_mm = *shift;
+      log_info("tip " + tip + ": pad shift " + std::to_string(*shift) + " mm from " +
+               (stl.parent_path() / "solids.json").string());
+    }
+    return reference;
+  }
   if (text == "centre" || text == "center") {
     reference.at_pad_centre = true;
     return reference;
@@ -67,10 +98,20 @@ int run_check(const CheckCommandOptions& options, const Context& context) {
     std::string name = path.stem().string();
     if (name.rfind("tip_", 0) == 0 && name.size() > 4) name = name.substr(4);
     if (k == 1 && name == tips.front().name) name += "'";
-    const StlPadReference reference =
-        options.pad_offset.empty() ? StlPadReference{} : parse_reference(options.pad_offset[k], name);
+    const std::string offset = options.pad_offset.empty() ? std::string("auto") : options.pad_offset[k];
+    const StlPadReference reference = parse_reference(offset, name, path);
     tips.push_back(
         plan_tip_from_stl(name, path.string(), loaded.mesh, mount, pad, options.depth, reference, tip_options));
+    // A pad whose lowest point sits at the mount's minimum height above the body may have been
+    // shifted by the solid stage; the STL cannot tell by how much.
+    const PlanTip& tip = tips.back();
+    const double lowest_above_front = tip.min_height() - tip.body_front_z_mm;
+    if (offset == "auto" && reference.offset_mm == 0 && std::abs(lowest_above_front - mount.pad.min_height_mm) < 0.02) {
+      log_warning("tip " + name + " (" + path.string() + "): the pad's lowest point is " +
+                  std::to_string(lowest_above_front) +
+                  " mm above the body, the mount's minimum: the solid stage may have shifted it outward; give "
+                  "--pad-offset with the shift 'tipforge solid' reported (solids.json beside the STL records it)");
+    }
   }
   std::vector<VerifyPair> pairs{VerifyPair{0, tips.size() > 1 ? 1U : 0U}};
   const PlanTip flat = flat_plan_tip(pad, options.depth, mount, tip_options);
@@ -90,9 +131,10 @@ void add_check_command(CLI::App& app, Context& context) {
   command
       ->add_option("--pad-offset", options->pad_offset,
                    "Per tip: height of its contact reference above the mount's fingertip frame, mm (the pad "
-                   "shift 'tipforge solid' reported; default 0), or 'centre' for the pad's centre")
+                   "shift 'tipforge solid' reported), 'centre' for the pad's centre, or 'auto' (default: the "
+                   "shift solids.json beside the STL records, else 0)")
       ->delimiter(',')
-      ->type_name("MM|centre");
+      ->type_name("MM|centre|auto");
   command->add_option("--pad", options->pad, "Pad width,length in mm (default: the mount template's)")
       ->delimiter(',')
       ->type_name("W,L");

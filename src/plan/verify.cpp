@@ -370,8 +370,16 @@ VerificationResult run_verification(const std::vector<VerifyObject>& objects, co
 std::string format_verification_summary(const VerificationResult& result) {
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-22s %-9s %-8s %9s %13s %8s %8s | %-8s %9s %13s %8s\n", "object", "pair",
-                "feasible", "cost mm2", "rms mm 1/2", "contact", "pen mm", "flat", "cost mm2", "rms mm 1/2", "contact");
+  int pair_width = 9;
+  for (const ObjectVerification& ov : result.objects) {
+    for (const PairVerification& pv : ov.pairs) {
+      pair_width = std::max(pair_width, static_cast<int>(pv.tips[0].size() + pv.tips[1].size() + 1));
+    }
+  }
+  pair_width = std::min(pair_width, 40);
+  std::snprintf(line, sizeof line, "%-22s %-*s %-8s %9s %13s %8s %8s | %-8s %9s %13s %8s\n", "object", pair_width,
+                "pair", "feasible", "cost mm2", "rms mm 1/2", "contact", "pen mm", "flat", "cost mm2", "rms mm 1/2",
+                "contact");
   out += line;
   const auto cells = [](const GraspPlan& p, bool with_pen, std::string& text) {
     char buf[160];
@@ -400,7 +408,7 @@ std::string format_verification_summary(const VerificationResult& result) {
       cells(pv.designed, true, designed);
       cells(pv.flat, false, flat);
       const std::string pair = pv.tips[0] + "," + pv.tips[1];
-      std::snprintf(line, sizeof line, "%-22s %-9s %s | %s\n", ov.name.substr(0, 22).c_str(), pair.c_str(),
+      std::snprintf(line, sizeof line, "%-22s %-*s %s | %s\n", ov.name.substr(0, 22).c_str(), pair_width, pair.c_str(),
                     designed.c_str(), flat.c_str());
       out += line;
       if (!pv.designed.feasible) reasons.push_back(ov.name + " (" + pair + "): " + pv.designed.reason);

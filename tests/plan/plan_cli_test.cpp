@@ -176,6 +176,14 @@ TEST(PlanCli, CheckOnOurOwnStlsReproducesPlan) {
   const double c = checked["cost_mm2"].get<double>();
   EXPECT_NEAR(c, a, 0.02 * a + 0.01);
   EXPECT_NEAR(checked["flat"]["cost_mm2"].get<double>(), planned["flat"]["cost_mm2"].get<double>(), 1e-9);
+  // Without --pad-offset, the shifts come from solids.json beside the STLs: the same result.
+  r = run(dir, "check --tip '" + (b.dir / "tip_I.stl").string() + "' --tip '" + (b.dir / "tip_II.stl").string() +
+                   "' --object '" + object.string() + "' --out automatic --no-ply" + kFast);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("solids.json"), std::string::npos) << r.err;
+  const json automatic = read_json(dir / "automatic" / "plan.json");
+  EXPECT_NEAR(automatic["cost_mm2"].get<double>(), checked["cost_mm2"].get<double>(), 1e-6 * a);
+  EXPECT_LT((point(automatic["grasp"]["c1"]) - point(checked["grasp"]["c1"])).norm(), 1e-6);
 }
 
 }  // namespace
