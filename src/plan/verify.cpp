@@ -67,6 +67,7 @@ json search_json(const GraspPlan& plan) {
                             {"c2", rounded_vec(line.c2)}});
     }
     levels.push_back(json{{"level", level.level},
+                          {"attempt", level.attempt},
                           {"alpha_half_range_rad", level.alpha_half_range_rad},
                           {"theta_half_range_rad", level.theta_half_range_rad},
                           {"lines", level.lines.size()},
