@@ -58,7 +58,7 @@ void add_verify_options(CLI::App* command, VerifyCliOptions& o) {
 std::filesystem::path resolve_template(const std::string& name, const std::string& kind, const std::string& flag,
                                        const Context& context) {
   std::error_code ec;
-  const std::filesystem::path as_path(name);
+  std::filesystem::path as_path(name);
   if (as_path.extension() == ".yaml" || as_path.extension() == ".yml") {
     if (!std::filesystem::is_regular_file(as_path, ec)) {
       throw InvalidInput(flag + ": template file " + name + " not found");
@@ -66,7 +66,7 @@ std::filesystem::path resolve_template(const std::string& name, const std::strin
     return as_path;
   }
   const std::filesystem::path dir = context.templates_dir() / kind;
-  const std::filesystem::path file = dir / (name + ".yaml");
+  std::filesystem::path file = dir / (name + ".yaml");
   if (std::filesystem::is_regular_file(file, ec)) return file;
   std::string names;
   if (std::filesystem::is_directory(dir, ec)) {
@@ -221,6 +221,7 @@ int run_plan(const PlanCommandOptions& options, const Context& context) {
     names.push_back(name);
     return tips.size() - 1;
   };
+  pairs.reserve(wanted.size());
   for (const auto& [a, b] : wanted) pairs.push_back(VerifyPair{tip_index(a), tip_index(b)});
   const PlanTip flat = flat_plan_tip(design.pad, design.depth_mm, mount, tip_options);
   const int code = run_verify(options.verify, tips, pairs, flat, gripper, "plan", options.design);

@@ -11,12 +11,12 @@
 namespace tipforge {
 
 /// Exact 3-D nearest-neighbour search over a tip's τ grid (a height field on a regular x-y grid).
-/// Nodes are grouped in blocks of kBlock × kBlock with their height range; a query starts at the
+/// Nodes are grouped in blocks of block × block with their height range; a query starts at the
 /// x-y nearest node and its 3 × 3 neighbours, then visits the blocks within the current best
 /// distance in x-y whose lower bound (x-y distance to the block, z distance to its height range)
 /// does not exceed the best, scanning their nodes. Ties go to the lowest node index, as KdTree.
 struct TipSurfaceIndex {
-  static constexpr int kBlock = 4;  ///< block side, nodes
+  static constexpr int block = 4;  ///< block side, nodes
 
   int nx = 0;                     ///< nodes along x
   int ny = 0;                     ///< nodes along y

@@ -16,6 +16,11 @@
 namespace tipforge {
 namespace {
 
+/// Row-major index of grid node (i, j) with `nx` nodes per row, computed in std::size_t.
+std::size_t grid_index(int i, int j, int nx) {
+  return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+}
+
 std::string num(double v) {
   std::ostringstream s;
   s.precision(5);
@@ -133,7 +138,7 @@ PlanTip plan_tip_from_patch(const std::string& name, const BezierPatch& patch, d
   } else {
     for (int j = 0; j < tip.count_y; ++j) {
       for (int i = 0; i < tip.count_x; ++i) {
-        tip.heights[static_cast<std::size_t>(j * tip.count_x + i)] =
+        tip.heights[grid_index(i, j, tip.count_x)] =
             std::clamp(patch.height_at(node_x(tip, i), node_y(tip, j)), -half, half);
       }
     }
@@ -187,7 +192,7 @@ PlanTip plan_tip_from_stl(const std::string& name, const std::string& source, co
                            " × " + num(pad.length_mm) +
                            " mm pad; give a smaller --pad, the right --mount or --tip-unit)");
       }
-      raw[static_cast<std::size_t>(j * tip.count_x + i)] = f_to_t.apply_inverse(hit->point).z();
+      raw[grid_index(i, j, tip.count_x)] = f_to_t.apply_inverse(hit->point).z();
     }
   }
   const double centre = [&] {
@@ -233,7 +238,7 @@ double PlanTip::height_at(double x, double y) const {
   const double a = fx - i;
   const double b = fy - j;
   const auto at = [this](int ii, int jj) {
-    return heights[static_cast<std::size_t>(std::min(jj, count_y - 1) * count_x + std::min(ii, count_x - 1))];
+    return heights[grid_index(std::min(ii, count_x - 1), std::min(jj, count_y - 1), count_x)];
   };
   return (1 - a) * (1 - b) * at(i, j) + a * (1 - b) * at(i + 1, j) + (1 - a) * b * at(i, j + 1) +
          a * b * at(i + 1, j + 1);
@@ -244,7 +249,7 @@ std::vector<Eigen::Vector3d> PlanTip::samples() const {
   out.reserve(heights.size());
   for (int j = 0; j < count_y; ++j) {
     for (int i = 0; i < count_x; ++i) {
-      out.emplace_back(node_x(*this, i), node_y(*this, j), heights[static_cast<std::size_t>(j * count_x + i)]);
+      out.emplace_back(node_x(*this, i), node_y(*this, j), heights[grid_index(i, j, count_x)]);
     }
   }
   return out;
@@ -270,14 +275,14 @@ TipSurfaceIndex::TipSurfaceIndex(const PlanTip& tip) : nx(tip.count_x), ny(tip.c
   ys.resize(static_cast<std::size_t>(ny));
   for (int i = 0; i < nx; ++i) xs[static_cast<std::size_t>(i)] = node_x(tip, i);
   for (int j = 0; j < ny; ++j) ys[static_cast<std::size_t>(j)] = node_y(tip, j);
-  bnx = (nx + kBlock - 1) / kBlock;
-  bny = (ny + kBlock - 1) / kBlock;
-  block_min.assign(static_cast<std::size_t>(bnx * bny), std::numeric_limits<double>::infinity());
-  block_max.assign(static_cast<std::size_t>(bnx * bny), -std::numeric_limits<double>::infinity());
+  bnx = (nx + block - 1) / block;
+  bny = (ny + block - 1) / block;
+  block_min.assign(grid_index(0, bny, bnx), std::numeric_limits<double>::infinity());
+  block_max.assign(grid_index(0, bny, bnx), -std::numeric_limits<double>::infinity());
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
-      const double h = z[static_cast<std::size_t>(j * nx + i)];
-      const auto b = static_cast<std::size_t>((j / kBlock) * bnx + i / kBlock);
+      const double h = z[grid_index(i, j, nx)];
+      const auto b = grid_index(i / block, j / block, bnx);
       block_min[b] = std::min(block_min[b], h);
       block_max[b] = std::max(block_max[b], h);
     }
@@ -294,7 +299,7 @@ std::size_t TipSurfaceIndex::nearest_index(double px, double py, double pz) cons
   double best = std::numeric_limits<double>::infinity();
   std::size_t best_index = 0;
   const auto visit = [&](int i, int j) {
-    const std::size_t k = static_cast<std::size_t>(j * nx + i);
+    const std::size_t k = grid_index(i, j, nx);
     const double ex = xs[static_cast<std::size_t>(i)] - px;
     const double ey = ys[static_cast<std::size_t>(j)] - py;
     const double ez = z[k] - pz;
@@ -315,20 +320,20 @@ std::size_t TipSurfaceIndex::nearest_index(double px, double py, double pz) cons
   const int jhi = std::clamp(static_cast<int>(std::ceil((py + r - y0) / dy)) + 1, 0, ny - 1);
   // If the 3 × 3 start already covers the whole range, it is exact.
   if (ilo >= i0 - 1 && ihi <= i0 + 1 && jlo >= j0 - 1 && jhi <= j0 + 1) return best_index;
-  for (int bj = jlo / kBlock; bj <= jhi / kBlock; ++bj) {
-    const int nj0 = std::max(jlo, bj * kBlock);
-    const int nj1 = std::min(jhi, bj * kBlock + kBlock - 1);
+  for (int bj = jlo / block; bj <= jhi / block; ++bj) {
+    const int nj0 = std::max(jlo, bj * block);
+    const int nj1 = std::min(jhi, bj * block + block - 1);
     const double gy = py < ys[static_cast<std::size_t>(nj0)]   ? ys[static_cast<std::size_t>(nj0)] - py
                       : py > ys[static_cast<std::size_t>(nj1)] ? py - ys[static_cast<std::size_t>(nj1)]
                                                                : 0.0;
     if (gy * gy > best) continue;
-    for (int bi = ilo / kBlock; bi <= ihi / kBlock; ++bi) {
-      const int ni0 = std::max(ilo, bi * kBlock);
-      const int ni1 = std::min(ihi, bi * kBlock + kBlock - 1);
+    for (int bi = ilo / block; bi <= ihi / block; ++bi) {
+      const int ni0 = std::max(ilo, bi * block);
+      const int ni1 = std::min(ihi, bi * block + block - 1);
       const double gx = px < xs[static_cast<std::size_t>(ni0)]   ? xs[static_cast<std::size_t>(ni0)] - px
                         : px > xs[static_cast<std::size_t>(ni1)] ? px - xs[static_cast<std::size_t>(ni1)]
                                                                  : 0.0;
-      const auto b = static_cast<std::size_t>(bj * bnx + bi);
+      const std::size_t b = grid_index(bi, bj, bnx);
       const double gz = pz < block_min[b] ? block_min[b] - pz : pz > block_max[b] ? pz - block_max[b] : 0.0;
       if (gx * gx + gy * gy + gz * gz > best) continue;
       for (int j = nj0; j <= nj1; ++j) {
@@ -342,7 +347,7 @@ std::size_t TipSurfaceIndex::nearest_index(double px, double py, double pz) cons
 double TipSurfaceIndex::z_under(double px, double py) const {
   const int i = std::clamp(static_cast<int>(std::lround((px - x0) / dx)), 0, nx - 1);
   const int j = std::clamp(static_cast<int>(std::lround((py - y0) / dy)), 0, ny - 1);
-  return z[static_cast<std::size_t>(j * nx + i)];
+  return z[grid_index(i, j, nx)];
 }
 
 double TipSurfaceIndex::nearest_z(double px, double py, double pz) const {

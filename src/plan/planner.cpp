@@ -27,11 +27,11 @@
 namespace tipforge {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double pi = 3.14159265358979323846;
+constexpr double inf = std::numeric_limits<double>::infinity();
 /// Lines per chunk: the pruning bound is refreshed between chunks (fixed, so results do not depend
 /// on the thread count).
-constexpr std::size_t kChunk = 16;
+constexpr std::size_t chunk_lines = 16;
 
 using Clock = std::chrono::steady_clock;
 
@@ -89,8 +89,9 @@ double unit_random(std::mt19937_64& rng) {
 }
 
 std::vector<double> linspace(double lo, double hi, int n) {
-  std::vector<double> v;
   if (n == 1) return {0.5 * (lo + hi)};
+  std::vector<double> v;
+  v.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) v.push_back(lo + (hi - lo) * k / (n - 1));
   return v;
 }
@@ -290,7 +291,7 @@ Eigen::Vector3d contact_normal(const Context& ctx, const Eigen::Vector3d& c, con
 
 /// One candidate of the search.
 struct Candidate {
-  double cost = kInf;
+  double cost = inf;
   int level = 0;
   int centre = 0;
   std::size_t task = 0;
@@ -302,11 +303,11 @@ struct Candidate {
   Grasp grasp;  // reported orientation: tip1 at grasp.c1
   bool checked = false;
   CollisionReport collision;
-  double severity = 0;  // colliding: depth into a tip body (mm), or kSeverityOther + cost for other pieces
+  double severity = 0;  // colliding: depth into a tip body (mm), or severity_other + cost for other pieces
 };
 
 /// Severity of a collision with a finger, knuckle, base or the other tip (worse than any tip-body depth).
-constexpr double kSeverityOther = 1e6;
+constexpr double severity_other = 1e6;
 
 bool before(const Candidate& a, const Candidate& b) {
   if (a.cost != b.cost) return a.cost < b.cost;
@@ -542,7 +543,7 @@ LineResult run_line(const Context& ctx, const LineTask& task, const Eigen::Vecto
         ++out.collided;
         continue;
       }
-      double cost = kInf;
+      double cost = inf;
       if (!body_collides) {
         const std::vector<Eigen::Vector3d>& first = swapped ? area2 : area1;
         const std::vector<Eigen::Vector3d>& second = swapped ? area1 : area2;
@@ -551,7 +552,7 @@ LineResult run_line(const Context& ctx, const LineTask& task, const Eigen::Vecto
           const plan_detail::BoundedGamma gb = plan_detail::gamma_bounded(*ctx.tip2, second, bound - ga.value);
           if (gb.exact) cost = ga.value + gb.value;
         }
-        if (cost == kInf) {
+        if (cost == inf) {
           ++out.pruned;
           continue;
         }
@@ -592,7 +593,7 @@ LineResult run_line(const Context& ctx, const LineTask& task, const Eigen::Vecto
       }
       if (c.collision.collides) {
         ++out.collided;
-        if (!body_collides) c.severity = kSeverityOther + c.cost;
+        if (!body_collides) c.severity = severity_other + c.cost;
         if (!have_free && (!out.best_colliding || less_severe(c, *out.best_colliding))) out.best_colliding = c;
         continue;
       }
@@ -821,7 +822,7 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
   std::size_t rejections = 0;
 
   GraspPlan plan;
-  plan.min_width_mm = kInf;
+  plan.min_width_mm = inf;
   plan.max_width_mm = 0;
   std::size_t reachable_lines = 0;
   std::size_t hit_lines = 0;
@@ -850,9 +851,9 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
       SearchLevel info;
       info.level = level;
       info.attempt = attempt;
-      info.alpha_half_range_rad = kPi / (2 * std::pow(options.kappa, level - 1));
-      info.theta_half_range_rad = kPi / std::pow(options.kappa, level - 1);
-      info.best_cost_mm2 = kInf;
+      info.alpha_half_range_rad = pi / (2 * std::pow(options.kappa, level - 1));
+      info.theta_half_range_rad = pi / std::pow(options.kappa, level - 1);
+      info.best_cost_mm2 = inf;
       std::vector<LineTask> tasks;
       for (std::size_t c = begin; c < centre_count; ++c) {
         const auto& [a_star, b_star, t_star] = star[c];
@@ -862,7 +863,7 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
             linspace(b_star - info.alpha_half_range_rad, b_star + info.alpha_half_range_rad, options.iterations);
         std::vector<double> thetas;
         if (level == 1) {
-          for (int k = 0; k < options.iterations; ++k) thetas.push_back(-kPi + 2 * kPi * k / options.iterations);
+          for (int k = 0; k < options.iterations; ++k) thetas.push_back(-pi + 2 * pi * k / options.iterations);
         } else {
           thetas = linspace(t_star - info.theta_half_range_rad, t_star + info.theta_half_range_rad, options.iterations);
         }
@@ -871,9 +872,9 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
         }
       }
       std::vector<LineResult> results(tasks.size());
-      for (std::size_t first = 0; first < tasks.size(); first += kChunk) {
-        const std::size_t last = std::min(tasks.size(), first + kChunk);
-        std::vector<double> bounds(centre_count, kInf);
+      for (std::size_t first = 0; first < tasks.size(); first += chunk_lines) {
+        const std::size_t last = std::min(tasks.size(), first + chunk_lines);
+        std::vector<double> bounds(centre_count, inf);
         std::vector<char> have_free(centre_count, 0);
         for (std::size_t c = begin; c < centre_count; ++c) {
           if (ranked[c].size() >= keep) bounds[c] = ranked[c][keep - 1].cost;
