@@ -1,5 +1,7 @@
 #include "tipforge/report/plots.hpp"
 
+#include "cairo_util.hpp"
+
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
 
@@ -15,25 +17,13 @@
 namespace tipforge {
 namespace {
 
-cairo_status_t write_to_stream(void* closure, const unsigned char* data, unsigned int length) {
-  auto* out = static_cast<std::ostream*>(closure);
-  out->write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(length));
-  return *out ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
-}
-
-struct SurfaceDeleter {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextDeleter {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceDeleter>;
-using ContextPtr = std::unique_ptr<cairo_t, ContextDeleter>;
+// The RAII wrappers, stream writer and status check are the report module's (cairo_util.hpp).
+using SurfacePtr = report_detail::CairoSurface;
+using ContextPtr = report_detail::CairoContext;
+using report_detail::write_png_chunk;
 
 void check(cairo_status_t status, const std::filesystem::path& path) {
-  if (status != CAIRO_STATUS_SUCCESS) {
-    throw IoError(path.string() + ": cairo failed: " + cairo_status_to_string(status));
-  }
+  report_detail::check_cairo(status, path);
 }
 
 std::string format_number(double value, int digits) {
@@ -57,7 +47,7 @@ void render(const std::filesystem::path& path, double width, double height, bool
   write_file_atomically(path, [&](std::ostream& out) {
     SurfacePtr surface;
     if (svg) {
-      surface.reset(cairo_svg_surface_create_for_stream(write_to_stream, &out, width, height));
+      surface.reset(cairo_svg_surface_create_for_stream(write_png_chunk, &out, width, height));
     } else {
       surface.reset(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(std::ceil(width)),
                                                static_cast<int>(std::ceil(height))));
@@ -75,7 +65,7 @@ void render(const std::filesystem::path& path, double width, double height, bool
       cairo_surface_finish(surface.get());
       check(cairo_surface_status(surface.get()), path);
     } else {
-      check(cairo_surface_write_to_png_stream(surface.get(), write_to_stream, &out), path);
+      check(cairo_surface_write_to_png_stream(surface.get(), write_png_chunk, &out), path);
     }
   });
 }
