@@ -2,9 +2,10 @@
 
 #include "tipforge/core/errors.hpp"
 
+#include "area_index.hpp"
+
 #include <algorithm>
 #include <atomic>
-#include <cstdint>
 #include <exception>
 #include <mutex>
 #include <string>
@@ -14,86 +15,24 @@
 namespace tipforge {
 namespace {
 
-/// Spreads the low 10 bits of v to every third bit (Morton code helper).
-std::uint32_t spread_bits(std::uint32_t v) {
-  v &= 0x3FFU;
-  v = (v | (v << 16U)) & 0x030000FFU;
-  v = (v | (v << 8U)) & 0x0300F00FU;
-  v = (v | (v << 4U)) & 0x030C30C3U;
-  v = (v | (v << 2U)) & 0x09249249U;
-  return v;
-}
+using contact_detail::AreaIndex;
 
-/// The points in Morton (Z-curve) order over their bounding box, so that consecutive queries are
-/// close and the k-d tree's leaves are contiguous in memory: about 1.5× faster queries. The
-/// order is a strict total order (code, then coordinates, then index), hence deterministic;
-/// γ does not depend on the order except for the rounding of its sum, and every γ goes through
-/// here so the results agree to the bit.
-std::vector<Eigen::Vector3d> spatially_sorted(const std::vector<Eigen::Vector3d>& points) {
-  if (points.size() < 2) return points;
-  Eigen::Vector3d lo = points.front();
-  Eigen::Vector3d hi = points.front();
-  for (const Eigen::Vector3d& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const Eigen::Vector3d scale = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-12)).cwiseInverse() * 1023.0;
-  struct Keyed {
-    std::uint32_t code;
-    std::size_t index;
-  };
-  std::vector<Keyed> keyed(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d q = (points[i] - lo).cwiseProduct(scale);
-    keyed[i] = {spread_bits(static_cast<std::uint32_t>(q.x())) |
-                    (spread_bits(static_cast<std::uint32_t>(q.y())) << 1U) |
-                    (spread_bits(static_cast<std::uint32_t>(q.z())) << 2U),
-                i};
-  }
-  std::sort(keyed.begin(), keyed.end(), [&points](const Keyed& a, const Keyed& b) {
-    if (a.code != b.code) return a.code < b.code;
-    const Eigen::Vector3d& pa = points[a.index];
-    const Eigen::Vector3d& pb = points[b.index];
-    for (int d = 0; d < 3; ++d) {
-      if (pa[d] != pb[d]) return pa[d] < pb[d];
-    }
-    return a.index < b.index;
-  });
-  std::vector<Eigen::Vector3d> sorted;
-  sorted.reserve(points.size());
-  for (const Keyed& k : keyed) sorted.push_back(points[k.index]);
-  return sorted;
+/// Eq. 3 between two indexed areas: the smaller queried in the larger; equal sizes: `i` (the
+/// lower index) is the smaller, so γ is symmetric.
+double gamma(const AreaIndex& i, const AreaIndex& j) {
+  const AreaIndex& from = j.size() < i.size() ? j : i;
+  const AreaIndex& to = j.size() < i.size() ? i : j;
+  return from.sum_squared_z_difference(to) / static_cast<double>(from.size());
 }
 
 }  // namespace
-
-double mean_squared_z_difference(const std::vector<Eigen::Vector3d>& from, const KdTree& to) {
-  if (from.empty() || to.size() == 0) {
-    throw InvalidInput("contact difference: a contact area holds no point (expected at least one point per area)");
-  }
-  const std::vector<Eigen::Vector3d>& target = to.points();
-  double sum = 0.0;
-  for (const Eigen::Vector3d& p : from) {
-    const double dz = p.z() - target[to.nearest(p).index].z();
-    sum += dz * dz;
-  }
-  return sum / static_cast<double>(from.size());
-}
-
-double contact_difference(const KdTree& i, const KdTree& j) {
-  // Eq. 3 queries the smaller set; equal sizes: i (the lower index) is the smaller.
-  if (j.size() < i.size()) return mean_squared_z_difference(j.points(), i);
-  return mean_squared_z_difference(i.points(), j);
-}
 
 double contact_difference(const ContactArea& i, const ContactArea& j) {
   if (i.points.empty() || j.points.empty()) {
     throw InvalidInput("contact difference: the contact area of " + (i.points.empty() ? i.describe() : j.describe()) +
                        " holds no point (expected at least one point)");
   }
-  const KdTree tree_i(spatially_sorted(i.points));
-  const KdTree tree_j(spatially_sorted(j.points));
-  return contact_difference(tree_i, tree_j);
+  return gamma(AreaIndex(i.points), AreaIndex(j.points));
 }
 
 Eigen::MatrixXd difference_matrix(const std::vector<ContactArea>& areas, const DifferenceOptions& options) {
@@ -106,10 +45,10 @@ Eigen::MatrixXd difference_matrix(const std::vector<ContactArea>& areas, const D
   }
   unsigned threads = options.threads == 0 ? std::max(1U, std::thread::hardware_concurrency()) : options.threads;
 
-  // Trees first (one per area), then every cell i < j independently.
-  std::vector<KdTree> trees;
-  trees.reserve(n);
-  for (const ContactArea& area : areas) trees.emplace_back(spatially_sorted(area.points));
+  // Indexes first (one per area), then every cell i < j independently.
+  std::vector<AreaIndex> indexes;
+  indexes.reserve(n);
+  for (const ContactArea& area : areas) indexes.emplace_back(area.points);
 
   std::vector<std::pair<std::size_t, std::size_t>> cells;
   cells.reserve(n * (n > 0 ? n - 1 : 0) / 2);
@@ -128,9 +67,9 @@ Eigen::MatrixXd difference_matrix(const std::vector<ContactArea>& areas, const D
         const std::size_t c = next.fetch_add(1);
         if (c >= cells.size()) return;
         const auto [i, j] = cells[c];
-        const double gamma = contact_difference(trees[i], trees[j]);
-        matrix(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = gamma;
-        matrix(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = gamma;
+        const double value = gamma(indexes[i], indexes[j]);
+        matrix(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = value;
+        matrix(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = value;
       }
     } catch (...) {
       const std::lock_guard<std::mutex> lock(failure_mutex);

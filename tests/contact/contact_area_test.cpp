@@ -4,6 +4,7 @@
 #include "tipforge/contact/difference.hpp"
 #include "tipforge/contact/grasp.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/geometry/kd_tree.hpp"
 
 #include <gtest/gtest.h>
 

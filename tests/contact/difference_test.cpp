@@ -2,6 +2,8 @@
 
 #include "tipforge/core/errors.hpp"
 
+#include "../../src/contact/area_index.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -57,6 +59,50 @@ TEST(Difference, MatchesBruteForceNearestNeighbour) {
     const double expected = brute_force_gamma(*i, *j);
     EXPECT_GT(expected, 0.0);
     EXPECT_NEAR(contact_difference(*i, *j), expected, 1e-12 * std::max(1.0, expected));
+  }
+}
+
+/// Integer points in a small cube: many exact distance ties between points of different z, and
+/// every squared z difference an integer, so γ is exact whatever the summation order.
+ContactArea integer_area(std::size_t count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> coordinate(0, 6);
+  ContactArea area;
+  area.object = "integer";
+  for (std::size_t i = 0; i < count; ++i) {
+    area.points.emplace_back(coordinate(rng), coordinate(rng), coordinate(rng));
+    area.normals.emplace_back(0, 0, -1);
+  }
+  return area;
+}
+
+TEST(Difference, ExactWithTiesBrokenByLowestIndex) {
+  // Several leaves each (more than 64 points), duplicates and ties everywhere.
+  for (std::uint64_t seed = 40; seed < 46; ++seed) {
+    const ContactArea a = integer_area(150 + 37 * (seed % 3), seed);
+    const ContactArea b = integer_area(400, seed + 100);
+    EXPECT_EQ(contact_difference(a, b), brute_force_gamma(a, b)) << "seed " << seed;
+  }
+  // The tie rule decides: (3, 0, 4) and (0, 5, 0) are both 5 from the origin.
+  ContactArea query;
+  query.points = {{0, 0, 0}};
+  ContactArea target;
+  target.points = {{3, 0, 4}, {0, 5, 0}};
+  for (int i = 0; i < 200; ++i) target.points.emplace_back(50 + i, 50, 50);  // far away
+  EXPECT_EQ(contact_difference(query, target), 16.0);
+  std::swap(target.points[0], target.points[1]);
+  EXPECT_EQ(contact_difference(query, target), 0.0);
+}
+
+TEST(Difference, PortableAndAutomaticSearchesAgreeToTheBit) {
+  using contact_detail::AreaIndex;
+  for (std::uint64_t seed = 50; seed < 54; ++seed) {
+    const ContactArea a = synthetic_area(900, 0.04 * static_cast<double>(seed % 3), 0.1, seed);
+    const ContactArea b = synthetic_area(1300, -0.03, 0.3 * static_cast<double>(seed % 2), seed + 7);
+    const AreaIndex from(a.points);
+    const AreaIndex to(b.points);
+    EXPECT_EQ(from.sum_squared_z_difference(to, AreaIndex::InstructionSet::automatic),
+              from.sum_squared_z_difference(to, AreaIndex::InstructionSet::portable));
   }
 }
 

@@ -1,0 +1,261 @@
+#include "area_index.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <numeric>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define TIPFORGE_AREA_INDEX_AVX2 1
+#else
+#define TIPFORGE_AREA_INDEX_AVX2 0
+#endif
+
+namespace tipforge::contact_detail {
+namespace {
+
+// Exactness: every bound below is computed with the same rounded operations, in the same order,
+// as the distances it bounds, and rounding is monotone, so "bound > best" never discards a point
+// whose computed distance is ≤ best. Ties are therefore seen and resolved by index, and both
+// compiled instances compute identical distances (AVX2 does not bring fused multiply-add).
+
+constexpr std::size_t slots = AreaIndex::leaf_size;
+constexpr std::size_t leaf_stride = 3 * slots;
+constexpr std::uint32_t no_point = std::numeric_limits<std::uint32_t>::max();
+
+/// Four doubles in the compiler's generic vectors: two SSE2 registers by default, one AVX2
+/// register in the AVX2 instance of the kernel below. Same operations either way, same bits.
+using Vec4 = double __attribute__((vector_size(32)));  // NOLINT: GCC/Clang vector extension
+
+/// Squared distances from q to the leaf's slots into `out`; returns their minimum.
+inline __attribute__((always_inline)) double leaf_distances(const double* leaf, double qx, double qy, double qz,
+                                                            double* out) {
+  static_assert(slots % 4 == 0 && slots <= 64, "leaf slots come in fours, at most 64 (lane masks)");
+  const Vec4 vx = {qx, qx, qx, qx};
+  const Vec4 vy = {qy, qy, qy, qy};
+  const Vec4 vz = {qz, qz, qz, qz};
+  const double inf = std::numeric_limits<double>::infinity();
+  Vec4 low = {inf, inf, inf, inf};
+  for (std::size_t k = 0; k < slots; k += 4) {
+    Vec4 px;
+    Vec4 py;
+    Vec4 pz;
+    std::memcpy(&px, leaf + k, sizeof px);
+    std::memcpy(&py, leaf + slots + k, sizeof py);
+    std::memcpy(&pz, leaf + 2 * slots + k, sizeof pz);
+    const Vec4 dx = px - vx;
+    const Vec4 dy = py - vy;
+    const Vec4 dz = pz - vz;
+    const Vec4 d = dx * dx + dy * dy + dz * dz;
+    std::memcpy(out + k, &d, sizeof d);
+    low = d < low ? d : low;
+  }
+  return std::min(std::min(low[0], low[1]), std::min(low[2], low[3]));
+}
+
+/// Squared distance from a point to leaf `leaf`'s box (0 inside).
+double point_box_gap(double x, double y, double z, const std::array<std::vector<double>, 3>& lo,
+                     const std::array<std::vector<double>, 3>& hi, std::size_t leaf) {
+  const double gx = std::max(0.0, std::max(lo[0][leaf] - x, x - hi[0][leaf]));
+  const double gy = std::max(0.0, std::max(lo[1][leaf] - y, y - hi[1][leaf]));
+  const double gz = std::max(0.0, std::max(lo[2][leaf] - z, z - hi[2][leaf]));
+  return gx * gx + gy * gy + gz * gz;
+}
+
+/// For every leaf t of `target`: gap[t] = the smallest squared distance between the box
+/// [lo, hi] and t's box. Returns the smallest over t of the largest squared distance between the
+/// two boxes: every point in [lo, hi] has a target point at most that far.
+double block_bounds(const std::array<std::vector<double>, 3>& target_lo,
+                    const std::array<std::vector<double>, 3>& target_hi, const std::array<double, 3>& lo,
+                    const std::array<double, 3>& hi, std::vector<double>& gap) {
+  const std::size_t leaves = gap.size();
+  double reach = std::numeric_limits<double>::infinity();
+  std::size_t t = 0;
+#if defined(__SSE2__)
+  const __m128d zero = _mm_setzero_pd();
+  __m128d reach2 = _mm_set1_pd(reach);
+  for (; t + 2 <= leaves; t += 2) {
+    __m128d near = zero;
+    __m128d far = zero;
+    for (std::size_t d = 0; d < 3; ++d) {
+      const __m128d tlo = _mm_loadu_pd(target_lo[d].data() + t);
+      const __m128d thi = _mm_loadu_pd(target_hi[d].data() + t);
+      const __m128d blo = _mm_set1_pd(lo[d]);
+      const __m128d bhi = _mm_set1_pd(hi[d]);
+      const __m128d g = _mm_max_pd(_mm_max_pd(_mm_sub_pd(tlo, bhi), _mm_sub_pd(blo, thi)), zero);
+      const __m128d s = _mm_max_pd(_mm_sub_pd(bhi, tlo), _mm_sub_pd(thi, blo));
+      near = _mm_add_pd(near, _mm_mul_pd(g, g));
+      far = _mm_add_pd(far, _mm_mul_pd(s, s));
+    }
+    _mm_storeu_pd(gap.data() + t, near);
+    reach2 = _mm_min_pd(far, reach2);
+  }
+  reach = std::min(_mm_cvtsd_f64(reach2), _mm_cvtsd_f64(_mm_unpackhi_pd(reach2, reach2)));
+#endif
+  for (; t < leaves; ++t) {
+    double near = 0.0;
+    double far = 0.0;
+    for (std::size_t d = 0; d < 3; ++d) {
+      const double g = std::max(std::max(target_lo[d][t] - hi[d], lo[d] - target_hi[d][t]), 0.0);
+      const double s = std::max(hi[d] - target_lo[d][t], target_hi[d][t] - lo[d]);
+      near += g * g;
+      far += s * s;
+    }
+    gap[t] = near;
+    reach = std::min(reach, far);
+  }
+  return reach;
+}
+
+/// Bit k set when distance[k] == value.
+std::uint64_t equal_lanes(const double* distance, double value) {
+  std::uint64_t lanes = 0;
+#if defined(__SSE2__)
+  const __m128d v = _mm_set1_pd(value);
+  for (std::size_t k = 0; k < slots; k += 2) {
+    lanes |= static_cast<std::uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(_mm_loadu_pd(distance + k), v))) << k;
+  }
+#else
+  for (std::size_t k = 0; k < slots; ++k) lanes |= static_cast<std::uint64_t>(distance[k] == value ? 1 : 0) << k;
+#endif
+  return lanes;
+}
+
+}  // namespace
+
+AreaIndex::AreaIndex(const std::vector<Eigen::Vector3d>& points) : size_(points.size()) {
+  const auto n = static_cast<std::uint32_t>(points.size());
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0U);
+  if (n > 0) build(order, 0, n, points);
+}
+
+void AreaIndex::build(std::vector<std::uint32_t>& order, std::uint32_t begin, std::uint32_t end,
+                      const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d lo = points[order[begin]];
+  Eigen::Vector3d hi = lo;
+  for (std::uint32_t k = begin + 1; k < end; ++k) {
+    lo = lo.cwiseMin(points[order[k]]);
+    hi = hi.cwiseMax(points[order[k]]);
+  }
+  const std::uint32_t count = end - begin;
+  if (count <= slots) {
+    for (std::size_t d = 0; d < 3; ++d) {
+      box_lo_[d].push_back(lo[static_cast<Eigen::Index>(d)]);
+      box_hi_[d].push_back(hi[static_cast<Eigen::Index>(d)]);
+    }
+    leaf_count_.push_back(count);
+    const std::size_t base = coordinates_.size();
+    coordinates_.resize(base + leaf_stride, std::numeric_limits<double>::infinity());
+    for (std::uint32_t k = 0; k < slots; ++k) {
+      const bool used = k < count;
+      original_.push_back(used ? order[begin + k] : no_point);
+      if (!used) continue;
+      const Eigen::Vector3d& p = points[order[begin + k]];
+      coordinates_[base + k] = p.x();
+      coordinates_[base + slots + k] = p.y();
+      coordinates_[base + 2 * slots + k] = p.z();
+    }
+    return;
+  }
+  Eigen::Index axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  // The left part gets half the leaves, all full, so only the very last leaf is partial.
+  const std::uint32_t leaves = (count + static_cast<std::uint32_t>(slots) - 1) / static_cast<std::uint32_t>(slots);
+  const std::uint32_t middle = begin + static_cast<std::uint32_t>(slots) * ((leaves + 1) / 2);
+  // A strict total order (coordinate, then index): the split, hence the tree, is deterministic.
+  std::nth_element(order.begin() + begin, order.begin() + middle, order.begin() + end,
+                   [&points, axis](std::uint32_t a, std::uint32_t b) {
+                     const double ca = points[a][axis];
+                     const double cb = points[b][axis];
+                     return ca < cb || (ca == cb && a < b);
+                   });
+  build(order, begin, middle, points);
+  build(order, middle, end, points);
+}
+
+/// The query loop, compiled twice (baseline x86-64 and AVX2) from one source.
+struct AreaIndex::SearchKernel {
+  static inline __attribute__((always_inline)) double run(const AreaIndex& self, const AreaIndex& target) {
+    const std::size_t leaves = target.leaf_count_.size();
+    std::vector<double> block_gap(leaves);
+    std::vector<std::uint32_t> candidates;
+    candidates.reserve(leaves);
+    std::array<double, slots> distance{};
+    double sum = 0.0;
+    std::size_t seed = 0;  // slot of the previous query's nearest point
+    for (std::size_t block = 0; block < self.leaf_count_.size(); ++block) {
+      // Any query in the block has its nearest point within `reach` (the smallest box-to-box
+      // farthest distance), so only target leaves whose box comes that close can hold it.
+      std::array<double, 3> block_lo{};
+      std::array<double, 3> block_hi{};
+      for (std::size_t d = 0; d < 3; ++d) {
+        block_lo[d] = self.box_lo_[d][block];
+        block_hi[d] = self.box_hi_[d][block];
+      }
+      const double reach = block_bounds(target.box_lo_, target.box_hi_, block_lo, block_hi, block_gap);
+      candidates.clear();
+      for (std::size_t t = 0; t < leaves; ++t) {
+        if (block_gap[t] <= reach) candidates.push_back(static_cast<std::uint32_t>(t));
+      }
+      // Nearest boxes first: a query stops at the first leaf whose box is farther than its best.
+      std::sort(candidates.begin(), candidates.end(), [&block_gap](std::uint32_t a, std::uint32_t b) {
+        return block_gap[a] < block_gap[b] || (block_gap[a] == block_gap[b] && a < b);
+      });
+
+      const double* query = self.coordinates_.data() + block * leaf_stride;
+      for (std::size_t q = 0; q < self.leaf_count_[block]; ++q) {
+        const double qx = query[q];
+        const double qy = query[slots + q];
+        const double qz = query[2 * slots + q];
+        const double* seed_leaf = target.coordinates_.data() + (seed / slots) * leaf_stride + seed % slots;
+        const double sx = seed_leaf[0] - qx;
+        const double sy = seed_leaf[slots] - qy;
+        const double sz = seed_leaf[2 * slots] - qz;
+        double best = sx * sx + sy * sy + sz * sz;
+        std::size_t best_slot = seed;
+        for (const std::uint32_t t : candidates) {
+          if (block_gap[t] > best) break;
+          if (point_box_gap(qx, qy, qz, target.box_lo_, target.box_hi_, t) > best) continue;
+          const double low = leaf_distances(target.coordinates_.data() + t * leaf_stride, qx, qy, qz, distance.data());
+          if (low > best) continue;
+          for (std::uint64_t lanes = equal_lanes(distance.data(), low); lanes != 0; lanes &= lanes - 1) {
+            const std::size_t slot = t * slots + static_cast<std::size_t>(__builtin_ctzll(lanes));
+            if (low < best || target.original_[slot] < target.original_[best_slot]) {
+              best = low;
+              best_slot = slot;
+            }
+          }
+        }
+        seed = best_slot;
+        const double dz = qz - target.coordinates_[(best_slot / slots) * leaf_stride + 2 * slots + best_slot % slots];
+        sum += dz * dz;
+      }
+    }
+    return sum;
+  }
+  static double portable(const AreaIndex& self, const AreaIndex& target) { return run(self, target); }
+#if TIPFORGE_AREA_INDEX_AVX2
+  __attribute__((target("avx2"))) static double avx2(const AreaIndex& self, const AreaIndex& target) {
+    return run(self, target);
+  }
+#endif
+};
+
+double AreaIndex::sum_squared_z_difference(const AreaIndex& target, InstructionSet instructions) const {
+#if TIPFORGE_AREA_INDEX_AVX2
+  // Both instances compute the same operations in the same order (AVX2 without FMA), so the
+  // answer does not depend on the machine.
+  static const bool has_avx2 = __builtin_cpu_supports("avx2") != 0;
+  if (has_avx2 && instructions == InstructionSet::automatic) return SearchKernel::avx2(*this, target);
+#else
+  (void)instructions;
+#endif
+  return SearchKernel::portable(*this, target);
+}
+
+}  // namespace tipforge::contact_detail
