@@ -2,6 +2,7 @@
 // Private to the plan module: the τ nearest-neighbour index and γ (eq. 3) against a PlanTip.
 
 #include "tipforge/plan/plan_tip.hpp"
+#include "tipforge/plan/planner.hpp"
 
 #include <Eigen/Core>
 
@@ -53,14 +54,26 @@ struct BoundedGamma {
   bool exact = true;  ///< false when the sum exceeded the limit and the loop stopped early
 };
 
+/// The pad offset δ of a tip on a contact area (mm along Z^F), see PadPlacement: with r_p =
+/// p_z − S(x_p, y_p), min(min r + press_mm, mean r) or 0. The pad then sits at z ≤ S(x, y) + δ in
+/// the contact frame. δ lies in pad_offset_bounds(tip). 0 for an empty area.
+[[nodiscard]] double pad_offset(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, PadPlacement placement,
+                                double press_mm);
+
+/// The range of δ over every possible area (points within the cuboid, |p_z| ≤ h/2):
+/// [−h/2 − max S, h/2 − min S], mm; within ±h since the printed S lies within ±h/2.
+[[nodiscard]] std::pair<double, double> pad_offset_bounds(const PlanTip& tip);
+
 /// γ(τ(tip), area): mean over the smaller set of the squared z difference to the 3-D nearest point
 /// of the other set (equal sizes: over τ, the first argument). Stops early, returning a lower bound
 /// with exact = false, once the running mean is certain to exceed `limit` (pass +∞ for no limit).
+/// With an `offset` δ the pad surface is S + δ (τ moved by δ along Z^F, see pad_offset()).
 /// \pre area not empty
-[[nodiscard]] BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit);
+[[nodiscard]] BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit,
+                                         double offset = 0.0);
 
-/// γ(τ(tip), area) without a limit, mm². \pre area not empty
-[[nodiscard]] double gamma(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area);
+/// γ(τ(tip) + δ, area) without a limit, mm². \pre area not empty
+[[nodiscard]] double gamma(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double offset = 0.0);
 
 }  // namespace plan_detail
 }  // namespace tipforge

@@ -357,7 +357,34 @@ double TipSurfaceIndex::nearest_z(double px, double py, double pz) const {
 
 namespace plan_detail {
 
-BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit) {
+std::pair<double, double> pad_offset_bounds(const PlanTip& tip) {
+  const double half = 0.5 * tip.depth_mm;
+  return {-half - tip.max_height(), half - tip.min_height()};
+}
+
+double pad_offset(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, PadPlacement placement,
+                  double press_mm) {
+  if (area.empty() || placement == PadPlacement::contact_point) return 0.0;
+  double sum = 0;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& p : area) {
+    const double r = p.z() - tip.height_at(p.x(), p.y());
+    sum += r;
+    lowest = std::min(lowest, r);
+  }
+  const double offset = std::min(lowest + press_mm, sum / static_cast<double>(area.size()));
+  const auto [lo, hi] = pad_offset_bounds(tip);
+  return std::clamp(offset, lo, hi);
+}
+
+BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit, double offset) {
+  if (offset != 0.0) {
+    // τ + δ against C is τ against C − δ (z differences and 3-D distances alike).
+    thread_local std::vector<Eigen::Vector3d> shifted;
+    shifted.assign(area.begin(), area.end());
+    for (Eigen::Vector3d& p : shifted) p.z() -= offset;
+    return gamma_bounded(tip, shifted, limit, 0.0);
+  }
   const TipSurfaceIndex& index = *tip.index;
   BoundedGamma out;
   if (area.size() < tip.sample_count()) {
@@ -416,8 +443,8 @@ BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d
   return out;
 }
 
-double gamma(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area) {
-  return gamma_bounded(tip, area, std::numeric_limits<double>::infinity()).value;
+double gamma(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double offset) {
+  return gamma_bounded(tip, area, std::numeric_limits<double>::infinity(), offset).value;
 }
 
 }  // namespace plan_detail

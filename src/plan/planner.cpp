@@ -273,6 +273,10 @@ struct Context {
   std::size_t min_points = 1;
   double omega1 = 0;
   double omega2 = 0;
+  /// Eq. 11 for a line: Ω1 ≤ |c1 − c2| − (δ at c1 + δ at c2) ≤ Ω2 can hold for some pad offsets the
+  /// two tips allow (pad_offset_bounds) when line_min ≤ |c1 − c2| ≤ line_max.
+  double line_min = 0;
+  double line_max = 0;
   OpeningRange range;
 };
 
@@ -300,7 +304,9 @@ struct Candidate {
   double beta = 0;
   double theta = 0;
   bool swapped = false;
-  Grasp grasp;  // reported orientation: tip1 at grasp.c1
+  Grasp grasp;         // reported orientation: tip1 at grasp.c1
+  double offset1 = 0;  // δ of tip1 (at grasp.c1)
+  double offset2 = 0;  // δ of tip2
   bool checked = false;
   CollisionReport collision;
   double severity = 0;  // colliding: depth into a tip body (mm), or severity_other + cost for other pieces
@@ -338,6 +344,9 @@ struct LineResult {
   std::size_t pruned = 0;
   std::size_t checks = 0;
   std::size_t collided = 0;
+  std::size_t outside = 0;    // candidates whose pad opening missed Ω1 … Ω2
+  double min_opening = inf;   // narrowest pad opening of a candidate
+  double max_opening = -inf;  // widest
   double collision_seconds = 0;
 };
 
@@ -382,13 +391,15 @@ void area_in_frame(const Context& ctx, const Neighbourhood& hood, const Eigen::V
   }
 }
 
-/// How deep the neighbourhood's cloud points reach into a tip's body (mm below the body's front
-/// face; negative when none is inside). A point inside is a cheap, exact collision proof: the points
-/// are on the object's surface. Stops at the first point inside unless `deepest` is asked for.
-double body_depth(const Neighbourhood& hood, const RigidTransform& frame, const BodyInF& body, bool deepest) {
+/// How deep the neighbourhood's cloud points reach into a tip's body placed with pad offset
+/// `offset` (mm below the body's front face; negative when none is inside). A point inside is a cheap, exact collision
+/// proof: the points are on the object's surface. Stops at the first point inside unless `deepest` is asked for.
+double body_depth(const Neighbourhood& hood, const RigidTransform& frame, const BodyInF& body, double offset,
+                  bool deepest) {
   if (!body.valid) return -1.0;
   const Eigen::Matrix3d to_body = body.axes.transpose() * frame.rotation.transpose();
-  const Eigen::Vector3d shift = body.axes.transpose() * body.centre;
+  // The tip sits `offset` along Z^F from the contact frame.
+  const Eigen::Vector3d shift = body.axes.transpose() * (body.centre + Eigen::Vector3d(0, 0, offset));
   double depth = -1.0;
   for (const Eigen::Vector3d& o : hood.offsets) {
     const Eigen::Vector3d q = to_body * o - shift;
@@ -400,13 +411,14 @@ double body_depth(const Neighbourhood& hood, const RigidTransform& frame, const 
   return depth;
 }
 
-/// Gripper frame G → object for a grasp and the travel that opens the pads to its width.
+/// Gripper frame G → object for a grasp with pad offsets δ1, δ2 and the travel that opens the pads
+/// to |c1 − c2| − δ1 − δ2: the pads' references sit at c1 + δ1·Z^F1 and c2 + δ2·Z^F2.
 std::pair<RigidTransform, double> gripper_placement(const GripperSetup& gripper, const PlanTip& tip1,
-                                                    const PlanTip& tip2, const OpeningRange& range,
-                                                    const Grasp& grasp) {
+                                                    const PlanTip& tip2, const OpeningRange& range, const Grasp& grasp,
+                                                    double offset1, double offset2) {
   const Eigen::Vector3d axis = grasp.c2 - grasp.c1;
   const double width = axis.norm();
-  const double travel = travel_for_opening(range, width);
+  const double travel = travel_for_opening(range, width - offset1 - offset2);
   const RigidTransform g1 =
       tip_frame_in_gripper(gripper.model, gripper.configuration, 1, travel) * tip1.fingertip_to_tip;
   const RigidTransform g2 =
@@ -419,7 +431,8 @@ std::pair<RigidTransform, double> gripper_placement(const GripperSetup& gripper,
   r.col(2) = (grasp.t - grasp.t.dot(r.col(1)) * r.col(1)).normalized();
   r.col(0) = r.col(1).cross(r.col(2));
   pose.rotation = r;
-  pose.translation = 0.5 * (grasp.c1 + grasp.c2) - r * mid_g;
+  const Eigen::Vector3d mid = 0.5 * (grasp.c1 + grasp.c2) + 0.5 * (offset1 - offset2) * r.col(1);
+  pose.translation = mid - r * mid_g;
   return {pose, travel};
 }
 
@@ -461,11 +474,12 @@ bool inside_object(const PlanObject::Impl& object, const Eigen::Vector3d& p) {
   return ahead % 2 == 1;
 }
 
-CollisionReport check_collision(const Context& ctx, const Grasp& grasp, bool want_depth) {
+CollisionReport check_collision(const Context& ctx, const Grasp& grasp, double offset1, double offset2,
+                                bool want_depth) {
   CollisionReport report;
   if (ctx.gripper == nullptr || !ctx.options->check_collisions) return report;
   report.checked = true;
-  const auto [pose, travel] = gripper_placement(*ctx.gripper, *ctx.tip1, *ctx.tip2, ctx.range, grasp);
+  const auto [pose, travel] = gripper_placement(*ctx.gripper, *ctx.tip1, *ctx.tip2, ctx.range, grasp, offset1, offset2);
   const std::vector<OrientedBox> pieces = gripper_pieces(*ctx.gripper, *ctx.tip1, *ctx.tip2, pose, travel);
   report.pieces = pieces.size() + 1;
   for (const OrientedBox& piece : pieces) {
@@ -511,7 +525,7 @@ LineResult run_line(const Context& ctx, const LineTask& task, const Eigen::Vecto
   const Eigen::Vector3d n2 = contact_normal(ctx, c2, -z1, hits.back().normal);
   out.line.antipodal = (n1 + n2).norm();
   out.line.reachable =
-      ctx.omega1 <= width && width <= ctx.omega2 && out.line.antipodal <= ctx.options->antipodal_tolerance;
+      ctx.line_min <= width && width <= ctx.line_max && out.line.antipodal <= ctx.options->antipodal_tolerance;
   if (!out.line.reachable) return out;
 
   const Neighbourhood hood1 = gather(ctx, c1, z1);
@@ -532,12 +546,26 @@ LineResult run_line(const Context& ctx, const LineTask& task, const Eigen::Vecto
     for (int o = 0; o < (same_tip ? 1 : 2); ++o) {
       ++out.evaluated;
       const bool swapped = o == 1;
-      // Cheap, exact rejection first: a cloud point inside a tip body.
+      // Each tip sits at its least-squares pad offset on its area; the pads must open to
+      // |c1 − c2| − δ(c1) − δ(c2) within Ω1 … Ω2 (eq. 11).
+      const double offset_c1 = plan_detail::pad_offset(swapped ? *ctx.tip2 : *ctx.tip1, area1, ctx.options->placement,
+                                                       ctx.options->pad_press_mm);
+      const double offset_c2 = plan_detail::pad_offset(swapped ? *ctx.tip1 : *ctx.tip2, area2, ctx.options->placement,
+                                                       ctx.options->pad_press_mm);
+      const double opening = width - offset_c1 - offset_c2;
+      out.min_opening = std::min(out.min_opening, opening);
+      out.max_opening = std::max(out.max_opening, opening);
+      if (!(ctx.omega1 <= opening && opening <= ctx.omega2)) {
+        ++out.outside;
+        continue;
+      }
       // Cheap, exact rejection first: a cloud point inside a tip body. While the centre has no
       // collision-free grasp yet, colliding grasps are kept by how deep they reach into a body
       // (the next level narrows around the shallowest), without their γ.
-      const double depth1 = body_depth(hood1, f1, swapped ? ctx.body2 : ctx.body1, !have_free);
-      const double depth2 = body_depth(hood2, f2, swapped ? ctx.body1 : ctx.body2, !have_free);
+      const double depth1 = body_depth(hood1, f1, swapped ? ctx.body2 : ctx.body1, offset_c1, !have_free);
+      const double depth2 = body_depth(hood2, f2, swapped ? ctx.body1 : ctx.body2, offset_c2, !have_free);
+      const double offset1 = swapped ? offset_c2 : offset_c1;  // tip1's
+      const double offset2 = swapped ? offset_c1 : offset_c2;  // tip2's
       const bool body_collides = depth1 >= 0 || depth2 >= 0;
       if (body_collides && have_free) {
         ++out.collided;
@@ -547,9 +575,9 @@ LineResult run_line(const Context& ctx, const LineTask& task, const Eigen::Vecto
       if (!body_collides) {
         const std::vector<Eigen::Vector3d>& first = swapped ? area2 : area1;
         const std::vector<Eigen::Vector3d>& second = swapped ? area1 : area2;
-        const plan_detail::BoundedGamma ga = plan_detail::gamma_bounded(*ctx.tip1, first, bound);
+        const plan_detail::BoundedGamma ga = plan_detail::gamma_bounded(*ctx.tip1, first, bound, offset1);
         if (ga.exact) {
-          const plan_detail::BoundedGamma gb = plan_detail::gamma_bounded(*ctx.tip2, second, bound - ga.value);
+          const plan_detail::BoundedGamma gb = plan_detail::gamma_bounded(*ctx.tip2, second, bound - ga.value, offset2);
           if (gb.exact) cost = ga.value + gb.value;
         }
         if (cost == inf) {
@@ -574,6 +602,8 @@ LineResult run_line(const Context& ctx, const LineTask& task, const Eigen::Vecto
       c.grasp.t = t;
       c.grasp.label = "planned";
       c.grasp.automatic = true;
+      c.offset1 = offset1;
+      c.offset2 = offset2;
       c.checked = true;
       if (body_collides) {
         c.collision.checked = true;
@@ -587,7 +617,7 @@ LineResult run_line(const Context& ctx, const LineTask& task, const Eigen::Vecto
       } else {
         // Only grasps that could enter the ranking get the full (costlier) collision check.
         const Clock::time_point t0 = Clock::now();
-        c.collision = check_collision(ctx, c.grasp, false);
+        c.collision = check_collision(ctx, c.grasp, c.offset1, c.offset2, false);
         out.collision_seconds += seconds_since(t0);
         if (c.collision.checked) ++out.checks;
       }
@@ -624,6 +654,11 @@ void validate(const PlanOptions& o, const PlanTip& tip1, const PlanTip& tip2) {
     fail("min_area_fraction expected in [0, 1], got " + num(o.min_area_fraction));
   }
   if (o.ranked_candidates < 1) fail("ranked_candidates expected ≥ 1, got " + std::to_string(o.ranked_candidates));
+  if (!(o.pad_press_mm >= 0))
+    fail("pad_press_mm expected ≥ 0 (∞ for the least-squares offset), got " + num(o.pad_press_mm));
+  if (o.placement != PadPlacement::pressed && o.placement != PadPlacement::contact_point) {
+    fail("placement expected pressed or contact_point");
+  }
   if (!(o.contact_tolerance_mm >= 0 && std::isfinite(o.contact_tolerance_mm))) {
     fail("contact_tolerance_mm expected ≥ 0, got " + num(o.contact_tolerance_mm));
   }
@@ -671,6 +706,12 @@ Context make_context(const PlanObject& object, const PlanTip& tip1, const PlanTi
   if (options.max_opening_mm) ctx.range.max_mm = *options.max_opening_mm;
   ctx.omega1 = ctx.range.min_mm;
   ctx.omega2 = ctx.range.max_mm;
+  const auto [lo1, hi1] = options.placement == PadPlacement::contact_point ? std::pair<double, double>{0.0, 0.0}
+                                                                           : plan_detail::pad_offset_bounds(tip1);
+  const auto [lo2, hi2] = options.placement == PadPlacement::contact_point ? std::pair<double, double>{0.0, 0.0}
+                                                                           : plan_detail::pad_offset_bounds(tip2);
+  ctx.line_min = ctx.omega1 + lo1 + lo2;
+  ctx.line_max = ctx.omega2 + hi1 + hi2;
   if (!(std::isfinite(ctx.omega1) && std::isfinite(ctx.omega2) && ctx.omega1 >= 0 && ctx.omega2 >= ctx.omega1)) {
     throw InvalidInput("plan: expected an opening range 0 ≤ Ω1 ≤ Ω2, got " + num(ctx.omega1) + " … " + num(ctx.omega2) +
                        " mm");
@@ -690,30 +731,41 @@ PlannedFinger finger_metrics(const Context& ctx, const PlanTip& tip, int finger,
   out.normal = contact_normal(ctx, out.contact, z, closest.normal);
   const ContactArea area = extract_contact_area(ctx.object->cloud, out.frame, ctx.box);
   out.area_points = area.size();
+  const double offset = plan_detail::pad_offset(tip, area.points, ctx.options->placement, ctx.options->pad_press_mm);
+  out.pad_offset_mm = offset;
   if (!area.points.empty()) {
-    out.gamma_mm2 = plan_detail::gamma(tip, area.points);
+    out.gamma_mm2 = plan_detail::gamma(tip, area.points, offset);
     double sum = 0;
     double worst = 0;
     for (const Eigen::Vector3d& p : area.points) {
-      const double r = p.z() - tip.height_at(p.x(), p.y());
+      const double r = p.z() - offset - tip.height_at(p.x(), p.y());
       sum += r * r;
       worst = std::max(worst, std::abs(r));
     }
-    out.residual_rms_mm = std::sqrt(sum / static_cast<double>(area.points.size()));
+    const auto n = static_cast<double>(area.points.size());
+    out.residual_rms_mm = std::sqrt(sum / n);
+    double mean = 0;
+    for (const Eigen::Vector3d& p : area.points) mean += p.z() - tip.height_at(p.x(), p.y());
+    mean /= n;
+    double spread = 0;
+    for (const Eigen::Vector3d& p : area.points) {
+      const double r = p.z() - tip.height_at(p.x(), p.y()) - mean;
+      spread += r * r;
+    }
+    out.shape_rms_mm = std::sqrt(spread / n);
     out.residual_max_mm = worst;
   }
-  // Penetration: object points in the footprint between the body's front face and S.
+  // Penetration: object points in the footprint between the body's front face and S (both moved by δ).
   const double hx = 0.5 * tip.pad.width_mm;
   const double hy = 0.5 * tip.pad.length_mm;
-  const double reach = std::max(std::abs(tip.body_front_z_mm), std::abs(tip.max_height()));
+  const double front = tip.body_front_z_mm + offset;
+  const double reach = std::max(std::abs(front), std::abs(tip.max_height() + offset));
   double penetration = 0;
   ctx.object->grid.for_each_within(out.contact, std::sqrt(hx * hx + hy * hy + reach * reach),
                                    [&](const Eigen::Vector3d& p, const Eigen::Vector3d&) {
                                      const Eigen::Vector3d q = out.frame.apply_inverse(p);
-                                     if (std::abs(q.x()) > hx || std::abs(q.y()) > hy || q.z() < tip.body_front_z_mm) {
-                                       return;
-                                     }
-                                     penetration = std::max(penetration, tip.height_at(q.x(), q.y()) - q.z());
+                                     if (std::abs(q.x()) > hx || std::abs(q.y()) > hy || q.z() < front) return;
+                                     penetration = std::max(penetration, tip.height_at(q.x(), q.y()) + offset - q.z());
                                    });
   out.penetration_mm = penetration;
   // Contact fraction: pad grid nodes within δ of the surface.
@@ -725,7 +777,7 @@ PlannedFinger finger_metrics(const Context& ctx, const PlanTip& tip, int finger,
     const double y = -hy + tip.pad.length_mm * j / (ny - 1);
     for (int i = 0; i < nx; ++i) {
       const double x = -hx + tip.pad.width_mm * i / (nx - 1);
-      const Eigen::Vector3d q = out.frame.apply(Eigen::Vector3d(x, y, tip.height_at(x, y)));
+      const Eigen::Vector3d q = out.frame.apply(Eigen::Vector3d(x, y, tip.height_at(x, y) + offset));
       if (ctx.object->tree->closest_point(q).distance <= ctx.options->contact_tolerance_mm) ++near;
     }
   }
@@ -741,26 +793,31 @@ GraspPlan evaluate(const Context& ctx, const Grasp& grasp) {
   plan.width_mm = (grasp.c2 - grasp.c1).norm();
   plan.fingers[0] = finger_metrics(ctx, *ctx.tip1, 1, grasp);
   plan.fingers[1] = finger_metrics(ctx, *ctx.tip2, 2, grasp);
+  const double offset1 = plan.fingers[0].pad_offset_mm;
+  const double offset2 = plan.fingers[1].pad_offset_mm;
+  plan.pad_opening_mm = plan.width_mm - offset1 - offset2;
   plan.grasp.n1 = plan.fingers[0].normal;
   plan.grasp.n2 = plan.fingers[1].normal;
   plan.antipodal = (plan.grasp.n1 + plan.grasp.n2).norm();
   plan.cost_mm2 = plan.fingers[0].gamma_mm2 + plan.fingers[1].gamma_mm2;
   if (ctx.gripper != nullptr) {
-    const auto [pose, travel] = gripper_placement(*ctx.gripper, *ctx.tip1, *ctx.tip2, ctx.range, grasp);
+    const auto [pose, travel] =
+        gripper_placement(*ctx.gripper, *ctx.tip1, *ctx.tip2, ctx.range, grasp, offset1, offset2);
     plan.gripper_pose = pose;
     plan.finger_travel_mm = travel;
   }
   const Clock::time_point start = Clock::now();
-  plan.collision = check_collision(ctx, grasp, true);
+  plan.collision = check_collision(ctx, grasp, offset1, offset2, true);
   plan.collision_seconds = seconds_since(start);
-  const bool reachable =
-      ctx.omega1 <= plan.width_mm && plan.width_mm <= ctx.omega2 && plan.antipodal <= ctx.options->antipodal_tolerance;
+  const bool reachable = ctx.omega1 <= plan.pad_opening_mm && plan.pad_opening_mm <= ctx.omega2 &&
+                         plan.antipodal <= ctx.options->antipodal_tolerance;
   plan.feasible =
       reachable && !plan.collision.collides && plan.fingers[0].area_points > 0 && plan.fingers[1].area_points > 0;
   if (!reachable) {
-    plan.reason = "the grasp violates eq. 11: width " + num(plan.width_mm) + " mm (Ω1 … Ω2 = " + num(ctx.omega1) +
-                  " … " + num(ctx.omega2) + " mm), |n1 + n2| = " + num(plan.antipodal) +
-                  " (ε = " + num(ctx.options->antipodal_tolerance) + ")";
+    plan.reason = "the grasp violates eq. 11: pad opening " + num(plan.pad_opening_mm) + " mm (width " +
+                  num(plan.width_mm) + " mm, pad offsets " + num(offset1) + ", " + num(offset2) +
+                  " mm; Ω1 … Ω2 = " + num(ctx.omega1) + " … " + num(ctx.omega2) +
+                  " mm), |n1 + n2| = " + num(plan.antipodal) + " (ε = " + num(ctx.options->antipodal_tolerance) + ")";
   } else if (plan.collision.collides) {
     plan.reason = "the grasp collides: " + plan.collision.piece;
   } else if (!plan.feasible) {
@@ -826,6 +883,9 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
   plan.max_width_mm = 0;
   std::size_t reachable_lines = 0;
   std::size_t hit_lines = 0;
+  std::size_t outside = 0;  // candidates whose pad opening missed the range
+  double min_opening = inf;
+  double max_opening = -inf;
   const auto any_free = [&ranked] {
     return std::any_of(ranked.begin(), ranked.end(), [](const std::vector<Candidate>& l) { return !l.empty(); });
   };
@@ -833,7 +893,7 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
     // Restart only when nothing collision-free was found and the opening range does not rule the
     // object out altogether.
     if (attempt > 0 &&
-        (any_free() || (hit_lines > 0 && (plan.min_width_mm > ctx.omega2 || plan.max_width_mm < ctx.omega1)))) {
+        (any_free() || (hit_lines > 0 && (plan.min_width_mm > ctx.line_max || plan.max_width_mm < ctx.line_min)))) {
       break;
     }
     const std::size_t begin = centres.size();
@@ -901,6 +961,10 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
           }
           info.candidates += r.evaluated;
           info.pruned += r.pruned;
+          info.outside_range += r.outside;
+          outside += r.outside;
+          min_opening = std::min(min_opening, r.min_opening);
+          max_opening = std::max(max_opening, r.max_opening);
           info.collision_checks += r.checks;
           info.collisions += r.collided;
           checks += r.checks;
@@ -964,17 +1028,33 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
     plan.range = ctx.range;
     plan.feasible = false;
     const std::string range = "Ω1 … Ω2 = " + num(ctx.omega1) + " … " + num(ctx.omega2) + " mm";
+    const std::string offsets = "pad offsets of these tips " + num(ctx.line_min - ctx.omega1) + " … " +
+                                num(ctx.line_max - ctx.omega2) + " mm in sum";
     if (hit_lines == 0) {
       reason = "no line through the grasp centres meets the object twice (an open or flat mesh?)";
-    } else if (plan.min_width_mm > ctx.omega2) {
+    } else if (plan.min_width_mm > ctx.line_max) {
       reason = "the object is too large for the opening range: every line searched crosses it over at least " +
-               num(plan.min_width_mm) + " mm, more than Ω2 (" + range + ")";
-    } else if (plan.max_width_mm < ctx.omega1) {
+               num(plan.min_width_mm) + " mm, more than Ω2 plus the largest " + offsets + " (" + range + ")";
+    } else if (plan.max_width_mm < ctx.line_min) {
       reason = "the object is too small for the opening range: every line searched crosses it over at most " +
-               num(plan.max_width_mm) + " mm, less than Ω1 (" + range + ")";
+               num(plan.max_width_mm) + " mm, less than Ω1 plus the smallest " + offsets + " (" + range + ")";
     } else if (reachable_lines == 0) {
       reason = "no line searched has an antipodal contact pair (|n1 + n2| ≤ ε = " + num(options.antipodal_tolerance) +
-               ") with a width in " + range;
+               ") with a width in " + num(ctx.line_min) + " … " + num(ctx.line_max) + " mm (" + range + ", " + offsets +
+               ")";
+    } else if (outside > 0 && outside == plan.evaluations && min_opening > ctx.omega2) {
+      reason =
+          "the object is too large for the opening range with these pads: every candidate's pad opening "
+          "|c1 − c2| − δ1 − δ2 is at least " +
+          num(min_opening) + " mm, more than Ω2 (" + range + ")";
+    } else if (outside > 0 && outside == plan.evaluations && max_opening < ctx.omega1) {
+      reason =
+          "the object is too small for the opening range with these pads: every candidate's pad opening "
+          "|c1 − c2| − δ1 − δ2 is at most " +
+          num(max_opening) + " mm, less than Ω1 (" + range + ")";
+    } else if (outside > 0 && outside == plan.evaluations) {
+      reason = "no candidate's pad opening |c1 − c2| − δ1 − δ2 lies in " + range + " (they span " + num(min_opening) +
+               " … " + num(max_opening) + " mm)";
     } else {
       reason = "no reachable line has contact areas of at least " + std::to_string(ctx.min_points) +
                " points on both fingers";

@@ -75,6 +75,7 @@ json search_json(const GraspPlan& plan) {
                           {"pruned", level.pruned},
                           {"collision_checks", level.collision_checks},
                           {"collisions", level.collisions},
+                          {"outside_range", level.outside_range},
                           {"best_cost_mm2", number(level.best_cost_mm2)},
                           {"points", points}});
   }
@@ -101,6 +102,7 @@ json block_json(const GraspPlan& plan, bool with_search) {
                           {"n2", vec(plan.grasp.n2)},
                           {"t", vec(plan.grasp.t)},
                           {"width_mm", plan.width_mm},
+                          {"pad_opening_mm", plan.pad_opening_mm},
                           {"antipodal", plan.antipodal},
                           {"alpha_rad", plan.alpha_rad},
                           {"beta_rad", plan.beta_rad},
@@ -124,14 +126,20 @@ json block_json(const GraspPlan& plan, bool with_search) {
                              {"contact", vec(f.contact)},
                              {"normal", vec(f.normal)},
                              {"area_points", f.area_points},
+                             {"pad_offset_mm", f.pad_offset_mm},
                              {"gamma_mm2", f.gamma_mm2},
                              {"residual_rms_mm", f.residual_rms_mm},
                              {"residual_max_mm", f.residual_max_mm},
+                             {"shape_rms_mm", f.shape_rms_mm},
                              {"contact_fraction", f.contact_fraction},
                              {"penetration_mm", f.penetration_mm},
                              {"fingertip_frame", pose_json(f.frame)}});
       const std::string key = "finger" + std::to_string(f.finger);
-      residual[key] = json{{"tip", f.tip}, {"rms_mm", f.residual_rms_mm}, {"max_mm", f.residual_max_mm}};
+      residual[key] = json{{"tip", f.tip},
+                           {"rms_mm", f.residual_rms_mm},
+                           {"max_mm", f.residual_max_mm},
+                           {"shape_rms_mm", f.shape_rms_mm},
+                           {"pad_offset_mm", f.pad_offset_mm}};
       gamma[key] = f.gamma_mm2;
       fraction[key] = f.contact_fraction;
       penetration[key] = f.penetration_mm;
@@ -169,6 +177,8 @@ json options_json(const VerifyOptions& options, const PlanTip& flat) {
               {"normal_radius_mm", o.normal_radius_mm},
               {"min_area_fraction", o.min_area_fraction},
               {"ranked_candidates", o.ranked_candidates},
+              {"placement", o.placement == PadPlacement::pressed ? "pressed" : "contact_point"},
+              {"pad_press_mm", number(o.pad_press_mm)},
               {"contact_tolerance_mm", o.contact_tolerance_mm},
               {"contact_grid_mm", o.contact_grid_mm},
               {"check_collisions", o.check_collisions},

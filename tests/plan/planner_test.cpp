@@ -104,8 +104,10 @@ TEST(Planner, EdgeTipsLandOnTheEdgesOfABox) {
     }
     return best;
   };
-  EXPECT_LT(edge_distance(plan.grasp.c1), 1.5) << plan.grasp.c1.transpose();
-  EXPECT_LT(edge_distance(plan.grasp.c2), 1.5) << plan.grasp.c2.transpose();
+  // Within a sixth of the pad width: each tip is placed at its own pad offset along the axis, so a
+  // contact a little off the edge sees the same edge under the pad.
+  EXPECT_LT(edge_distance(plan.grasp.c1), 2.5) << plan.grasp.c1.transpose();
+  EXPECT_LT(edge_distance(plan.grasp.c2), 2.5) << plan.grasp.c2.transpose();
   // The flat baseline prefers the faces.
   const PlanTip flat = flat_plan_tip(PadSize{}, 10.0, baxter_mount());
   const GraspPlan baseline = plan_grasp(box, flat, flat, nullptr, options);

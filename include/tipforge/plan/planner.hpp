@@ -9,13 +9,26 @@
 /// d(α, β) = (cos β cos α, cos β sin α, sin β) sweep α, β over linspace(α* ± π/(2κ^(l−1)), iter)
 /// (level 1: [−π/2, π/2]); the line g_c + s·d meets the mesh (CGAL AABB tree, built once per
 /// object) and its two extreme intersections are c1 (smallest s) and c2 with contact normals n1, n2.
-/// Lines failing eq. 11 (Ω1 ≤ |c1 − c2| ≤ Ω2, |n1 + n2| ≤ ε) are skipped. The finger direction
+/// Lines failing eq. 11 (|n1 + n2| ≤ ε, and Ω1 ≤ |c1 − c2| − δ1 − δ2 ≤ Ω2 for some pad offsets δ
+/// the tips allow, see below) are skipped. The finger direction
 /// t(θ) = cos θ·e_β + sin θ·e_α (e_α, e_β the spherical unit vectors, orthogonal to d) sweeps
 /// θ ∈ linspace(θ* ± π/κ^(l−1), iter) (level 1: iter values over the full turn, the duplicate end
 /// of [−π, π] dropped). Each (c1, c2, t) gives the contact areas C1, C2 of eq. 1–2 in the two
 /// fingertip frames, and the cost of eq. 12 with the finger swap,
-/// min(γ(τ1, C1) + γ(τ2, C2), γ(τ1, C2) + γ(τ2, C1)). Each level narrows the ranges around the best
-/// collision-free grasp of that centre so far (α*, β*, θ*), as Algorithm 2 keeps cost* across levels.
+/// min(γ(τ1, C1) + γ(τ2, C2), γ(τ1, C2) + γ(τ2, C1)).
+///
+/// Pad offset. The contact c_i is where the line meets the object, but a tip's surface S need not
+/// pass through F's origin there (a cradle's floor lies above it and its rims higher still, so with
+/// S = 0 at c_i the pad would sit millimetres inside a smooth object). Each tip is therefore placed
+/// along Z^F on its area (PadPlacement): advanced until it touches, then pressed in by at most
+/// pad_press_mm, never beyond its least-squares fit; the pad surface is S + δ_i in the contact
+/// frame. γ, the residuals, the penetration and the contact fraction use S + δ_i; the pads'
+/// references sit at c1 + δ1·Z^F1 and c2 + δ2·Z^F2, so the gripper opens to |c1 − c2| − δ1 − δ2,
+/// which must lie in Ω1 … Ω2 (eq. 11), and the gripper pose, the travel and the collision check
+/// (tip bodies included) use those references.
+///
+/// Each level narrows the ranges around the best collision-free grasp of that centre so far
+/// (α*, β*, θ*), as Algorithm 2 keeps cost* across levels.
 ///
 /// Collisions: a candidate whose cost could enter its centre's ranking is checked (gripper boxes,
 /// tip bodies and the two pads, see CollisionReport) and dropped when it collides, so the ranking
@@ -88,6 +101,15 @@ struct GripperSetup {
   GripperConfiguration configuration;  ///< slot and finger type
 };
 
+/// How a tip is placed along Z^F on its contact area (the pad offset δ, see the file comment).
+enum class PadPlacement {
+  /// δ = min(min_p r_p + press, mean_p r_p), r_p = p_z − S(x_p, y_p): the pad advanced along Z^F
+  /// until it touches the area, then pressed in by at most PlanOptions::pad_press_mm, never beyond
+  /// its least-squares fit (the mean). press = 0: a rigid pad touching; press = ∞: least squares.
+  pressed,
+  contact_point,  ///< δ = 0: S = 0 at the contact point, as in the paper
+};
+
 /// Options of plan_grasp(). Defaults: the paper's L = 3, iter = 10 and κ = 4 (the paper asks κ ∈ N;
 /// with iter = 10, level 1 samples every 20°, so level 2 must span at least ±10°: π/(2κ) ≥ π/18
 /// means κ ≤ 9; κ = 4 gives ±22.5° / 5° steps at level 2 and ±5.6° / 1.25° at level 3).
@@ -116,6 +138,8 @@ struct PlanOptions {
   /// K: collision-free candidates ranked per centre, ≥ 1. A candidate is checked for collisions only
   /// when its cost could enter its centre's K best; the K-th best bounds the early stop of γ.
   int ranked_candidates = 1;
+  PadPlacement placement = PadPlacement::pressed;  ///< how δ_i is chosen
+  double pad_press_mm = 0.5;          ///< how far a pad may press in past touching (PadPlacement::pressed), mm, ≥ 0
   double contact_tolerance_mm = 0.5;  ///< δ of the contact fraction
   double contact_grid_mm = 0.5;       ///< pad grid spacing of the contact fraction
   bool check_collisions = true;       ///< with a gripper: reject grasps whose gripper or tips collide
@@ -129,14 +153,23 @@ struct PlannedFinger {
   std::string tip;                                    ///< tip name
   Eigen::Vector3d contact = Eigen::Vector3d::Zero();  ///< c_i, object frame, mm
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();   ///< n_i (averaged contact normal), unit
-  RigidTransform frame;                               ///< fingertip frame F_i → object, mm
-  std::size_t area_points = 0;                        ///< |C_i|
-  double gamma_mm2 = 0;                               ///< γ(τ(tip), C_i), mm²
-  double residual_rms_mm = 0;                         ///< RMS of r_p = p_z − S(x_p, y_p) over C_i
-  double residual_max_mm = 0;                         ///< max |r_p|
-  double contact_fraction = 0;                        ///< pad grid nodes within δ of the object surface / all nodes
+  /// Contact frame F_i → object at c_i (eq. 1–2: the cuboid of the contact area), mm. The tip's
+  /// own fingertip frame is this frame moved by pad_offset_mm along its Z.
+  RigidTransform frame;
+  /// δ_i: the tip's offset along Z^F on its area (PlanOptions::placement); the pad surface is
+  /// S + δ_i in `frame`, mm (> 0: the pad reaches past c_i into the object, < 0: it stays behind).
+  double pad_offset_mm = 0;
+  std::size_t area_points = 0;  ///< |C_i|
+  double gamma_mm2 = 0;         ///< γ(τ(tip), C_i), mm²
+  double residual_rms_mm = 0;   ///< RMS of r_p = p_z − δ_i − S(x_p, y_p) over C_i
+  double residual_max_mm = 0;   ///< max |r_p|
+  /// RMS of r_p − mean(r) over C_i: the residual with the pad at its least-squares offset, the fit's
+  /// own measure (design.json's rms_mm), whatever the placement, mm.
+  double shape_rms_mm = 0;
+  double contact_fraction = 0;  ///< pad grid nodes within δ of the object surface / all nodes
   /// Largest penetration of the pad into the object: max over cloud points in the pad footprint,
-  /// between the body's front face and S, of S(x, y) − z; 0 when none (what the soft pad absorbs), mm.
+  /// between the body's front face and S (both moved by δ_i), of S(x, y) + δ_i − z; 0 when none
+  /// (what the soft pad absorbs), mm.
   double penetration_mm = 0;
 };
 
@@ -164,6 +197,7 @@ struct SearchLevel {
   std::size_t pruned = 0;            ///< of those, stopped early (provably not among the K best)
   std::size_t collision_checks = 0;  ///< grasps checked for collisions (those good enough to rank)
   std::size_t collisions = 0;        ///< of those, rejected
+  std::size_t outside_range = 0;     ///< candidates whose pad opening |c1 − c2| − δ1 − δ2 missed Ω1 … Ω2
   double best_cost_mm2 = 0;          ///< best cost found at this level (+∞ when none)
 };
 
@@ -183,6 +217,7 @@ struct GraspPlan {
   std::array<std::string, 2> tips;  ///< tip on finger 1 (the pair's first) and finger 2
   Grasp grasp;                      ///< c1, c2, n1, n2, t (tips[0] at c1); label "planned"
   double width_mm = 0;              ///< |c1 − c2|
+  double pad_opening_mm = 0;        ///< |c1 − c2| − δ1 − δ2: the distance of the pads' references (eq. 11)
   double cost_mm2 = 0;              ///< eq. 12 for tips[0] at c1 and tips[1] at c2, mm²
   bool swapped = false;             ///< the finger swap won: tips[0] went to the line's far intersection
   double antipodal = 0;             ///< |n1 + n2|
@@ -195,10 +230,10 @@ struct GraspPlan {
   std::array<PlannedFinger, 2> fingers;                    ///< per finger
   OpeningRange range;  ///< Ω1 … Ω2 used (and the gripper's misalignment when known)
   /// Gripper frame G → object (mm): y_G along c1 → c2, z_G = t, origin such that the midpoint of the
-  /// two pads' contact references is the midpoint of c1 and c2 (each pad then sits
-  /// range.misalignment_mm / 2 across its contact). Identity without a gripper.
+  /// two pads' contact references is the midpoint of c1 + δ1·Z^F1 and c2 + δ2·Z^F2 (each pad then
+  /// sits range.misalignment_mm / 2 across its contact). Identity without a gripper.
   RigidTransform gripper_pose;
-  double finger_travel_mm = 0;           ///< travel of each finger for width_mm (within the gripper's limits)
+  double finger_travel_mm = 0;           ///< travel of each finger for pad_opening_mm (within the gripper's limits)
   CollisionReport collision;             ///< of the returned grasp (the best one tried when none was free)
   std::size_t collision_checks = 0;      ///< grasps checked for collisions
   std::size_t collision_rejections = 0;  ///< of those, rejected
@@ -222,10 +257,9 @@ struct GraspPlan {
                                    const GripperSetup* gripper, const PlanOptions& options = {});
 
 /// The metrics of one given grasp (tip1 at c1, tip2 at c2): contact areas (extract_contact_area on
-/// the object cloud), γ, residuals, contact fraction, penetration, normals; and, with a gripper, the
-/// gripper pose and the collision check. Used by plan_grasp for its result; public for tests and for
-/// checking a grasp from elsewhere.
-/// \throws InvalidInput for a degenerate grasp (c1 = c2, t parallel to the axis)
+/// the object cloud), the pad offsets, γ, residuals, contact fraction, penetration, normals; and,
+/// with a gripper, the gripper pose and the collision check. Used by plan_grasp for its result; public for tests and
+/// for checking a grasp from elsewhere. \throws InvalidInput for a degenerate grasp (c1 = c2, t parallel to the axis)
 [[nodiscard]] GraspPlan evaluate_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTip& tip2,
                                        const Grasp& grasp, const GripperSetup* gripper,
                                        const PlanOptions& options = {});
