@@ -1,21 +1,22 @@
 // load_job: the YAML job file (schema in docs/job-file.md).
 //
 // Structure: `Value` is one YAML node with its key path and line, and knows how to read itself as
-// a number, a vector, a list or a mapping (`Map`, which rejects unknown and duplicate keys). Each
-// top-level section has one parse function and a row in the `sections` table; adding a section (fit, solid,
-// plan, ...) means one struct in job.hpp, one function here and one row in the table.
+// a number, a vector, a list or a mapping (`Map`, which rejects unknown and duplicate keys); the
+// checks and messages are the shared ones of yaml_fields.hpp (also used by mount templates and
+// gripper models). Each top-level section has one parse function and a row in the `sections`
+// table; adding a section (fit, solid, plan, ...) means one struct in job.hpp, one function here
+// and one row in the table.
 
 #include "tipforge/io/job.hpp"
 
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/io/mesh_io.hpp"
+#include "yaml_fields.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <charconv>
-#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -26,44 +27,9 @@
 namespace tipforge {
 namespace {
 namespace fs = std::filesystem;
-
-/// Edit distance with adjacent transpositions (optimal string alignment), for "did you mean".
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[a.size()][b.size()];
-}
-
-std::string join(const std::vector<std::string>& words) {
-  std::string out;
-  for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
-  return out;
-}
-
-/// "; did you mean 'width'?" when a candidate is close, else "".
-std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
-  for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(word, c);
-    if (d < best_distance) best_distance = d, best = c;
-  }
-  const std::size_t limit = std::max<std::size_t>(2, (word.size() + 2) / 3);
-  return !best.empty() && best_distance <= limit ? "; did you mean '" + best + "'?" : "";
-}
-
-std::string child_path(const std::string& parent, const std::string& key) {
-  return parent.empty() ? key : parent + "." + key;
-}
+using yaml_detail::join;
+using yaml_detail::suggestion;
+using yaml_detail::Where;
 
 struct Context {
   fs::path file;    ///< the job file as the caller named it (used in messages)
@@ -75,127 +41,66 @@ class Map;
 /// One YAML node with where it came from.
 class Value {
  public:
-  Value(const Context& context, const YAML::Node& node, std::string path, int line)
-      : context_(&context), node_(node), path_(std::move(path)), line_(line) {}
+  Value(const Context& context, const YAML::Node& node, Where where)
+      : context_(&context), node_(node), where_(std::move(where)) {}
 
-  [[nodiscard]] const std::string& path() const { return path_; }
-  [[nodiscard]] int line() const { return line_; }
-  [[nodiscard]] SourceLocation where() const { return {context_->file, line_, path_}; }
+  [[nodiscard]] const std::string& path() const { return where_.key; }
+  [[nodiscard]] int line() const { return where_.line; }
+  [[nodiscard]] SourceLocation where() const { return {context_->file, where_.line, where_.key}; }
+  [[nodiscard]] const Where& at() const { return where_; }
   [[nodiscard]] const Context& context() const { return *context_; }
   [[nodiscard]] bool is_null() const { return !node_.IsDefined() || node_.IsNull(); }
 
   /// Throws InvalidInput "file:line: key.path: message".
-  [[noreturn]] void fail(const std::string& message) const {
-    throw InvalidInput(format_location(where()) + ": " + message);
-  }
+  [[noreturn]] void fail(const std::string& message) const { where_.fail(message); }
 
   /// What the node holds, for "expected X, got Y".
-  [[nodiscard]] std::string describe() const {
-    if (is_null()) return "nothing";
-    if (node_.IsSequence()) return "a list";
-    if (node_.IsMap()) return "a mapping";
-    return "'" + node_.Scalar() + "'";
-  }
+  [[nodiscard]] std::string describe() const { return yaml_detail::describe(node_); }
 
   [[nodiscard]] std::string scalar(const std::string& expected) const {
-    if (!node_.IsDefined() || !node_.IsScalar()) fail("expected " + expected + ", got " + describe());
-    return node_.Scalar();
+    return yaml_detail::parse_scalar(node_, where_, expected);
   }
 
   [[nodiscard]] std::string text(const std::string& expected = "a text") const {
-    std::string s = scalar(expected);
-    if (s.empty()) fail("expected " + expected + ", got an empty text");
-    return s;
+    return yaml_detail::parse_text(node_, where_, expected);
   }
 
   [[nodiscard]] double number(const std::string& expected = "a finite number") const {
-    const std::string s = scalar(expected);
-    double value = 0;
-    try {
-      value = node_.as<double>();
-    } catch (const YAML::Exception&) {
-      fail("expected " + expected + ", got " + describe());
-    }
-    if (!std::isfinite(value)) fail("expected " + expected + ", got " + describe());
-    return value;
+    return yaml_detail::parse_number(node_, where_, expected);
   }
 
   /// A length or duration > 0.
   [[nodiscard]] double positive(const std::string& unit) const {
-    const std::string expected = "a positive number (" + unit + ")";
-    const double value = number(expected);
-    if (!(value > 0)) fail("expected " + expected + ", got " + describe());
-    return value;
+    return yaml_detail::parse_positive(node_, where_, "a positive number (" + unit + ")");
   }
 
   [[nodiscard]] long long integer(long long min, long long max, const std::string& expected) const {
-    std::string s = scalar(expected);
-    const char* first = s.data();
-    const char* last = s.data() + s.size();
-    if (first != last && *first == '+') ++first;
-    long long value = 0;
-    const auto [end, error] = std::from_chars(first, last, value);
-    if (error != std::errc() || end != last || first == last || value < min || value > max) {
-      fail("expected " + expected + ", got " + describe());
-    }
-    return value;
+    return yaml_detail::parse_integer(node_, where_, min, max, expected);
   }
 
   [[nodiscard]] std::uint64_t unsigned_integer(const std::string& expected) const {
-    std::string s = scalar(expected);
-    const char* first = s.data();
-    const char* last = s.data() + s.size();
-    if (first != last && *first == '+') ++first;
-    std::uint64_t value = 0;
-    const auto [end, error] = std::from_chars(first, last, value);
-    if (first == last || *first == '-' || error != std::errc() || end != last) {
-      fail("expected " + expected + ", got " + describe());
-    }
-    return value;
+    return yaml_detail::parse_unsigned(node_, where_, expected);
   }
 
-  [[nodiscard]] bool boolean() const {
-    (void)scalar("true or false");
-    try {
-      return node_.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail("expected true or false, got " + describe());
-    }
-  }
+  [[nodiscard]] bool boolean() const { return yaml_detail::parse_bool(node_, where_); }
 
   /// One of `choices`, with a suggestion for a typo.
   [[nodiscard]] std::string choice(const std::vector<std::string>& choices) const {
-    const std::string expected = "one of " + join(choices);
-    std::string s = scalar(expected);
-    if (std::find(choices.begin(), choices.end(), s) == choices.end()) {
-      fail("expected " + expected + ", got " + describe() + suggestion(s, choices));
-    }
-    return s;
+    return yaml_detail::parse_choice(node_, where_, choices);
   }
 
   /// [x, y, z] of three finite numbers.
   [[nodiscard]] Eigen::Vector3d vector3(const std::string& unit) const {
-    const std::string expected = "a list of 3 finite numbers [x, y, z] (" + unit + ")";
-    if (!node_.IsSequence() || node_.size() != 3) {
-      fail("expected " + expected + ", got " +
-           (node_.IsSequence() ? "a list of " + std::to_string(node_.size()) : describe()));
-    }
-    Eigen::Vector3d v;
-    for (std::size_t k = 0; k < 3; ++k) {
-      const Value item(*context_, node_[k], path_ + "[" + std::to_string(k) + "]", line_of(node_[k], line_));
-      v[static_cast<Eigen::Index>(k)] = item.number("a finite number (" + unit + ")");
-    }
-    return v;
+    return yaml_detail::parse_vector3(node_, where_, unit);
   }
 
   /// Items of a list; a null value is an empty list.
   [[nodiscard]] std::vector<Value> list(const std::string& expected) const {
     std::vector<Value> items;
     if (is_null()) return items;
-    if (!node_.IsSequence()) fail("expected " + expected + ", got " + describe());
-    for (std::size_t k = 0; k < node_.size(); ++k) {
-      items.emplace_back(*context_, node_[k], path_ + "[" + std::to_string(k) + "]", line_of(node_[k], line_));
-    }
+    yaml_detail::read_list(node_, where_, expected, [&](std::size_t, const YAML::Node& item, const Where& at) {
+      items.emplace_back(*context_, item, at);
+    });
     return items;
   }
 
@@ -205,42 +110,33 @@ class Value {
     std::vector<std::pair<std::string, std::string>> pairs;
     if (is_null()) return pairs;
     if (!node_.IsMap()) fail("expected " + expected + ", got " + describe());
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
-      const int key_line = line_of(it->first, line_);
-      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
-      const Value value(*context_, it->second, child_path(path_, key), key_line);
-      if (key.empty()) value.fail("expected a plain key");
-      pairs.emplace_back(key, value.scalar("a single value"));
-    }
+    yaml_detail::read_mapping(node_, where_, {}, [&](const std::string& key, const YAML::Node& value, const Where& at) {
+      if (key.empty()) at.fail("expected a plain key");
+      pairs.emplace_back(key, yaml_detail::parse_scalar(value, at, "a single value"));
+    });
     return pairs;
   }
 
   /// The node as a mapping whose keys must be among `allowed`; a null value is an empty mapping.
-  [[nodiscard]] Map map(std::vector<std::string> allowed) const;
-
-  static int line_of(const YAML::Node& node, int fallback) {
-    const YAML::Mark mark = node.Mark();
-    return mark.is_null() ? fallback : mark.line + 1;
-  }
+  [[nodiscard]] Map map(const std::vector<std::string>& allowed) const;
 
  private:
   const Context* context_;
   YAML::Node node_;
-  std::string path_;
-  int line_;
+  Where where_;
 };
 
 /// A mapping whose keys were checked: scalar, unique, known.
 class Map {
  public:
-  Map(const Value& self, std::vector<Value> keys, std::vector<Value> values)
-      : self_(self), keys_(std::move(keys)), values_(std::move(values)) {}
+  Map(const Value& self, std::vector<std::pair<std::string, Value>> entries)
+      : self_(self), entries_(std::move(entries)) {}
 
   [[nodiscard]] const Value& self() const { return self_; }
 
   [[nodiscard]] std::optional<Value> get(const std::string& key) const {
-    for (std::size_t k = 0; k < keys_.size(); ++k) {
-      if (keys_[k].scalar("a key") == key) return values_[k];
+    for (const auto& [k, value] : entries_) {
+      if (k == key) return value;
     }
     return std::nullopt;
   }
@@ -249,40 +145,22 @@ class Map {
 
   [[nodiscard]] Value required(const std::string& key, const std::string& expected) const {
     if (auto value = get(key)) return *value;
-    throw InvalidInput(format_location(self_.where()) + ": missing required key '" + key + "' (" + expected + ")");
+    yaml_detail::fail_missing_key(self_.at(), key, expected);
   }
 
  private:
   Value self_;
-  std::vector<Value> keys_;
-  std::vector<Value> values_;
+  std::vector<std::pair<std::string, Value>> entries_;
 };
 
-Map Value::map(std::vector<std::string> allowed) const {
-  std::vector<Value> keys;
-  std::vector<Value> values;
-  if (is_null()) return Map(*this, keys, values);
-  if (!node_.IsMap()) fail("expected a mapping of keys (" + join(allowed) + "), got " + describe());
-  std::map<std::string, int> seen;
-  for (auto it = node_.begin(); it != node_.end(); ++it) {
-    const int key_line = line_of(it->first, line_);
-    if (!it->first.IsScalar()) {
-      Value(*context_, it->first, path_, key_line).fail("expected a plain key, got a list or mapping as a key");
-    }
-    const std::string key = it->first.Scalar();
-    const std::string path = child_path(path_, key);
-    const Value key_value(*context_, it->first, path, key_line);
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      key_value.fail("unknown key" + suggestion(key, allowed) + " (allowed here: " + join(allowed) + ")");
-    }
-    if (const auto previous = seen.find(key); previous != seen.end()) {
-      key_value.fail("duplicate key (first given on line " + std::to_string(previous->second) + ")");
-    }
-    seen.emplace(key, key_line);
-    keys.push_back(key_value);
-    values.emplace_back(*context_, it->second, path, key_line);
-  }
-  return Map(*this, keys, values);
+Map Value::map(const std::vector<std::string>& allowed) const {
+  std::vector<std::pair<std::string, Value>> entries;
+  if (is_null()) return {*this, entries};
+  yaml_detail::read_mapping(node_, where_, allowed,
+                            [&](const std::string& key, const YAML::Node& value, const Where& at) {
+                              entries.emplace_back(key, Value(*context_, value, at));
+                            });
+  return {*this, entries};
 }
 
 // ---- sections -----------------------------------------------------------------------------
@@ -521,10 +399,7 @@ std::string fnv1a64_hex(const std::string& bytes) {
 }  // namespace
 
 std::string format_location(const SourceLocation& where) {
-  std::string s = where.file.string();
-  if (where.line > 0) s += ":" + std::to_string(where.line);
-  if (!where.key.empty()) s += (s.empty() ? "" : ": ") + where.key;
-  return s;
+  return Where{where.file.string(), where.line, where.key}.text();
 }
 
 Job load_job(const fs::path& path, const std::vector<std::string>& known_shapes) {
@@ -534,33 +409,13 @@ Job load_job(const fs::path& path, const std::vector<std::string>& known_shapes)
   job.path = fs::absolute(path).lexically_normal();
   job.hash = fnv1a64_hex(bytes);
 
-  YAML::Node root;
-  try {
-    root = YAML::Load(bytes);
-  } catch (const YAML::Exception& e) {
-    const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
-    throw InvalidInput(format_location({path, line, ""}) + ": not valid YAML: " + e.msg);
-  }
-  const Value top(context, root, "", 1);
-  if (!root.IsMap()) {
-    top.fail("expected a mapping that starts with 'tipforge_job: 1', got " + top.describe());
-  }
-
+  const std::string file = path.string();
+  const YAML::Node root = yaml_detail::load_document(bytes, file);
+  // The version first: a file of a newer schema should say so rather than list unknown keys.
+  yaml_detail::check_schema_version(root, file, "tipforge_job", "job");
+  const Value top(context, root, Where{file, 1, ""});
   std::vector<std::string> allowed = {"tipforge_job", "seed", "objects"};
   for (const Section& section : sections) allowed.emplace_back(section.key);
-  // The version first: a file of a newer schema should say so rather than list unknown keys.
-  const YAML::Node& const_root = root;  // const lookups never insert keys
-  if (!const_root["tipforge_job"]) {
-    throw InvalidInput(format_location({path, 1, ""}) +
-                       ": missing required key 'tipforge_job' (the schema version; this tipforge reads 1)");
-  }
-  {
-    const YAML::Node version = const_root["tipforge_job"];
-    const Value v(context, version, "tipforge_job", Value::line_of(version, 1));
-    if (version.IsScalar() && version.Scalar() != "1") {
-      v.fail("unsupported job schema version " + v.describe() + " (this tipforge reads version 1)");
-    }
-  }
   const Map m = top.map(allowed);
   job.version = static_cast<int>(m.required("tipforge_job", "schema version 1").integer(1, 1, "1"));
   if (auto v = m.get("seed")) job.seed = v->unsigned_integer("a whole number in 0 … 2^64 - 1");

@@ -3,4 +3,4 @@
 # tree comes from tipforge::geometry.
 find_package(ccd REQUIRED)
 tipforge_add_module(plan DEPS tipforge::core tipforge::geometry tipforge::contact tipforge::fit tipforge::solid
-                    tipforge::io PRIVATE_DEPS ccd yaml-cpp nlohmann_json::nlohmann_json)
+                    tipforge::io PRIVATE_DEPS ccd tipforge::io_yaml_fields nlohmann_json::nlohmann_json)

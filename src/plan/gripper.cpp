@@ -3,181 +3,60 @@
 
 #include "tipforge/plan/gripper.hpp"
 
-#include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
+#include "yaml_fields.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <limits>
 #include <set>
-#include <sstream>
 
 namespace tipforge {
 namespace {
+using yaml_detail::join;
+using yaml_detail::num;
+using yaml_detail::parse_number;
+using yaml_detail::parse_scalar;
+using yaml_detail::read_mapping;
+using yaml_detail::require_keys;
+using yaml_detail::suggestion;
+using yaml_detail::Where;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
-/// Where a value came from: "file:line: key".
-struct Where {
-  std::string file;
-  int line = 0;
-  std::string key;
-
-  [[nodiscard]] std::string text() const {
-    std::string s = file;
-    if (line > 0) s += ":" + std::to_string(line);
-    if (!key.empty()) s += (s.empty() ? "" : ": ") + key;
-    return s;
-  }
-  [[noreturn]] void fail(const std::string& message) const { throw InvalidInput(text() + ": " + message); }
-  [[nodiscard]] Where child(const std::string& sub, const YAML::Node& node) const {
-    Where w = *this;
-    w.key = key.empty() ? sub : key + "." + sub;
-    const YAML::Mark mark = node.Mark();
-    if (!mark.is_null()) w.line = mark.line + 1;
-    return w;
-  }
-};
-
-std::string describe(const YAML::Node& node) {
-  if (!node.IsDefined() || node.IsNull()) return "nothing";
-  if (node.IsSequence()) return "a list";
-  if (node.IsMap()) return "a mapping";
-  return "'" + node.Scalar() + "'";
-}
-
-std::string join(const std::vector<std::string>& words) {
-  std::string out;
-  for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
-  return out;
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
-  for (const auto& c : candidates) {
-    const std::size_t d = edit_distance(word, c);
-    if (d < best_distance) best_distance = d, best = c;
-  }
-  const std::size_t limit = std::max<std::size_t>(2, (word.size() + 2) / 3);
-  return !best.empty() && best_distance <= limit ? "; did you mean '" + best + "'?" : "";
-}
-
-/// Visits every key of a mapping; unknown (when `allowed` is not empty), duplicate and non-scalar
-/// keys are errors.
-void read_mapping(const YAML::Node& node, const Where& where, const std::vector<std::string>& allowed,
-                  const std::function<void(const std::string&, const YAML::Node&, const Where&)>& visit) {
-  if (!node.IsMap()) where.fail("expected a mapping of keys (" + join(allowed) + "), got " + describe(node));
-  std::set<std::string> seen;
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    Where at = where;
-    const YAML::Mark mark = it->first.Mark();
-    if (!mark.is_null()) at.line = mark.line + 1;
-    if (!it->first.IsScalar()) at.fail("expected a plain key, got a list or mapping as a key");
-    const std::string key = it->first.Scalar();
-    at.key = where.key.empty() ? key : where.key + "." + key;
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      at.fail("unknown key" + suggestion(key, allowed) + " (allowed here: " + join(allowed) + ")");
-    }
-    if (!seen.insert(key).second) at.fail("duplicate key");
-    visit(key, it->second, at);
-  }
-}
-
-void require_keys(const std::set<std::string>& given, const std::vector<std::string>& required, const Where& where) {
-  for (const std::string& key : required) {
-    if (given.count(key) == 0) where.fail("missing required key '" + key + "'");
-  }
-}
-
-double parse_number(const YAML::Node& node, const Where& where, const std::string& expected) {
-  if (!node.IsDefined() || !node.IsScalar()) where.fail("expected " + expected + ", got " + describe(node));
-  double value = 0;
-  try {
-    value = node.as<double>();
-  } catch (const YAML::Exception&) {
-    where.fail("expected " + expected + ", got " + describe(node));
-  }
-  if (!std::isfinite(value)) where.fail("expected " + expected + ", got " + describe(node));
-  return value;
-}
-
-int parse_integer(const YAML::Node& node, const Where& where, const std::string& expected) {
-  const double v = parse_number(node, where, expected);
-  if (v != std::floor(v) || std::abs(v) > 1e6) where.fail("expected " + expected + ", got " + describe(node));
-  return static_cast<int>(v);
-}
-
-std::string parse_text(const YAML::Node& node, const Where& where) {
-  if (!node.IsDefined() || !node.IsScalar()) where.fail("expected a text, got " + describe(node));
-  return node.Scalar();
-}
-
+/// A list of `count` finite numbers in mm.
 std::vector<double> parse_list(const YAML::Node& node, const Where& where, std::size_t count) {
-  const std::string expected = "a list of " + std::to_string(count) + " finite numbers";
-  if (!node.IsSequence() || node.size() != count) {
-    where.fail("expected " + expected + ", got " +
-               (node.IsSequence() ? "a list of " + std::to_string(node.size()) : describe(node)));
-  }
-  std::vector<double> values;
-  for (std::size_t k = 0; k < count; ++k) {
-    Where item = where.child("", node[k]);
-    item.key = where.key + "[" + std::to_string(k) + "]";
-    values.push_back(parse_number(node[k], item, "a finite number (mm)"));
-  }
-  return values;
+  return yaml_detail::parse_numbers(node, where, count, "a list of " + std::to_string(count) + " finite numbers",
+                                    "a finite number (mm)");
+}
+
+GripperBox parse_box(const YAML::Node& node, const Where& where) {
+  GripperBox box;
+  std::set<std::string> given;
+  read_mapping(node, where, {"name", "centre_mm", "size_mm"},
+               [&](const std::string& key, const YAML::Node& value, const Where& w) {
+                 given.insert(key);
+                 if (key == "name") {
+                   box.name = parse_scalar(value, w);
+                 } else {
+                   const std::vector<double> v = parse_list(value, w, 3);
+                   const Eigen::Vector3d vec(v[0], v[1], v[2]);
+                   if (key == "centre_mm") {
+                     box.centre_mm = vec;
+                   } else {
+                     if (!(vec.minCoeff() > 0)) w.fail("expected three positive sizes (mm), got a non-positive one");
+                     box.size_mm = vec;
+                   }
+                 }
+               });
+  require_keys(given, {"name", "centre_mm", "size_mm"}, where);
+  return box;
 }
 
 std::vector<GripperBox> parse_boxes(const YAML::Node& node, const Where& where) {
-  if (!node.IsSequence()) where.fail("expected a list of boxes {name, centre_mm, size_mm}, got " + describe(node));
   std::vector<GripperBox> boxes;
-  for (std::size_t k = 0; k < node.size(); ++k) {
-    Where at = where.child("", node[k]);
-    at.key = where.key + "[" + std::to_string(k) + "]";
-    GripperBox box;
-    std::set<std::string> given;
-    read_mapping(node[k], at, {"name", "centre_mm", "size_mm"},
-                 [&](const std::string& key, const YAML::Node& value, const Where& w) {
-                   given.insert(key);
-                   if (key == "name") {
-                     box.name = parse_text(value, w);
-                   } else {
-                     const std::vector<double> v = parse_list(value, w, 3);
-                     const Eigen::Vector3d vec(v[0], v[1], v[2]);
-                     if (key == "centre_mm") {
-                       box.centre_mm = vec;
-                     } else {
-                       if (!(vec.minCoeff() > 0)) w.fail("expected three positive sizes (mm), got a non-positive one");
-                       box.size_mm = vec;
-                     }
-                   }
-                 });
-    require_keys(given, {"name", "centre_mm", "size_mm"}, at);
-    boxes.push_back(box);
-  }
+  yaml_detail::read_list(
+      node, where, "a list of boxes {name, centre_mm, size_mm}",
+      [&](std::size_t, const YAML::Node& item, const Where& at) { boxes.push_back(parse_box(item, at)); });
   return boxes;
 }
 
@@ -229,21 +108,8 @@ void validate_gripper_model(const GripperModel& model) {
 }
 
 GripperModel load_gripper_model(const std::filesystem::path& path) {
-  const std::string bytes = read_file(path);
-  const std::string file = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::Load(bytes);
-  } catch (const YAML::Exception& e) {
-    const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
-    Where{file, line, ""}.fail("not valid YAML: " + e.msg);
-  }
-  const Where top{file, 1, ""};
-  if (!root.IsMap()) top.fail("expected a mapping that starts with 'tipforge_gripper: 1', got " + describe(root));
-  const YAML::Node& const_root = root;
-  if (!const_root["tipforge_gripper"]) {
-    top.fail("missing required key 'tipforge_gripper' (the schema version; this tipforge reads 1)");
-  }
+  const YAML::Node root = yaml_detail::load_versioned_file(path, "tipforge_gripper", "gripper");
+  const Where top{path.string(), 1, ""};
   GripperModel model;
   model.path = path;
   bool default_fingers_given = false;
@@ -253,16 +119,13 @@ GripperModel load_gripper_model(const std::filesystem::path& path) {
       {"tipforge_gripper", "name", "description", "mount", "finger_travel_mm", "slots", "fingers", "base_boxes"},
       [&](const std::string& key, const YAML::Node& value, const Where& at) {
         given.insert(key);
-        if (key == "tipforge_gripper") {
-          if (!value.IsScalar() || value.Scalar() != "1") {
-            at.fail("unsupported gripper schema version " + describe(value) + " (this tipforge reads version 1)");
-          }
-        } else if (key == "name") {
-          model.name = parse_text(value, at);
+        if (key == "tipforge_gripper") return;  // checked by check_schema_version
+        if (key == "name") {
+          model.name = parse_scalar(value, at);
         } else if (key == "description") {
-          model.description = parse_text(value, at);
+          model.description = parse_scalar(value, at);
         } else if (key == "mount") {
-          model.mount = parse_text(value, at);
+          model.mount = parse_scalar(value, at);
         } else if (key == "finger_travel_mm") {
           const std::vector<double> v = parse_list(value, at, 2);
           model.travel_min_mm = v[0];
@@ -276,13 +139,13 @@ GripperModel load_gripper_model(const std::filesystem::path& path) {
                        [&](const std::string& sub, const YAML::Node& v, const Where& w) {
                          slot_keys.insert(sub);
                          if (sub == "count") {
-                           model.slot_count = parse_integer(v, w, "a whole number ≥ 1");
-                           if (model.slot_count < 1) w.fail("expected a whole number ≥ 1, got " + describe(v));
+                           model.slot_count =
+                               static_cast<int>(yaml_detail::parse_integer(v, w, 1, 1000000, "a whole number ≥ 1"));
                          } else if (sub == "step_mm") {
-                           model.slot_step_mm = parse_number(v, w, "a number ≥ 0 (mm)");
-                           if (model.slot_step_mm < 0) w.fail("expected a number ≥ 0 (mm), got " + describe(v));
+                           model.slot_step_mm = yaml_detail::parse_non_negative(v, w, "a number ≥ 0 (mm)");
                          } else {
-                           model.default_slot = parse_integer(v, w, "a slot number");
+                           model.default_slot =
+                               static_cast<int>(yaml_detail::parse_integer(v, w, -1000000, 1000000, "a slot number"));
                          }
                        });
           require_keys(slot_keys, {"count", "step_mm"}, at);
@@ -295,7 +158,7 @@ GripperModel load_gripper_model(const std::filesystem::path& path) {
         } else if (key == "fingers") {
           read_mapping(value, at, {}, [&](const std::string& sub, const YAML::Node& v, const Where& w) {
             if (sub == "default") {
-              model.default_fingers = parse_text(v, w);
+              model.default_fingers = parse_scalar(v, w);
               default_fingers_given = true;
               return;
             }
@@ -306,7 +169,7 @@ GripperModel load_gripper_model(const std::filesystem::path& path) {
                          [&](const std::string& fk, const YAML::Node& fv, const Where& fw) {
                            finger_keys.insert(fk);
                            if (fk == "description") {
-                             finger.description = parse_text(fv, fw);
+                             finger.description = parse_scalar(fv, fw);
                            } else if (fk == "tip_offset_mm") {
                              finger.tip_offset_mm = parse_number(fv, fw, "a finite number (mm)");
                            } else {
