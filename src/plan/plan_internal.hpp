@@ -60,8 +60,9 @@ struct BoundedGamma {
 [[nodiscard]] double pad_offset(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, PadPlacement placement,
                                 double press_mm);
 
-/// The range of δ over every possible area (points within the cuboid, |p_z| ≤ h/2):
-/// [−h/2 − max S, h/2 − min S], mm; within ±h since the printed S lies within ±h/2.
+/// The range of δ: within the contact cuboid's half depth ±h/2 (the pad stays within h/2 of the
+/// contact along Z^F, so c_i stays inside the cuboid its area was taken from), and within the
+/// values any area can give (points at |p_z| ≤ h/2): [max(−h/2, −h/2 − max S), min(h/2, h/2 − min S)], mm.
 [[nodiscard]] std::pair<double, double> pad_offset_bounds(const PlanTip& tip);
 
 /// γ(τ(tip), area): mean over the smaller set of the squared z difference to the 3-D nearest point

@@ -359,7 +359,7 @@ namespace plan_detail {
 
 std::pair<double, double> pad_offset_bounds(const PlanTip& tip) {
   const double half = 0.5 * tip.depth_mm;
-  return {-half - tip.max_height(), half - tip.min_height()};
+  return {std::max(-half, -half - tip.max_height()), std::min(half, half - tip.min_height())};
 }
 
 double pad_offset(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, PadPlacement placement,

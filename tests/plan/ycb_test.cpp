@@ -1,7 +1,7 @@
 // The bundled Baxter design (examples/baxter/job.yaml) on the YCB objects of ../shared/data (metres):
 // a feasible grasp for the paper's pairs (I,I), (I,II), (II,III) in a Baxter configuration whose
-// opening range allows it, with eq. 11 and the collision check holding, and planned residuals of
-// the same order as the training residuals (paper Fig. 11 vs Fig. 7).
+// opening range allows it, with eq. 11 (on the pads' opening) and the collision check holding, and
+// planned residuals of the same order as the training residuals (paper Fig. 11 vs Fig. 7).
 
 #include "plan_test_support.hpp"
 #include "tipforge/io/mesh_io.hpp"
@@ -58,19 +58,31 @@ TEST_P(Ycb, PaperPairsHaveAFeasibleGraspInSomeBaxterConfiguration) {
         }
         allowed = found = true;
         // Eq. 11 and the collision check hold for the reported grasp.
-        EXPECT_GE(plan.width_mm, plan.range.min_mm - 1e-9);
-        EXPECT_LE(plan.width_mm, plan.range.max_mm + 1e-9);
+        EXPECT_GE(plan.pad_opening_mm, plan.range.min_mm - 1e-9);
+        EXPECT_LE(plan.pad_opening_mm, plan.range.max_mm + 1e-9);
         EXPECT_LE(plan.antipodal, options.antipodal_tolerance + 1e-12);
         EXPECT_TRUE(plan.collision.checked);
         EXPECT_FALSE(plan.collision.collides);
         EXPECT_GE(plan.finger_travel_mm, gripper.model.travel_min_mm - 1e-9);
         EXPECT_LE(plan.finger_travel_mm, gripper.model.travel_max_mm + 1e-9);
-        // Residuals of the same order as in training (within an order of magnitude, and at most
-        // the contact cuboid's half depth plus the pad's own penetration scale).
+        // Residuals of the same order as in training (docs/verification.md, "Figures"): measured
+        // at most 2.2× the tip's largest training RMS for tips I and II (placed pad) and 1.75× for
+        // their shape residual; tip I at S = 0 on the contact (the old placement) planned with
+        // 3.8–5×. Tip III's training contacts were 26–32° off the surface normal, which eq. 11's
+        // antipodal test never admits: measured 4.3× placed, 3.0× shape.
         for (const PlannedFinger& f : plan.fingers) {
           const double trained = training_rms(f.tip);
-          EXPECT_LT(f.residual_rms_mm, 10.0 * trained + 0.5) << GetParam() << " " << a_name << "," << b_name << " tip "
-                                                             << f.tip << " (training RMS " << trained << " mm)";
+          const bool off_normal = f.tip == "III";
+          const std::string what = std::string(GetParam()) + " " + a_name + "," + b_name + " tip " + f.tip +
+                                   " (training RMS " + std::to_string(trained) + " mm)";
+          EXPECT_LT(f.residual_rms_mm, (off_normal ? 6.0 : 3.0) * trained) << what;
+          EXPECT_LT(f.shape_rms_mm, (off_normal ? 4.0 : 2.5) * trained) << what;
+          // Touching, then pressed by pad_press_mm; where δ reaches its h/2 bound a rim may press
+          // deeper (measured at most 2.2 mm; 4.4–6.7 mm with S = 0 at the contact).
+          EXPECT_LE(f.penetration_mm, 3.0) << what;
+          std::cout << "[ info ] " << what << ": slot " << slot << " " << fingers << ", planned RMS "
+                    << f.residual_rms_mm << " mm, shape RMS " << f.shape_rms_mm << " mm, δ " << f.pad_offset_mm
+                    << " mm\n";
         }
       }
     }

@@ -105,7 +105,9 @@ struct GripperSetup {
 enum class PadPlacement {
   /// δ = min(min_p r_p + press, mean_p r_p), r_p = p_z − S(x_p, y_p): the pad advanced along Z^F
   /// until it touches the area, then pressed in by at most PlanOptions::pad_press_mm, never beyond
-  /// its least-squares fit (the mean). press = 0: a rigid pad touching; press = ∞: least squares.
+  /// its least-squares fit (the mean), and never more than h/2 from the contact (so c_i stays in
+  /// the cuboid of its area; a deeper point under a rim then shows as penetration). press = 0: a
+  /// rigid pad touching; press = ∞: least squares.
   pressed,
   contact_point,  ///< δ = 0: S = 0 at the contact point, as in the paper
 };
