@@ -54,15 +54,23 @@ inline __attribute__((always_inline)) double leaf_distances(const double* leaf, 
     std::memcpy(out + k, &d, sizeof d);
     low = d < low ? d : low;
   }
-  return std::min(std::min(low[0], low[1]), std::min(low[2], low[3]));
+  const double low01 = low[1] < low[0] ? low[1] : low[0];
+  const double low23 = low[3] < low[2] ? low[3] : low[2];
+  return low23 < low01 ? low23 : low01;
 }
 
+/// max(a, b) as a plain expression: std::max is not inlined into the AVX2 instance.
+inline __attribute__((always_inline)) double larger(double a, double b) {
+  return a < b ? b : a;
+}
 /// Squared distance from a point to leaf `leaf`'s box (0 inside).
-double point_box_gap(double x, double y, double z, const std::array<std::vector<double>, 3>& lo,
-                     const std::array<std::vector<double>, 3>& hi, std::size_t leaf) {
-  const double gx = std::max(0.0, std::max(lo[0][leaf] - x, x - hi[0][leaf]));
-  const double gy = std::max(0.0, std::max(lo[1][leaf] - y, y - hi[1][leaf]));
-  const double gz = std::max(0.0, std::max(lo[2][leaf] - z, z - hi[2][leaf]));
+inline __attribute__((always_inline)) double point_box_gap(double x, double y, double z,
+                                                           const std::array<std::vector<double>, 3>& lo,
+                                                           const std::array<std::vector<double>, 3>& hi,
+                                                           std::size_t leaf) {
+  const double gx = larger(0.0, larger(lo[0][leaf] - x, x - hi[0][leaf]));
+  const double gy = larger(0.0, larger(lo[1][leaf] - y, y - hi[1][leaf]));
+  const double gz = larger(0.0, larger(lo[2][leaf] - z, z - hi[2][leaf]));
   return gx * gx + gy * gy + gz * gz;
 }
 
