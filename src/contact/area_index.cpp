@@ -8,6 +8,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define TIPFORGE_AREA_INDEX_AVX2 1
@@ -74,6 +77,30 @@ inline __attribute__((always_inline)) double point_box_gap(double x, double y, d
   return gx * gx + gy * gy + gz * gz;
 }
 
+/// Squared distances from a point to four boxes stored as rows (lo[d][i..i+4), hi[d][i..i+4)).
+/// Returned through `out`: a vector return would change the ABI of the portable instance.
+inline __attribute__((always_inline)) void four_box_gaps(double x, double y, double z,
+                                                         const std::array<std::vector<double>, 3>& lo,
+                                                         const std::array<std::vector<double>, 3>& hi, std::size_t i,
+                                                         double* out) {
+  const std::array<double, 3> q = {x, y, z};
+  const Vec4 zero = {0, 0, 0, 0};
+  Vec4 sum = zero;
+  for (std::size_t d = 0; d < 3; ++d) {
+    Vec4 l;
+    Vec4 h;
+    std::memcpy(&l, lo[d].data() + i, sizeof l);
+    std::memcpy(&h, hi[d].data() + i, sizeof h);
+    const Vec4 v = {q[d], q[d], q[d], q[d]};
+    const Vec4 below = l - v;
+    const Vec4 above = v - h;
+    Vec4 g = below < above ? above : below;
+    g = g < zero ? zero : g;
+    sum += g * g;
+  }
+  std::memcpy(out, &sum, sizeof sum);
+}
+
 /// For every leaf t of `target`: gap[t] = the smallest squared distance between the box
 /// [lo, hi] and t's box. Returns the smallest over t of the largest squared distance between the
 /// two boxes: every point in [lo, hi] has a target point at most that far.
@@ -133,6 +160,19 @@ std::uint64_t equal_lanes(const double* distance, double value) {
   return lanes;
 }
 
+#if TIPFORGE_AREA_INDEX_AVX2
+/// equal_lanes with 256-bit compares, for the AVX2 instance.
+__attribute__((target("avx2"))) inline std::uint64_t equal_lanes_avx2(const double* distance, double value) {
+  std::uint64_t lanes = 0;
+  const __m256d v = _mm256_set1_pd(value);
+  for (std::size_t k = 0; k < slots; k += 4) {
+    const __m256d equal = _mm256_cmp_pd(_mm256_loadu_pd(distance + k), v, _CMP_EQ_OQ);
+    lanes |= static_cast<std::uint64_t>(_mm256_movemask_pd(equal)) << k;
+  }
+  return lanes;
+}
+#endif
+
 }  // namespace
 
 AreaIndex::AreaIndex(const std::vector<Eigen::Vector3d>& points) : size_(points.size()) {
@@ -188,11 +228,15 @@ void AreaIndex::build(std::vector<std::uint32_t>& order, std::uint32_t begin, st
 
 /// The query loop, compiled twice (baseline x86-64 and AVX2) from one source.
 struct AreaIndex::SearchKernel {
+  template <bool Avx2>
   static inline __attribute__((always_inline)) double run(const AreaIndex& self, const AreaIndex& target) {
     const std::size_t leaves = target.leaf_count_.size();
     std::vector<double> block_gap(leaves);
     std::vector<std::uint32_t> candidates;
     candidates.reserve(leaves);
+    std::vector<double> candidate_gap;
+    std::array<std::vector<double>, 3> candidate_lo;
+    std::array<std::vector<double>, 3> candidate_hi;
     std::array<double, slots> distance{};
     double sum = 0.0;
     std::size_t seed = 0;  // slot of the previous query's nearest point
@@ -214,6 +258,21 @@ struct AreaIndex::SearchKernel {
       std::sort(candidates.begin(), candidates.end(), [&block_gap](std::uint32_t a, std::uint32_t b) {
         return block_gap[a] < block_gap[b] || (block_gap[a] == block_gap[b] && a < b);
       });
+      // The candidates' boxes as rows, padded to fours with empty boxes at +∞ (never within reach).
+      const std::size_t padded = (candidates.size() + 3) / 4 * 4;
+      const double inf = std::numeric_limits<double>::infinity();
+      candidate_gap.assign(padded, inf);
+      for (std::size_t d = 0; d < 3; ++d) {
+        candidate_lo[d].assign(padded, inf);
+        candidate_hi[d].assign(padded, inf);
+      }
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        candidate_gap[i] = block_gap[candidates[i]];
+        for (std::size_t d = 0; d < 3; ++d) {
+          candidate_lo[d][i] = target.box_lo_[d][candidates[i]];
+          candidate_hi[d][i] = target.box_hi_[d][candidates[i]];
+        }
+      }
 
       const double* query = self.coordinates_.data() + block * leaf_stride;
       for (std::size_t q = 0; q < self.leaf_count_[block]; ++q) {
@@ -226,16 +285,31 @@ struct AreaIndex::SearchKernel {
         const double sz = seed_leaf[2 * slots] - qz;
         double best = sx * sx + sy * sy + sz * sz;
         std::size_t best_slot = seed;
-        for (const std::uint32_t t : candidates) {
-          if (block_gap[t] > best) break;
-          if (point_box_gap(qx, qy, qz, target.box_lo_, target.box_hi_, t) > best) continue;
-          const double low = leaf_distances(target.coordinates_.data() + t * leaf_stride, qx, qy, qz, distance.data());
-          if (low > best) continue;
-          for (std::uint64_t lanes = equal_lanes(distance.data(), low); lanes != 0; lanes &= lanes - 1) {
-            const std::size_t slot = t * slots + static_cast<std::size_t>(__builtin_ctzll(lanes));
-            if (low < best || target.original_[slot] < target.original_[best_slot]) {
-              best = low;
-              best_slot = slot;
+        for (std::size_t i = 0; i < padded && candidate_gap[i] <= best; i += 4) {
+          std::array<double, 4> gap{};
+          four_box_gaps(qx, qy, qz, candidate_lo, candidate_hi, i, gap.data());
+          for (std::size_t j = 0; j < 4 && candidate_gap[i + j] <= best; ++j) {
+            if (gap[j] > best) continue;
+            const std::size_t t = candidates[i + j];
+            const double low =
+                leaf_distances(target.coordinates_.data() + t * leaf_stride, qx, qy, qz, distance.data());
+            if (low > best) continue;
+            std::uint64_t lanes = 0;
+#if TIPFORGE_AREA_INDEX_AVX2
+            if constexpr (Avx2) {
+              lanes = equal_lanes_avx2(distance.data(), low);
+            } else {
+              lanes = equal_lanes(distance.data(), low);
+            }
+#else
+            lanes = equal_lanes(distance.data(), low);
+#endif
+            for (; lanes != 0; lanes &= lanes - 1) {
+              const std::size_t slot = t * slots + static_cast<std::size_t>(__builtin_ctzll(lanes));
+              if (low < best || target.original_[slot] < target.original_[best_slot]) {
+                best = low;
+                best_slot = slot;
+              }
             }
           }
         }
@@ -246,10 +320,12 @@ struct AreaIndex::SearchKernel {
     }
     return sum;
   }
-  static double portable(const AreaIndex& self, const AreaIndex& target) { return run(self, target); }
+  static double portable(const AreaIndex& self, const AreaIndex& target) {
+    return run<false>(self, target);
+  }
 #if TIPFORGE_AREA_INDEX_AVX2
   __attribute__((target("avx2"))) static double avx2(const AreaIndex& self, const AreaIndex& target) {
-    return run(self, target);
+    return run<true>(self, target);
   }
 #endif
 };
