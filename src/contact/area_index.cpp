@@ -62,21 +62,6 @@ inline __attribute__((always_inline)) double leaf_distances(const double* leaf, 
   return low23 < low01 ? low23 : low01;
 }
 
-/// max(a, b) as a plain expression: std::max is not inlined into the AVX2 instance.
-inline __attribute__((always_inline)) double larger(double a, double b) {
-  return a < b ? b : a;
-}
-/// Squared distance from a point to leaf `leaf`'s box (0 inside).
-inline __attribute__((always_inline)) double point_box_gap(double x, double y, double z,
-                                                           const std::array<std::vector<double>, 3>& lo,
-                                                           const std::array<std::vector<double>, 3>& hi,
-                                                           std::size_t leaf) {
-  const double gx = larger(0.0, larger(lo[0][leaf] - x, x - hi[0][leaf]));
-  const double gy = larger(0.0, larger(lo[1][leaf] - y, y - hi[1][leaf]));
-  const double gz = larger(0.0, larger(lo[2][leaf] - z, z - hi[2][leaf]));
-  return gx * gx + gy * gy + gz * gz;
-}
-
 /// Squared distances from a point to four boxes stored as rows (lo[d][i..i+4), hi[d][i..i+4)).
 /// Returned through `out`: a vector return would change the ABI of the portable instance.
 inline __attribute__((always_inline)) void four_box_gaps(double x, double y, double z,
