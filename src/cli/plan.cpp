@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <exception>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -51,6 +52,22 @@ void add_verify_options(CLI::App* command, VerifyCliOptions& o) {
       ->check(CLI::Range(0.01, 5.0));
   command->add_option("--min-opening", o.min_opening, "Override the gripper's minimum opening Omega1, mm");
   command->add_option("--max-opening", o.max_opening, "Override the gripper's maximum opening Omega2, mm");
+  command
+      ->add_option("--pad-press", o.pad_press,
+                   "How far a pad may press into the object past touching, mm (default 0.5; 0: rigid; inf: "
+                   "least squares)")
+      ->type_name("MM")
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            try {
+              return std::stod(value) >= 0 ? std::string() : "expected a depth >= 0 mm, got " + value;
+            } catch (const std::exception&) {
+              return "expected a depth >= 0 mm (or inf), got " + value;
+            }
+          },
+          "MM >= 0"));
+  command->add_flag("--contact-point", o.contact_point,
+                    "Place each tip with S = 0 at the contact point, as the paper (no pad offset)");
   command->add_flag("--no-collisions", o.no_collisions, "Skip the collision check");
   command->add_flag("--no-ply", o.no_ply, "Do not write the PLY point clouds");
 }
@@ -143,6 +160,8 @@ int run_verify(const VerifyCliOptions& options, const std::vector<PlanTip>& tips
   verify.plan.min_opening_mm = options.min_opening;
   verify.plan.max_opening_mm = options.max_opening;
   verify.plan.check_collisions = !options.no_collisions;
+  verify.plan.pad_press_mm = options.pad_press;
+  verify.plan.placement = options.contact_point ? PadPlacement::contact_point : PadPlacement::pressed;
   verify.object.sampling_mm = options.sampling;
   verify.object.seed = options.seed;
   verify.object.threads = options.threads;

@@ -35,6 +35,8 @@ struct VerifyCliOptions {
   double resolution = 0.5;                  ///< --resolution (τ spacing, mm)
   std::optional<double> min_opening;        ///< --min-opening (Ω1 override)
   std::optional<double> max_opening;        ///< --max-opening (Ω2 override)
+  double pad_press = 0.5;                   ///< --pad-press (mm a pad may press in past touching)
+  bool contact_point = false;               ///< --contact-point (the paper's placement, δ = 0)
   bool no_collisions = false;               ///< --no-collisions
   bool no_ply = false;                      ///< --no-ply
 };

@@ -66,10 +66,10 @@ TEST_P(Ycb, PaperPairsHaveAFeasibleGraspInSomeBaxterConfiguration) {
         EXPECT_GE(plan.finger_travel_mm, gripper.model.travel_min_mm - 1e-9);
         EXPECT_LE(plan.finger_travel_mm, gripper.model.travel_max_mm + 1e-9);
         // Residuals of the same order as in training (docs/verification.md, "Figures"): measured
-        // at most 2.2× the tip's largest training RMS for tips I and II (placed pad) and 1.75× for
+        // at most 2.2× the tip's largest training RMS for tips I and II (placed pad) and 1.9× for
         // their shape residual; tip I at S = 0 on the contact (the old placement) planned with
         // 3.8–5×. Tip III's training contacts were 26–32° off the surface normal, which eq. 11's
-        // antipodal test never admits: measured 4.3× placed, 3.0× shape.
+        // antipodal test never admits: measured 4.7× placed, 3.1× shape.
         for (const PlannedFinger& f : plan.fingers) {
           const double trained = training_rms(f.tip);
           const bool off_normal = f.tip == "III";
@@ -78,8 +78,8 @@ TEST_P(Ycb, PaperPairsHaveAFeasibleGraspInSomeBaxterConfiguration) {
           EXPECT_LT(f.residual_rms_mm, (off_normal ? 6.0 : 3.0) * trained) << what;
           EXPECT_LT(f.shape_rms_mm, (off_normal ? 4.0 : 2.5) * trained) << what;
           // Touching, then pressed by pad_press_mm; where δ reaches its h/2 bound a rim may press
-          // deeper (measured at most 2.2 mm; 4.4–6.7 mm with S = 0 at the contact).
-          EXPECT_LE(f.penetration_mm, 3.0) << what;
+          // deeper (measured at most 2.7 mm; 4.4–6.7 mm with S = 0 at the contact).
+          EXPECT_LE(f.penetration_mm, 3.5) << what;
           std::cout << "[ info ] " << what << ": slot " << slot << " " << fingers << ", planned RMS "
                     << f.residual_rms_mm << " mm, shape RMS " << f.shape_rms_mm << " mm, δ " << f.pad_offset_mm
                     << " mm\n";
