@@ -87,6 +87,29 @@ TEST(PlannedResidual, CornerTipOnATrainingCornerShapeMatchesItsTraining) {
   }
 }
 
+TEST(PlannedResidual, CurvedTipPlansAtItsTrainingResidualWhenItsContactsAreAdmitted) {
+  // Tip III was fitted to contacts 32° (sphere) and 26° (cone) off the surface normal,
+  // |n1 + n2| ≈ 1.05, which eq. 11 with the default ε = 0.35 never admits: planned there, its
+  // shape RMS is about 2× training (measured 1.9–2.0 mm on the sphere). With an ε that admits
+  // such contacts the planner finds them and the tip fits as in training (measured 0.85 / 0.96 mm
+  // shape against 0.69–0.96 mm).
+  const PlanObject sphere(make_training_shape("sphere").mesh, "sphere");
+  const PlanTip curved = bundled_tip("III");
+  const double trained = training_rms("III");
+  PlanOptions options = training_range_options();
+  const GraspPlan antipodal = plan_grasp(sphere, curved, curved, nullptr, options);
+  ASSERT_TRUE(antipodal.feasible) << antipodal.reason;
+  options.antipodal_tolerance = 1.1;
+  const GraspPlan admitted = plan_grasp(sphere, curved, curved, nullptr, options);
+  ASSERT_TRUE(admitted.feasible) << admitted.reason;
+  EXPECT_GT(admitted.antipodal, 0.35);  // an off-normal grasp, as in training
+  for (std::size_t i = 0; i < admitted.fingers.size(); ++i) {
+    const PlannedFinger& f = admitted.fingers[i];
+    EXPECT_LT(f.shape_rms_mm, 1.3 * trained) << "finger " << f.finger << ", training " << trained;
+    EXPECT_LT(f.shape_rms_mm, antipodal.fingers[i].shape_rms_mm) << "finger " << f.finger;
+  }
+}
+
 TEST(PlannedResidual, PadOffsetsSetTheOpeningAndTheGripperPose) {
   const PlanObject cylinder(make_training_shape("cylinder").mesh, "cylinder");
   const PlanTip corner = bundled_tip("I");
