@@ -2,9 +2,9 @@
 
 #include "tipforge/core/errors.hpp"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <cmath>
 #include <system_error>
@@ -14,7 +14,8 @@ namespace tipforge {
 PointCloud load_point_cloud(const std::filesystem::path& path, double scale_to_mm) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw IoError(path.string() + ": file not found");
-  if (std::filesystem::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected a point cloud file");
+  if (std::filesystem::is_directory(path, ec))
+    throw IoError(path.string() + ": is a folder, expected a point cloud file");
   if (!(scale_to_mm > 0) || !std::isfinite(scale_to_mm)) {
     throw InvalidInput(path.string() + ": unit scale must be a positive number, got " + std::to_string(scale_to_mm));
   }
