@@ -546,8 +546,8 @@ LineResult run_line(const Context& ctx, const LineTask& task, const Eigen::Vecto
     for (int o = 0; o < (same_tip ? 1 : 2); ++o) {
       ++out.evaluated;
       const bool swapped = o == 1;
-      // Each tip sits at its least-squares pad offset on its area; the pads must open to
-      // |c1 − c2| − δ(c1) − δ(c2) within Ω1 … Ω2 (eq. 11).
+      // Each tip sits at its pad offset on its area (PlanOptions::placement: touching, then
+      // pressed); the pads must open to |c1 − c2| − δ(c1) − δ(c2) within Ω1 … Ω2 (eq. 11).
       const double offset_c1 = plan_detail::pad_offset(swapped ? *ctx.tip2 : *ctx.tip1, area1, ctx.options->placement,
                                                        ctx.options->pad_press_mm);
       const double offset_c2 = plan_detail::pad_offset(swapped ? *ctx.tip1 : *ctx.tip2, area2, ctx.options->placement,
