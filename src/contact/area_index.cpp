@@ -86,6 +86,49 @@ inline __attribute__((always_inline)) void four_box_gaps(double x, double y, dou
   std::memcpy(out, &sum, sizeof sum);
 }
 
+#if defined(__SSE2__)
+/// leaf_distances with SSE2 (two lanes, minpd): the portable instance's version; GCC lowers the
+/// four-lane generic vectors to SSE2 with a slower compare-and-select for the minimum.
+inline __attribute__((always_inline)) double leaf_distances_sse2(const double* leaf, double qx, double qy, double qz,
+                                                                 double* out) {
+  const __m128d vx = _mm_set1_pd(qx);
+  const __m128d vy = _mm_set1_pd(qy);
+  const __m128d vz = _mm_set1_pd(qz);
+  __m128d low = _mm_set1_pd(std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < slots; k += 2) {
+    const __m128d dx = _mm_sub_pd(_mm_loadu_pd(leaf + k), vx);
+    const __m128d dy = _mm_sub_pd(_mm_loadu_pd(leaf + slots + k), vy);
+    const __m128d dz = _mm_sub_pd(_mm_loadu_pd(leaf + 2 * slots + k), vz);
+    const __m128d d = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), _mm_mul_pd(dz, dz));
+    _mm_storeu_pd(out + k, d);
+    low = _mm_min_pd(d, low);
+  }
+  const double a = _mm_cvtsd_f64(low);
+  const double b = _mm_cvtsd_f64(_mm_unpackhi_pd(low, low));
+  return b < a ? b : a;
+}
+
+/// four_box_gaps with SSE2 (maxpd), for the portable instance.
+inline __attribute__((always_inline)) void four_box_gaps_sse2(double x, double y, double z,
+                                                              const std::array<std::vector<double>, 3>& lo,
+                                                              const std::array<std::vector<double>, 3>& hi,
+                                                              std::size_t i, double* out) {
+  const std::array<double, 3> q = {x, y, z};
+  const __m128d zero = _mm_setzero_pd();
+  for (std::size_t half = 0; half < 4; half += 2) {
+    __m128d sum = zero;
+    for (std::size_t d = 0; d < 3; ++d) {
+      const __m128d v = _mm_set1_pd(q[d]);
+      const __m128d below = _mm_sub_pd(_mm_loadu_pd(lo[d].data() + i + half), v);
+      const __m128d above = _mm_sub_pd(v, _mm_loadu_pd(hi[d].data() + i + half));
+      const __m128d g = _mm_max_pd(zero, _mm_max_pd(above, below));
+      sum = _mm_add_pd(sum, _mm_mul_pd(g, g));
+    }
+    _mm_storeu_pd(out + half, sum);
+  }
+}
+#endif
+
 /// For every leaf t of `target`: gap[t] = the smallest squared distance between the box
 /// [lo, hi] and t's box. Returns the smallest over t of the largest squared distance between the
 /// two boxes: every point in [lo, hi] has a target point at most that far.
@@ -272,12 +315,26 @@ struct AreaIndex::SearchKernel {
         std::size_t best_slot = seed;
         for (std::size_t i = 0; i < padded && candidate_gap[i] <= best; i += 4) {
           std::array<double, 4> gap{};
+#if defined(__SSE2__)
+          if constexpr (Avx2) {
+            four_box_gaps(qx, qy, qz, candidate_lo, candidate_hi, i, gap.data());
+          } else {
+            four_box_gaps_sse2(qx, qy, qz, candidate_lo, candidate_hi, i, gap.data());
+          }
+#else
           four_box_gaps(qx, qy, qz, candidate_lo, candidate_hi, i, gap.data());
+#endif
           for (std::size_t j = 0; j < 4 && candidate_gap[i + j] <= best; ++j) {
             if (gap[j] > best) continue;
             const std::size_t t = candidates[i + j];
+#if defined(__SSE2__)
+            const double low =
+                Avx2 ? leaf_distances(target.coordinates_.data() + t * leaf_stride, qx, qy, qz, distance.data())
+                     : leaf_distances_sse2(target.coordinates_.data() + t * leaf_stride, qx, qy, qz, distance.data());
+#else
             const double low =
                 leaf_distances(target.coordinates_.data() + t * leaf_stride, qx, qy, qz, distance.data());
+#endif
             if (low > best) continue;
             std::uint64_t lanes = 0;
 #if TIPFORGE_AREA_INDEX_AVX2
