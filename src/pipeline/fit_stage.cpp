@@ -124,8 +124,8 @@ void write_residual_map(const std::filesystem::path& dir, const std::string& ste
     colors.push_back({c.r, c.g, c.b});
   }
   char comment[160];
-  std::snprintf(comment, sizeof comment, "colour scale: residual z - S(x,y) in mm, blue -%g .. white 0 .. red +%g",
-                scale, scale);
+  std::snprintf(comment, sizeof comment,
+                "colour scale: residual z - S(x,y) in mm, blue <= -%g .. white 0 .. red >= +%g", scale, scale);
   write_point_cloud_ply(dir / (stem + ".ply"), cloud, colors, {title, comment});
 }
 
@@ -204,8 +204,20 @@ FitStageResult run_fit_stage(const std::filesystem::path& dir, const FitStageOpt
       result.rms_by_tip[a][t] = surface_residuals(design.tips[t].surface, clusters.points[a]).rms_mm;
     }
   }
-  for (const auto& tip : design.tips) {
-    for (const auto& r : tip.residual) max_abs = std::max({max_abs, r.max_mm, r.flat_max_mm});
+  // The shared colour scale: the 98th percentile of |residual| over every designed tip's own
+  // members, so the designed maps show their structure; the few residuals beyond it saturate and
+  // the colour bar says so. The largest residual (≈ 10 mm on the bundled example, a pad corner of
+  // the edge tip) made the scale twice as wide and every map pale.
+  std::vector<double> own;
+  for (std::size_t t = 0; t < design.tips.size(); ++t) {
+    for (const ResidualStats& r : result.fits[t].residuals) {
+      for (const double v : r.residuals_mm) own.push_back(std::abs(v));
+    }
+  }
+  if (!own.empty()) {
+    const std::size_t at = std::min(own.size() - 1, static_cast<std::size_t>(0.98 * static_cast<double>(own.size())));
+    std::nth_element(own.begin(), own.begin() + static_cast<std::ptrdiff_t>(at), own.end());
+    max_abs = own[at];
   }
   design.residual_scale_mm = nice_scale(max_abs);
 
@@ -244,7 +256,10 @@ FitStageResult run_fit_stage(const std::filesystem::path& dir, const FitStageOpt
     }
     nlohmann::json residual_doc = {{"schema", "tipforge.residuals/1"},
                                    {"scale_mm", design.residual_scale_mm},
-                                   {"scale", "symmetric, blue -scale .. white 0 .. red +scale; residual = z - S(x, y)"},
+                                   {"scale",
+                                    "symmetric, blue -scale .. white 0 .. red +scale, saturated beyond (scale = the "
+                                    "98th percentile of |residual| over the designed tips' own members, 1-2-5 step); "
+                                    "residual = z - S(x, y)"},
                                    {"maps", maps}};
     write_text_file_atomically(residual_dir / "residuals.json", residual_doc.dump(1) + "\n");
   }

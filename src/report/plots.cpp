@@ -211,7 +211,10 @@ void write_heat_map_png(const std::filesystem::path& path, const HeatMap& map, c
       cairo_move_to(cr, bx + 16, y);
       cairo_line_to(cr, bx + 20, y);
       cairo_stroke(cr);
-      draw_text(cr, bx + 23, y, format_number(v, 2), 10, 0.0, 0.5);
+      // The ends saturate: residuals beyond the scale get the end colours.
+      // ASCII: not every machine's sans-serif font has the "≥" glyph.
+      const std::string end = i == 0 ? ">= " : (i == 4 ? "<= " : "");
+      draw_text(cr, bx + 23, y, end + format_number(v, 2), 10, 0.0, 0.5);
     }
     draw_text(cr, bx, by + bh + 14, "mm", 10);
   });

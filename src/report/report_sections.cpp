@@ -356,7 +356,8 @@ std::string surfaces_section(Page& page, const JsonFile& clusters, const JsonFil
           ": for every member contact area, the residual z − S(x, y) of each point against the designed "
           "tip and against the flat tip " +
           math("S = 0") + ", on one shared colour scale of ± " + page.general(*design, root / "residual_scale_mm") +
-          " mm (blue: object below the surface, red: above).</p>\n";
+          " mm (blue: object below the surface, red: above), set so that nearly all residuals of the "
+          "designed tips' own members fall inside it; the few beyond it saturate.</p>\n";
 
   HeightMapOptions surface_options;
   surface_options.pad_width_mm = pad.width_mm;

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -130,6 +131,31 @@ TEST(BaxterExample, DesignJsonRoundTrips) {
   }
   EXPECT_THROW((void)find_tip(design, "IX"), InvalidInput);
   EXPECT_NEAR(find_tip(design, "flat").surface.height_at(1.0, 2.0), 0.0, 1e-12);
+}
+
+TEST(BaxterExample, ResidualScaleFitsNearlyAllDesignedResidualsNotTheirOutliers) {
+  std::filesystem::path dir;
+  (void)example_run(&dir);
+  const nlohmann::json residuals = read_json(dir / "residuals" / "residuals.json");
+  const double scale = residuals["scale_mm"].get<double>();
+  EXPECT_EQ(scale, read_json(dir / "design.json")["residual_scale_mm"].get<double>());
+  std::size_t designed = 0;
+  std::size_t designed_inside = 0;
+  double designed_max = 0;
+  for (const auto& map : residuals["maps"]) {
+    for (const auto& p : map["points_x_y_designed_flat_mm"]) {
+      const double r = std::abs(p[2].get<double>());
+      ++designed;
+      designed_inside += r <= scale ? 1 : 0;
+      designed_max = std::max(designed_max, r);
+    }
+  }
+  ASSERT_GT(designed, 1000u);
+  // At least 98 % of the designed tips' own residuals on the scale, but the scale is not set by
+  // their few largest ones (measured: 5 mm against a largest |residual| near 10 mm, which the old
+  // rule, the largest residual, made the scale and the maps pale).
+  EXPECT_GE(static_cast<double>(designed_inside), 0.98 * static_cast<double>(designed));
+  EXPECT_LT(scale, designed_max);
 }
 
 TEST(BaxterExample, EveryTipIsAWatertightPrintableSolid) {
