@@ -30,8 +30,9 @@ constexpr std::size_t slots = AreaIndex::leaf_size;
 constexpr std::size_t leaf_stride = 3 * slots;
 constexpr std::uint32_t no_point = std::numeric_limits<std::uint32_t>::max();
 
-/// Four doubles in the compiler's generic vectors: two SSE2 registers by default, one AVX2
-/// register in the AVX2 instance of the kernel below. Same operations either way, same bits.
+/// Four doubles in the compiler's generic vectors: one AVX2 register in the AVX2 instance of the
+/// kernel below (the portable instance uses the SSE2 versions further down on x86-64, these
+/// elsewhere). Same operations either way, same bits.
 using Vec4 = double __attribute__((vector_size(32)));  // NOLINT: GCC/Clang vector extension
 
 /// Squared distances from q to the leaf's slots into `out`; returns their minimum.
