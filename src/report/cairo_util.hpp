@@ -1,9 +1,11 @@
 #pragma once
-// Private to the report module: RAII for cairo objects, PNG encoding into an atomic file, text.
+// Private to the report module: RAII for cairo objects, PNG and SVG encoding into an atomic file,
+// text.
 
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
 
+#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <cmath>
@@ -36,12 +38,14 @@ inline void check_cairo(cairo_status_t status, const std::filesystem::path& path
   }
 }
 
-/// Draws with `draw(cairo_t*)` on a white ARGB image of width × height pixels and writes it as PNG,
-/// atomically.
+/// Draws with `draw(cairo_t*)` on a white surface of width × height (points for SVG, pixels for
+/// PNG, rounded up) and writes it atomically as SVG when `svg`, else as PNG.
 template <typename Draw>
-void render_png(const std::filesystem::path& path, int width, int height, Draw draw) {
+void render_image(const std::filesystem::path& path, double width, double height, bool svg, Draw draw) {
   write_file_atomically(path, [&](std::ostream& out) {
-    CairoSurface surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height));
+    CairoSurface surface(svg ? cairo_svg_surface_create_for_stream(write_png_chunk, &out, width, height)
+                             : cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(std::ceil(width)),
+                                                          static_cast<int>(std::ceil(height))));
     check_cairo(cairo_surface_status(surface.get()), path);
     {
       CairoContext cr(cairo_create(surface.get()));
@@ -51,9 +55,20 @@ void render_png(const std::filesystem::path& path, int width, int height, Draw d
       draw(cr.get());
       check_cairo(cairo_status(cr.get()), path);
     }
-    cairo_surface_flush(surface.get());
-    check_cairo(cairo_surface_write_to_png_stream(surface.get(), write_png_chunk, &out), path);
+    if (svg) {
+      cairo_surface_finish(surface.get());
+      check_cairo(cairo_surface_status(surface.get()), path);
+    } else {
+      cairo_surface_flush(surface.get());
+      check_cairo(cairo_surface_write_to_png_stream(surface.get(), write_png_chunk, &out), path);
+    }
   });
+}
+
+/// render_image as PNG of width × height pixels.
+template <typename Draw>
+void render_png(const std::filesystem::path& path, int width, int height, Draw draw) {
+  render_image(path, width, height, false, draw);
 }
 
 /// `value` with `digits` significant digits.

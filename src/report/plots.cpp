@@ -2,73 +2,21 @@
 
 #include "cairo_util.hpp"
 
-#include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
 
-#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <memory>
-#include <ostream>
+#include <string>
 
 namespace tipforge {
 namespace {
 
-// The RAII wrappers, stream writer and status check are the report module's (cairo_util.hpp).
-using SurfacePtr = report_detail::CairoSurface;
-using ContextPtr = report_detail::CairoContext;
-using report_detail::write_png_chunk;
-
-void check(cairo_status_t status, const std::filesystem::path& path) {
-  report_detail::check_cairo(status, path);
-}
-
-std::string format_number(double value, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-  return buffer;
-}
-
-void draw_text(cairo_t* cr, double x, double y, const std::string& text, double size, double align_x = 0.0,
-               double align_y = 0.0) {
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t extents;
-  cairo_text_extents(cr, text.c_str(), &extents);
-  cairo_move_to(cr, x - align_x * extents.width - extents.x_bearing, y + align_y * extents.height);
-  cairo_show_text(cr, text.c_str());
-}
-
-// Renders with `draw` onto an SVG or PNG surface and writes it atomically.
-template <typename Draw>
-void render(const std::filesystem::path& path, double width, double height, bool svg, Draw draw) {
-  write_file_atomically(path, [&](std::ostream& out) {
-    SurfacePtr surface;
-    if (svg) {
-      surface.reset(cairo_svg_surface_create_for_stream(write_png_chunk, &out, width, height));
-    } else {
-      surface.reset(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(std::ceil(width)),
-                                               static_cast<int>(std::ceil(height))));
-    }
-    check(cairo_surface_status(surface.get()), path);
-    {
-      ContextPtr cr(cairo_create(surface.get()));
-      cairo_select_font_face(cr.get(), "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-      cairo_set_source_rgb(cr.get(), 1, 1, 1);
-      cairo_paint(cr.get());
-      draw(cr.get());
-      check(cairo_status(cr.get()), path);
-    }
-    if (svg) {
-      cairo_surface_finish(surface.get());
-      check(cairo_surface_status(surface.get()), path);
-    } else {
-      check(cairo_surface_write_to_png_stream(surface.get(), write_png_chunk, &out), path);
-    }
-  });
-}
+// Rendering, numbers and text are the report module's (cairo_util.hpp).
+using report_detail::draw_label;
+using report_detail::render_image;
+using report_detail::short_number;
 
 bool is_svg(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
@@ -100,7 +48,7 @@ void write_elbow_plot(const std::filesystem::path& path, const std::vector<doubl
   }
   const double width = options.width_pt;
   const double height = options.height_pt;
-  render(path, width, height, is_svg(path), [&](cairo_t* cr) {
+  render_image(path, width, height, is_svg(path), [&](cairo_t* cr) {
     const double left = 70, right = 20, top = 40, bottom = 50;
     const double plot_w = width - left - right;
     const double plot_h = height - top - bottom;
@@ -110,19 +58,19 @@ void write_elbow_plot(const std::filesystem::path& path, const std::vector<doubl
     const auto py = [&](double v) { return top + plot_h * (1.0 - v / (1.1 * w_max)); };
 
     cairo_set_source_rgb(cr, 0, 0, 0);
-    draw_text(cr, width / 2, 24, options.title, 14, 0.5);
+    draw_label(cr, width / 2, 24, options.title, 14, 0.5);
     cairo_set_line_width(cr, 1);
     cairo_rectangle(cr, left, top, plot_w, plot_h);
     cairo_stroke(cr);
     for (int k = 1; k <= n; ++k) {
-      draw_text(cr, px(k), top + plot_h + 18, std::to_string(k), 11, 0.5);
+      draw_label(cr, px(k), top + plot_h + 18, std::to_string(k), 11, 0.5);
     }
-    draw_text(cr, left + plot_w / 2, height - 10, "K (number of contact primitives)", 12, 0.5);
+    draw_label(cr, left + plot_w / 2, height - 10, "K (number of contact primitives)", 12, 0.5);
     for (int i = 0; i <= 4; ++i) {
       const double v = 1.1 * w_max * i / 4.0;
-      draw_text(cr, left - 6, py(v), format_number(v, 3), 10, 1.0, 0.5);
+      draw_label(cr, left - 6, py(v), short_number(v, 3), 10, 1.0, 0.5);
     }
-    draw_text(cr, 8, top - 10, "W (mm\xc2\xb2)", 11);
+    draw_label(cr, 8, top - 10, "W (mm\xc2\xb2)", 11);
 
     cairo_set_source_rgb(cr, 0.12, 0.35, 0.7);
     cairo_set_line_width(cr, 2);
@@ -146,7 +94,7 @@ void write_elbow_plot(const std::filesystem::path& path, const std::vector<doubl
     cairo_arc(cr, cx, cy, 7, 0, 2 * M_PI);
     cairo_set_line_width(cr, 2);
     cairo_stroke(cr);
-    draw_text(cr, cx + 10, cy - 10, "chosen K = " + std::to_string(chosen_k), 12);
+    draw_label(cr, cx + 10, cy - 10, "chosen K = " + std::to_string(chosen_k), 12);
   });
 }
 
@@ -167,11 +115,11 @@ void write_heat_map_png(const std::filesystem::path& path, const HeatMap& map, c
   const double pad_px_h = map.pad_length_mm * s;
   const double width = margin + pad_px_w + bar_w;
   const double height = std::max(margin * 2 + title_h + pad_px_h, 220.0);
-  render(path, width, height, false, [&](cairo_t* cr) {
+  render_image(path, width, height, false, [&](cairo_t* cr) {
     const double x0 = margin;
     const double y0 = margin + title_h;
     cairo_set_source_rgb(cr, 0, 0, 0);
-    if (!map.title.empty()) draw_text(cr, x0, margin + 4, map.title, 13);
+    if (!map.title.empty()) draw_label(cr, x0, margin + 4, map.title, 13);
     cairo_set_source_rgb(cr, 0.93, 0.93, 0.93);
     cairo_rectangle(cr, x0, y0, pad_px_w, pad_px_h);
     cairo_fill(cr);
@@ -214,9 +162,9 @@ void write_heat_map_png(const std::filesystem::path& path, const HeatMap& map, c
       // The ends saturate: residuals beyond the scale get the end colours.
       // ASCII: not every machine's sans-serif font has the "≥" glyph.
       const std::string end = i == 0 ? ">= " : (i == 4 ? "<= " : "");
-      draw_text(cr, bx + 23, y, end + format_number(v, 2), 10, 0.0, 0.5);
+      draw_label(cr, bx + 23, y, end + short_number(v, 2), 10, 0.0, 0.5);
     }
-    draw_text(cr, bx, by + bh + 14, "mm", 10);
+    draw_label(cr, bx, by + bh + 14, "mm", 10);
   });
 }
 
