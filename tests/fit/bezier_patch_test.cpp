@@ -1,5 +1,6 @@
 #include "tipforge/fit/bezier_patch.hpp"
 
+#include "fit_test_support.hpp"
 #include "tipforge/core/errors.hpp"
 
 #include <gtest/gtest.h>
@@ -13,30 +14,9 @@
 namespace tipforge {
 namespace {
 
-const PadSize test_pad{15.0, 20.0};
-
-Eigen::Matrix4d cradle_heights() {
-  Eigen::Matrix4d z;
-  z << 1.0, 0.4, 0.3, 0.9,   //
-      0.5, -0.2, -0.3, 0.4,  //
-      0.6, -0.1, -0.4, 0.5,  //
-      1.1, 0.5, 0.2, 0.8;
-  return z;
-}
-
-/// A patch with perturbed interior x, y (monotone rows, straight edges).
-BezierPatch warped_patch() {
-  BezierPatch::ControlPoints control = BezierPatch::from_heights(test_pad, cradle_heights()).control_points();
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> jitter(-0.8, 0.8);
-  for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) {
-      if (i != 0 && i != 3) control[i * 4 + j].x() += jitter(rng);
-      if (j != 0 && j != 3) control[i * 4 + j].y() += jitter(rng);
-    }
-  }
-  return BezierPatch(test_pad, control);
-}
+using fit_testing::cradle_heights;
+using fit_testing::test_pad;
+using fit_testing::warped_cradle;
 
 /// Direct evaluation of eq. 6 with binomial coefficients.
 Eigen::Vector3d reference_position(const BezierPatch& patch, double u, double v) {
@@ -61,7 +41,7 @@ TEST(BezierPatch, FlatPatchIsZeroOnUniformGrid) {
 }
 
 TEST(BezierPatch, EvaluationMatchesEquationSix) {
-  const BezierPatch patch = warped_patch();
+  const BezierPatch patch = warped_cradle();
   for (double u : {0.0, 0.13, 0.5, 0.91, 1.0}) {
     for (double v : {0.0, 0.37, 0.72, 1.0}) {
       EXPECT_LE((patch.position(u, v) - reference_position(patch, u, v)).norm(), 1e-12);
@@ -74,7 +54,7 @@ TEST(BezierPatch, EvaluationMatchesEquationSix) {
 }
 
 TEST(BezierPatch, DerivativesMatchFiniteDifferences) {
-  const BezierPatch patch = warped_patch();
+  const BezierPatch patch = warped_cradle();
   const double h = 1e-6;
   for (double u : {0.1, 0.45, 0.8}) {
     for (double v : {0.2, 0.6, 0.95}) {
@@ -102,7 +82,7 @@ TEST(BezierPatch, HeightFieldHasXLinearInU) {
 }
 
 TEST(BezierPatch, PaperModeHeightInvertsTheParameterisation) {
-  const BezierPatch patch = warped_patch();
+  const BezierPatch patch = warped_cradle();
   EXPECT_FALSE(patch.has_uniform_xy());
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -121,7 +101,7 @@ TEST(BezierPatch, PaperModeHeightInvertsTheParameterisation) {
 }
 
 TEST(BezierPatch, OutsideTheImageHeightsAreClamped) {
-  const BezierPatch patch = warped_patch();
+  const BezierPatch patch = warped_cradle();
   const Eigen::Vector2d uv = patch.parameters_at(20, 0);
   EXPECT_DOUBLE_EQ(uv.x(), 1.0);
   EXPECT_TRUE(std::isfinite(patch.height_at(-30, 40)));
@@ -130,7 +110,7 @@ TEST(BezierPatch, OutsideTheImageHeightsAreClamped) {
 }
 
 TEST(BezierPatch, JacobianBernsteinCoefficientsReproduceTheDeterminant) {
-  const BezierPatch patch = warped_patch();
+  const BezierPatch patch = warped_cradle();
   const std::array<double, 36> d = patch.jacobian_bernstein_coefficients();
   const auto b5 = [](int i, double t) {
     const double c[6] = {1, 5, 10, 10, 5, 1};

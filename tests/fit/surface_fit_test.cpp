@@ -114,12 +114,10 @@ TEST(SurfaceDifference, PrimitiveObjectiveSumsTheMembers) {
 
 // --- the inner model and its gradient ---------------------------------------------------------
 
-/// Relative error of the analytic gradient against central differences.
-double gradient_error(const BezierPatch& surface, const PrimitiveMatches& matches,
-                      SurfaceParameterisation parameterisation) {
+/// Central differences of f (a function of the surface) in the free coordinates x of `surface`.
+template <typename F>
+Eigen::VectorXd numeric_gradient(const BezierPatch& surface, SurfaceParameterisation parameterisation, F f) {
   const Eigen::VectorXd x = free_coordinates(surface, parameterisation);
-  Eigen::VectorXd analytic;
-  (void)matched_objective(surface, matches, parameterisation, &analytic);
   Eigen::VectorXd numeric(x.size());
   for (Eigen::Index k = 0; k < x.size(); ++k) {
     const double h = 1e-5 * std::max(1.0, std::abs(x[k]));
@@ -127,11 +125,21 @@ double gradient_error(const BezierPatch& surface, const PrimitiveMatches& matche
     Eigen::VectorXd minus = x;
     plus[k] += h;
     minus[k] -= h;
-    numeric[k] =
-        (matched_objective(with_free_coordinates(surface, parameterisation, plus), matches, parameterisation) -
-         matched_objective(with_free_coordinates(surface, parameterisation, minus), matches, parameterisation)) /
-        (2 * h);
+    numeric[k] = (f(with_free_coordinates(surface, parameterisation, plus)) -
+                  f(with_free_coordinates(surface, parameterisation, minus))) /
+                 (2 * h);
   }
+  return numeric;
+}
+
+/// Relative error of the analytic gradient against central differences.
+double gradient_error(const BezierPatch& surface, const PrimitiveMatches& matches,
+                      SurfaceParameterisation parameterisation) {
+  Eigen::VectorXd analytic;
+  (void)matched_objective(surface, matches, parameterisation, &analytic);
+  const Eigen::VectorXd numeric = numeric_gradient(surface, parameterisation, [&](const BezierPatch& patch) {
+    return matched_objective(patch, matches, parameterisation);
+  });
   return (analytic - numeric).norm() / analytic.norm();
 }
 
@@ -200,21 +208,11 @@ TEST(SmoothnessEnergy, RegularisedInnerObjectiveGradientEqualsFiniteDifferences)
       if (gradient) *gradient = g_model + g_smooth;
       return v;
     };
-    const Eigen::VectorXd x = free_coordinates(surface, mode);
     Eigen::VectorXd analytic;
     const double at_x = value(surface, &analytic);
     EXPECT_NEAR(at_x - matched_objective(surface, matches, mode), lambda * thin_plate_energy(surface), 1e-12 * at_x);
-    Eigen::VectorXd numeric(x.size());
-    for (Eigen::Index k = 0; k < x.size(); ++k) {
-      const double h = 1e-5 * std::max(1.0, std::abs(x[k]));
-      Eigen::VectorXd plus = x;
-      Eigen::VectorXd minus = x;
-      plus[k] += h;
-      minus[k] -= h;
-      numeric[k] = (value(with_free_coordinates(surface, mode, plus), nullptr) -
-                    value(with_free_coordinates(surface, mode, minus), nullptr)) /
-                   (2 * h);
-    }
+    const Eigen::VectorXd numeric =
+        numeric_gradient(surface, mode, [&](const BezierPatch& patch) { return value(patch, nullptr); });
     EXPECT_LE((analytic - numeric).norm(), 1e-6 * analytic.norm());
   }
 }
