@@ -14,7 +14,7 @@ JOBS="${JOBS:-2}"
 packages=(build-essential cmake pkg-config ccache git
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libnlopt-cxx-dev libnlopt-dev
   libassimp-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libnanoflann-dev
-  libcairo2-dev fonts-dejavu-core libzip-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev)
+  libcairo2-dev fonts-dejavu-core libzip-dev libtbb-dev libglpk-dev libgtest-dev libgmock-dev libbenchmark-dev)
 if [ "$mode" = test ]; then
   packages+=(admesh prusa-slicer chromium)
 fi
@@ -33,15 +33,16 @@ install_missing() {
   fi
 }
 
+# build [TARGET]: configure, then build TARGET (default: everything, tests included).
 build() {
   cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release
-  cmake --build "$BUILD_DIR" -j "$JOBS"
+  cmake --build "$BUILD_DIR" -j "$JOBS" ${1:+--target "$1"}
 }
 
 case "$mode" in
   example)
     install_missing
-    build
+    build tipforge
     "$BUILD_DIR/src/cli/tipforge" design examples/baxter/job.yaml --out "$OUT_DIR"
     echo "quickstart: printable fingertips (tip_*.stl, tip_*.3mf) are in $OUT_DIR"
     ;;
