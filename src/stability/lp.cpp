@@ -94,17 +94,27 @@ class ColumnGeneration {
     build_base(options.grip_force_n);
   }
 
-  /// Phase 1: false when no equilibrium exists at s = 0 with all columns.
+  /// Phase 1: false when no equilibrium exists with all columns (for s ≥ 0 along the current d).
+  /// Ends once the artificials' sum is negligible, or when no column prices out and the sum is
+  /// within GLPK's feasibility tolerance.
   bool feasible() {
     glp_set_obj_dir(lp_.get(), GLP_MIN);
-    for (int a = 1; a <= artificial_count; ++a) glp_set_obj_coef(lp_.get(), a, 1.0);
+    for (int a = 1; a <= artificial_count; ++a) {
+      glp_set_col_bnds(lp_.get(), a, GLP_LO, 0.0, 0.0);
+      glp_set_obj_coef(lp_.get(), a, 1.0);
+    }
     glp_set_obj_coef(lp_.get(), s_col_, 0.0);
-    const double tolerance = 1e-7 * (1.0 + rhs_);
+    const double negligible = 1e-10 * (1.0 + rhs_);
+    const double tolerance = 1e-6 * (1.0 + rhs_);
     for (int round = 0;; ++round) {
       solve("feasibility");
       if (glp_get_status(lp_.get()) != GLP_OPT) throw error("feasibility", glp_get_status(lp_.get()));
-      if (glp_get_obj_val(lp_.get()) <= tolerance) break;
-      if (!add_columns(+1.0, round)) return false;  // min: a column enters when π·A > 0
+      const double sum = glp_get_obj_val(lp_.get());
+      if (sum <= negligible) break;
+      if (!add_columns(+1.0, round)) {  // min: a column enters when π·A > 0
+        if (sum > tolerance) return false;
+        break;
+      }
     }
     for (int a = 1; a <= artificial_count; ++a) {
       glp_set_obj_coef(lp_.get(), a, 0.0);
@@ -115,15 +125,21 @@ class ColumnGeneration {
     return true;
   }
 
-  /// Phase 2 for one direction (after feasible()).
+  /// Phase 2 for one direction (after feasible()). A restriction that lost feasibility when the
+  /// artificials were fixed at 0 (they were only negligible) goes back to phase 1 for columns.
   std::pair<LpStatus, double> maximise(const Eigen::Vector3d& d, const char* name) {
     std::array<int, 4> ind{0, 1, 2, 3};
     std::array<double, 4> val{0, d.x(), d.y(), d.z()};
     glp_set_mat_col(lp_.get(), s_col_, 3, ind.data(), val.data());
+    int restored = 0;
     for (int round = 0;; ++round) {
       solve(name);
       const int status = glp_get_status(lp_.get());
       if (status == GLP_UNBND) return {LpStatus::unbounded, HUGE_VAL};  // a restriction's ray is the LP's
+      if (status == GLP_NOFEAS && restored++ < 3) {
+        if (!feasible()) return {LpStatus::infeasible, 0.0};
+        continue;
+      }
       if (status != GLP_OPT) throw error(name, status);
       if (!add_columns(-1.0, round)) return {LpStatus::optimal, std::max(0.0, glp_get_col_prim(lp_.get(), s_col_))};
     }
