@@ -79,7 +79,8 @@ int run_check(const CheckCommandOptions& options, const Context& context) {
   }
   const GripperSetup gripper = gripper_setup(options.verify, context);
   const std::string mount_name = options.verify.mount.empty() ? gripper.model.mount : options.verify.mount;
-  const MountTemplate mount = load_mount_template(resolve_template(mount_name, "mounts", "--mount", context));
+  const MountTemplate mount =
+      load_mount_template(resolve_template(mount_name, TemplateKind::mount, "--mount", context));
   PadSize pad{mount.pad.width_mm, mount.pad.length_mm};
   if (!options.pad.empty()) {
     if (options.pad.size() != 2 || !(options.pad[0] > 0) || !(options.pad[1] > 0)) {
@@ -89,8 +90,7 @@ int run_check(const CheckCommandOptions& options, const Context& context) {
   }
   if (!(options.depth > 0)) throw InvalidInput("--depth: expected a positive contact depth in mm");
   const double tip_scale = parse_length_unit(options.tip_unit, "--tip-unit");
-  PlanTipOptions tip_options;
-  tip_options.resolution_mm = options.verify.resolution;
+  const PlanTipOptions& tip_options = options.verify.tip;
   std::vector<PlanTip> tips;
   for (std::size_t k = 0; k < options.tips.size(); ++k) {
     const std::filesystem::path path = options.tips[k];
@@ -115,7 +115,7 @@ int run_check(const CheckCommandOptions& options, const Context& context) {
   }
   std::vector<VerifyPair> pairs{VerifyPair{0, tips.size() > 1 ? 1U : 0U}};
   const PlanTip flat = flat_plan_tip(pad, options.depth, mount, tip_options);
-  return run_verify(options.verify, tips, pairs, flat, gripper, "check", "");
+  return run_verify(options.verify, tips, pairs, flat, gripper, VerifyCommand::check, "");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "tipforge/core/errors.hpp"
 #include "tipforge/io/job.hpp"
 #include "tipforge/io/mesh_io.hpp"
+#include "tipforge/io/template_file.hpp"
 #include "tipforge/pipeline/design_file.hpp"
 #include "tipforge/pipeline/design_stage.hpp"
 #include "verify_cli.hpp"
@@ -16,88 +17,93 @@
 #include <exception>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <system_error>
 
 namespace tipforge::cli {
 
-void add_verify_options(CLI::App* command, VerifyCliOptions& o) {
-  command->add_option("--object", o.objects, "Object mesh to plan on (repeatable)")->type_name("MESH");
-  command->add_option("--objects", o.objects, "Several object meshes (batch: a progress bar and a summary table)")
-      ->type_name("MESH...")
-      ->expected(1, -1);
-  command->add_option("--unit", o.unit, "Unit of the object meshes: m, cm, mm or a scale to mm (default mm; YCB: m)");
-  command->add_option("--out", o.out, "Output folder (plan.json, PLY point clouds)")->required()->type_name("DIR");
+namespace {
+
+/// --pad-press accepts any depth ≥ 0, "inf" included.
+std::string check_press(std::string& value) {
+  try {
+    return std::stod(value) >= 0 ? std::string() : "expected a depth >= 0 mm, got " + value;
+  } catch (const std::exception&) {
+    return "expected a depth >= 0 mm (or inf), got " + value;
+  }
+}
+
+void add_gripper_options(CLI::App* command, VerifyCliOptions& o) {
   command->add_option("--gripper", o.gripper, "Gripper model: a name under templates/grippers/ or a .yaml file")
-      ->type_name("NAME");
+      ->type_name("NAME")
+      ->capture_default_str();
   command->add_option("--slot", o.slot, "Finger slot on the gripper base (default: the model's, 2 for Baxter)")
       ->type_name("N");
   command->add_option("--fingers", o.fingers, "Finger type of the gripper model (Baxter: narrow or wide)")
       ->type_name("TYPE");
   command->add_option("--mount", o.mount, "Mount template the tips sit on (default: the job's, else the gripper's)")
       ->type_name("NAME");
-  command->add_option("--levels", o.levels, "Hierarchy levels L (default 3)")->check(CLI::Range(1, 10));
-  command->add_option("--iterations", o.iterations, "Samples per range and level, iter (default 10)")
-      ->check(CLI::Range(2, 200));
-  command->add_option("--kappa", o.kappa, "Range reduction per level (default 4)")->check(CLI::Range(1.0, 100.0));
-  command->add_option("--epsilon", o.epsilon, "Antipodal tolerance of eq. 11, |n1 + n2| <= epsilon (default 0.35)")
-      ->check(CLI::Range(0.0, 2.0));
-  command->add_option("--centres", o.centres, "Grasp centres around the centroid (default 3)")
-      ->check(CLI::Range(1, 1000));
-  command->add_option("--seed", o.seed, "Seed of the grasp centres and the cloud (default 1)");
-  command->add_option("--threads", o.threads, "Worker threads (default: all cores; results do not depend on it)");
-  command->add_option("--sampling", o.sampling, "Spacing of the sampled object cloud, mm (default 1.5)")
-      ->check(CLI::Range(0.05, 50.0));
-  command->add_option("--resolution", o.resolution, "Spacing of the discretised tip surface, mm (default 0.5)")
-      ->check(CLI::Range(0.01, 5.0));
-  command->add_option("--min-opening", o.min_opening, "Override the gripper's minimum opening Omega1, mm");
-  command->add_option("--max-opening", o.max_opening, "Override the gripper's maximum opening Omega2, mm");
+}
+
+/// The planner's flags, bound to PlanOptions: the help shows the struct's defaults.
+void add_planner_options(CLI::App* command, PlanOptions& plan) {
+  command->add_option("--levels", plan.levels, "Hierarchy levels L")->check(CLI::Range(1, 10))->capture_default_str();
+  command->add_option("--iterations", plan.iterations, "Samples per range and level, iter")
+      ->check(CLI::Range(2, 200))
+      ->capture_default_str();
+  command->add_option("--kappa", plan.kappa, "Range reduction per level")
+      ->check(CLI::Range(1.0, 100.0))
+      ->capture_default_str();
+  command->add_option("--epsilon", plan.antipodal_tolerance, "Antipodal tolerance of eq. 11, |n1 + n2| <= epsilon")
+      ->check(CLI::Range(0.0, 2.0))
+      ->capture_default_str();
+  command->add_option("--centres", plan.centre_count, "Grasp centres around the centroid")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  command->add_option("--seed", plan.seed, "Seed of the grasp centres and the cloud")->capture_default_str();
+  command->add_option("--threads", plan.threads, "Worker threads (0: all cores; results do not depend on it)")
+      ->capture_default_str();
+  command->add_option("--min-opening", plan.min_opening_mm, "Override the gripper's minimum opening Omega1, mm");
+  command->add_option("--max-opening", plan.max_opening_mm, "Override the gripper's maximum opening Omega2, mm");
   command
-      ->add_option("--pad-press", o.pad_press,
-                   "How far a pad may press into the object past touching, mm (default 0.5; 0: rigid; inf: "
-                   "least squares)")
+      ->add_option("--pad-press", plan.pad_press_mm,
+                   "How far a pad may press into the object past touching, mm (0: rigid; inf: least squares)")
       ->type_name("MM")
-      ->check(CLI::Validator(
-          [](std::string& value) {
-            try {
-              return std::stod(value) >= 0 ? std::string() : "expected a depth >= 0 mm, got " + value;
-            } catch (const std::exception&) {
-              return "expected a depth >= 0 mm (or inf), got " + value;
-            }
-          },
-          "MM >= 0"));
+      ->check(CLI::Validator(check_press, "MM >= 0"))
+      ->capture_default_str();
+}
+
+}  // namespace
+
+void add_verify_options(CLI::App* command, VerifyCliOptions& o) {
+  command->add_option("--object", o.objects, "Object mesh to plan on (repeatable)")->type_name("MESH");
+  command->add_option("--objects", o.objects, "Several object meshes (batch: a progress bar and a summary table)")
+      ->type_name("MESH...")
+      ->expected(1, -1);
+  command->add_option("--unit", o.unit, "Unit of the object meshes: m, cm, mm or a scale to mm (YCB: m)")
+      ->capture_default_str();
+  command->add_option("--out", o.out, "Output folder (plan.json, PLY point clouds)")->required()->type_name("DIR");
+  add_gripper_options(command, o);
+  add_planner_options(command, o.plan);
+  command->add_option("--sampling", o.object.sampling_mm, "Spacing of the sampled object cloud, mm")
+      ->check(CLI::Range(0.05, 50.0))
+      ->capture_default_str();
+  command->add_option("--resolution", o.tip.resolution_mm, "Spacing of the discretised tip surface, mm")
+      ->check(CLI::Range(0.01, 5.0))
+      ->capture_default_str();
   command->add_flag("--contact-point", o.contact_point,
                     "Place each tip with S = 0 at the contact point, as the paper (no pad offset)");
   command->add_flag("--no-collisions", o.no_collisions, "Skip the collision check");
   command->add_flag("--no-ply", o.no_ply, "Do not write the PLY point clouds");
 }
 
-std::filesystem::path resolve_template(const std::string& name, const std::string& kind, const std::string& flag,
+std::filesystem::path resolve_template(const std::string& name, TemplateKind kind, const std::string& flag,
                                        const Context& context) {
-  std::error_code ec;
-  std::filesystem::path as_path(name);
-  if (as_path.extension() == ".yaml" || as_path.extension() == ".yml") {
-    if (!std::filesystem::is_regular_file(as_path, ec)) {
-      throw InvalidInput(flag + ": template file " + name + " not found");
-    }
-    return as_path;
-  }
-  const std::filesystem::path dir = context.templates_dir() / kind;
-  std::filesystem::path file = dir / (name + ".yaml");
-  if (std::filesystem::is_regular_file(file, ec)) return file;
-  std::string names;
-  if (std::filesystem::is_directory(dir, ec)) {
-    for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-      if (entry.path().extension() == ".yaml") names += (names.empty() ? "" : ", ") + entry.path().stem().string();
-    }
-  }
-  throw InvalidInput(flag + ": no " + kind + " template '" + name + "' in " + dir.string() +
-                     (names.empty() ? "" : " (available: " + names + ")"));
+  return resolve_template_file(name, context.templates_dir(), kind, flag);
 }
 
 GripperSetup gripper_setup(const VerifyCliOptions& options, const Context& context) {
   GripperSetup setup;
-  setup.model = load_gripper_model(resolve_template(options.gripper, "grippers", "--gripper", context));
+  setup.model = load_gripper_model(resolve_template(options.gripper, TemplateKind::gripper, "--gripper", context));
   setup.configuration.slot = options.slot;
   setup.configuration.fingers = options.fingers;
   try {
@@ -142,29 +148,20 @@ class ProgressBar {
 }  // namespace
 
 int run_verify(const VerifyCliOptions& options, const std::vector<PlanTip>& tips, const std::vector<VerifyPair>& pairs,
-               const PlanTip& flat, const GripperSetup& gripper, const std::string& command,
-               const std::string& design) {
-  if (options.objects.empty())
+               const PlanTip& flat, const GripperSetup& gripper, VerifyCommand command, const std::string& design) {
+  if (options.objects.empty()) {
     throw InvalidInput("--object: expected at least one object mesh (--object or --objects)");
+  }
   const double scale = parse_length_unit(options.unit, "--unit");
   std::vector<VerifyObject> objects;
   for (const std::string& path : options.objects) objects.push_back(VerifyObject{path, scale, options.unit});
   VerifyOptions verify;
-  verify.plan.levels = options.levels;
-  verify.plan.iterations = options.iterations;
-  verify.plan.kappa = options.kappa;
-  verify.plan.antipodal_tolerance = options.epsilon;
-  verify.plan.centres = options.centres;
-  verify.plan.seed = options.seed;
-  verify.plan.threads = options.threads;
-  verify.plan.min_opening_mm = options.min_opening;
-  verify.plan.max_opening_mm = options.max_opening;
+  verify.plan = options.plan;
   verify.plan.check_collisions = !options.no_collisions;
-  verify.plan.pad_press_mm = options.pad_press;
-  verify.plan.placement = options.contact_point ? PadPlacement::contact_point : PadPlacement::pressed;
-  verify.object.sampling_mm = options.sampling;
-  verify.object.seed = options.seed;
-  verify.object.threads = options.threads;
+  if (options.contact_point) verify.plan.placement = PadPlacement::contact_point;
+  verify.object = options.object;
+  verify.object.seed = options.plan.seed;  // --seed and --threads serve both
+  verify.object.threads = options.plan.threads;
   verify.gripper = gripper;
   verify.write_ply = !options.no_ply;
   verify.command = command;
@@ -173,8 +170,7 @@ int run_verify(const VerifyCliOptions& options, const std::vector<PlanTip>& tips
   verify.progress = [&bar](std::size_t done, std::size_t total, const std::string& what) {
     bar.update(done, total, what);
   };
-  VerificationResult result;
-  { result = run_verification(objects, tips, pairs, flat, verify, options.out); }
+  const VerificationResult result = run_verification(objects, tips, pairs, flat, verify, options.out);
   bar.update(1, 1, "done");
   std::cout << format_verification_summary(result);
   for (const ObjectVerification& ov : result.objects) std::cout << "wrote " << ov.json.string() << '\n';
@@ -208,8 +204,7 @@ int run_plan(const PlanCommandOptions& options, const Context& context) {
   // when design.json names a readable job, else the gripper's mount.
   std::string mount_name = gripper.model.mount;
   std::map<std::string, std::string> overrides;
-  PlanTipOptions tip_options;
-  tip_options.resolution_mm = options.verify.resolution;
+  PlanTipOptions tip_options = options.verify.tip;
   std::error_code ec;
   if (!design.job_path.empty() && std::filesystem::is_regular_file(design.job_path, ec)) {
     const Job job = load_job(design.job_path);
@@ -220,7 +215,7 @@ int run_plan(const PlanCommandOptions& options, const Context& context) {
   }
   if (!options.verify.mount.empty()) mount_name = options.verify.mount;
   const MountTemplate mount =
-      load_mount_template(resolve_template(mount_name, "mounts", "--mount", context), overrides);
+      load_mount_template(resolve_template(mount_name, TemplateKind::mount, "--mount", context), overrides);
 
   std::vector<std::string> names;
   std::vector<std::pair<std::string, std::string>> wanted;
@@ -243,7 +238,7 @@ int run_plan(const PlanCommandOptions& options, const Context& context) {
   pairs.reserve(wanted.size());
   for (const auto& [a, b] : wanted) pairs.push_back(VerifyPair{tip_index(a), tip_index(b)});
   const PlanTip flat = flat_plan_tip(design.pad, design.depth_mm, mount, tip_options);
-  const int code = run_verify(options.verify, tips, pairs, flat, gripper, "plan", options.design);
+  const int code = run_verify(options.verify, tips, pairs, flat, gripper, VerifyCommand::plan, options.design);
   if (options.report) {
     const std::filesystem::path design_dir = std::filesystem::path(options.design).parent_path();
     (void)write_design_report(design_dir.empty() ? "." : design_dir, {options.verify.out}, context);

@@ -6,6 +6,7 @@
 #include "tipforge/core/log.hpp"
 #include "tipforge/core/version.hpp"
 #include "tipforge/io/mesh_io.hpp"
+#include "tipforge/io/template_file.hpp"
 #include "tipforge/solid/mount.hpp"
 
 #include <algorithm>
@@ -48,25 +49,7 @@ void write_solids_json(const std::filesystem::path& path, const SolidStageResult
 }  // namespace
 
 std::filesystem::path resolve_mount_template(const std::string& mount, const std::filesystem::path& templates_dir) {
-  std::error_code ec;
-  std::filesystem::path as_path(mount);
-  if (as_path.extension() == ".yaml" || as_path.extension() == ".yml") {
-    if (!std::filesystem::is_regular_file(as_path, ec)) {
-      throw InvalidInput("solid.mount: template file " + mount + " not found");
-    }
-    return as_path;
-  }
-  const std::filesystem::path dir = templates_dir / "mounts";
-  std::filesystem::path file = dir / (mount + ".yaml");
-  if (std::filesystem::is_regular_file(file, ec)) return file;
-  std::string names;
-  if (std::filesystem::is_directory(dir, ec)) {
-    for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-      if (entry.path().extension() == ".yaml") names += (names.empty() ? "" : ", ") + entry.path().stem().string();
-    }
-  }
-  throw InvalidInput("solid.mount: no mount template '" + mount + "' in " + dir.string() +
-                     (names.empty() ? "" : " (available: " + names + ")"));
+  return resolve_template_file(mount, templates_dir, TemplateKind::mount, "solid.mount");
 }
 
 SolidStageResult run_solid_stage(const std::filesystem::path& design_path, const std::filesystem::path& out_dir,

@@ -59,7 +59,7 @@ inline BezierPatch fit_tip(const TriangleMesh& mesh, const std::vector<Grasp>& g
 inline PlanOptions fast_options(int iterations = 6, int centres = 2) {
   PlanOptions o;
   o.iterations = iterations;
-  o.centres = centres;
+  o.centre_count = centres;
   o.threads = 2;
   return o;
 }

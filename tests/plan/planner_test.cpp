@@ -51,8 +51,8 @@ TEST(Planner, SphereFlatTipsFindAnAntipodalAxisThroughTheCentre) {
   EXPECT_NEAR(plan.width_mm, 40.0, 0.6);
   EXPECT_LT(plan.antipodal, 0.15);
   EXPECT_GT(-plan.grasp.c1.normalized().dot(plan.grasp.c2.normalized()), std::cos(10.0 * 3.14159265 / 180));
-  ASSERT_EQ(plan.levels.size(), 3U);
-  for (const SearchLevel& level : plan.levels) EXPECT_FALSE(level.lines.empty());
+  ASSERT_EQ(plan.diagnostics.levels.size(), 3U);
+  for (const SearchLevel& level : plan.diagnostics.levels) EXPECT_FALSE(level.lines.empty());
 }
 
 TEST(Planner, TipFittedToASphericalCapMatchesTheSphere) {
@@ -136,11 +136,11 @@ TEST(Planner, DeterministicWhateverTheThreadCount) {
     EXPECT_EQ(one.grasp.c2, other->grasp.c2);
     EXPECT_EQ(one.grasp.t, other->grasp.t);
     EXPECT_EQ(one.swapped, other->swapped);
-    EXPECT_EQ(one.evaluations, other->evaluations);
-    ASSERT_EQ(one.levels.size(), other->levels.size());
-    for (std::size_t l = 0; l < one.levels.size(); ++l) {
-      EXPECT_EQ(one.levels[l].pruned, other->levels[l].pruned);
-      EXPECT_EQ(one.levels[l].lines.size(), other->levels[l].lines.size());
+    EXPECT_EQ(one.diagnostics.evaluations, other->diagnostics.evaluations);
+    ASSERT_EQ(one.diagnostics.levels.size(), other->diagnostics.levels.size());
+    for (std::size_t l = 0; l < one.diagnostics.levels.size(); ++l) {
+      EXPECT_EQ(one.diagnostics.levels[l].pruned, other->diagnostics.levels[l].pruned);
+      EXPECT_EQ(one.diagnostics.levels[l].lines.size(), other->diagnostics.levels[l].lines.size());
     }
   }
 }

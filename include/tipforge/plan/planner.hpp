@@ -4,7 +4,7 @@
 /// Algorithm 2, eq. 11–12), with the collision check and the contact metrics of the verification
 /// mode (docs/verification.md).
 ///
-/// Search (Algorithm 2). Grasp centres g_c are the object cloud's centroid and `centres − 1` seeded
+/// Search (Algorithm 2). Grasp centres g_c are the object cloud's centroid and `centre_count − 1` seeded
 /// points in a ball around it. For each centre and level l = 1 … L the directions
 /// d(α, β) = (cos β cos α, cos β sin α, sin β) sweep α, β over linspace(α* ± π/(2κ^(l−1)), iter)
 /// (level 1: [−π/2, π/2]); the line g_c + s·d meets the mesh (CGAL AABB tree, built once per
@@ -87,11 +87,10 @@ class PlanObject {
   [[nodiscard]] bool closed() const;                 ///< the mesh is closed (no boundary or non-manifold edge)
   [[nodiscard]] double sampling_mm() const;          ///< spacing of P
   [[nodiscard]] double preparation_seconds() const;  ///< wall time spent preparing
-  /// Opaque search structures (tree, grids); used by the planner.
-  struct Impl;
-  [[nodiscard]] const Impl& impl() const { return *impl_; }
 
  private:
+  friend struct PlanObjectAccess;  // the planner's view of the search structures (src/plan)
+  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
@@ -102,6 +101,7 @@ struct GripperSetup {
 };
 
 /// How a tip is placed along Z^F on its contact area (the pad offset δ, see the file comment).
+/// Named in plan.json's options as "pressed" or "contact_point" (to_string / pad_placement_from_string).
 enum class PadPlacement {
   /// δ = min(min_p r_p + press, mean_p r_p), r_p = p_z − S(x_p, y_p): the pad advanced along Z^F
   /// until it touches the area, then pressed in by at most PlanOptions::pad_press_mm, never beyond
@@ -112,6 +112,13 @@ enum class PadPlacement {
   contact_point,  ///< δ = 0: S = 0 at the contact point, as in the paper
 };
 
+/// "pressed" or "contact_point".
+[[nodiscard]] const char* to_string(PadPlacement placement);
+
+/// The placement named `text` ("pressed" or "contact_point").
+/// \throws InvalidInput naming `field` and the choices (with a did-you-mean) for any other text
+[[nodiscard]] PadPlacement pad_placement_from_string(const std::string& text, const std::string& field);
+
 /// Options of plan_grasp(). Defaults: the paper's L = 3, iter = 10 and κ = 4 (the paper asks κ ∈ N;
 /// with iter = 10, level 1 samples every 20°, so level 2 must span at least ±10°: π/(2κ) ≥ π/18
 /// means κ ≤ 9; κ = 4 gives ±22.5° / 5° steps at level 2 and ±5.6° / 1.25° at level 3).
@@ -121,9 +128,9 @@ struct PlanOptions {
   double kappa = 4;     ///< κ, range reduction per level, ≥ 1
   /// ε of eq. 11, |n1 + n2| ≤ ε (0.35 ≈ the normals 20° from antipodal).
   double antipodal_tolerance = 0.35;
-  int centres = 3;  ///< grasp centres g_c, ≥ 1 (the first is the centroid)
+  int centre_count = 3;  ///< number of grasp centres g_c, ≥ 1 (the first is the centroid)
   /// When no collision-free grasp was found (and the opening range does not rule the object out),
-  /// the hierarchy runs again from `centres` fresh seeded centres, at most this many times, ≥ 0.
+  /// the hierarchy runs again from `centre_count` fresh seeded centres, at most this many times, ≥ 0.
   int restarts = 2;
   double centre_spread = 0.15;  ///< radius of the ball of centres, fraction of the object's bounding-box diagonal
   /// Ω1, Ω2 of eq. 11 (mm). When unset they come from the gripper (opening_range()); without a
@@ -177,7 +184,7 @@ struct PlannedFinger {
 
 /// One line of the search (a point of the paper's Fig. 5).
 struct SearchedLine {
-  int centre = 0;                                ///< index of the grasp centre
+  int centre_index = 0;                          ///< index of its grasp centre in PlanDiagnostics::grasp_centres
   double alpha_rad = 0;                          ///< α
   double beta_rad = 0;                           ///< β
   bool hit = false;                              ///< the line met the mesh twice or more
@@ -212,7 +219,28 @@ struct CollisionReport {
   std::size_t pieces = 0;  ///< pieces tested
 };
 
-/// Result of plan_grasp(): the best reachable, collision-free grasp, or why there is none.
+/// Wall times of one plan_grasp call, s (they vary from run to run; nothing else does).
+struct PlanTimings {
+  double search_s = 0;     ///< wall time of the search
+  double collision_s = 0;  ///< time spent in collision checks, summed over the worker threads
+  double total_s = 0;      ///< wall time of plan_grasp
+};
+
+/// How plan_grasp found its answer: the searched lines (the paper's Fig. 5), counts and timings.
+/// Not part of the answer; evaluate_grasp leaves it empty but for the collision timing.
+struct PlanDiagnostics {
+  std::vector<Eigen::Vector3d> grasp_centres;  ///< the grasp centres g_c searched, mm
+  std::vector<SearchLevel> levels;             ///< the searched lines per level and attempt
+  double min_width_mm = 0;                     ///< narrowest |c1 − c2| over the lines that hit (+∞ when none)
+  double max_width_mm = 0;                     ///< widest
+  std::size_t evaluations = 0;                 ///< candidates evaluated over all levels
+  std::size_t collision_checks = 0;            ///< grasps checked for collisions
+  std::size_t collision_rejections = 0;        ///< of those, rejected
+  PlanTimings timings;                         ///< wall times
+};
+
+/// Result of plan_grasp(): the best reachable, collision-free grasp, or why there is none, and
+/// (apart) how it was found.
 struct GraspPlan {
   bool feasible = false;  ///< a grasp satisfying eq. 11 and the collision check was found
   std::string reason;     ///< when infeasible: one sentence (too large, too small, no antipodal pair, collisions)
@@ -226,8 +254,8 @@ struct GraspPlan {
   double alpha_rad = 0;             ///< α of the line
   double beta_rad = 0;              ///< β
   double theta_rad = 0;             ///< θ of t
-  int centre = 0;                   ///< index of the grasp centre
-  Eigen::Vector3d grasp_centre = Eigen::Vector3d::Zero();  ///< g_c, mm
+  int centre_index = 0;             ///< index of its grasp centre in diagnostics.grasp_centres
+  Eigen::Vector3d grasp_centre = Eigen::Vector3d::Zero();  ///< that centre g_c, mm
   int level = 0;                                           ///< level that found it
   std::array<PlannedFinger, 2> fingers;                    ///< per finger
   OpeningRange range;  ///< Ω1 … Ω2 used (and the gripper's misalignment when known)
@@ -235,18 +263,9 @@ struct GraspPlan {
   /// two pads' contact references is the midpoint of c1 + δ1·Z^F1 and c2 + δ2·Z^F2 (each pad then
   /// sits range.misalignment_mm / 2 across its contact). Identity without a gripper.
   RigidTransform gripper_pose;
-  double finger_travel_mm = 0;           ///< travel of each finger for pad_opening_mm (within the gripper's limits)
-  CollisionReport collision;             ///< of the returned grasp (the best one tried when none was free)
-  std::size_t collision_checks = 0;      ///< grasps checked for collisions
-  std::size_t collision_rejections = 0;  ///< of those, rejected
-  std::vector<Eigen::Vector3d> centres;  ///< the grasp centres g_c, mm
-  std::vector<SearchLevel> levels;       ///< the searched lines per level (the paper's Fig. 5)
-  double min_width_mm = 0;               ///< narrowest |c1 − c2| over the lines that hit (+∞ when none)
-  double max_width_mm = 0;               ///< widest
-  std::size_t evaluations = 0;           ///< candidates evaluated over all levels
-  double search_seconds = 0;             ///< wall time of the search
-  double collision_seconds = 0;          ///< time spent in collision checks, summed over the worker threads
-  double total_seconds = 0;              ///< wall time of plan_grasp
+  double finger_travel_mm = 0;  ///< travel of each finger for pad_opening_mm (within the gripper's limits)
+  CollisionReport collision;    ///< of the returned grasp (the best one tried when none was free)
+  PlanDiagnostics diagnostics;  ///< the search behind it
 };
 
 /// Plans the best grasp of `tip1` (finger 1) and `tip2` (finger 2) on `object` (Algorithm 2).

@@ -4,7 +4,10 @@
 /// every object and every tip pair, the planned grasp of the pair and of the flat-tip baseline,
 /// written as OUT/plan.json and coloured PLY point clouds, with a summary table.
 
+#include "tipforge/plan/plan_file.hpp"
 #include "tipforge/plan/planner.hpp"
+
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cstddef>
@@ -31,12 +34,12 @@ struct VerifyPair {
 
 /// Options of run_verification().
 struct VerifyOptions {
-  PlanOptions plan;                     ///< planner options (shared by every pair and the baseline)
-  PlanObjectOptions object;             ///< cloud sampling of each object
-  std::optional<GripperSetup> gripper;  ///< gripper model and configuration (collisions, Ω1 … Ω2)
-  bool write_ply = true;                ///< also write the PLY point clouds
-  std::string command = "plan";         ///< "plan" or "check", recorded in plan.json
-  std::string design;                   ///< design.json path (plan) or empty (check), recorded
+  PlanOptions plan;                             ///< planner options (shared by every pair and the baseline)
+  PlanObjectOptions object;                     ///< cloud sampling of each object
+  std::optional<GripperSetup> gripper;          ///< gripper model and configuration (collisions, Ω1 … Ω2)
+  bool write_ply = true;                        ///< also write the PLY point clouds
+  VerifyCommand command = VerifyCommand::plan;  ///< the command, recorded in plan.json
+  std::string design;                           ///< design.json path (plan) or empty (check), recorded
   /// Called before each object and pair (done, total, what), e.g. for a progress bar; may be empty.
   std::function<void(std::size_t, std::size_t, const std::string&)> progress;
 };
@@ -56,6 +59,7 @@ struct ObjectVerification {
   std::size_t triangles = 0;            ///< faces of the mesh
   bool closed = false;                  ///< the mesh is closed
   std::size_t cloud_points = 0;         ///< points of the sampled cloud P
+  Eigen::AlignedBox3d bbox_mm;          ///< bounding box of the mesh, mm
   std::vector<PairVerification> pairs;  ///< in the order given
   std::filesystem::path json;           ///< the plan.json written
   std::filesystem::path flat_ply;       ///< PLY of the flat baseline's grasp (empty when not written)
@@ -84,12 +88,8 @@ struct VerificationResult {
 /// contact fraction, penetration, designed vs flat).
 [[nodiscard]] std::string format_verification_summary(const VerificationResult& result);
 
-/// 0 when every designed pair has a feasible grasp on every object, else 4 (DESIGN.md: a
-/// verification found the design wanting).
+/// 0 when every designed pair has a feasible grasp on every object, else 4 (a verification found
+/// the design wanting; docs/verification.md, exit codes).
 [[nodiscard]] int verification_exit_code(const VerificationResult& result);
-
-/// The JSON block of one plan (feasible, reason, grasp with the gripper pose, cost, residuals,
-/// contact fractions, penetration, collision, the searched points per level, timings), as text.
-[[nodiscard]] std::string plan_block_json(const GraspPlan& plan, bool with_search = true);
 
 }  // namespace tipforge

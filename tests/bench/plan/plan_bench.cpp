@@ -123,12 +123,13 @@ void plan_one(benchmark::State& state, const std::string& object, int subdivisio
   if (!designed.feasible) state.SetLabel(designed.reason);
   state.counters["triangles"] = static_cast<double>(mesh.faces.size());
   state.counters["prepare_s"] = prepare;
-  state.counters["pair_s"] = designed.total_seconds;
-  state.counters["flat_s"] = baseline.total_seconds;
+  state.counters["pair_s"] = designed.diagnostics.timings.total_s;
+  state.counters["flat_s"] = baseline.diagnostics.timings.total_s;
   state.counters["feasible"] = designed.feasible ? 1 : 0;
   state.counters["cost_mm2"] = designed.cost_mm2;
   state.counters["flat_cost_mm2"] = baseline.cost_mm2;
-  state.counters["evaluations"] = static_cast<double>(designed.evaluations + baseline.evaluations);
+  state.counters["evaluations"] =
+      static_cast<double>(designed.diagnostics.evaluations + baseline.diagnostics.evaluations);
   state.counters["peak_rss_MB"] = peak_rss_mb();
 }
 

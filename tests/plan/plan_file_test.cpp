@@ -1,0 +1,170 @@
+// plan.json and summary.json: what write_plan_json writes, read_plan_json reads back (a second write
+// gives the same text), and a missing or mistyped field is an error naming the file and the field.
+
+#include "tipforge/plan/plan_file.hpp"
+#include "plan_test_support.hpp"
+#include "tipforge/core/version.hpp"
+#include "tipforge/geometry/shapes.hpp"
+#include "tipforge/io/template_file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace tipforge {
+namespace {
+
+using plan_testing::baxter_gripper;
+using plan_testing::baxter_mount;
+using plan_testing::fast_options;
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// A plan file of a box with the Baxter gripper: one feasible pair, and a flat baseline on a
+/// sphere too large for the gripper (no grasp), so both kinds of block are written.
+PlanFile sample_file() {
+  const PlanTip flat = flat_plan_tip(PadSize{}, 10.0, baxter_mount());
+  const GripperSetup gripper = baxter_gripper(2);
+  PlanOptions options = fast_options(5, 2);
+  options.pad_press_mm = std::numeric_limits<double>::infinity();  // written as null
+  const PlanObject box(make_box(30, 40, 60), "box");
+  const PlanObject large(make_sphere(60.0), "large");
+  PlanFile file;
+  file.tipforge_version = version();
+  file.command = VerifyCommand::check;
+  file.design = "design.json";
+  file.object = PlanFileObject{
+      "box.obj", "box", "mm", 1.0, box.mesh().faces.size(), box.closed(), bounding_box(box.mesh()), box.cloud().size()};
+  file.gripper = PlanFileGripper{"baxter_electric", "baxter_electric.yaml", 2, "narrow"};
+  file.options = options;
+  file.tips = {plan_file_tip(flat)};
+  file.pairs.push_back(PlanFilePair{{"flat", "flat"}, plan_grasp(box, flat, flat, &gripper, options), "a.ply"});
+  file.pairs.push_back(PlanFilePair{{"flat", "flat"}, plan_grasp(large, flat, flat, &gripper, options), ""});
+  file.flat = file.pairs.back().plan;
+  file.flat_ply = "flat.ply";
+  file.prepare_seconds = 0.25;
+  file.object_total_seconds = 1.5;
+  return file;
+}
+
+TEST(PlanFile, WrittenFileReadsBackToTheSameText) {
+  const PlanFile file = sample_file();
+  ASSERT_TRUE(file.pairs.front().plan.feasible) << file.pairs.front().plan.reason;
+  ASSERT_FALSE(file.flat.feasible);
+  const std::filesystem::path path = testing::fresh_temp_dir() / "plan.json";
+  write_plan_json(path, file);
+  const PlanFile read = read_plan_json(path);
+  EXPECT_EQ(plan_json_text(read), slurp(path));
+
+  EXPECT_EQ(read.command, VerifyCommand::check);
+  ASSERT_EQ(read.pairs.size(), 2U);
+  const GraspPlan& a = file.pairs.front().plan;
+  const GraspPlan& b = read.pairs.front().plan;
+  EXPECT_TRUE(b.feasible);
+  EXPECT_EQ(b.cost_mm2, a.cost_mm2);
+  EXPECT_EQ(b.grasp.c1, a.grasp.c1);
+  EXPECT_EQ(b.centre_index, a.centre_index);
+  EXPECT_TRUE(b.gripper_pose.matrix().isApprox(a.gripper_pose.matrix(), 1e-12));
+  EXPECT_EQ(b.fingers[1].residual_rms_mm, a.fingers[1].residual_rms_mm);
+  EXPECT_EQ(b.diagnostics.levels.size(), a.diagnostics.levels.size());
+  EXPECT_EQ(b.diagnostics.levels.front().lines.size(), a.diagnostics.levels.front().lines.size());
+  EXPECT_EQ(read.pairs.front().ply, "a.ply");
+  EXPECT_TRUE(std::isinf(read.options.pad_press_mm));
+  EXPECT_EQ(read.options.centre_count, 2);
+  EXPECT_EQ(read.flat.reason, file.flat.reason);
+  EXPECT_EQ(read.flat.fingers[0].area_points, 0U);
+  EXPECT_EQ(read.flat_ply, "flat.ply");
+  ASSERT_TRUE(read.gripper.has_value());
+  EXPECT_EQ(read.gripper->slot, 2);
+  EXPECT_DOUBLE_EQ(read.object_total_seconds, 1.5);
+}
+
+/// The message of read_plan_json on `doc`, or "" when it reads.
+std::string read_error(const nlohmann::ordered_json& doc) {
+  const std::filesystem::path path = testing::fresh_temp_dir() / "plan.json";
+  std::ofstream(path) << doc.dump(1);
+  try {
+    (void)read_plan_json(path);
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PlanFile, MissingOrMistypedFieldsAreNamed) {
+  const std::filesystem::path path = testing::fresh_temp_dir() / "plan.json";
+  write_plan_json(path, sample_file());
+  const auto good = nlohmann::ordered_json::parse(slurp(path));
+  ASSERT_EQ(read_error(good), "");
+
+  auto missing = good;
+  missing["flat"]["collision"].erase("piece");
+  EXPECT_NE(read_error(missing).find("/flat/collision/piece"), std::string::npos) << read_error(missing);
+  auto mistyped = good;
+  mistyped["grasp"]["level"] = "two";
+  const std::string message = read_error(mistyped);
+  EXPECT_NE(message.find("/grasp/level"), std::string::npos) << message;
+  EXPECT_NE(message.find("whole number"), std::string::npos) << message;
+  auto placement = good;
+  placement["options"]["placement"] = "pressd";
+  EXPECT_NE(read_error(placement).find("placement"), std::string::npos) << read_error(placement);
+  auto schema = good;
+  schema["schema"] = "tipforge.plan/2";
+  EXPECT_NE(read_error(schema).find("/schema"), std::string::npos) << read_error(schema);
+  EXPECT_THROW((void)read_plan_json(path.parent_path() / "none.json"), IoError);
+}
+
+TEST(PlanFile, SummaryReadsBack) {
+  const std::vector<PlanSummaryRow> rows{{"box", "I,II", true, "", 1.25, false, std::nullopt, "box/plan.json"},
+                                         {"can", "I,II", false, "too large", std::nullopt, true, 0.5, "can/plan.json"}};
+  const std::filesystem::path path = testing::fresh_temp_dir() / "summary.json";
+  write_plan_summary_json(path, rows);
+  const std::vector<PlanSummaryRow> read = read_plan_summary_json(path);
+  ASSERT_EQ(read.size(), 2U);
+  EXPECT_EQ(read[0].cost_mm2, 1.25);
+  EXPECT_FALSE(read[0].flat_cost_mm2.has_value());
+  EXPECT_EQ(read[1].reason, "too large");
+  EXPECT_EQ(read[1].flat_cost_mm2, 0.5);
+  EXPECT_EQ(read[1].plan, "can/plan.json");
+}
+
+TEST(PlanFile, ChoicesRejectUnknownWords) {
+  EXPECT_EQ(pad_placement_from_string(to_string(PadPlacement::contact_point), "x"), PadPlacement::contact_point);
+  EXPECT_EQ(verify_command_from_string(to_string(VerifyCommand::check), "x"), VerifyCommand::check);
+  try {
+    (void)pad_placement_from_string("least_squares", "--placement");
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("--placement"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)verify_command_from_string("Plan", "command"), InvalidInput);
+}
+
+TEST(TemplateFile, NamesAndPathsResolveAndUnknownNamesListTheChoices) {
+  const std::filesystem::path templates = testing::source_dir() / "templates";
+  EXPECT_EQ(resolve_template_file("baxter_electric", templates, TemplateKind::gripper, "--gripper"),
+            templates / "grippers" / "baxter_electric.yaml");
+  const std::filesystem::path file = templates / "mounts" / "baxter_electric.yaml";
+  EXPECT_EQ(resolve_template_file(file.string(), templates, TemplateKind::mount, "--mount"), file);
+  try {
+    (void)resolve_template_file("robotiq", templates, TemplateKind::mount, "--mount");
+    FAIL();
+  } catch (const InvalidInput& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("--mount"), std::string::npos) << message;
+    EXPECT_NE(message.find("baxter_electric"), std::string::npos) << message;
+  }
+  EXPECT_THROW((void)resolve_template_file("missing.yaml", templates, TemplateKind::gripper, "--gripper"),
+               InvalidInput);
+}
+
+}  // namespace
+}  // namespace tipforge
