@@ -7,6 +7,8 @@
 
 #pragma once
 
+#include "tipforge/core/text_match.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
@@ -50,11 +52,10 @@ struct Where {
 /// A number for messages, 6 significant digits ("0.1", "1e+06").
 [[nodiscard]] std::string num(double value);
 
-/// Edit distance with adjacent transpositions (optimal string alignment), for "did you mean".
-[[nodiscard]] std::size_t edit_distance(const std::string& a, const std::string& b);
-
-/// "; did you mean 'width'?" when one of `candidates` is close to `word`, else "".
-[[nodiscard]] std::string suggestion(const std::string& word, const std::vector<std::string>& candidates);
+/// Edit distance and "did you mean" live in core (tipforge/core/text_match.hpp), shared with
+/// from_string of enums.
+using tipforge::edit_distance;
+using tipforge::suggestion;
 
 /// Parses a whole YAML document.
 /// \throws InvalidInput "file:line: not valid YAML: ..." on a syntax error.

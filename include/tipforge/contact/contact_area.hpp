@@ -3,6 +3,7 @@
 /// Contact areas (paper §III-A, eq. 1–2): the sampled object points inside the fingertip's cuboid,
 /// expressed in the fingertip frame F.
 
+#include "tipforge/core/pad_size.hpp"
 #include "tipforge/core/point_cloud.hpp"
 #include "tipforge/core/rigid_transform.hpp"
 
@@ -20,6 +21,9 @@ struct PadBox {
   double width_mm = 15.0;   ///< w, extent along X^F, mm
   double length_mm = 20.0;  ///< l, extent along Y^F (finger direction), mm
   double depth_mm = 10.0;   ///< h, extent along Z^F, mm
+
+  /// The pad footprint w × l (the fit's and the solid's pad size).
+  [[nodiscard]] PadSize footprint() const { return {width_mm, length_mm}; }
 };
 
 /// One contact area C_i^F of eq. 2.

@@ -8,6 +8,8 @@
 /// and j along v and Y^F, so on the uniform grid x_i = -w/2 + i·w/3 and y_j = -l/2 + j·l/3. (The
 /// paper prints eq. 8 with the first index along y; that is only a relabelling i ↔ j.)
 
+#include "tipforge/core/pad_size.hpp"
+
 #include <Eigen/Core>
 
 #include <array>
@@ -15,12 +17,6 @@
 #include <vector>
 
 namespace tipforge {
-
-/// Size of a fingertip pad (the contact-area cuboid's footprint of DESIGN.md), mm.
-struct PadSize {
-  double width_mm = 15.0;   ///< w: extent along X^F, the pad spans x ∈ [-w/2, w/2]
-  double length_mm = 20.0;  ///< l: extent along Y^F (finger direction), y ∈ [-l/2, l/2]
-};
 
 /// A point of a patch with its first parametric derivatives, frame F, mm.
 struct PatchPoint {

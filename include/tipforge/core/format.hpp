@@ -1,0 +1,20 @@
+#pragma once
+/// \file
+/// The one number formatter for messages and text outputs. Each caller chooses its digits, so
+/// outputs written before it existed keep their bytes.
+
+#include <string>
+
+namespace tipforge {
+
+/// How format_number counts digits.
+enum class NumberStyle {
+  significant,  ///< `digits` significant digits, shortest form (std::ostream default: "0.1", "1e+06")
+  fixed,        ///< exactly `digits` digits after the decimal point ("0.100")
+};
+
+/// `value` as text, like std::ostringstream with precision(digits) (and std::fixed for
+/// NumberStyle::fixed). \pre digits ≥ 0
+[[nodiscard]] std::string format_number(double value, int digits = 6, NumberStyle style = NumberStyle::significant);
+
+}  // namespace tipforge
