@@ -1,13 +1,13 @@
 #include "tipforge/contact/contacts.hpp"
 
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/geometry/aabb_tree.hpp"
 #include "tipforge/geometry/shapes.hpp"
 #include "tipforge/io/mesh_io.hpp"
 
 #include <set>
-#include <sstream>
 #include <string>
 
 namespace tipforge {
@@ -58,10 +58,7 @@ std::string grasp_location(const ObjectSpec& spec, const GraspSpec* grasp, std::
 }
 
 std::string format_mm(double value) {
-  std::ostringstream out;
-  out.precision(2);
-  out << std::fixed << value;
-  return out.str();
+  return format_number(value, 2, NumberStyle::fixed);
 }
 
 /// The two areas of a grasp (finger 1, finger 2), identity fields filled in.

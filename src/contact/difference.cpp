@@ -1,15 +1,12 @@
 #include "tipforge/contact/difference.hpp"
 
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/parallel.hpp"
 
 #include "area_index.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <utility>
 
 namespace tipforge {
@@ -43,8 +40,6 @@ Eigen::MatrixXd difference_matrix(const std::vector<ContactArea>& areas, const D
                          " holds no point (expected at least one point)");
     }
   }
-  unsigned threads = options.threads == 0 ? std::max(1U, std::thread::hardware_concurrency()) : options.threads;
-
   // Indexes first (one per area), then every cell i < j independently.
   std::vector<AreaIndex> indexes;
   indexes.reserve(n);
@@ -56,37 +51,12 @@ Eigen::MatrixXd difference_matrix(const std::vector<ContactArea>& areas, const D
     for (std::size_t j = i + 1; j < n; ++j) cells.emplace_back(i, j);
   }
   Eigen::MatrixXd matrix = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, cells.size())));
-
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    try {
-      for (;;) {
-        const std::size_t c = next.fetch_add(1);
-        if (c >= cells.size()) return;
-        const auto [i, j] = cells[c];
-        const double value = gamma(indexes[i], indexes[j]);
-        matrix(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = value;
-        matrix(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = value;
-      }
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      next.store(cells.size());
-    }
-  };
-  if (threads <= 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    pool.reserve(threads - 1);
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& thread : pool) thread.join();
-  }
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(cells.size(), options.threads, [&](std::size_t c) {
+    const auto [i, j] = cells[c];
+    const double value = gamma(indexes[i], indexes[j]);
+    matrix(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = value;
+    matrix(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = value;
+  });
   return matrix;
 }
 

@@ -1,27 +1,23 @@
 #include "tipforge/contact/example_grasps.hpp"
 
+#include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 #include "tipforge/core/log.hpp"
+#include "tipforge/core/random.hpp"
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
-#include <sstream>
 #include <string>
 
 namespace tipforge {
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
-
 std::string format_mm(double value) {
-  std::ostringstream out;
-  out.precision(3);
-  out << std::fixed << value;
-  return out.str();
+  return format_number(value, 3, NumberStyle::fixed);
 }
 
 std::string format_point(const Eigen::Vector3d& p) {
@@ -42,10 +38,7 @@ std::string grasp_location(const GraspSpec& spec, const ObjectSpec& object, std:
 
 /// SplitMix64 finaliser of seed and stream: independent, well-mixed seeds per line.
 std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return split_mix64(seed + 0x9E3779B97F4A7C15ULL * stream);
 }
 
 /// Unit vector orthogonal to `axis` (unit), chosen deterministically.
@@ -163,8 +156,7 @@ std::vector<Grasp> automatic_grasps(const AabbTree& tree, const PointCloud& clou
   std::vector<Grasp> candidates;
   std::vector<double> antipodality;
   for (int line = 0; line < options.lines; ++line) {
-    std::mt19937_64 rng(mix_seed(seed, static_cast<std::uint64_t>(line)));
-    const auto unit = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+    UniformDraw unit(mix_seed(seed, static_cast<std::uint64_t>(line)));
     const double alpha = 2.0 * pi * unit();
     const double beta = std::asin(2.0 * unit() - 1.0);  // uniform directions on the sphere
     const double phi = 2.0 * pi * unit();               // finger direction about the axis

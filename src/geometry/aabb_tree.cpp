@@ -2,6 +2,7 @@
 #include "tipforge/geometry/aabb_tree.hpp"
 
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/mesh_check.hpp"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -87,22 +88,10 @@ struct AabbTree::Impl {
   Tree tree;
 
   explicit Impl(const TriangleMesh& mesh) {
-    if (mesh.faces.empty()) throw InvalidInput("AabbTree: the mesh has no face (expected at least one triangle)");
-    const auto vertex_count = static_cast<long long>(mesh.vertices.size());
-    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-      if (!mesh.vertices[v].allFinite()) {
-        throw InvalidInput("AabbTree: mesh vertex " + std::to_string(v) + " is not finite (expected finite mm)");
-      }
-    }
+    require_usable_mesh(mesh, "AabbTree");
     triangles.reserve(mesh.faces.size());
     bool skipped = false;
     for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-      for (const int index : mesh.faces[f]) {
-        if (index < 0 || index >= vertex_count) {
-          throw InvalidInput("AabbTree: face " + std::to_string(f) + " has vertex index " + std::to_string(index) +
-                             " (expected 0.." + std::to_string(vertex_count - 1) + ")");
-        }
-      }
       const Eigen::Vector3d& a = mesh.corner(f, 0);
       const Eigen::Vector3d& b = mesh.corner(f, 1);
       const Eigen::Vector3d& c = mesh.corner(f, 2);

@@ -1,18 +1,19 @@
 #include "tipforge/geometry/sampling.hpp"
 
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/mesh_check.hpp"
+#include "tipforge/core/parallel.hpp"
+#include "tipforge/core/random.hpp"
 #include "tipforge/geometry/kd_tree.hpp"
 
 #include "morton_order.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace tipforge {
@@ -24,44 +25,6 @@ constexpr std::size_t chunk_size = 16384;
 
 /// Refuse clouds that would not fit in memory rather than crash in an allocation.
 constexpr double max_samples = 2.0e8;
-
-/// SplitMix64 finaliser (Steele et al. 2014): decorrelates the per-chunk seeds.
-std::uint64_t split_mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31U);
-}
-
-/// Uniform double in [0, 1) from the 53 high bits: identical on every standard library (unlike
-/// std::uniform_real_distribution, whose algorithm is implementation-defined).
-double unit_uniform(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11U) * 0x1.0p-53;
-}
-
-unsigned worker_count(unsigned requested, std::size_t jobs) {
-  unsigned n = requested > 0 ? requested : std::max(1U, std::thread::hardware_concurrency());
-  return static_cast<unsigned>(std::min<std::size_t>(n, std::max<std::size_t>(jobs, 1)));
-}
-
-/// Runs body(job) for job in [0, jobs) on `threads` workers; jobs write disjoint outputs.
-template <class Body>
-void parallel_jobs(std::size_t jobs, unsigned threads, const Body& body) {
-  threads = worker_count(threads, jobs);
-  if (threads <= 1) {
-    for (std::size_t j = 0; j < jobs; ++j) body(j);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t j = next++; j < jobs; j = next++) body(j);
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(threads - 1);
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
-}
 
 /// Face areas as a cumulative table for area-weighted face choice by binary search. (A guide
 /// table for O(1) picks measured no faster on a 1.3M-face mesh: the vertex fetches dominate.)
@@ -89,21 +52,7 @@ void validate(const TriangleMesh& mesh, const SamplingOptions& options) {
     throw InvalidInput("sample_surface: blue_noise_oversampling must be a finite number >= 1, got " +
                        std::to_string(options.blue_noise_oversampling));
   }
-  if (mesh.faces.empty()) throw InvalidInput("sample_surface: the mesh has no face (expected a surface to sample)");
-  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
-    if (!mesh.vertices[v].allFinite()) {
-      throw InvalidInput("sample_surface: mesh vertex " + std::to_string(v) + " is not finite (expected finite mm)");
-    }
-  }
-  const auto vertex_count = static_cast<long long>(mesh.vertices.size());
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-    for (const int index : mesh.faces[f]) {
-      if (index < 0 || index >= vertex_count) {
-        throw InvalidInput("sample_surface: face " + std::to_string(f) + " has vertex index " + std::to_string(index) +
-                           " (expected 0.." + std::to_string(vertex_count - 1) + ")");
-      }
-    }
-  }
+  require_usable_mesh(mesh, "sample_surface", "a surface to sample");
 }
 
 AreaTable build_area_table(const TriangleMesh& mesh) {
@@ -134,8 +83,8 @@ PointCloud uniform_samples(const TriangleMesh& mesh, const AreaTable& table, std
   cloud.points.resize(count);
   cloud.normals.resize(count);
   const std::size_t chunks = (count + chunk_size - 1) / chunk_size;
-  parallel_jobs(chunks, threads, [&](std::size_t chunk) {
-    std::mt19937_64 rng(split_mix(seed ^ split_mix(chunk)));
+  parallel_for(chunks, threads, [&](std::size_t chunk) {
+    std::mt19937_64 rng(split_mix64(seed ^ split_mix64(chunk)));
     const std::size_t end = std::min(count, (chunk + 1) * chunk_size);
     for (std::size_t i = chunk * chunk_size; i < end; ++i) {
       const std::size_t f = table.pick(unit_uniform(rng));
@@ -253,7 +202,7 @@ PointCloud eliminate(const PointCloud& input, std::size_t target, double area, u
   const std::size_t chunks = (m + chunk_size - 1) / chunk_size;
   std::vector<ChunkNeighbours> lists(chunks);
   std::vector<double> weights(m, 0.0);
-  parallel_jobs(chunks, threads, [&](std::size_t chunk) {
+  parallel_for(chunks, threads, [&](std::size_t chunk) {
     ChunkNeighbours& list = lists[chunk];
     const std::size_t first = chunk * chunk_size;
     const std::size_t end = std::min(m, first + chunk_size);

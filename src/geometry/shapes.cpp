@@ -1,5 +1,6 @@
 #include "tipforge/geometry/shapes.hpp"
 
+#include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
 
 #include <algorithm>
@@ -11,8 +12,6 @@
 
 namespace tipforge {
 namespace {
-
-constexpr double pi = 3.14159265358979323846;
 
 void require_positive(double value, const char* what) {
   if (!(std::isfinite(value) && value > 0)) {
