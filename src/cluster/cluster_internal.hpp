@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,22 @@ std::vector<int> heuristic_partition(const Eigen::MatrixXd& s, int k, std::uint6
 /// Repetitive depth-first branch-and-bound (exact). `initial` is a partition with k classes used as
 /// the first upper bound of the full problem.
 SearchOutcome branch_and_bound(const Eigen::MatrixXd& s, int k, const std::vector<int>& initial, Budget& budget);
+
+/// Called by branch-and-price whenever its bound or best value moves (half objectives).
+using ProgressFn = std::function<void(double half_lower_bound, double half_upper_bound)>;
+
+/// Counters of one branch-and-price run.
+struct BranchAndPriceStats {
+  std::int64_t nodes = 0;        ///< branch-and-price tree nodes solved
+  std::int64_t columns = 0;      ///< classes generated (pool size, initial partition included)
+  std::int64_t lp_solves = 0;    ///< master LP solves
+  double root_half_bound = 0.0;  ///< bound of the root node (the set-partitioning LP optimum when converged)
+};
+
+/// Branch-and-price on the set-partitioning relaxation (branch_and_price.cpp). `initial` (k classes)
+/// is the first incumbent and seeds the column pool. Pricing nodes count in `budget`.
+SearchOutcome branch_and_price(const Eigen::MatrixXd& s, int k, const std::vector<int>& initial, Budget& budget,
+                               const ProgressFn& progress, BranchAndPriceStats& stats);
 
 /// Uniform-cost search of Algorithm 1 (exact, no heuristic).
 SearchOutcome uniform_cost(const Eigen::MatrixXd& s, int k, Budget& budget);

@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "cluster_internal.hpp"
 #include "tipforge/core/errors.hpp"
@@ -110,34 +113,123 @@ double pair_count(const std::vector<int>& sizes) {
   return pairs;
 }
 
-ClusteringResult solve(const Eigen::MatrixXd& s, int k, const ClusteringOptions& options) {
+// One progress line per K on a terminal: rewritten in place at most every 0.25 s, ended when the K
+// is done.
+class ProgressLine {
+ public:
+  ProgressLine(int k, bool enabled) : k_(k), enabled_(enabled && isatty(fileno(stderr)) != 0) {}
+
+  void update(double half_lb, double half_ub, bool force = false) {
+    if (!enabled_) return;
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (!force && t - last_ < 0.25) return;
+    last_ = t;
+    const double gap = half_ub > 0.0 ? std::max(0.0, (half_ub - half_lb) / half_ub) : 0.0;
+    std::fprintf(stderr, "\rclustering K = %d: %7.1f s, bound %.6g, best %.6g, gap %.3f %%   ", k_, t, 2.0 * half_lb,
+                 2.0 * half_ub, 100.0 * gap);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void finish(double half_lb, double half_ub) {
+    if (!enabled_) return;
+    update(half_lb, half_ub, true);
+    std::fputc('\n', stderr);
+  }
+
+ private:
+  int k_;
+  bool enabled_;
+  bool shown_ = false;
+  double last_ = -1.0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// What the searches of one K produced, before the result is assembled.
+struct Searched {
+  SearchOutcome outcome;
+  double initial_half = 0.0;
+  std::int64_t nodes = 0;
+  std::string stop_reason;
+  std::string method;
+  cluster_detail::BranchAndPriceStats bp;
+};
+
+double seconds_left(const ClusteringOptions& options, double elapsed) {
+  if (options.time_limit_s <= 0.0) return 0.0;  // unlimited
+  return std::max(1e-9, options.time_limit_s - elapsed);
+}
+
+Searched run_uniform_cost(const Eigen::MatrixXd& s, int k, const ClusteringOptions& options) {
+  Searched r;
   Budget budget(options.node_limit, options.time_limit_s, options.max_stored_nodes);
+  r.outcome = cluster_detail::uniform_cost(s, k, budget);
+  r.method = "uniform_cost";
+  if (!r.outcome.complete) {  // stopped early: the best partition known is the heuristic one
+    const std::vector<int> initial = cluster_detail::heuristic_partition(s, k, options.seed, options.restarts);
+    r.initial_half = cluster_detail::half_objective(s, initial);
+    r.outcome.assignment = initial;
+    r.outcome.half_objective = r.initial_half;
+  } else {
+    r.initial_half = r.outcome.half_objective;
+  }
+  r.nodes = budget.nodes();
+  r.stop_reason = budget.stop_reason();
+  return r;
+}
+
+// Depth-first branch-and-bound and / or branch-and-price from the k-medoids partition.
+Searched run_exact(const Eigen::MatrixXd& s, int k, const ClusteringOptions& options, ProgressLine& line) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  Searched r;
+  const std::vector<int> initial = cluster_detail::heuristic_partition(s, k, options.seed, options.restarts);
+  r.initial_half = cluster_detail::half_objective(s, initial);
+  r.outcome.assignment = initial;
+  r.outcome.half_objective = r.initial_half;
+  if (k <= 1 || k >= s.rows()) r.method = "trivial";
+  const bool dfs = options.search != ClusteringSearch::branch_and_price;
+  const bool bp = options.search != ClusteringSearch::branch_and_bound;
+  std::int64_t nodes_left = options.node_limit;
+  if (dfs) {
+    std::int64_t limit = options.node_limit;
+    if (bp) limit = limit > 0 ? std::min(limit, options.dfs_node_budget) : options.dfs_node_budget;
+    Budget budget(limit, seconds_left(options, elapsed()), options.max_stored_nodes);
+    if (budget.time_left()) r.outcome = cluster_detail::branch_and_bound(s, k, initial, budget);
+    r.nodes += budget.nodes();
+    r.stop_reason = budget.stop_reason();
+    if (r.method.empty()) r.method = "branch_and_bound";
+    if (nodes_left > 0) nodes_left = std::max<std::int64_t>(1, nodes_left - budget.nodes());
+    line.update(r.outcome.half_lower_bound, r.outcome.half_objective);
+  }
+  if (bp && !r.outcome.complete) {
+    Budget budget(nodes_left, seconds_left(options, elapsed()), options.max_stored_nodes);
+    const cluster_detail::ProgressFn progress = [&](double lb, double ub) { line.update(lb, ub); };
+    if (budget.time_left()) {
+      const SearchOutcome priced = cluster_detail::branch_and_price(s, k, r.outcome.assignment, budget, progress, r.bp);
+      const double lb = std::max(priced.half_lower_bound, r.outcome.half_lower_bound);
+      if (priced.complete || priced.half_lower_bound >= r.outcome.half_lower_bound || r.method.empty())
+        r.method = k <= 1 || k >= s.rows() ? "trivial" : "branch_and_price";
+      r.outcome = priced.half_objective <= r.outcome.half_objective ? priced : r.outcome;
+      r.outcome.half_lower_bound = std::min(lb, r.outcome.half_objective);
+      r.outcome.complete = priced.complete;
+    }
+    r.nodes += budget.nodes();
+    r.stop_reason = budget.stop_reason();
+  }
+  return r;
+}
+
+ClusteringResult solve(const Eigen::MatrixXd& s, int k, const ClusteringOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  ProgressLine line(k, options.progress);
+  const Searched searched = options.search == ClusteringSearch::uniform_cost ? run_uniform_cost(s, k, options)
+                                                                             : run_exact(s, k, options, line);
+  const SearchOutcome& outcome = searched.outcome;
   ClusteringResult result;
   result.k = k;
   result.search = options.search;
-
-  SearchOutcome outcome;
-  std::vector<int> initial;
-  if (options.search == ClusteringSearch::branch_and_bound) {
-    initial = cluster_detail::heuristic_partition(s, k, options.seed, options.restarts);
-    result.initial_upper_bound = 2.0 * cluster_detail::half_objective(s, initial);
-    if (budget.time_left()) {
-      outcome = cluster_detail::branch_and_bound(s, k, initial, budget);
-    } else {
-      outcome.assignment = initial;
-      outcome.half_objective = cluster_detail::half_objective(s, initial);
-      outcome.half_lower_bound = 0.0;
-    }
-  } else {
-    outcome = cluster_detail::uniform_cost(s, k, budget);
-    if (!outcome.complete) {  // stopped early: the best partition known is the heuristic one
-      initial = cluster_detail::heuristic_partition(s, k, options.seed, options.restarts);
-      result.initial_upper_bound = 2.0 * cluster_detail::half_objective(s, initial);
-      outcome.assignment = initial;
-      outcome.half_objective = cluster_detail::half_objective(s, initial);
-    }
-  }
-
+  result.method = searched.method;
+  result.initial_upper_bound = 2.0 * searched.initial_half;
   result.assignment = outcome.assignment;
   cluster_detail::canonicalize(result.assignment);
   result.class_sizes.assign(static_cast<std::size_t>(k), 0);
@@ -145,16 +237,18 @@ ClusteringResult solve(const Eigen::MatrixXd& s, int k, const ClusteringOptions&
   result.objective = 2.0 * cluster_detail::half_objective(s, result.assignment);
   const double pairs = pair_count(result.class_sizes);
   result.w = pairs > 0.0 ? result.objective / pairs : 0.0;
-  if (options.search == ClusteringSearch::uniform_cost && outcome.complete)
-    result.initial_upper_bound = result.objective;
   result.optimal = outcome.complete;
   result.lower_bound = outcome.complete ? result.objective : std::min(result.objective, 2.0 * outcome.half_lower_bound);
   if (!result.optimal && result.lower_bound >= result.objective * (1.0 - 1e-12)) result.optimal = true;
   result.gap = result.objective - result.lower_bound;
   result.relative_gap = result.objective > 0.0 ? result.gap / result.objective : 0.0;
-  result.nodes_expanded = budget.nodes();
-  result.stop_reason = result.optimal ? "optimal" : budget.stop_reason();
-  result.time_s = budget.elapsed_s();
+  result.nodes_expanded = searched.nodes;
+  result.bp_nodes = searched.bp.nodes;
+  result.columns = searched.bp.columns;
+  result.root_lower_bound = 2.0 * searched.bp.root_half_bound;
+  result.stop_reason = result.optimal ? "optimal" : searched.stop_reason;
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  line.finish(0.5 * result.lower_bound, 0.5 * result.objective);
   return result;
 }
 
@@ -166,6 +260,10 @@ const char* to_string(ClusteringSearch search) {
       return "branch_and_bound";
     case ClusteringSearch::uniform_cost:
       return "uniform_cost";
+    case ClusteringSearch::automatic:
+      return "automatic";
+    case ClusteringSearch::branch_and_price:
+      return "branch_and_price";
   }
   return "unknown";
 }

@@ -8,14 +8,20 @@
 /// (eq. 4), i.e. twice the sum over unordered pairs. Clustering minimises Σ_i Γ(Q_i) over all
 /// partitions of the N areas into EXACTLY K non-empty classes (DESIGN.md, "Stage notes").
 ///
-/// Two exact searches are offered:
+/// Exact searches offered:
+/// - `ClusteringSearch::automatic` (default): the depth-first branch-and-bound below with a node
+///   budget (it wins on small instances), then, when that did not prove the optimum,
+///   branch-and-price from its best partition.
+/// - `ClusteringSearch::branch_and_bound`: depth-first branch-and-bound over the assignment tree
+///   with an admissible lower bound, a static variable ordering and an initial upper bound from
+///   k-medoids (PAM, seeded restarts) plus local search.
+/// - `ClusteringSearch::branch_and_price`: the set-partitioning LP relaxation (one column per class,
+///   cost Γ of the class) solved by column generation with GLPK, an exact pricing search, and
+///   Ryan–Foster branching on pairs of areas (docs/design-notes.md, "Clustering bound").
 /// - `ClusteringSearch::uniform_cost`: the paper's Algorithm 1, a uniform-cost (Dijkstra) search over
 ///   the assignment tree, area 1, 2, … in input order, edge cost S(e) of eq. 5.
-/// - `ClusteringSearch::branch_and_bound` (default): depth-first branch-and-bound over the same tree
-///   with an admissible lower bound, a static variable ordering and an initial upper bound from
-///   k-medoids (PAM, seeded restarts) plus local search. Both return the same optimal objective.
-/// Both stop at the node or time limit and then return the best partition known, a proven lower
-/// bound and `optimal = false`.
+/// All return the same optimal objective. Each stops at the node or time limit and then returns the
+/// best partition known, a proven lower bound and `optimal = false`.
 
 #include <Eigen/Core>
 
@@ -27,6 +33,9 @@ namespace tipforge {
 
 /// Which exact search `cluster_areas` runs.
 enum class ClusteringSearch {
+  /// branch_and_bound for at most `ClusteringOptions::dfs_node_budget` nodes, then branch_and_price
+  /// from its incumbent when that did not prove the optimum (default).
+  automatic,
   /// Depth-first branch-and-bound (fast, exact). Lower bound of a partial assignment = its cost so
   /// far + for each unassigned area the cheapest cost against the current members of one class
   /// (0 while a class is still unopened) + the proven optimum of the unassigned areas among
@@ -37,17 +46,26 @@ enum class ClusteringSearch {
   /// The paper's Algorithm 1: uniform-cost search with symmetry breaking and no heuristic. Its
   /// memory grows with the number of partial assignments cheaper than the optimum.
   uniform_cost,
+  /// Column generation on the set-partitioning relaxation, exact pricing, Ryan–Foster branching
+  /// (best bound first). Strong bound: proves K ≤ 6 on 60 real contact areas.
+  branch_and_price,
 };
 
 /// Options of `cluster_areas` and `cluster_all_k`. Defaults are in the member initialisers.
 struct ClusteringOptions {
-  /// Search strategy; default branch_and_bound.
-  ClusteringSearch search = ClusteringSearch::branch_and_bound;
-  /// Maximum number of search-tree nodes expanded (children generated) per K; ≤ 0 = unlimited.
-  /// Default 50 000 000.
+  /// Search strategy; default automatic.
+  ClusteringSearch search = ClusteringSearch::automatic;
+  /// Maximum number of search-tree nodes expanded (children generated; for branch-and-price the
+  /// nodes of its pricing searches) per K; ≤ 0 = unlimited. Default 50 000 000.
   std::int64_t node_limit = 50'000'000;
   /// Wall-clock limit of one K (heuristic + search), seconds; ≤ 0 = unlimited. Default 60 s.
   double time_limit_s = 60.0;
+  /// automatic only: node budget of the depth-first branch-and-bound before branch-and-price takes
+  /// over. Default 50 000 (about 10 ms).
+  std::int64_t dfs_node_budget = 50'000;
+  /// Print a progress line per K (elapsed time, bound, gap) on stderr when stderr is a terminal.
+  /// Default true.
+  bool progress = true;
   /// Uniform-cost search only: maximum number of tree nodes held in memory (each stores its
   /// assignment packed in ⌈log2 K⌉ bits per area, e.g. 8 bytes for N = 30, K = 4, plus 16 bytes per
   /// queue entry); reaching it stops the search like the node limit. Default 20 000 000.
@@ -79,13 +97,14 @@ struct ClusteringResult {
   /// W(K) = Σ Γ(Q_i) / Σ |Q_i|(|Q_i|−1), the mean in-class pairwise difference (0 when every class is
   /// a singleton), units of γ.
   double w = 0.0;
-  /// Proven lower bound on the optimal objective (= objective when optimal).
+  /// Proven lower bound on the optimal objective (= objective when optimal; branch-and-price proves
+  /// to a relative 1e-9, the LP tolerance).
   double lower_bound = 0.0;
   /// objective − lower_bound (≥ 0; 0 when optimal).
   double gap = 0.0;
   /// gap / objective (0 when the objective is 0).
   double relative_gap = 0.0;
-  /// True when the search proved `objective` optimal (to a relative 1e-12).
+  /// True when the search proved `objective` optimal (to a relative 1e-12; 1e-9 for branch-and-price).
   bool optimal = false;
   /// Objective of the initial k-medoids + local-search partition (branch_and_bound; for
   /// uniform_cost only when the search stopped early, otherwise equal to `objective`).
@@ -94,8 +113,17 @@ struct ClusteringResult {
   std::int64_t nodes_expanded = 0;
   /// Wall-clock time of this K, seconds.
   double time_s = 0.0;
-  /// The search that ran.
-  ClusteringSearch search = ClusteringSearch::branch_and_bound;
+  /// The search that was asked for.
+  ClusteringSearch search = ClusteringSearch::automatic;
+  /// Which method proved the optimum or, when not proven, gave the lower bound: "trivial" (K = 1 or
+  /// K = N), "branch_and_bound", "uniform_cost" or "branch_and_price".
+  std::string method;
+  /// Branch-and-price: tree nodes solved (0 when it did not run).
+  std::int64_t bp_nodes = 0;
+  /// Branch-and-price: classes (LP columns) generated.
+  std::int64_t columns = 0;
+  /// Branch-and-price: the root bound, Σ Γ units (the set-partitioning LP optimum when converged).
+  double root_lower_bound = 0.0;
   /// Why the search stopped: "optimal", "node limit", "time limit" or "memory limit".
   std::string stop_reason;
 };
@@ -139,7 +167,7 @@ struct ClusteringSweep {
 /// \throws InvalidInput as `in_class_difference`
 [[nodiscard]] double mean_in_class_difference(const Eigen::MatrixXd& difference, const std::vector<int>& assignment);
 
-/// Printable name of a search ("branch_and_bound", "uniform_cost").
+/// Printable name of a search ("automatic", "branch_and_bound", "uniform_cost", "branch_and_price").
 [[nodiscard]] const char* to_string(ClusteringSearch search);
 
 }  // namespace tipforge

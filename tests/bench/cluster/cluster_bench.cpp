@@ -53,9 +53,24 @@ Eigen::MatrixXd real_matrix() {
   return d;
 }
 
+// Search index of the benchmark arguments.
+tipforge::ClusteringSearch search_of(int search) {
+  switch (search) {
+    case 0:
+      return tipforge::ClusteringSearch::branch_and_bound;
+    case 1:
+      return tipforge::ClusteringSearch::uniform_cost;
+    case 2:
+      return tipforge::ClusteringSearch::branch_and_price;
+    default:
+      return tipforge::ClusteringSearch::automatic;
+  }
+}
+
 tipforge::ClusteringOptions options_for(int search, std::int64_t node_limit) {
   tipforge::ClusteringOptions o;
-  o.search = search == 0 ? tipforge::ClusteringSearch::branch_and_bound : tipforge::ClusteringSearch::uniform_cost;
+  o.search = search_of(search);
+  o.progress = false;
   o.node_limit = node_limit;
   o.time_limit_s = 0.0;
   return o;
@@ -123,9 +138,12 @@ void real30(benchmark::State& state) {
   state.counters["rel_gap"] = r.relative_gap;
   state.counters["objective"] = r.objective;
   state.counters["lower_bound"] = r.lower_bound;
+  state.counters["bp_nodes"] = static_cast<double>(r.bp_nodes);
+  state.counters["columns"] = static_cast<double>(r.columns);
   state.SetLabel(std::string(tipforge::to_string(r.search)) + " " + r.stop_reason);
 }
 BENCHMARK(real30)
+    ->ArgsProduct({{2, 3}, {0}, {1, 2, 3, 4, 5, 6}})
     ->Args({0, 50'000'000, 4})
     ->Args({1, 20'000'000, 4})
     ->Args({0, 50'000'000, 3})

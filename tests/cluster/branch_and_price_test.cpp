@@ -1,0 +1,153 @@
+// Branch-and-price and the automatic search against brute force and against the depth-first
+// branch-and-bound (the regression guard: the same optimum wherever the older search proves one).
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cluster_test_support.hpp"
+
+namespace tipforge {
+namespace {
+
+TEST(BranchAndPrice, MatchesBruteForce) {
+  for (int n = 2; n <= 10; ++n) {
+    for (int seed = 0; seed < 3; ++seed) {
+      const Eigen::MatrixXd d =
+          seed == 2 ? structured_matrix(n, 3, 300 + static_cast<std::uint64_t>(n))
+                    : random_matrix(n, 5000 * static_cast<std::uint64_t>(n) + static_cast<std::uint64_t>(seed));
+      const std::vector<double> best = brute_force(d);
+      for (int k = 1; k <= std::min(5, n); ++k) {
+        SCOPED_TRACE("n=" + std::to_string(n) + " seed=" + std::to_string(seed) + " k=" + std::to_string(k));
+        for (ClusteringSearch search : {ClusteringSearch::branch_and_price, ClusteringSearch::automatic}) {
+          SCOPED_TRACE(to_string(search));
+          const ClusteringResult r = cluster_areas(d, k, with_search(search));
+          expect_valid(d, r, k);
+          EXPECT_TRUE(r.optimal) << r.stop_reason;
+          EXPECT_TRUE(near_relative(r.objective, best[static_cast<std::size_t>(k)], 1e-9))
+              << r.objective << " vs brute force " << best[static_cast<std::size_t>(k)];
+          if (k == 1 || k == n) {
+            EXPECT_EQ(r.method, "trivial");
+          }
+        }
+      }
+    }
+  }
+}
+
+// Synthetic seeded instances the depth-first search proves within its node limit: branch-and-price
+// must prove the same optimum. Covers planted groups from separated to overlapping and unstructured
+// matrices, where the set-partitioning LP is fractional and Ryan–Foster branching has to close it.
+TEST(BranchAndPrice, MatchesBranchAndBoundOnSyntheticInstances) {
+  struct Case {
+    int n, groups;
+    double spread;  // < 0: uniform random matrix
+    int k;
+  };
+  const std::vector<Case> cases = {{20, 4, 1.0, 4},  {22, 4, 3.0, 4},  {24, 5, 5.0, 5},
+                                   {20, 3, 6.0, 3},  {18, 0, -1.0, 3}, {16, 0, -1.0, 4},
+                                   {18, 0, -1.0, 6}, {24, 6, 2.0, 6},  {22, 3, 4.0, 2}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE("n=" + std::to_string(c.n) + " k=" + std::to_string(c.k) + " spread=" + std::to_string(c.spread));
+    const Eigen::MatrixXd d = c.spread > 0.0
+                                  ? structured_matrix(c.n, c.groups, 40 + static_cast<std::uint64_t>(c.n), c.spread)
+                                  : random_matrix(c.n, 400 + static_cast<std::uint64_t>(c.n));
+    ClusteringOptions dfs = with_search(ClusteringSearch::branch_and_bound);
+    dfs.node_limit = 20'000'000;
+    const ClusteringResult reference = cluster_areas(d, c.k, dfs);
+    ASSERT_TRUE(reference.optimal) << "the reference search must prove this case";
+    const ClusteringResult r = cluster_areas(d, c.k, with_search(ClusteringSearch::branch_and_price));
+    expect_valid(d, r, c.k);
+    EXPECT_TRUE(r.optimal) << r.stop_reason << ", gap " << r.gap;
+    EXPECT_EQ(r.method, "branch_and_price");
+    EXPECT_GE(r.bp_nodes, 1);
+    EXPECT_GE(r.columns, c.k);
+    EXPECT_LE(r.root_lower_bound, r.objective * (1.0 + 1e-9));
+    EXPECT_TRUE(near_relative(r.objective, reference.objective, 1e-9)) << r.objective << " vs " << reference.objective;
+  }
+}
+
+// The real 30-area instance: every K = 1 … 6 proven; K = 3, 4, 5 equal the optima the depth-first
+// search proves (K = 5 in 7 s, so its value is the one it proved: docs/benchmarks.md).
+TEST(BranchAndPrice, ProvesEveryKOnTheRealThirtyAreaInstance) {
+  const Eigen::MatrixXd d = real30_matrix();
+  ClusteringOptions dfs = with_search(ClusteringSearch::branch_and_bound);
+  dfs.node_limit = 5'000'000;
+  const ClusteringResult k3 = cluster_areas(d, 3, dfs);
+  ASSERT_TRUE(k3.optimal);
+  const std::vector<double> proven_by_dfs = {0.0, 0.0, k3.objective, 423.0860100498104, 274.61217251929315, 0.0};
+  double previous = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= 6; ++k) {
+    SCOPED_TRACE("k=" + std::to_string(k));
+    const ClusteringResult r = cluster_areas(d, k, with_search(ClusteringSearch::branch_and_price));
+    expect_valid(d, r, k);
+    ASSERT_TRUE(r.optimal) << r.stop_reason << ", gap " << r.gap;
+    EXPECT_LE(r.objective, previous);
+    previous = r.objective;
+    const double expected = proven_by_dfs[static_cast<std::size_t>(k) - 1];
+    if (expected > 0.0) {
+      EXPECT_TRUE(near_relative(r.objective, expected, 1e-9)) << r.objective << " vs " << expected;
+    }
+  }
+}
+
+TEST(BranchAndPrice, NodeAndTimeLimitsReturnABoundedIncumbent) {
+  const Eigen::MatrixXd small = random_matrix(10, 17);
+  const double best = brute_force(small)[4];
+  for (std::int64_t limit : {1, 5, 50}) {
+    ClusteringOptions o = with_search(ClusteringSearch::branch_and_price);
+    o.node_limit = limit;
+    const ClusteringResult r = cluster_areas(small, 4, o);
+    expect_valid(small, r, 4);
+    EXPECT_LE(r.lower_bound, best * (1 + 1e-9));
+    EXPECT_GE(r.objective, best * (1 - 1e-12));
+    if (!r.optimal) {
+      EXPECT_EQ(r.stop_reason, "node limit");
+    }
+  }
+  const Eigen::MatrixXd d = random_matrix(40, 3);
+  ClusteringOptions o = with_search(ClusteringSearch::branch_and_price);
+  o.node_limit = 200;
+  const ClusteringResult r = cluster_areas(d, 5, o);
+  expect_valid(d, r, 5);
+  EXPECT_FALSE(r.optimal);
+  EXPECT_EQ(r.stop_reason, "node limit");
+  EXPECT_GT(r.gap, 0.0);
+  EXPECT_LE(r.nodes_expanded, 200);
+  o.node_limit = 0;
+  o.time_limit_s = 1e-6;
+  const ClusteringResult t = cluster_areas(d, 5, o);
+  expect_valid(d, t, 5);
+  EXPECT_FALSE(t.optimal);
+  EXPECT_EQ(t.stop_reason, "time limit");
+}
+
+TEST(BranchAndPrice, AutomaticHandsOverWhenTheDepthFirstBudgetRunsOut) {
+  const Eigen::MatrixXd d = real30_matrix();
+  ClusteringOptions o = with_search(ClusteringSearch::automatic);
+  o.dfs_node_budget = 1000;
+  const ClusteringResult r = cluster_areas(d, 4, o);
+  EXPECT_TRUE(r.optimal);
+  EXPECT_EQ(r.method, "branch_and_price");
+  EXPECT_TRUE(near_relative(r.objective, 423.0860100498104, 1e-9));
+  EXPECT_GE(r.nodes_expanded, 1000);
+  const ClusteringResult small =
+      cluster_areas(structured_matrix(12, 3, 12), 3, with_search(ClusteringSearch::automatic));
+  EXPECT_TRUE(small.optimal);
+  EXPECT_EQ(small.method, "branch_and_bound");
+  EXPECT_EQ(small.bp_nodes, 0);
+}
+
+TEST(BranchAndPrice, IsDeterministic) {
+  const Eigen::MatrixXd d = structured_matrix(26, 4, 9, 4.0);
+  ClusteringOptions o = with_search(ClusteringSearch::branch_and_price);
+  const ClusteringResult a = cluster_areas(d, 5, o);
+  const ClusteringResult b = cluster_areas(d, 5, o);
+  EXPECT_EQ(a.assignment, b.assignment);
+  EXPECT_EQ(a.lower_bound, b.lower_bound);
+  EXPECT_EQ(a.nodes_expanded, b.nodes_expanded);
+  EXPECT_EQ(a.columns, b.columns);
+}
+
+}  // namespace
+}  // namespace tipforge
