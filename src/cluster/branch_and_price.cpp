@@ -155,6 +155,22 @@ class BranchAndPrice {
   void use_solution(const MasterSolution& sol, const std::vector<int>& in_lp, NodeOutcome& out);
   void try_partition(std::vector<int> a);
 
+  // The classes of the LP solution's support as group sets: starts of the heuristic pricing.
+  std::vector<std::vector<int>> support_groups(const Grouping& g, const MasterSolution& sol,
+                                               const std::vector<int>& in_lp) const {
+    std::vector<std::vector<int>> starts;
+    for (std::size_t c = 0; c < in_lp.size(); ++c) {
+      if (sol.x[c] <= 1e-9) continue;
+      std::vector<int> groups;
+      for (int m : pool_[static_cast<std::size_t>(in_lp[c])].members)
+        groups.push_back(g.group_of[static_cast<std::size_t>(m)]);
+      std::sort(groups.begin(), groups.end());
+      groups.erase(std::unique(groups.begin(), groups.end()), groups.end());
+      starts.push_back(std::move(groups));
+    }
+    return starts;
+  }
+
   const Eigen::MatrixXd& s_;
   int n_, k_;
   Budget& budget_;
@@ -297,7 +313,8 @@ BranchAndPrice::NodeOutcome BranchAndPrice::solve_node(const Node& node) {
     const PricingProblem pr = pricing_problem(g, sol);
     const double eps = 1e-10 * std::max(1.0, std::abs(ub_));
     const double threshold = -sol.mu + eps;
-    if (add_priced(g, price_heuristic(pr, threshold, columns_per_round), lp, in_lp)) continue;
+    if (add_priced(g, price_heuristic(pr, threshold, columns_per_round, support_groups(g, sol, in_lp)), lp, in_lp))
+      continue;
     const PricingResult exact = price_exact(pr, threshold, columns_per_round, budget_);
     const double pi_sum = std::accumulate(sol.pi.begin(), sol.pi.end(), 0.0);
     const double bound = pi_sum + k_ * sol.mu - k_ * std::max(0.0, exact.upper_bound + sol.mu);

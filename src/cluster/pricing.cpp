@@ -30,6 +30,9 @@ class SetCollector {
     if (entries_.size() > max_sets_) entries_.pop_back();
   }
 
+  [[nodiscard]] bool full() const { return entries_.size() >= max_sets_; }
+  [[nodiscard]] double smallest() const { return entries_.back().value; }
+
   void move_into(PricingResult& result) {
     for (Entry& e : entries_) {
       result.sets.push_back(std::move(e.set));
@@ -47,42 +50,89 @@ class SetCollector {
   std::vector<Entry> entries_;
 };
 
-// Greedy ascent from one seed; `marginal` is w − P(·, S) for every group.
-double ascend(const PricingProblem& pr, int seed, std::vector<int>& set, std::vector<double>& marginal,
-              std::vector<int>& blocked, std::vector<char>& member) {
-  const int n = pr.n;
-  set.clear();
-  std::copy(pr.weight.begin(), pr.weight.end(), marginal.begin());
-  std::fill(blocked.begin(), blocked.end(), 0);
-  std::fill(member.begin(), member.end(), 0);
-  const auto add = [&](int g, int sign) {
-    for (int j = 0; j < n; ++j) {
-      marginal[static_cast<std::size_t>(j)] -= sign * pr.p(g, j);
-      if (pr.conflicts(g, j)) blocked[static_cast<std::size_t>(j)] += sign;
+// Local search on g from a start set: best add (positive marginal, no conflict) or drop (negative
+// marginal) while one improves, then the best swap of a member for a non-member.
+class Ascent {
+ public:
+  explicit Ascent(const PricingProblem& pr)
+      : pr_(pr),
+        marginal_(static_cast<std::size_t>(pr.n)),
+        blocked_(static_cast<std::size_t>(pr.n)),
+        member_(static_cast<std::size_t>(pr.n)) {}
+
+  // Returns g of the local optimum; `set` receives its groups.
+  double run(const std::vector<int>& start, std::vector<int>& set) {
+    std::copy(pr_.weight.begin(), pr_.weight.end(), marginal_.begin());
+    std::fill(blocked_.begin(), blocked_.end(), 0);
+    std::fill(member_.begin(), member_.end(), 0);
+    value_ = 0.0;
+    size_ = 0;
+    for (int g : start) toggle(g);
+    for (int round = 0; round < 8 * pr_.n; ++round)
+      if (!add_or_drop() && !swap()) break;
+    set.clear();
+    for (int j = 0; j < pr_.n; ++j)
+      if (member_[static_cast<std::size_t>(j)] != 0) set.push_back(j);
+    return value_;
+  }
+
+ private:
+  [[nodiscard]] double eps() const { return 1e-12 * std::max(1.0, std::abs(value_)); }
+
+  void toggle(int g) {
+    const bool in = member_[static_cast<std::size_t>(g)] != 0;
+    value_ += in ? -marginal_[static_cast<std::size_t>(g)] : marginal_[static_cast<std::size_t>(g)];
+    const double sign = in ? -1.0 : 1.0;
+    for (int j = 0; j < pr_.n; ++j) {
+      marginal_[static_cast<std::size_t>(j)] -= sign * pr_.p(g, j);
+      if (pr_.conflicts(g, j)) blocked_[static_cast<std::size_t>(j)] += in ? -1 : 1;
     }
-    member[static_cast<std::size_t>(g)] = sign > 0 ? 1 : 0;
-  };
-  add(seed, 1);
-  double value = pr.weight[static_cast<std::size_t>(seed)];
-  for (int round = 0; round < 4 * n; ++round) {
+    member_[static_cast<std::size_t>(g)] = in ? 0 : 1;
+    size_ += in ? -1 : 1;
+  }
+
+  bool add_or_drop() {
     int best = -1;
-    double best_gain = 0.0;
-    for (int j = 0; j < n; ++j) {
-      const double m = marginal[static_cast<std::size_t>(j)];
-      if (member[static_cast<std::size_t>(j)] != 0) {
-        if (-m > best_gain && j != seed) best = j, best_gain = -m;  // dropping j gains −m
-      } else if (blocked[static_cast<std::size_t>(j)] == 0 && m > best_gain) {
-        best = j, best_gain = m;
+    double gain = eps();
+    for (int j = 0; j < pr_.n; ++j) {
+      const double m = marginal_[static_cast<std::size_t>(j)];
+      if (member_[static_cast<std::size_t>(j)] != 0) {
+        if (-m > gain && size_ > 1) best = j, gain = -m;
+      } else if (blocked_[static_cast<std::size_t>(j)] == 0 && m > gain) {
+        best = j, gain = m;
       }
     }
-    if (best < 0 || best_gain <= 1e-12 * std::max(1.0, value)) break;
-    add(best, member[static_cast<std::size_t>(best)] != 0 ? -1 : 1);
-    value += best_gain;
+    if (best < 0) return false;
+    toggle(best);
+    return true;
   }
-  for (int j = 0; j < n; ++j)
-    if (member[static_cast<std::size_t>(j)] != 0) set.push_back(j);
-  return value;
-}
+
+  // Swapping member a for non-member b changes g by m_b + P(a, b) − m_a.
+  bool swap() {
+    int best_a = -1, best_b = -1;
+    double gain = eps();
+    for (int a = 0; a < pr_.n; ++a) {
+      if (member_[static_cast<std::size_t>(a)] == 0) continue;
+      for (int b = 0; b < pr_.n; ++b) {
+        if (member_[static_cast<std::size_t>(b)] != 0) continue;
+        if (blocked_[static_cast<std::size_t>(b)] - (pr_.conflicts(a, b) ? 1 : 0) != 0) continue;
+        const double d = marginal_[static_cast<std::size_t>(b)] + pr_.p(a, b) - marginal_[static_cast<std::size_t>(a)];
+        if (d > gain) best_a = a, best_b = b, gain = d;
+      }
+    }
+    if (best_a < 0) return false;
+    toggle(best_a);
+    toggle(best_b);
+    return true;
+  }
+
+  const PricingProblem& pr_;
+  std::vector<double> marginal_;  // w − P(·, S)
+  std::vector<int> blocked_;      // members each group conflicts with
+  std::vector<char> member_;
+  double value_ = 0.0;
+  int size_ = 0;
+};
 
 // Depth-first branch-and-bound on max g (pricing.hpp). A node holds the chosen set, its value g and
 // the candidates with their marginal m_r = w_r − P(r, S) > 0 (a group of non-positive marginal never
@@ -92,6 +142,7 @@ class ExactPricer {
   ExactPricer(const PricingProblem& pr, double threshold, int max_sets, Budget& budget)
       : pr_(pr),
         best_(threshold),
+        level_(threshold),
         collector_(max_sets),
         budget_(budget),
         mark_(static_cast<std::size_t>(pr.n), -1),
@@ -104,8 +155,8 @@ class ExactPricer {
     std::vector<Candidate> root;
     for (int g = 0; g < pr_.n; ++g) {
       const double w = pr_.weight[static_cast<std::size_t>(g)];
-      if (w > best_ && w <= 0.0) {
-        best_ = w;
+      if (w > level_ && w <= 0.0) {
+        best_ = std::max(best_, w);
         collector_.offer({g}, w);
       }
       if (w > 0.0) root.push_back({g, w});
@@ -126,17 +177,20 @@ class ExactPricer {
 
   // Returns the bound of the part left unexplored (−inf when the subtree was resolved).
   double dfs(const std::vector<Candidate>& cand, double value) {
-    if (value > best_ && !chosen_.empty()) {
-      best_ = value;
+    // Prunes at the smallest of the best `max_sets` values found (the threshold until there are
+    // that many), so one search returns several columns.
+    if (value > level_ && !chosen_.empty()) {
+      best_ = std::max(best_, value);
       collector_.offer(chosen_, value);
+      if (collector_.full()) level_ = std::max(level_, collector_.smallest());
     }
     if (cand.empty()) return minus_infinity;
     double optimistic = value;
     for (const Candidate& c : cand) optimistic += c.m;
-    if (optimistic <= best_) return minus_infinity;
+    if (optimistic <= level_) return minus_infinity;
     if (!budget_.expand()) return optimistic;
     const double bound = value + pair_bound(cand);
-    if (bound <= best_) return minus_infinity;
+    if (bound <= level_) return minus_infinity;
 
     std::size_t pick = 0;
     for (std::size_t i = 1; i < cand.size(); ++i)
@@ -146,16 +200,27 @@ class ExactPricer {
     std::vector<Candidate> without;
     with.reserve(cand.size());
     without.reserve(cand.size());
+    // A maximiser T is locally optimal: every member r keeps w_r − P(r, T∖r) ≥ 0 (else dropping r
+    // gains). So a candidate j whose pair cost to a chosen member exceeds that member's remaining
+    // slack cannot join T.
+    for (std::size_t c = 0; c < chosen_.size(); ++c) slack_[c] -= pr_.p(chosen_[c], r);
+    chosen_.push_back(r);
+    slack_.push_back(cand[pick].m);
     for (std::size_t i = 0; i < cand.size(); ++i) {
       if (i == pick) continue;
       without.push_back(cand[i]);
-      if (pr_.conflicts(r, cand[i].g)) continue;
-      const double m = cand[i].m - pr_.p(r, cand[i].g);
-      if (m > 0.0) with.push_back({cand[i].g, m});
+      const int j = cand[i].g;
+      if (pr_.conflicts(r, j)) continue;
+      const double m = cand[i].m - pr_.p(r, j);
+      if (m <= 0.0) continue;
+      bool fits = true;
+      for (std::size_t c = 0; c < chosen_.size() && fits; ++c) fits = pr_.p(chosen_[c], j) <= slack_[c];
+      if (fits) with.push_back({j, m});
     }
-    chosen_.push_back(r);
     const double u1 = dfs(with, value + cand[pick].m);
     chosen_.pop_back();
+    slack_.pop_back();
+    for (std::size_t c = 0; c < chosen_.size(); ++c) slack_[c] += pr_.p(chosen_[c], r);
     if (budget_.stopped()) return std::max(u1, bound);
     const double u2 = dfs(without, value);
     return std::max(u1, u2);
@@ -179,11 +244,29 @@ class ExactPricer {
         ++q;
       }
     }
+    // Every chosen member c must keep P(c, T) ≤ its slack: at most as many additions as the
+    // cheapest candidates of c fit in its slack.
+    int t_max = c;
+    for (std::size_t k = 0; k < chosen_.size() && t_max > 0; ++k) {
+      double used = 0.0;
+      int fit = 0;
+      for (int j : pr_.by_cost[static_cast<std::size_t>(chosen_[k])]) {
+        if (fit >= t_max) break;
+        if (mark_[static_cast<std::size_t>(j)] < 0) continue;
+        used += pr_.p(chosen_[k], j);
+        if (used > slack_[k]) break;
+        ++fit;
+      }
+      t_max = std::min(t_max, fit);
+    }
     for (const Candidate& cd : cand) mark_[static_cast<std::size_t>(cd.g)] = -1;
     double best = 0.0;
-    for (int t = 1; t <= c; ++t) {
-      for (int a = 0; a < c; ++a)
-        values_[static_cast<std::size_t>(a)] = cand[static_cast<std::size_t>(a)].m - 0.5 * sigma_[at(a, t - 1, c)];
+    for (int t = 1; t <= t_max; ++t) {
+      // A member of a locally optimal T also needs P(r, T∖r) ≤ m_r, so σ_r(t−1) > m_r rules r out.
+      for (int a = 0; a < c; ++a) {
+        const double m = cand[static_cast<std::size_t>(a)].m, sigma = sigma_[at(a, t - 1, c)];
+        values_[static_cast<std::size_t>(a)] = sigma > m ? minus_infinity : m - 0.5 * sigma;
+      }
       std::nth_element(values_.begin(), values_.begin() + (t - 1), values_.begin() + c, std::greater<>());
       if (values_[static_cast<std::size_t>(t) - 1] <= 0.0) break;  // larger t only loses (see header)
       best = std::max(best, std::accumulate(values_.begin(), values_.begin() + t, 0.0));
@@ -192,10 +275,12 @@ class ExactPricer {
   }
 
   const PricingProblem& pr_;
-  double best_;
+  double best_;   // largest g found (or the threshold)
+  double level_;  // pruning level, ≤ best_
   SetCollector collector_;
   Budget& budget_;
   std::vector<int> chosen_;
+  std::vector<double> slack_;  // per chosen member: w − P(member, S ∖ member)
   std::vector<int> mark_;
   std::vector<double> sigma_;
   std::vector<double> values_;
@@ -213,16 +298,18 @@ void PricingProblem::sort_rows() {
   }
 }
 
-PricingResult price_heuristic(const PricingProblem& pr, double threshold, int max_sets) {
-  const auto n = static_cast<std::size_t>(pr.n);
-  std::vector<double> marginal(n);
-  std::vector<int> blocked(n);
-  std::vector<char> member(n);
+PricingResult price_heuristic(const PricingProblem& pr, double threshold, int max_sets,
+                              const std::vector<std::vector<int>>& starts) {
+  Ascent ascent(pr);
   std::vector<int> set;
   SetCollector collector(max_sets);
+  for (const std::vector<int>& start : starts) {
+    const double value = ascent.run(start, set);
+    if (value > threshold) collector.offer(set, value);
+  }
   for (int seed = 0; seed < pr.n; ++seed) {
     if (pr.weight[static_cast<std::size_t>(seed)] <= 0.0 && threshold >= 0.0) continue;
-    const double value = ascend(pr, seed, set, marginal, blocked, member);
+    const double value = ascent.run({seed}, set);
     if (value > threshold) collector.offer(set, value);
   }
   PricingResult result;

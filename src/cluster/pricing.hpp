@@ -42,9 +42,10 @@ struct PricingResult {
   bool complete = false;  ///< the exact search ran to the end (upper_bound is max(best, threshold))
 };
 
-/// Greedy ascent from every group as a seed (add the best positive marginal, drop negative ones,
-/// repeat), keeping up to `max_sets` distinct classes of largest g above `threshold`.
-PricingResult price_heuristic(const PricingProblem& problem, double threshold, int max_sets);
+/// Local search (add, drop, then swap while one improves) from each start set and from every group
+/// alone, keeping up to `max_sets` distinct classes of largest g above `threshold`.
+PricingResult price_heuristic(const PricingProblem& problem, double threshold, int max_sets,
+                              const std::vector<std::vector<int>>& starts);
 
 /// Exact depth-first branch-and-bound on max g, counting its nodes in `budget`. Only classes with
 /// g > threshold are reported; upper_bound is max(threshold, best g) when complete, else the largest

@@ -223,7 +223,8 @@ void parse_cluster(const Value& section, Job& job) {
               "; raise cluster.k_max");
     }
   }
-  if (auto v = m.get("search")) c.search = v->choice({"branch_and_bound", "uniform_cost"});
+  if (auto v = m.get("search"))
+    c.search = v->choice({"automatic", "branch_and_bound", "branch_and_price", "uniform_cost"});
   if (auto v = m.get("node_limit")) {
     c.node_limit = v->integer(1, std::numeric_limits<long long>::max(), "a positive whole number of nodes");
   }

@@ -19,8 +19,9 @@ namespace {
 
 ClusteringOptions clustering_options(const Job& job) {
   ClusteringOptions options;
-  options.search =
-      job.cluster.search == "uniform_cost" ? ClusteringSearch::uniform_cost : ClusteringSearch::branch_and_bound;
+  for (ClusteringSearch search : {ClusteringSearch::automatic, ClusteringSearch::branch_and_bound,
+                                  ClusteringSearch::branch_and_price, ClusteringSearch::uniform_cost})
+    if (job.cluster.search == to_string(search)) options.search = search;
   if (job.cluster.node_limit) options.node_limit = *job.cluster.node_limit;
   if (job.cluster.time_limit_s) options.time_limit_s = *job.cluster.time_limit_s;
   options.seed = job.seed;
@@ -36,6 +37,9 @@ nlohmann::json result_json(const ClusteringResult& r) {
           {"lower_bound", r.lower_bound},
           {"gap", r.gap},
           {"optimal", r.optimal},
+          {"method", r.method},
+          {"bp_nodes", r.bp_nodes},
+          {"columns", r.columns},
           {"stop_reason", r.stop_reason},
           {"initial_upper_bound", r.initial_upper_bound},
           {"nodes_expanded", r.nodes_expanded},
@@ -72,7 +76,8 @@ ClusterStageResult run_cluster_stage(const Job& job, const std::filesystem::path
   const int k_max = std::min(job.cluster.k_max, n);
   log_info("exact clustering for K = 1 .. " + std::to_string(k_max));
   result.sweep = cluster_all_k(result.difference, k_max, clustering_options(job));
-  result.elbow = select_elbow_k(result.sweep.w);
+  result.elbow = select_elbow_k(result.sweep);
+  if (!result.elbow.unproven_used.empty()) log_warning("elbow: " + result.elbow.reason);
   if (job.cluster.k) {
     result.k = *job.cluster.k;
     result.k_source = "job";

@@ -60,12 +60,63 @@ TEST(Elbow, EdgeCases) {
 }
 
 TEST(Elbow, RejectsBadInput) {
-  EXPECT_THROW((void)select_elbow_k({}), InvalidInput);
+  EXPECT_THROW((void)select_elbow_k(std::vector<double>{}), InvalidInput);
   EXPECT_THROW((void)select_elbow_k({1.0, std::numeric_limits<double>::quiet_NaN(), 0.0}), InvalidInput);
   EXPECT_THROW((void)select_elbow_k({1.0, std::numeric_limits<double>::infinity(), 0.0}), InvalidInput);
   ElbowOptions o;
   o.flat_tolerance = -1.0;
   EXPECT_THROW((void)select_elbow_k({1.0, 0.5, 0.2}, o), InvalidInput);
+}
+
+// A sweep with W(K) = w[K−1] and the given proven flags.
+ClusteringSweep sweep_of(const std::vector<double>& w, const std::vector<bool>& proven) {
+  ClusteringSweep sweep;
+  sweep.w = w;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    ClusteringResult r;
+    r.k = static_cast<int>(i) + 1;
+    r.w = w[i];
+    r.optimal = proven[i];
+    sweep.all_optimal = sweep.all_optimal && proven[i];
+    sweep.results.push_back(r);
+  }
+  return sweep;
+}
+
+TEST(Elbow, SweepUsesOnlyProvenValues) {
+  // With the unproven W(3) the elbow is K = 3; without it, K = 4.
+  const std::vector<double> w = {10.0, 6.0, 2.0, 1.6, 1.4, 1.3};
+  const std::vector<bool> flags = {true, true, false, true, true, true};
+  const ElbowResult all = select_elbow_k(w);
+  ASSERT_EQ(all.k, 3);
+  const ElbowResult proven = select_elbow_k(sweep_of(w, flags));
+  EXPECT_EQ(proven.k, 4);
+  EXPECT_EQ(proven.left_out, std::vector<int>{3});
+  EXPECT_TRUE(proven.unproven_used.empty());
+  EXPECT_EQ(proven.distance[2], 0.0);
+  EXPECT_NE(proven.reason.find("K = 3 not proven"), std::string::npos) << proven.reason;
+  // Every K proven: the same choice as the plain curve.
+  const ElbowResult same = select_elbow_k(sweep_of(w, std::vector<bool>(6, true)));
+  EXPECT_EQ(same.k, all.k);
+  EXPECT_EQ(same.reason, all.reason);
+  EXPECT_EQ(same.distance, all.distance);
+  // Told to use every value: the unproven one is used and named.
+  ElbowOptions o;
+  o.proven_only = false;
+  const ElbowResult told = select_elbow_k(sweep_of(w, flags), o);
+  EXPECT_EQ(told.k, 3);
+  EXPECT_EQ(told.unproven_used, std::vector<int>{3});
+}
+
+TEST(Elbow, SweepSaysWhenTooFewValuesAreProven) {
+  const std::vector<double> w = {10.0, 5.0, 1.0, 0.8, 0.6, 0.5};
+  const ElbowResult r = select_elbow_k(sweep_of(w, {true, true, false, false, false, false}));
+  EXPECT_EQ(r.k, select_elbow_k(w).k);
+  EXPECT_EQ(r.unproven_used, (std::vector<int>{3, 4, 5, 6}));
+  EXPECT_NE(r.reason.find("only K = 1, 2 proven"), std::string::npos) << r.reason;
+  ClusteringSweep short_sweep = sweep_of(w, std::vector<bool>(6, true));
+  short_sweep.results.pop_back();
+  EXPECT_THROW((void)select_elbow_k(short_sweep), InvalidInput);
 }
 
 }  // namespace

@@ -146,7 +146,7 @@ TEST(Job, DefaultsWhenSectionsAreAbsent) {
   EXPECT_DOUBLE_EQ(job.grasping.max_opening_mm, grasping.max_opening_mm);
   EXPECT_EQ(job.cluster.k_max, cluster.k_max);
   EXPECT_FALSE(job.cluster.k.has_value());
-  EXPECT_EQ(job.cluster.search, "branch_and_bound");
+  EXPECT_EQ(job.cluster.search, "automatic");
 }
 
 TEST(Job, ExampleShapesJobLoads) {

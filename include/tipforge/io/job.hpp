@@ -72,7 +72,7 @@ struct GraspingSpec {
 struct ClusterSpec {
   int k_max = 6;                            ///< largest K tried (capped at the number of areas)
   std::optional<int> k;                     ///< fixed K instead of the elbow
-  std::string search = "branch_and_bound";  ///< "branch_and_bound" (default) or "uniform_cost"
+  std::string search = "automatic";         ///< "automatic" (default), "branch_and_bound", "branch_and_price", "uniform_cost"
   std::optional<long long> node_limit;      ///< stop after this many expanded nodes per K
   std::optional<double> time_limit_s;       ///< stop after this many seconds per K
 };
