@@ -3,10 +3,14 @@
 #include "tipforge/cluster/clustering.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include <unistd.h>
 
@@ -113,33 +117,35 @@ double pair_count(const std::vector<int>& sizes) {
   return pairs;
 }
 
-// One progress line per K on a terminal: rewritten in place at most every 0.25 s, ended when the K
-// is done.
+// One progress line per K on a terminal: rewritten in place at most every 0.25 s and ended when the
+// K is done; with several K at once (shared terminal) a full line every 2 s instead.
 class ProgressLine {
  public:
-  ProgressLine(int k, bool enabled) : k_(k), enabled_(enabled && isatty(fileno(stderr)) != 0) {}
+  ProgressLine(int k, bool enabled, bool shared)
+      : k_(k), enabled_(enabled && isatty(fileno(stderr)) != 0), shared_(shared) {}
 
   void update(double half_lb, double half_ub, bool force = false) {
     if (!enabled_) return;
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    if (!force && t - last_ < 0.25) return;
+    if (!force && t - last_ < (shared_ ? 2.0 : 0.25)) return;
     last_ = t;
     const double gap = half_ub > 0.0 ? std::max(0.0, (half_ub - half_lb) / half_ub) : 0.0;
-    std::fprintf(stderr, "\rclustering K = %d: %7.1f s, bound %.6g, best %.6g, gap %.3f %%   ", k_, t, 2.0 * half_lb,
-                 2.0 * half_ub, 100.0 * gap);
+    static std::mutex terminal;
+    const std::lock_guard<std::mutex> lock(terminal);
+    std::fprintf(stderr, "%sclustering K = %d: %7.1f s, bound %.6g, best %.6g, gap %.3f %%%s", shared_ ? "" : "\r", k_,
+                 t, 2.0 * half_lb, 2.0 * half_ub, 100.0 * gap, shared_ ? "\n" : "   ");
     std::fflush(stderr);
-    shown_ = true;
   }
   void finish(double half_lb, double half_ub) {
     if (!enabled_) return;
     update(half_lb, half_ub, true);
-    std::fputc('\n', stderr);
+    if (!shared_) std::fputc('\n', stderr);
   }
 
  private:
   int k_;
   bool enabled_;
-  bool shown_ = false;
+  bool shared_;
   double last_ = -1.0;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
@@ -192,7 +198,10 @@ Searched run_exact(const Eigen::MatrixXd& s, int k, const ClusteringOptions& opt
   std::int64_t nodes_left = options.node_limit;
   if (dfs) {
     std::int64_t limit = options.node_limit;
-    if (bp) limit = limit > 0 ? std::min(limit, options.dfs_node_budget) : options.dfs_node_budget;
+    if (bp) {
+      const std::int64_t budget = s.rows() >= 20 * k ? options.dfs_node_budget_large_classes : options.dfs_node_budget;
+      limit = limit > 0 ? std::min(limit, budget) : budget;
+    }
     Budget budget(limit, seconds_left(options, elapsed()), options.max_stored_nodes);
     if (budget.time_left()) r.outcome = cluster_detail::branch_and_bound(s, k, initial, budget);
     r.nodes += budget.nodes();
@@ -219,9 +228,9 @@ Searched run_exact(const Eigen::MatrixXd& s, int k, const ClusteringOptions& opt
   return r;
 }
 
-ClusteringResult solve(const Eigen::MatrixXd& s, int k, const ClusteringOptions& options) {
+ClusteringResult solve(const Eigen::MatrixXd& s, int k, const ClusteringOptions& options, bool shared_terminal) {
   const auto start = std::chrono::steady_clock::now();
-  ProgressLine line(k, options.progress);
+  ProgressLine line(k, options.progress, shared_terminal);
   const Searched searched = options.search == ClusteringSearch::uniform_cost ? run_uniform_cost(s, k, options)
                                                                              : run_exact(s, k, options, line);
   const SearchOutcome& outcome = searched.outcome;
@@ -289,7 +298,7 @@ ClusteringResult cluster_areas(const Eigen::MatrixXd& difference, int k, const C
   check_k(k, difference.rows(), "K");
   check_options(options);
   if (options.validate_input) check_values(difference, options.tolerance);
-  return solve(symmetric_part(difference), k, options);
+  return solve(symmetric_part(difference), k, options, false);
 }
 
 ClusteringSweep cluster_all_k(const Eigen::MatrixXd& difference, int k_max, const ClusteringOptions& options) {
@@ -300,10 +309,32 @@ ClusteringSweep cluster_all_k(const Eigen::MatrixXd& difference, int k_max, cons
   if (options.validate_input) check_values(difference, options.tolerance);
   const Eigen::MatrixXd s = symmetric_part(difference);
   ClusteringSweep sweep;
-  for (int k = 1; k <= k_max; ++k) {
-    sweep.results.push_back(solve(s, k, options));
-    sweep.w.push_back(sweep.results.back().w);
-    sweep.all_optimal = sweep.all_optimal && sweep.results.back().optimal;
+  sweep.results.resize(static_cast<std::size_t>(k_max));
+  // Each K is an independent, deterministic search: workers take the next K, so the results do not
+  // depend on the thread count (only the wall time does).
+  unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::thread::hardware_concurrency();
+  threads = std::max(1U, std::min(threads, static_cast<unsigned>(k_max)));
+  std::atomic<int> next{1};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  const auto work = [&] {
+    for (int k = next++; k <= k_max; k = next++) {
+      try {
+        sweep.results[static_cast<std::size_t>(k) - 1] = solve(s, k, options, threads > 1);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  for (const ClusteringResult& r : sweep.results) {
+    sweep.w.push_back(r.w);
+    sweep.all_optimal = sweep.all_optimal && r.optimal;
   }
   sweep.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sweep;

@@ -149,5 +149,27 @@ TEST(BranchAndPrice, IsDeterministic) {
   EXPECT_EQ(a.columns, b.columns);
 }
 
+TEST(ClusterAllK, ThreadCountDoesNotChangeResults) {
+  const Eigen::MatrixXd d = structured_matrix(26, 4, 21, 3.0);
+  ClusteringOptions one = with_search(ClusteringSearch::automatic);
+  one.threads = 1;
+  one.dfs_node_budget = 2000;  // hand most K over to branch-and-price (GLPK in two threads at once)
+  ClusteringOptions two = one;
+  two.threads = 2;
+  const ClusteringSweep a = cluster_all_k(d, 6, one);
+  const ClusteringSweep b = cluster_all_k(d, 6, two);
+  ASSERT_EQ(a.results.size(), b.results.size());
+  for (std::size_t i = 0; i < a.results.size(); ++i) {
+    SCOPED_TRACE("k=" + std::to_string(i + 1));
+    EXPECT_EQ(a.results[i].assignment, b.results[i].assignment);
+    EXPECT_EQ(a.results[i].objective, b.results[i].objective);
+    EXPECT_EQ(a.results[i].lower_bound, b.results[i].lower_bound);
+    EXPECT_EQ(a.results[i].nodes_expanded, b.results[i].nodes_expanded);
+    EXPECT_EQ(a.results[i].method, b.results[i].method);
+    EXPECT_TRUE(b.results[i].optimal);
+  }
+  EXPECT_EQ(a.w, b.w);
+}
+
 }  // namespace
 }  // namespace tipforge

@@ -63,6 +63,13 @@ struct ClusteringOptions {
   /// automatic only: node budget of the depth-first branch-and-bound before branch-and-price takes
   /// over. Default 50 000 (about 10 ms).
   std::int64_t dfs_node_budget = 50'000;
+  /// automatic only: the depth-first budget instead when classes are large, N ≥ 20 K (there the
+  /// pricing of branch-and-price is hard and the depth-first search often proves K = 2 alone).
+  /// Default 10 000 000 (about 3 s).
+  std::int64_t dfs_node_budget_large_classes = 10'000'000;
+  /// `cluster_all_k` only: worker threads, each solving one K at a time; 0 = all cores. Results do
+  /// not depend on it (each K is deterministic). Default 0.
+  int threads = 0;
   /// Print a progress line per K (elapsed time, bound, gap) on stderr when stderr is a terminal.
   /// Default true.
   bool progress = true;
@@ -151,7 +158,8 @@ struct ClusteringSweep {
 [[nodiscard]] ClusteringResult cluster_areas(const Eigen::MatrixXd& difference, int k,
                                              const ClusteringOptions& options = {});
 
-/// Runs `cluster_areas` for every K = 1 … k_max (each K with its own limits) and collects W(K).
+/// Runs `cluster_areas` for every K = 1 … k_max (each K with its own limits, up to
+/// `ClusteringOptions::threads` K at once) and collects W(K).
 /// \pre 1 ≤ k_max ≤ N
 /// \throws InvalidInput as `cluster_areas`, or when k_max is outside [1, N]
 [[nodiscard]] ClusteringSweep cluster_all_k(const Eigen::MatrixXd& difference, int k_max,

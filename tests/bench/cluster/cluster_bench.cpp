@@ -3,12 +3,15 @@
 //   exact30: 30 areas with 4 planted groups + noise, K = 4 (target ≤ 5 s, proven optimal).
 //   real30: the difference matrix of a real run (30 contact areas from automatic grasps on training
 //           shapes and YCB objects), K = 4 (target ≤ 5 s, proven optimal; optimum 423.08601…);
-//           K = 3, 5, 6 show the rest of the sweep.
+//           K = 3, 5, 6 show the rest of the sweep; search 2 = branch-and-price, 3 = automatic.
+//   real_large: 60 and 108 real contact areas (real60_job.yaml, real108_job.yaml), one K each.
+//   real_sweep: the whole sweep K = 1 … 6 on them as `tipforge cluster` runs it, on 2 threads.
 // Counters: nodes = nodes expanded, optimal = 1 when proven, rel_gap = relative gap at the limit.
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -39,18 +42,36 @@ Eigen::MatrixXd structured_matrix(int n, int groups, std::uint64_t seed, double 
   return d;
 }
 
-// The real 30-area instance (tests/bench/cluster/real30_upper.inc: strict upper triangle, row-major).
-Eigen::MatrixXd real_matrix() {
-  static const double upper[] = {
-#include "real30_upper.inc"
-  };
-  constexpr int n = 30;
-  static_assert(sizeof(upper) / sizeof(upper[0]) == n * (n - 1) / 2, "real30_upper.inc: expected 435 entries");
+// A symmetric matrix from its strict upper triangle, row-major.
+template <std::size_t size>
+Eigen::MatrixXd from_upper(const double (&upper)[size], int n) {
+  if (size != static_cast<std::size_t>(n) * static_cast<std::size_t>(n - 1) / 2) std::abort();
   Eigen::MatrixXd d = Eigen::MatrixXd::Zero(n, n);
   std::size_t at = 0;
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) d(i, j) = d(j, i) = upper[at++];
   return d;
+}
+
+// The real instances (tests/bench/cluster/real*_upper.inc; real60 and real108 from the jobs
+// real60_job.yaml and real108_job.yaml next to them).
+Eigen::MatrixXd real_matrix() {
+  static const double upper[] = {
+#include "real30_upper.inc"
+  };
+  return from_upper(upper, 30);
+}
+Eigen::MatrixXd real60_matrix() {
+  static const double upper[] = {
+#include "real60_upper.inc"
+  };
+  return from_upper(upper, 60);
+}
+Eigen::MatrixXd real108_matrix() {
+  static const double upper[] = {
+#include "real108_upper.inc"
+  };
+  return from_upper(upper, 108);
 }
 
 // Search index of the benchmark arguments.
@@ -151,5 +172,56 @@ BENCHMARK(real30)
     ->Args({0, 50'000'000, 6})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
+
+}  // namespace
+
+namespace {
+
+// Arg 0: instance (60 or 108); arg 1: search (as real30); arg 2: K; arg 3: time limit per K, s.
+void real_large(benchmark::State& state) {
+  const Eigen::MatrixXd d = state.range(0) == 60 ? real60_matrix() : real108_matrix();
+  auto o = options_for(static_cast<int>(state.range(1)), 0);
+  o.time_limit_s = static_cast<double>(state.range(3));
+  tipforge::ClusteringResult r;
+  for (auto _ : state) {
+    r = tipforge::cluster_areas(d, static_cast<int>(state.range(2)), o);
+    benchmark::DoNotOptimize(r.assignment.data());
+  }
+  state.counters["nodes"] = static_cast<double>(r.nodes_expanded);
+  state.counters["optimal"] = r.optimal ? 1.0 : 0.0;
+  state.counters["rel_gap"] = r.relative_gap;
+  state.counters["objective"] = r.objective;
+  state.counters["lower_bound"] = r.lower_bound;
+  state.counters["bp_nodes"] = static_cast<double>(r.bp_nodes);
+  state.counters["columns"] = static_cast<double>(r.columns);
+  state.SetLabel(r.method + " " + r.stop_reason);
+}
+BENCHMARK(real_large)
+    ->ArgsProduct({{60, 108}, {3}, {1, 2, 3, 4, 5, 6}, {60}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// The whole sweep K = 1 … 6 as `tipforge cluster` runs it (automatic, 60 s per K). Arg 0: instance
+// (60 or 108); arg 1: threads.
+void real_sweep(benchmark::State& state) {
+  const Eigen::MatrixXd d = state.range(0) == 60 ? real60_matrix() : real108_matrix();
+  auto o = options_for(3, 0);
+  o.time_limit_s = 60.0;
+  o.threads = static_cast<int>(state.range(1));
+  tipforge::ClusteringSweep sweep;
+  for (auto _ : state) {
+    sweep = tipforge::cluster_all_k(d, 6, o);
+    benchmark::DoNotOptimize(sweep.w.data());
+  }
+  int proven = 0;
+  double worst_gap = 0.0;
+  for (const auto& r : sweep.results) {
+    proven += r.optimal ? 1 : 0;
+    worst_gap = std::max(worst_gap, r.relative_gap);
+  }
+  state.counters["proven_K"] = proven;
+  state.counters["worst_rel_gap"] = worst_gap;
+}
+BENCHMARK(real_sweep)->Args({60, 2})->Args({108, 2})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
