@@ -4,6 +4,7 @@
 // Also the code shared with `tipforge check` (verify_cli.hpp).
 
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/log.hpp"
 #include "tipforge/io/job.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "tipforge/io/template_file.hpp"
@@ -72,6 +73,32 @@ void add_planner_options(CLI::App* command, PlanOptions& plan) {
       ->capture_default_str();
 }
 
+/// The pull test's flags (docs/stability.md), parsed into the stability and robustness options.
+void add_stability_options(CLI::App* command, VerifyCliOptions& o) {
+  command->add_option("--friction", o.stability.friction, "Pull test: Coulomb friction mu between pad and object")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  command
+      ->add_option("--grip-force", o.grip_force_n,
+                   "Pull test: grip force per finger, N (default: the gripper model's grip_force_n)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  command
+      ->add_option("--compliance", o.stability.compliance_mm,
+                   "Pull test: pad points within this signed distance of the object touch, mm")
+      ->check(CLI::Range(0.0, 20.0))
+      ->capture_default_str();
+  command->add_option("--pull-cap", o.stability.pull_cap_n, "Pull test: pulls are reported at most this, N")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command
+      ->add_option("--perturb", o.robustness.samples,
+                   "Pull test: perturbed executions per grasp (sigma 1 mm, 3 deg; 0: off)")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  command->add_flag("--no-stability", o.no_stability, "Skip the pull test (stability and robustness)");
+}
+
 }  // namespace
 
 void add_verify_options(CLI::App* command, VerifyCliOptions& o) {
@@ -94,6 +121,7 @@ void add_verify_options(CLI::App* command, VerifyCliOptions& o) {
                     "Place each tip with S = 0 at the contact point, as the paper (no pad offset)");
   command->add_flag("--no-collisions", o.no_collisions, "Skip the collision check");
   command->add_flag("--no-ply", o.no_ply, "Do not write the PLY point clouds");
+  add_stability_options(command, o);
 }
 
 std::filesystem::path resolve_template(const std::string& name, TemplateKind kind, const std::string& flag,
@@ -163,6 +191,22 @@ int run_verify(const VerifyCliOptions& options, const std::vector<PlanTip>& tips
   verify.object.seed = options.plan.seed;  // --seed and --threads serve both
   verify.object.threads = options.plan.threads;
   verify.gripper = gripper;
+  if (options.no_stability) {
+    verify.stability.reset();
+  } else {
+    verify.stability = options.stability;
+    verify.stability->threads = options.plan.threads;
+    if (options.grip_force_n) {
+      verify.stability->grip_force_n = *options.grip_force_n;
+    } else if (gripper.model.grip_force_n > 0) {
+      verify.stability->grip_force_n = gripper.model.grip_force_n;
+    } else {
+      log_warning(gripper.model.path.string() + " gives no grip_force_n: the pull test uses " +
+                  std::to_string(verify.stability->grip_force_n) + " N per finger (set it there or with --grip-force)");
+    }
+    verify.robustness = options.robustness;
+    verify.robustness.seed = options.plan.seed;
+  }
   verify.write_ply = !options.no_ply;
   verify.command = command;
   verify.design = design;

@@ -34,6 +34,11 @@ struct VerifyCliOptions {
   bool contact_point = false;  ///< --contact-point (the paper's placement, δ = 0)
   bool no_collisions = false;  ///< --no-collisions
   bool no_ply = false;         ///< --no-ply
+  /// --friction, --compliance, --pull-cap (the pull test, docs/stability.md; threads: --threads)
+  StabilityOptions stability;
+  std::optional<double> grip_force_n;  ///< --grip-force (default: the gripper model's grip_force_n)
+  RobustnessOptions robustness;        ///< --perturb N (samples; 0 turns robustness off)
+  bool no_stability = false;           ///< --no-stability
 };
 
 /// Registers the shared flags on a subcommand.

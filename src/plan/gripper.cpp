@@ -80,6 +80,9 @@ void validate_gripper_model(const GripperModel& model) {
     throw InvalidInput(name + ": finger_travel_mm: expected [min, max] with 0 ≤ min < max, got [" +
                        num(model.travel_min_mm) + ", " + num(model.travel_max_mm) + "]");
   }
+  if (!(std::isfinite(model.grip_force_n) && model.grip_force_n >= 0)) {
+    throw InvalidInput(name + ": grip_force_n: expected a force > 0 (N), got " + num(model.grip_force_n));
+  }
   if (model.slot_count < 1) {
     throw InvalidInput(name + ": slots.count: expected at least 1, got " + std::to_string(model.slot_count));
   }
@@ -116,7 +119,8 @@ GripperModel load_gripper_model(const std::filesystem::path& path) {
   std::set<std::string> given;
   read_mapping(
       root, top,
-      {"tipforge_gripper", "name", "description", "mount", "finger_travel_mm", "slots", "fingers", "base_boxes"},
+      {"tipforge_gripper", "name", "description", "mount", "finger_travel_mm", "grip_force_n", "slots", "fingers",
+       "base_boxes"},
       [&](const std::string& key, const YAML::Node& value, const Where& at) {
         given.insert(key);
         if (key == "tipforge_gripper") return;  // checked by check_schema_version
@@ -133,6 +137,9 @@ GripperModel load_gripper_model(const std::filesystem::path& path) {
           if (!(v[0] >= 0 && v[1] > v[0])) {
             at.fail("expected [min, max] with 0 ≤ min < max (mm), got [" + num(v[0]) + ", " + num(v[1]) + "]");
           }
+        } else if (key == "grip_force_n") {
+          model.grip_force_n = parse_number(value, at, "a force > 0 (N)");
+          if (!(model.grip_force_n > 0)) at.fail("expected a force > 0 (N), got " + num(model.grip_force_n));
         } else if (key == "slots") {
           std::set<std::string> slot_keys;
           read_mapping(value, at, {"count", "step_mm", "default"},

@@ -4,6 +4,7 @@
 
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/plan/plan_stability.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -236,12 +237,22 @@ json gripper_json(const std::optional<PlanFileGripper>& g) {
   return json{{"name", g->name}, {"file", g->file}, {"slot", g->slot}, {"fingers", g->fingers}};
 }
 
+/// The pull test's blocks (docs/stability.md) when it was asked for: null for a plan it could not
+/// run on (infeasible), robustness null when off.
+void add_stability(json& block, bool run, const std::optional<StabilityResult>& stability,
+                   const std::optional<RobustnessResult>& robustness) {
+  if (!run) return;
+  block["stability"] = stability ? json::parse(stability_json(*stability)) : json(nullptr);
+  block["robustness"] = robustness ? json::parse(robustness_json(*robustness)) : json(nullptr);
+}
+
 /// `block` with "pair" first and the plan's keys after it, then "ply" when there is one.
 json pair_json(const PlanFilePair& pair) {
   json out;
   out["pair"] = pair.tips[0] + "," + pair.tips[1];
   const json body = block_json(pair.plan);
   for (auto it = body.begin(); it != body.end(); ++it) out[it.key()] = it.value();
+  add_stability(out, pair.stability_run, pair.stability, pair.robustness);
   if (!pair.ply.empty()) out["ply"] = pair.ply;
   return out;
 }
@@ -290,6 +301,7 @@ std::string plan_json_text(const PlanFile& file) {
   const json first = pair_json(file.pairs.front());
   for (auto it = first.begin(); it != first.end(); ++it) doc[it.key()] = it.value();
   doc["flat"] = block_json(file.flat);
+  add_stability(doc["flat"], file.stability_run, file.flat_stability, file.flat_robustness);
   if (!file.flat_ply.empty()) doc["flat"]["ply"] = file.flat_ply;
   json others = json::array();
   for (std::size_t k = 1; k < file.pairs.size(); ++k) others.push_back(pair_json(file.pairs[k]));
@@ -313,6 +325,8 @@ void write_plan_summary_json(const std::filesystem::path& path, const std::vecto
                            {"cost_mm2", r.cost_mm2 ? json(*r.cost_mm2) : json(nullptr)},
                            {"flat_feasible", r.flat_feasible},
                            {"flat_cost_mm2", r.flat_cost_mm2 ? json(*r.flat_cost_mm2) : json(nullptr)},
+                           {"stability_n", r.stability_n ? json(*r.stability_n) : json(nullptr)},
+                           {"flat_stability_n", r.flat_stability_n ? json(*r.flat_stability_n) : json(nullptr)},
                            {"plan", r.plan}});
   }
   write_text_file_atomically(path, json{{"schema", summary_schema}, {"results", results}}.dump(2) + "\n");

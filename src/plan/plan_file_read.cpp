@@ -281,10 +281,64 @@ PlanFileObject read_object(const Node& n) {
   return o;
 }
 
+StabilityResult read_stability(const Node& n) {
+  StabilityResult r;
+  const Node model = n["model"];
+  r.model.friction = model["friction"].number();
+  r.model.grip_force_n = model["grip_force_n"].number();
+  r.model.compliance_mm = model["compliance_mm"].number();
+  r.model.pull_cap_n = model["cap_n"].number();
+  r.model.cone_edges = model["cone_edges"].integer<int>();
+  const Node pull = n["pull_n"];
+  const auto listed = [&](const char* key, const char* name) {
+    const Node list = n[key];
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      if (list[k].text() == name) return true;
+    }
+    return false;
+  };
+  for (std::size_t k = 0; k < 6; ++k) {
+    const char* name = pull_direction_name(static_cast<PullDirection>(k));
+    r.pull_n[k] = pull[name].number();
+    r.unbounded[k] = listed("unbounded", name);
+    r.infeasible[k] = listed("infeasible", name);
+  }
+  r.min_n = n["min_n"].number();
+  r.min_all_n = n["min_all_n"].number();
+  const Node contacts = n["contacts"];
+  if (contacts.size("[finger 1, finger 2]") != 2) contacts.fail("[finger 1, finger 2]");
+  r.contacts = {contacts[0].integer<std::size_t>(), contacts[1].integer<std::size_t>()};
+  return r;
+}
+
+RobustnessResult read_robustness(const Node& n) {
+  RobustnessResult r;
+  r.samples = n["samples"].integer<int>();
+  r.sigma_mm = n["sigma_mm"].number();
+  r.sigma_deg = n["sigma_deg"].number();
+  r.threshold_n = n["threshold_n"].number();
+  r.hold_fraction = n["hold_fraction"].number();
+  r.mean_min_n = n["mean_min_n"].number();
+  r.p10_min_n = n["p10_min_n"].number();
+  const Node samples = n["min_n"];
+  for (std::size_t k = 0; k < samples.size(); ++k) r.min_n.push_back(samples[k].number());
+  return r;
+}
+
+/// The pull test's blocks of a plan block, when the file has them.
+void read_stability_blocks(const Node& n, bool& run, std::optional<StabilityResult>& stability,
+                           std::optional<RobustnessResult>& robustness) {
+  run = n.has("stability");
+  if (!run) return;
+  if (!n["stability"].is_null()) stability = read_stability(n["stability"]);
+  if (!n["robustness"].is_null()) robustness = read_robustness(n["robustness"]);
+}
+
 PlanFilePair read_pair(const Node& n) {
   PlanFilePair pair;
   pair.plan = read_block(n);
   pair.tips = pair.plan.tips;
+  read_stability_blocks(n, pair.stability_run, pair.stability, pair.robustness);
   if (n.has("ply")) pair.ply = n["ply"].text();
   return pair;
 }
@@ -313,6 +367,7 @@ PlanFile read_plan_json(const std::filesystem::path& path) {
   }
   file.flat = read_block(root["flat"]);
   if (root["flat"].has("ply")) file.flat_ply = root["flat"]["ply"].text();
+  read_stability_blocks(root["flat"], file.stability_run, file.flat_stability, file.flat_robustness);
   file.prepare_seconds = root["timings"]["prepare_s"].number();
   file.object_total_seconds = root["timings"]["object_total_s"].number();
   return file;
@@ -332,6 +387,10 @@ std::vector<PlanSummaryRow> read_plan_summary_json(const std::filesystem::path& 
     if (!r["cost_mm2"].is_null()) row.cost_mm2 = r["cost_mm2"].number();
     row.flat_feasible = r["flat_feasible"].boolean();
     if (!r["flat_cost_mm2"].is_null()) row.flat_cost_mm2 = r["flat_cost_mm2"].number();
+    if (r.has("stability_n") && !r["stability_n"].is_null()) row.stability_n = r["stability_n"].number();
+    if (r.has("flat_stability_n") && !r["flat_stability_n"].is_null()) {
+      row.flat_stability_n = r["flat_stability_n"].number();
+    }
     row.plan = r["plan"].text();
     rows.push_back(row);
   }

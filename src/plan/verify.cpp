@@ -6,6 +6,7 @@
 
 #include "tipforge/contact/contact_area.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/log.hpp"
 #include "tipforge/core/version.hpp"
 #include "tipforge/io/mesh_io.hpp"
 
@@ -117,6 +118,14 @@ ObjectVerification verify_object(const VerifyObject& input, const std::filesyste
 
   progress.report(ov.name + ": flat baseline");
   const GraspPlan flat_plan = plan_grasp(object, flat, flat, gripper, options.plan);
+  // The pull test (docs/stability.md) on the same mesh: its centre of mass and signed distances.
+  std::optional<StabilityObject> solid;
+  PlanStability flat_stability;
+  if (options.stability) {
+    solid.emplace(object.mesh());
+    if (!solid->warning().empty()) log_warning(input.path.string() + ": " + solid->warning());
+    flat_stability = plan_stability(*solid, flat_plan, flat, flat, *options.stability, options.robustness);
+  }
   progress.advance();
   for (const VerifyPair& p : pairs) {
     const PlanTip& a = tips[p.first];
@@ -126,6 +135,8 @@ ObjectVerification verify_object(const VerifyObject& input, const std::filesyste
     pv.tips = {a.name, b.name};
     pv.designed = plan_grasp(object, a, b, gripper, options.plan);
     pv.flat = flat_plan;
+    pv.flat_stability = flat_stability;
+    if (solid) pv.stability = plan_stability(*solid, pv.designed, a, b, *options.stability, options.robustness);
     if (options.write_ply) {
       pv.ply = dir / ("plan_" + safe_name(a.name) + "_" + safe_name(b.name) + ".ply");
       write_plan_ply(pv.ply, object, pv.designed, a, b);
@@ -163,10 +174,21 @@ PlanFile plan_file(const ObjectVerification& ov, const std::vector<PlanTip>& tip
   for (const VerifyPair& p : pairs) used.insert({p.first, p.second});
   for (const std::size_t k : used) file.tips.push_back(plan_file_tip(tips[k]));
   file.tips.push_back(plan_file_tip(flat));
+  const bool stability = options.stability.has_value();
+  const auto stability_of = [](const PlanStability& s) {
+    return s.computed ? std::optional<StabilityResult>(s.stability) : std::nullopt;
+  };
+  const auto robustness_of = [](const PlanStability& s) {
+    return s.computed && s.with_robustness ? std::optional<RobustnessResult>(s.robustness) : std::nullopt;
+  };
   for (const PairVerification& pv : ov.pairs) {
-    file.pairs.push_back(PlanFilePair{pv.tips, pv.designed, pv.ply.empty() ? "" : pv.ply.filename().string()});
+    file.pairs.push_back(PlanFilePair{pv.tips, pv.designed, pv.ply.empty() ? "" : pv.ply.filename().string(),
+                                      stability_of(pv.stability), robustness_of(pv.stability), stability});
   }
   file.flat = ov.pairs.front().flat;
+  file.flat_stability = stability_of(ov.pairs.front().flat_stability);
+  file.flat_robustness = robustness_of(ov.pairs.front().flat_stability);
+  file.stability_run = stability;
   file.flat_ply = ov.flat_ply.empty() ? "" : ov.flat_ply.filename().string();
   file.prepare_seconds = ov.prepare_seconds;
   file.object_total_seconds = ov.total_seconds;
@@ -184,6 +206,8 @@ void add_summary_rows(const ObjectVerification& ov, const std::string& plan, std
     if (pv.designed.feasible) row.cost_mm2 = pv.designed.cost_mm2;
     row.flat_feasible = pv.flat.feasible;
     if (pv.flat.feasible) row.flat_cost_mm2 = pv.flat.cost_mm2;
+    if (pv.stability.computed) row.stability_n = pv.stability.stability.min_n;
+    if (pv.flat_stability.computed) row.flat_stability_n = pv.flat_stability.stability.min_n;
     row.plan = plan;
     rows.push_back(row);
   }
@@ -222,9 +246,53 @@ VerificationResult run_verification(const std::vector<VerifyObject>& objects, co
   return result;
 }
 
+namespace {
+
+bool any_stability(const VerificationResult& result) {
+  for (const ObjectVerification& ov : result.objects) {
+    for (const PairVerification& pv : ov.pairs) {
+      if (pv.stability.computed || pv.flat_stability.computed) return true;
+    }
+  }
+  return false;
+}
+
+/// The stability cells of a plan: min_n (N) and the hold fraction, "-" when not computed.
+std::string stability_cells(const PlanStability& s) {
+  char buf[64];
+  if (!s.computed) {
+    std::snprintf(buf, sizeof buf, " %7s %5s", "-", "-");
+  } else if (s.with_robustness) {
+    std::snprintf(buf, sizeof buf, " %7.2f %5.2f", s.stability.min_n, s.robustness.hold_fraction);
+  } else {
+    std::snprintf(buf, sizeof buf, " %7.2f %5s", s.stability.min_n, "-");
+  }
+  return buf;
+}
+
+/// "designed holds more than flat on X of Y objects": objects where both were tested, and of those
+/// where the best designed pair's min_n exceeds the flat baseline's.
+std::string stability_verdict(const VerificationResult& result) {
+  int tested = 0;
+  int more = 0;
+  for (const ObjectVerification& ov : result.objects) {
+    if (ov.pairs.empty() || !ov.pairs.front().flat_stability.computed) continue;
+    double best = -1;
+    for (const PairVerification& pv : ov.pairs) {
+      if (pv.stability.computed) best = std::max(best, pv.stability.stability.min_n);
+    }
+    if (best < 0) continue;
+    ++tested;
+    if (best > ov.pairs.front().flat_stability.stability.min_n) ++more;
+  }
+  return "designed holds more than flat on " + std::to_string(more) + " of " + std::to_string(tested) + " objects\n";
+}
+
+}  // namespace
+
 std::string format_verification_summary(const VerificationResult& result) {
   std::string out;
-  char line[512];
+  char line[640];
   int pair_width = 9;
   for (const ObjectVerification& ov : result.objects) {
     for (const PairVerification& pv : ov.pairs) {
@@ -232,9 +300,11 @@ std::string format_verification_summary(const VerificationResult& result) {
     }
   }
   pair_width = std::min(pair_width, 40);
-  std::snprintf(line, sizeof line, "%-22s %-*s %-8s %9s %13s %8s %8s | %-8s %9s %13s %8s\n", "object", pair_width,
-                "pair", "feasible", "cost mm2", "rms mm 1/2", "contact", "pen mm", "flat", "cost mm2", "rms mm 1/2",
-                "contact");
+  const bool stability = any_stability(result);
+  const std::string stab_head = stability ? " stab N  hold" : "";
+  std::snprintf(line, sizeof line, "%-22s %-*s %-8s %9s %13s %8s %8s%s | %-8s %9s %13s %8s%s\n", "object", pair_width,
+                "pair", "feasible", "cost mm2", "rms mm 1/2", "contact", "pen mm", stab_head.c_str(), "flat",
+                "cost mm2", "rms mm 1/2", "contact", stab_head.c_str());
   out += line;
   const auto cells = [](const GraspPlan& p, bool with_pen, std::string& text) {
     char buf[160];
@@ -262,6 +332,10 @@ std::string format_verification_summary(const VerificationResult& result) {
       std::string flat;
       cells(pv.designed, true, designed);
       cells(pv.flat, false, flat);
+      if (stability) {
+        designed += stability_cells(pv.stability);
+        flat += stability_cells(pv.flat_stability);
+      }
       const std::string pair = pv.tips[0] + "," + pv.tips[1];
       std::snprintf(line, sizeof line, "%-22s %-*s %s | %s\n", ov.name.substr(0, 22).c_str(), pair_width, pair.c_str(),
                     designed.c_str(), flat.c_str());
@@ -273,6 +347,7 @@ std::string format_verification_summary(const VerificationResult& result) {
     }
   }
   for (const std::string& r : reasons) out += "  " + r + "\n";
+  if (stability) out += stability_verdict(result);
   return out;
 }
 

@@ -29,6 +29,9 @@ description: >-
   slots 1 ... 4 on the base move the opening range in 19 mm steps.
 mount: baxter_electric           # mount template the tips slide onto (templates/mounts/)
 finger_travel_mm: [0, 20.833]    # each finger, from closed (0) outward
+# Grip force per finger (N), the pull test's F (docs/stability.md): the finger joints' effort limit,
+# <limit effort="20.0"> on both prismatic joints of rethink_electric_gripper.xacro.
+grip_force_n: 20
 slots:
   count: 4
   step_mm: 9.5                   # each finger sits 9.5 mm further out per slot

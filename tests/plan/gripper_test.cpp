@@ -27,6 +27,7 @@ TEST(Gripper, BaxterTemplateMatchesTheXacroFiles) {
   EXPECT_EQ(model.mount, "baxter_electric");
   EXPECT_DOUBLE_EQ(model.travel_min_mm, 0.0);
   EXPECT_DOUBLE_EQ(model.travel_max_mm, 20.833);
+  EXPECT_DOUBLE_EQ(model.grip_force_n, 20.0);  // the xacro's finger joint effort limit
   EXPECT_EQ(model.slot_count, 4);
   EXPECT_DOUBLE_EQ(model.slot_step_mm, 9.5);
   EXPECT_EQ(model.default_slot, 2);
@@ -89,6 +90,12 @@ TEST(Gripper, LoaderErrorsNameFileLineAndKey) {
   std::string bad_value = good;
   bad_value.replace(bad_value.find("step_mm: 9.5"), 12, "step_mm: abc");
   expect_error(bad_value, "slots.step_mm");
+  std::string bad_force = good;
+  bad_force.replace(bad_force.find("grip_force_n: 20"), 16, "grip_force_n: -3");
+  expect_error(bad_force, "grip_force_n");
+  std::string no_force = good;
+  no_force.replace(no_force.find("grip_force_n: 20"), 16, "grip_force_n: x");
+  expect_error(no_force, "grip_force_n");
   std::string bad_default = good;
   bad_default.replace(bad_default.find("default: 2"), 10, "default: 7");
   expect_error(bad_default, "slots.default");

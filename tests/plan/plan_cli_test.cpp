@@ -93,6 +93,46 @@ TEST(PlanCli, PlanWritesTheReport) {
   EXPECT_TRUE(fs::is_regular_file(dir / "out" / "plan_I_II.ply"));
   EXPECT_TRUE(fs::is_regular_file(dir / "out" / "plan_II_III.ply"));
   EXPECT_TRUE(fs::is_regular_file(dir / "out" / "plan_flat.ply"));
+  // The pull test (docs/stability.md) for the pairs and the flat baseline, with the gripper's F.
+  for (const json* block : {&plan, &plan["flat"], &plan["other_pairs"][0]}) {
+    ASSERT_TRUE(block->contains("stability"));
+    ASSERT_TRUE((*block)["stability"].is_object());
+    const json& s = (*block)["stability"];
+    EXPECT_EQ(s["model"]["grip_force_n"], 20.0);  // templates/grippers/baxter_electric.yaml
+    EXPECT_LE(s["min_n"].get<double>(), s["model"]["cap_n"].get<double>());
+    EXPECT_GE(s["min_n"].get<double>(), s["min_all_n"].get<double>());
+    EXPECT_EQ((*block)["robustness"]["samples"], 32);
+  }
+  EXPECT_NE(r.out.find("stab N"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("designed holds more than flat on "), std::string::npos) << r.out;
+}
+
+TEST(PlanCli, StabilityFlagsReachThePullTest) {
+  const fs::path dir = testing::fresh_temp_dir();
+  const fs::path design = bundled_design().dir / "design.json";
+  const fs::path object = cylinder_stl(dir);
+  const std::string base =
+      "plan --design '" + design.string() + "' --object '" + object.string() + "' --no-ply" + kFast;
+  const RunResult a =
+      run(dir, base + " --out a --friction 0.3 --grip-force 12 --compliance 0.5 --pull-cap 25 --perturb 4");
+  ASSERT_EQ(a.exit_code, 0) << a.out << a.err;
+  const json s = read_json(dir / "a" / "plan.json")["stability"];
+  EXPECT_EQ(s["model"]["friction"], 0.3);
+  EXPECT_EQ(s["model"]["grip_force_n"], 12.0);
+  EXPECT_EQ(s["model"]["compliance_mm"], 0.5);
+  EXPECT_EQ(s["model"]["cap_n"], 25.0);
+  for (const auto& [key, value] : s["pull_n"].items()) EXPECT_LE(value.get<double>(), 25.0) << key;
+  EXPECT_EQ(read_json(dir / "a" / "plan.json")["robustness"]["min_n"].size(), 4U);
+  const RunResult b = run(dir, base + " --out b --perturb 0");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_TRUE(read_json(dir / "b" / "plan.json")["robustness"].is_null());
+  const RunResult c = run(dir, base + " --out c --no-stability");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_FALSE(read_json(dir / "c" / "plan.json").contains("stability"));
+  EXPECT_EQ(c.out.find("stab N"), std::string::npos) << c.out;
+  const RunResult bad = run(dir, base + " --out d --friction -1");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--friction"), std::string::npos) << bad.err;
 }
 
 TEST(PlanCli, TooLargeIsExitCodeFourWithAReason) {

@@ -46,8 +46,27 @@ PlanFile sample_file() {
   file.gripper = PlanFileGripper{"baxter_electric", "baxter_electric.yaml", 2, "narrow"};
   file.options = options;
   file.tips = {plan_file_tip(flat)};
-  file.pairs.push_back(PlanFilePair{{"flat", "flat"}, plan_grasp(box, flat, flat, &gripper, options), "a.ply"});
-  file.pairs.push_back(PlanFilePair{{"flat", "flat"}, plan_grasp(large, flat, flat, &gripper, options), ""});
+  // The first pair carries a pull test (docs/stability.md), the flat baseline a null one.
+  StabilityResult stability;
+  stability.pull_n = {10, 10.5, 11, 11.5, 30, 29};
+  stability.unbounded[4] = true;
+  stability.min_n = 10;
+  stability.min_all_n = 10;
+  stability.contacts = {120, 130};
+  RobustnessResult robustness;
+  robustness.samples = 2;
+  robustness.sigma_mm = 1;
+  robustness.sigma_deg = 3;
+  robustness.threshold_n = 5;
+  robustness.min_n = {4, 8};
+  robustness.hold_fraction = 0.5;
+  robustness.mean_min_n = 6;
+  robustness.p10_min_n = 4.4;
+  file.pairs.push_back(PlanFilePair{
+      {"flat", "flat"}, plan_grasp(box, flat, flat, &gripper, options), "a.ply", stability, robustness, true});
+  file.pairs.push_back(PlanFilePair{
+      {"flat", "flat"}, plan_grasp(large, flat, flat, &gripper, options), "", std::nullopt, std::nullopt, true});
+  file.stability_run = true;
   file.flat = file.pairs.back().plan;
   file.flat_ply = "flat.ply";
   file.prepare_seconds = 0.25;
@@ -85,6 +104,19 @@ TEST(PlanFile, WrittenFileReadsBackToTheSameText) {
   ASSERT_TRUE(read.gripper.has_value());
   EXPECT_EQ(read.gripper->slot, 2);
   EXPECT_DOUBLE_EQ(read.object_total_seconds, 1.5);
+  // The pull test's blocks.
+  ASSERT_TRUE(read.pairs.front().stability.has_value());
+  EXPECT_EQ(read.pairs.front().stability->pull_n[3], 11.5);
+  EXPECT_TRUE(read.pairs.front().stability->unbounded[4]);
+  EXPECT_FALSE(read.pairs.front().stability->unbounded[5]);
+  EXPECT_EQ(read.pairs.front().stability->contacts[1], 130U);
+  ASSERT_TRUE(read.pairs.front().robustness.has_value());
+  EXPECT_EQ(read.pairs.front().robustness->min_n, (std::vector<double>{4, 8}));
+  EXPECT_EQ(read.pairs.front().robustness->hold_fraction, 0.5);
+  EXPECT_TRUE(read.pairs.back().stability_run);
+  EXPECT_FALSE(read.pairs.back().stability.has_value());
+  EXPECT_TRUE(read.stability_run);
+  EXPECT_FALSE(read.flat_stability.has_value());
 }
 
 /// The message of read_plan_json on `doc`, or "" when it reads.
@@ -123,8 +155,9 @@ TEST(PlanFile, MissingOrMistypedFieldsAreNamed) {
 }
 
 TEST(PlanFile, SummaryReadsBack) {
-  const std::vector<PlanSummaryRow> rows{{"box", "I,II", true, "", 1.25, false, std::nullopt, "box/plan.json"},
-                                         {"can", "I,II", false, "too large", std::nullopt, true, 0.5, "can/plan.json"}};
+  const std::vector<PlanSummaryRow> rows{
+      {"box", "I,II", true, "", 1.25, false, std::nullopt, "box/plan.json", 12.5, std::nullopt},
+      {"can", "I,II", false, "too large", std::nullopt, true, 0.5, "can/plan.json", std::nullopt, 7.25}};
   const std::filesystem::path path = testing::fresh_temp_dir() / "summary.json";
   write_plan_summary_json(path, rows);
   const std::vector<PlanSummaryRow> read = read_plan_summary_json(path);
@@ -133,6 +166,9 @@ TEST(PlanFile, SummaryReadsBack) {
   EXPECT_FALSE(read[0].flat_cost_mm2.has_value());
   EXPECT_EQ(read[1].reason, "too large");
   EXPECT_EQ(read[1].flat_cost_mm2, 0.5);
+  EXPECT_EQ(read[0].stability_n, 12.5);
+  EXPECT_FALSE(read[0].flat_stability_n.has_value());
+  EXPECT_EQ(read[1].flat_stability_n, 7.25);
   EXPECT_EQ(read[1].plan, "can/plan.json");
 }
 

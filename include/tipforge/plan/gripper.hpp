@@ -39,13 +39,16 @@ struct FingerType {
 
 /// A parallel-gripper model read from templates/grippers/<name>.yaml.
 struct GripperModel {
-  int version = 1;                     ///< `tipforge_gripper` schema version
-  std::filesystem::path path;          ///< file it was read from (empty when built in code)
-  std::string name;                    ///< short name, e.g. "baxter_electric"
-  std::string description;             ///< free text
-  std::string mount;                   ///< mount template the tips slide onto (name under templates/mounts/)
-  double travel_min_mm = 0;            ///< each finger's travel from closed, lower limit, mm (≥ 0)
-  double travel_max_mm = 0;            ///< upper limit, mm (> travel_min_mm)
+  int version = 1;             ///< `tipforge_gripper` schema version
+  std::filesystem::path path;  ///< file it was read from (empty when built in code)
+  std::string name;            ///< short name, e.g. "baxter_electric"
+  std::string description;     ///< free text
+  std::string mount;           ///< mount template the tips slide onto (name under templates/mounts/)
+  double travel_min_mm = 0;    ///< each finger's travel from closed, lower limit, mm (≥ 0)
+  double travel_max_mm = 0;    ///< upper limit, mm (> travel_min_mm)
+  /// Grip force per finger, N (> 0), the pull test's F (docs/stability.md): Baxter 20 N, the
+  /// finger joints' effort limit in rethink_electric_gripper.xacro. 0 when the template gives none.
+  double grip_force_n = 0;
   int slot_count = 1;                  ///< finger slots on the base, numbered 1 … slot_count
   double slot_step_mm = 0;             ///< each finger sits this much further out per slot, mm (≥ 0)
   int default_slot = 1;                ///< slot used when none is chosen
@@ -66,7 +69,7 @@ struct GripperConfiguration {
 /// \throws IoError when the file cannot be read
 /// \throws InvalidInput for bad YAML, a wrong `tipforge_gripper` version, a bad key or value, or an
 ///         inconsistent model (travel_max ≤ travel_min, default slot out of range, unknown default
-///         finger type, a box with a non-positive size)
+///         finger type, a box with a non-positive size, a grip force ≤ 0)
 [[nodiscard]] GripperModel load_gripper_model(const std::filesystem::path& path);
 
 /// Checks a model built in code as load_gripper_model does.

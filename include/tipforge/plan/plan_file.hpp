@@ -13,6 +13,7 @@
 
 #include "tipforge/plan/plan_tip.hpp"
 #include "tipforge/plan/planner.hpp"
+#include "tipforge/stability/stability.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -81,24 +82,32 @@ struct PlanFilePair {
   std::array<std::string, 2> tips;  ///< finger 1, finger 2
   GraspPlan plan;                   ///< the plan
   std::string ply;                  ///< PLY file name beside plan.json, empty when none
+  /// The pull test of the plan (docs/stability.md); unset when not run (`--no-stability`, or an
+  /// infeasible plan: then written as null).
+  std::optional<StabilityResult> stability;
+  std::optional<RobustnessResult> robustness;  ///< its perturbed executions; unset when not run
+  bool stability_run = false;                  ///< the pull test was asked for (keys written)
 };
 
 /// The whole content of one plan.json.
 struct PlanFile {
-  std::string tipforge_version;                 ///< the writer's version
-  VerifyCommand command = VerifyCommand::plan;  ///< the command
-  std::string design;                           ///< design.json path (plan) or empty (check)
-  PlanFileObject object;                        ///< the object
-  std::optional<PlanFileGripper> gripper;       ///< null without a gripper
-  PlanOptions options;                          ///< planner options (see the file comment for what is not kept)
-  double sampling_mm = 1.5;                     ///< cloud spacing, mm
-  double tau_resolution_mm = 0.5;               ///< τ spacing of the tips, mm
-  std::vector<PlanFileTip> tips;                ///< the pairs' tips, then the flat tip
-  std::vector<PlanFilePair> pairs;              ///< ≥ 1: the first at the top level, the others under other_pairs
-  GraspPlan flat;                               ///< the flat baseline's plan
-  std::string flat_ply;                         ///< its PLY file name, empty when none
-  double prepare_seconds = 0;                   ///< loading and preparing the object, s
-  double object_total_seconds = 0;              ///< everything for this object, s
+  std::string tipforge_version;                     ///< the writer's version
+  VerifyCommand command = VerifyCommand::plan;      ///< the command
+  std::string design;                               ///< design.json path (plan) or empty (check)
+  PlanFileObject object;                            ///< the object
+  std::optional<PlanFileGripper> gripper;           ///< null without a gripper
+  PlanOptions options;                              ///< planner options (see the file comment for what is not kept)
+  double sampling_mm = 1.5;                         ///< cloud spacing, mm
+  double tau_resolution_mm = 0.5;                   ///< τ spacing of the tips, mm
+  std::vector<PlanFileTip> tips;                    ///< the pairs' tips, then the flat tip
+  std::vector<PlanFilePair> pairs;                  ///< ≥ 1: the first at the top level, the others under other_pairs
+  GraspPlan flat;                                   ///< the flat baseline's plan
+  std::string flat_ply;                             ///< its PLY file name, empty when none
+  std::optional<StabilityResult> flat_stability;    ///< the flat plan's pull test, as PlanFilePair::stability
+  std::optional<RobustnessResult> flat_robustness;  ///< its perturbed executions
+  bool stability_run = false;                       ///< the pull test was asked for (keys written)
+  double prepare_seconds = 0;                       ///< loading and preparing the object, s
+  double object_total_seconds = 0;                  ///< everything for this object, s
 };
 
 /// The text of plan.json for `file` (JSON, one-space indent, newline-terminated).
@@ -117,14 +126,16 @@ void write_plan_json(const std::filesystem::path& path, const PlanFile& file);
 
 /// One row of summary.json.
 struct PlanSummaryRow {
-  std::string object;                   ///< object name
-  std::string pair;                     ///< "A,B"
-  bool feasible = false;                ///< the pair's plan is feasible
-  std::string reason;                   ///< why not
-  std::optional<double> cost_mm2;       ///< its cost when feasible
-  bool flat_feasible = false;           ///< the flat baseline's plan is feasible
-  std::optional<double> flat_cost_mm2;  ///< its cost when feasible
-  std::string plan;                     ///< the plan.json, relative to summary.json
+  std::string object;                      ///< object name
+  std::string pair;                        ///< "A,B"
+  bool feasible = false;                   ///< the pair's plan is feasible
+  std::string reason;                      ///< why not
+  std::optional<double> cost_mm2;          ///< its cost when feasible
+  bool flat_feasible = false;              ///< the flat baseline's plan is feasible
+  std::optional<double> flat_cost_mm2;     ///< its cost when feasible
+  std::string plan;                        ///< the plan.json, relative to summary.json
+  std::optional<double> stability_n;       ///< the pair's stability (min_n, N) when computed
+  std::optional<double> flat_stability_n;  ///< the flat baseline's
 };
 
 /// Writes OUT/summary.json (`tipforge.plan-summary/1`) atomically.

@@ -5,6 +5,7 @@
 /// written as OUT/plan.json and coloured PLY point clouds, with a summary table.
 
 #include "tipforge/plan/plan_file.hpp"
+#include "tipforge/plan/plan_stability.hpp"
 #include "tipforge/plan/planner.hpp"
 
 #include <Eigen/Geometry>
@@ -40,6 +41,10 @@ struct VerifyOptions {
   bool write_ply = true;                        ///< also write the PLY point clouds
   VerifyCommand command = VerifyCommand::plan;  ///< the command, recorded in plan.json
   std::string design;                           ///< design.json path (plan) or empty (check), recorded
+  /// The pull test of every feasible plan (docs/stability.md); unset turns it off
+  /// (`--no-stability`). Its grip force is the caller's: the CLI takes the gripper model's.
+  std::optional<StabilityOptions> stability = StabilityOptions{};
+  RobustnessOptions robustness;  ///< perturbed executions of each plan (samples = 0: off)
   /// Called before each object and pair (done, total, what), e.g. for a progress bar; may be empty.
   std::function<void(std::size_t, std::size_t, const std::string&)> progress;
 };
@@ -50,6 +55,8 @@ struct PairVerification {
   GraspPlan designed;               ///< the pair's plan
   GraspPlan flat;                   ///< the flat-tip pair's plan (the same for every pair of an object)
   std::filesystem::path ply;        ///< PLY of the pair's grasp (empty when not written)
+  PlanStability stability;          ///< the pull test of `designed` (computed = false when off or infeasible)
+  PlanStability flat_stability;     ///< the pull test of `flat`
 };
 
 /// Everything verified on one object.
@@ -85,7 +92,9 @@ struct VerificationResult {
                                                   const VerifyOptions& options, const std::filesystem::path& out_dir);
 
 /// The summary table (one row per object and pair: feasible, cost, residual RMS per finger,
-/// contact fraction, penetration, designed vs flat).
+/// contact fraction, penetration, stability (min_n, N) and hold fraction when computed, designed
+/// vs flat), then, with the pull test, the line "designed holds more than flat on X of Y objects"
+/// (an object counts when its best designed pair's min_n exceeds the flat baseline's).
 [[nodiscard]] std::string format_verification_summary(const VerificationResult& result);
 
 /// 0 when every designed pair has a feasible grasp on every object, else 4 (a verification found
