@@ -199,7 +199,7 @@ Searched run_exact(const Eigen::MatrixXd& s, int k, const ClusteringOptions& opt
   if (dfs) {
     std::int64_t limit = options.node_limit;
     if (bp) {
-      const std::int64_t budget = s.rows() >= 20 * k ? options.dfs_node_budget_large_classes : options.dfs_node_budget;
+      const std::int64_t budget = s.rows() >= 25 * k ? options.dfs_node_budget_large_classes : options.dfs_node_budget;
       limit = limit > 0 ? std::min(limit, budget) : budget;
     }
     Budget budget(limit, seconds_left(options, elapsed()), options.max_stored_nodes);

@@ -63,7 +63,7 @@ struct ClusteringOptions {
   /// automatic only: node budget of the depth-first branch-and-bound before branch-and-price takes
   /// over. Default 50 000 (about 10 ms).
   std::int64_t dfs_node_budget = 50'000;
-  /// automatic only: the depth-first budget instead when classes are large, N ≥ 20 K (there the
+  /// automatic only: the depth-first budget instead when classes are large, N ≥ 25 K (there the
   /// pricing of branch-and-price is hard and the depth-first search often proves K = 2 alone).
   /// Default 10 000 000 (about 3 s).
   std::int64_t dfs_node_budget_large_classes = 10'000'000;
