@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -45,9 +46,23 @@ std::optional<double> recorded_shift(const std::filesystem::path& stl) {
   return std::nullopt;
 }
 
+/// The words --pad-offset takes besides a number.
+enum class PadOffsetWord {
+  automatic,  ///< "auto": the shift solids.json records, else 0
+  centre,     ///< "centre" (or "center"): the pad's centre height
+};
+
+/// The word `text` names, if any.
+std::optional<PadOffsetWord> pad_offset_word(const std::string& text) {
+  if (text == "auto") return PadOffsetWord::automatic;
+  if (text == "centre" || text == "center") return PadOffsetWord::centre;
+  return std::nullopt;
+}
+
 StlPadReference parse_reference(const std::string& text, const std::string& tip, const std::filesystem::path& stl) {
   StlPadReference reference;
-  if (text == "auto") {
+  const std::optional<PadOffsetWord> word = pad_offset_word(text);
+  if (word == PadOffsetWord::automatic) {
     if (const std::optional<double> shift = recorded_shift(stl)) {
       reference.offset_mm = *shift;
       log_info("tip " + tip + ": pad shift " + std::to_string(*shift) + " mm from " +
@@ -55,14 +70,15 @@ StlPadReference parse_reference(const std::string& text, const std::string& tip,
     }
     return reference;
   }
-  if (text == "centre" || text == "center") {
+  if (word == PadOffsetWord::centre) {
     reference.at_pad_centre = true;
     return reference;
   }
   std::istringstream in(text);
   double value = 0;
   if (!(in >> value) || !(in >> std::ws).eof() || !std::isfinite(value)) {
-    throw InvalidInput("--pad-offset: expected a number (mm) or 'centre' for tip " + tip + ", got '" + text + "'");
+    throw InvalidInput("--pad-offset: expected a number (mm), 'centre' or 'auto' for tip " + tip + ", got '" + text +
+                       "'");
   }
   reference.offset_mm = value;
   return reference;
@@ -106,7 +122,8 @@ int run_check(const CheckCommandOptions& options, const Context& context) {
     // shifted by the solid stage; the STL cannot tell by how much.
     const PlanTip& tip = tips.back();
     const double lowest_above_front = tip.min_height() - tip.body_front_z_mm;
-    if (offset == "auto" && reference.offset_mm == 0 && std::abs(lowest_above_front - mount.pad.min_height_mm) < 0.02) {
+    if (pad_offset_word(offset) == PadOffsetWord::automatic && reference.offset_mm == 0 &&
+        std::abs(lowest_above_front - mount.pad.min_height_mm) < 0.02) {
       log_warning("tip " + name + " (" + path.string() + "): the pad's lowest point is " +
                   std::to_string(lowest_above_front) +
                   " mm above the body, the mount's minimum: the solid stage may have shifted it outward; give "

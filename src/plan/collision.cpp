@@ -102,16 +102,22 @@ struct CollisionMesh::Impl {
                static_cast<std::size_t>(cells[0]) +
            static_cast<std::size_t>(i);
   }
+  /// Sets the cell size, counts and origin for `box`.
+  void size_grid(const Eigen::AlignedBox3d& box);
+  /// Fills start / members: each triangle in every cell its bounding box touches.
+  void bin_triangles();
 };
 
-CollisionMesh::CollisionMesh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+namespace {
+
+/// The mesh's triangles, validated, and their bounding box.
+std::vector<std::array<Eigen::Vector3d, 3>> checked_triangles(const TriangleMesh& mesh, Eigen::AlignedBox3d& box) {
   if (mesh.faces.empty()) throw InvalidInput("collision: the object mesh has no face");
   if (mesh.faces.size() >= std::numeric_limits<std::uint32_t>::max()) {
     throw InvalidInput("collision: the object mesh has too many faces");
   }
-  Impl& m = *impl_;
-  m.triangles.reserve(mesh.faces.size());
-  Eigen::AlignedBox3d box;
+  std::vector<std::array<Eigen::Vector3d, 3>> triangles;
+  triangles.reserve(mesh.faces.size());
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     std::array<Eigen::Vector3d, 3> t;
     for (std::size_t c = 0; c < 3; ++c) {
@@ -123,45 +129,62 @@ CollisionMesh::CollisionMesh(const TriangleMesh& mesh) : impl_(std::make_unique<
       if (!t[c].allFinite()) throw InvalidInput("collision: vertex " + std::to_string(v) + " is not finite");
       box.extend(t[c]);
     }
-    m.triangles.push_back(t);
+    triangles.push_back(t);
   }
+  return triangles;
+}
+
+}  // namespace
+
+void CollisionMesh::Impl::size_grid(const Eigen::AlignedBox3d& box) {
   // About two triangles per cell, at most 2e6 cells.
   const Eigen::Vector3d size = (box.max() - box.min()).cwiseMax(Eigen::Vector3d::Constant(1e-6));
   const double volume = size.prod();
-  const double target = std::clamp(static_cast<double>(m.triangles.size()) / 2.0, 1.0, 2e6);
-  m.cell = std::max(std::cbrt(volume / target), 1e-3 * size.maxCoeff());
-  for (std::size_t a = 0; a < 3; ++a) {
-    m.cells[a] = std::max(1, static_cast<int>(std::ceil(size[static_cast<Eigen::Index>(a)] / m.cell)));
-  }
-  while (static_cast<double>(m.cells[0]) * m.cells[1] * m.cells[2] > 2e6) {
-    m.cell *= 1.25;
+  const double target = std::clamp(static_cast<double>(triangles.size()) / 2.0, 1.0, 2e6);
+  cell = std::max(std::cbrt(volume / target), 1e-3 * size.maxCoeff());
+  const auto count_cells = [&] {
     for (std::size_t a = 0; a < 3; ++a) {
-      m.cells[a] = std::max(1, static_cast<int>(std::ceil(size[static_cast<Eigen::Index>(a)] / m.cell)));
+      cells[a] = std::max(1, static_cast<int>(std::ceil(size[static_cast<Eigen::Index>(a)] / cell)));
     }
+  };
+  count_cells();
+  while (static_cast<double>(cells[0]) * cells[1] * cells[2] > 2e6) {
+    cell *= 1.25;
+    count_cells();
   }
-  m.origin = box.min();
-  const std::size_t cell_count = m.flat(m.cells[0] - 1, m.cells[1] - 1, m.cells[2] - 1) + 1;
+  origin = box.min();
+}
+
+void CollisionMesh::Impl::bin_triangles() {
+  const std::size_t cell_count = flat(cells[0] - 1, cells[1] - 1, cells[2] - 1) + 1;
   std::vector<std::uint32_t> counts(cell_count + 1, 0);
-  const auto for_cells = [&m](const std::array<Eigen::Vector3d, 3>& t, auto&& fn) {
+  const auto for_cells = [this](const std::array<Eigen::Vector3d, 3>& t, auto&& fn) {
     Eigen::Vector3d lo = t[0].cwiseMin(t[1]).cwiseMin(t[2]);
     Eigen::Vector3d hi = t[0].cwiseMax(t[1]).cwiseMax(t[2]);
-    const int i0 = m.cell_of(lo.x(), 0), i1 = m.cell_of(hi.x(), 0);
-    const int j0 = m.cell_of(lo.y(), 1), j1 = m.cell_of(hi.y(), 1);
-    const int k0 = m.cell_of(lo.z(), 2), k1 = m.cell_of(hi.z(), 2);
+    const int i0 = cell_of(lo.x(), 0), i1 = cell_of(hi.x(), 0);
+    const int j0 = cell_of(lo.y(), 1), j1 = cell_of(hi.y(), 1);
+    const int k0 = cell_of(lo.z(), 2), k1 = cell_of(hi.z(), 2);
     for (int k = k0; k <= k1; ++k) {
       for (int j = j0; j <= j1; ++j) {
-        for (int i = i0; i <= i1; ++i) fn(m.flat(i, j, k));
+        for (int i = i0; i <= i1; ++i) fn(flat(i, j, k));
       }
     }
   };
-  for (const auto& t : m.triangles) for_cells(t, [&counts](std::size_t c) { ++counts[c + 1]; });
+  for (const auto& t : triangles) for_cells(t, [&counts](std::size_t c) { ++counts[c + 1]; });
   for (std::size_t c = 0; c < cell_count; ++c) counts[c + 1] += counts[c];
-  m.start = counts;
-  m.members.resize(counts.back());
+  start = counts;
+  members.resize(counts.back());
   std::vector<std::uint32_t> fill(counts.begin(), counts.end() - 1);
-  for (std::uint32_t f = 0; f < m.triangles.size(); ++f) {
-    for_cells(m.triangles[f], [&](std::size_t c) { m.members[fill[c]++] = f; });
+  for (std::uint32_t f = 0; f < triangles.size(); ++f) {
+    for_cells(triangles[f], [&](std::size_t c) { members[fill[c]++] = f; });
   }
+}
+
+CollisionMesh::CollisionMesh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+  Eigen::AlignedBox3d box;
+  impl_->triangles = checked_triangles(mesh, box);
+  impl_->size_grid(box);
+  impl_->bin_triangles();
 }
 
 CollisionMesh::~CollisionMesh() = default;
@@ -172,78 +195,118 @@ std::size_t CollisionMesh::size() const {
   return impl_->triangles.size();
 }
 
+namespace {
+
+/// Whether a triangle (vertices in the box frame) is separated from a box of half extents `half`
+/// along one of the box's axes.
+bool separated_on_box_axes(const std::array<Eigen::Vector3d, 3>& local, const Eigen::Vector3d& half) {
+  for (int a = 0; a < 3; ++a) {
+    const double mn = std::min({local[0][a], local[1][a], local[2][a]});
+    const double mx = std::max({local[0][a], local[1][a], local[2][a]});
+    if (mn > half[a] || mx < -half[a]) return true;
+  }
+  return false;
+}
+
+/// The narrow phase of one box against the triangles of the grid cells it reaches.
+class BoxQuery {
+ public:
+  BoxQuery(const OrientedBox& box, bool want_depth, std::size_t triangles)
+      : box_(box),
+        ccd_box_{box.pose.translation, box.pose.rotation, box.half_extents_mm},
+        ccd_(make_ccd()),
+        to_box_(box.pose.rotation.transpose()),
+        want_depth_(want_depth),
+        seen_(want_depth ? triangles : 0) {}
+
+  /// Whether the box may reach the cell of centre `centre` and half side `half` (separating axes:
+  /// the box's face normals).
+  [[nodiscard]] bool reaches(const Eigen::Vector3d& centre, double half) const {
+    const Eigen::Vector3d rel = to_box_ * (centre - box_.pose.translation);
+    const Eigen::Vector3d cell_reach = to_box_.cwiseAbs() * Eigen::Vector3d::Constant(half);
+    return (rel.cwiseAbs() - cell_reach).cwiseMax(0.0).cwiseQuotient(box_.half_extents_mm).maxCoeff() <= 1.0;
+  }
+
+  /// Tests triangle f; true when the query is answered (a hit without depth wanted).
+  bool triangle(std::uint32_t f, const std::array<Eigen::Vector3d, 3>& t) {
+    std::array<Eigen::Vector3d, 3> local;
+    for (std::size_t c = 0; c < 3; ++c) local[c] = to_box_ * (t[c] - box_.pose.translation);
+    if (separated_on_box_axes(local, box_.half_extents_mm)) return false;
+    if (want_depth_) {
+      if (seen_[f]) return false;  // already tested from another cell
+      seen_[f] = true;
+    }
+    ++result_.triangles_tested;
+    const CcdTriangle tri{{t[0], t[1], t[2]}};
+    if (ccdGJKIntersect(&ccd_box_, &tri, &ccd_) == 0) return false;
+    result_.intersects = true;
+    if (!want_depth_) {
+      result_.triangle = f;
+      return true;
+    }
+    ccd_real_t depth = 0;
+    ccd_vec3_t dir;
+    ccd_vec3_t pos;
+    if (ccdMPRPenetration(&ccd_box_, &tri, &ccd_, &depth, &dir, &pos) == 0 && depth > deepest_) {
+      deepest_ = depth;
+      result_.triangle = f;
+    } else if (deepest_ < 0) {
+      deepest_ = 0;
+      result_.triangle = f;
+    }
+    return false;
+  }
+
+  /// The result so far.
+  [[nodiscard]] BoxCollision result() const {
+    BoxCollision out = result_;
+    if (want_depth_) out.depth_mm = std::max(0.0, deepest_);
+    return out;
+  }
+
+ private:
+  const OrientedBox& box_;
+  CcdBox ccd_box_;
+  ccd_t ccd_;
+  Eigen::Matrix3d to_box_;
+  bool want_depth_;
+  std::vector<bool> seen_;  // triangles already tested (depth only)
+  BoxCollision result_;
+  double deepest_ = -1;
+};
+
+}  // namespace
+
 BoxCollision CollisionMesh::test(const OrientedBox& box, bool want_depth) const {
   if (!box.half_extents_mm.allFinite() || !(box.half_extents_mm.minCoeff() > 0) || !box.pose.translation.allFinite() ||
       !box.pose.rotation.allFinite()) {
     throw InvalidInput("collision: box '" + box.name + "' needs finite, positive extents and a finite pose");
   }
   const Impl& m = *impl_;
-  CcdBox ccd_box{box.pose.translation, box.pose.rotation, box.half_extents_mm};
   // The box's bounding box in the object frame.
   const Eigen::Vector3d reach = box.pose.rotation.cwiseAbs() * box.half_extents_mm;
   const Eigen::Vector3d lo = box.pose.translation - reach;
   const Eigen::Vector3d hi = box.pose.translation + reach;
   const Eigen::Vector3d mesh_hi = m.origin + Eigen::Vector3d(m.cells[0], m.cells[1], m.cells[2]) * m.cell;
-  BoxCollision result;
-  if ((lo.array() > mesh_hi.array()).any() || (hi.array() < m.origin.array()).any()) return result;
+  if ((lo.array() > mesh_hi.array()).any() || (hi.array() < m.origin.array()).any()) return BoxCollision{};
   const int i0 = m.cell_of(lo.x(), 0), i1 = m.cell_of(hi.x(), 0);
   const int j0 = m.cell_of(lo.y(), 1), j1 = m.cell_of(hi.y(), 1);
   const int k0 = m.cell_of(lo.z(), 2), k1 = m.cell_of(hi.z(), 2);
-  const ccd_t ccd = make_ccd();
-  const Eigen::Matrix3d to_box = box.pose.rotation.transpose();
-  const Eigen::Vector3d cell_half = Eigen::Vector3d::Constant(0.5 * m.cell);
-  double deepest = -1;
-  std::vector<bool> seen(want_depth ? m.triangles.size() : 0);  // triangles already tested (depth only)
+  BoxQuery query(box, want_depth, m.triangles.size());
   for (int k = k0; k <= k1; ++k) {
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
         const std::size_t cell = m.flat(i, j, k);
         if (m.start[cell] == m.start[cell + 1]) continue;
-        // Skip cells the box does not reach (separating axes: the box's face normals).
         const Eigen::Vector3d centre = m.origin + (Eigen::Vector3d(i, j, k) + Eigen::Vector3d::Constant(0.5)) * m.cell;
-        const Eigen::Vector3d rel = to_box * (centre - box.pose.translation);
-        const Eigen::Vector3d cell_reach = to_box.cwiseAbs() * cell_half;
-        if ((rel.cwiseAbs() - cell_reach).cwiseMax(0.0).cwiseQuotient(box.half_extents_mm).maxCoeff() > 1.0) continue;
-        for (std::uint32_t s_index = m.start[cell]; s_index < m.start[cell + 1]; ++s_index) {
-          const std::uint32_t f = m.members[s_index];
-          const auto& t = m.triangles[f];
-          std::array<Eigen::Vector3d, 3> local;
-          for (std::size_t c = 0; c < 3; ++c) local[c] = to_box * (t[c] - box.pose.translation);
-          bool separated = false;
-          for (int a = 0; a < 3 && !separated; ++a) {
-            const double mn = std::min({local[0][a], local[1][a], local[2][a]});
-            const double mx = std::max({local[0][a], local[1][a], local[2][a]});
-            separated = mn > box.half_extents_mm[a] || mx < -box.half_extents_mm[a];
-          }
-          if (separated) continue;
-          if (want_depth) {
-            if (seen[f]) continue;
-            seen[f] = true;
-          }
-          ++result.triangles_tested;
-          const CcdTriangle tri{{t[0], t[1], t[2]}};
-          if (ccdGJKIntersect(&ccd_box, &tri, &ccd) == 0) continue;
-          result.intersects = true;
-          if (!want_depth) {
-            result.triangle = f;
-            return result;
-          }
-          ccd_real_t depth = 0;
-          ccd_vec3_t dir;
-          ccd_vec3_t pos;
-          if (ccdMPRPenetration(&ccd_box, &tri, &ccd, &depth, &dir, &pos) == 0 && depth > deepest) {
-            deepest = depth;
-            result.triangle = f;
-          } else if (deepest < 0) {
-            deepest = 0;
-            result.triangle = f;
-          }
+        if (!query.reaches(centre, 0.5 * m.cell)) continue;
+        for (std::uint32_t s = m.start[cell]; s < m.start[cell + 1]; ++s) {
+          if (query.triangle(m.members[s], m.triangles[m.members[s]])) return query.result();
         }
       }
     }
   }
-  result.depth_mm = std::max(0.0, deepest);
-  return result;
+  return query.result();
 }
 
 }  // namespace tipforge

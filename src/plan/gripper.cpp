@@ -71,6 +71,82 @@ void validate_box(const GripperBox& box, const std::string& where) {
   }
 }
 
+void parse_travel(const YAML::Node& value, const Where& at, GripperModel& model) {
+  const std::vector<double> v = parse_list(value, at, 2);
+  model.travel_min_mm = v[0];
+  model.travel_max_mm = v[1];
+  if (!(v[0] >= 0 && v[1] > v[0])) {
+    at.fail("expected [min, max] with 0 ≤ min < max (mm), got [" + num(v[0]) + ", " + num(v[1]) + "]");
+  }
+}
+
+void parse_slots(const YAML::Node& value, const Where& at, GripperModel& model) {
+  std::set<std::string> slot_keys;
+  read_mapping(
+      value, at, {"count", "step_mm", "default"}, [&](const std::string& sub, const YAML::Node& v, const Where& w) {
+        slot_keys.insert(sub);
+        if (sub == "count") {
+          model.slot_count = static_cast<int>(yaml_detail::parse_integer(v, w, 1, 1000000, "a whole number ≥ 1"));
+        } else if (sub == "step_mm") {
+          model.slot_step_mm = yaml_detail::parse_non_negative(v, w, "a number ≥ 0 (mm)");
+        } else {
+          model.default_slot = static_cast<int>(yaml_detail::parse_integer(v, w, -1000000, 1000000, "a slot number"));
+        }
+      });
+  require_keys(slot_keys, {"count", "step_mm"}, at);
+  if (slot_keys.count("default") == 0) model.default_slot = 1;
+  if (model.default_slot < 1 || model.default_slot > model.slot_count) {
+    at.child("default", value["default"])
+        .fail("expected a slot in 1 … " + std::to_string(model.slot_count) + ", got " +
+              std::to_string(model.default_slot));
+  }
+}
+
+FingerType parse_finger(const std::string& name, const YAML::Node& value, const Where& where) {
+  FingerType finger;
+  finger.name = name;
+  std::set<std::string> finger_keys;
+  read_mapping(value, where, {"description", "tip_offset_mm", "boxes"},
+               [&](const std::string& key, const YAML::Node& v, const Where& w) {
+                 finger_keys.insert(key);
+                 if (key == "description") {
+                   finger.description = parse_scalar(v, w);
+                 } else if (key == "tip_offset_mm") {
+                   finger.tip_offset_mm = parse_number(v, w, "a finite number (mm)");
+                 } else {
+                   finger.boxes = parse_boxes(v, w);
+                 }
+               });
+  require_keys(finger_keys, {"tip_offset_mm"}, where);
+  return finger;
+}
+
+/// The finger types and the default's name; whether a default was given.
+bool parse_fingers(const YAML::Node& value, const Where& at, GripperModel& model) {
+  bool default_given = false;
+  read_mapping(value, at, {}, [&](const std::string& sub, const YAML::Node& v, const Where& w) {
+    if (sub == "default") {
+      model.default_fingers = parse_scalar(v, w);
+      default_given = true;
+      return;
+    }
+    model.fingers.push_back(parse_finger(sub, v, w));
+  });
+  if (model.fingers.empty()) at.fail("expected at least one finger type (e.g. 'narrow: {tip_offset_mm: …}')");
+  return default_given;
+}
+
+void check_default_fingers(const GripperModel& model, const YAML::Node& root, const Where& top) {
+  std::vector<std::string> names;
+  for (const FingerType& f : model.fingers) {
+    if (f.name == model.default_fingers) return;
+    names.push_back(f.name);
+  }
+  top.child("fingers.default", root["fingers"]["default"])
+      .fail("no finger type '" + model.default_fingers + "'" + suggestion(model.default_fingers, names) +
+            " (finger types: " + join(names) + ")");
+}
+
 }  // namespace
 
 void validate_gripper_model(const GripperModel& model) {
@@ -117,93 +193,34 @@ GripperModel load_gripper_model(const std::filesystem::path& path) {
   model.path = path;
   bool default_fingers_given = false;
   std::set<std::string> given;
-  read_mapping(
-      root, top,
-      {"tipforge_gripper", "name", "description", "mount", "finger_travel_mm", "grip_force_n", "slots", "fingers",
-       "base_boxes"},
-      [&](const std::string& key, const YAML::Node& value, const Where& at) {
-        given.insert(key);
-        if (key == "tipforge_gripper") return;  // checked by check_schema_version
-        if (key == "name") {
-          model.name = parse_scalar(value, at);
-        } else if (key == "description") {
-          model.description = parse_scalar(value, at);
-        } else if (key == "mount") {
-          model.mount = parse_scalar(value, at);
-        } else if (key == "finger_travel_mm") {
-          const std::vector<double> v = parse_list(value, at, 2);
-          model.travel_min_mm = v[0];
-          model.travel_max_mm = v[1];
-          if (!(v[0] >= 0 && v[1] > v[0])) {
-            at.fail("expected [min, max] with 0 ≤ min < max (mm), got [" + num(v[0]) + ", " + num(v[1]) + "]");
-          }
-        } else if (key == "grip_force_n") {
-          model.grip_force_n = parse_number(value, at, "a force > 0 (N)");
-          if (!(model.grip_force_n > 0)) at.fail("expected a force > 0 (N), got " + num(model.grip_force_n));
-        } else if (key == "slots") {
-          std::set<std::string> slot_keys;
-          read_mapping(value, at, {"count", "step_mm", "default"},
-                       [&](const std::string& sub, const YAML::Node& v, const Where& w) {
-                         slot_keys.insert(sub);
-                         if (sub == "count") {
-                           model.slot_count =
-                               static_cast<int>(yaml_detail::parse_integer(v, w, 1, 1000000, "a whole number ≥ 1"));
-                         } else if (sub == "step_mm") {
-                           model.slot_step_mm = yaml_detail::parse_non_negative(v, w, "a number ≥ 0 (mm)");
-                         } else {
-                           model.default_slot =
-                               static_cast<int>(yaml_detail::parse_integer(v, w, -1000000, 1000000, "a slot number"));
-                         }
-                       });
-          require_keys(slot_keys, {"count", "step_mm"}, at);
-          if (slot_keys.count("default") == 0) model.default_slot = 1;
-          if (model.default_slot < 1 || model.default_slot > model.slot_count) {
-            at.child("default", value["default"])
-                .fail("expected a slot in 1 … " + std::to_string(model.slot_count) + ", got " +
-                      std::to_string(model.default_slot));
-          }
-        } else if (key == "fingers") {
-          read_mapping(value, at, {}, [&](const std::string& sub, const YAML::Node& v, const Where& w) {
-            if (sub == "default") {
-              model.default_fingers = parse_scalar(v, w);
-              default_fingers_given = true;
-              return;
-            }
-            FingerType finger;
-            finger.name = sub;
-            std::set<std::string> finger_keys;
-            read_mapping(v, w, {"description", "tip_offset_mm", "boxes"},
-                         [&](const std::string& fk, const YAML::Node& fv, const Where& fw) {
-                           finger_keys.insert(fk);
-                           if (fk == "description") {
-                             finger.description = parse_scalar(fv, fw);
-                           } else if (fk == "tip_offset_mm") {
-                             finger.tip_offset_mm = parse_number(fv, fw, "a finite number (mm)");
-                           } else {
-                             finger.boxes = parse_boxes(fv, fw);
-                           }
-                         });
-            require_keys(finger_keys, {"tip_offset_mm"}, w);
-            model.fingers.push_back(finger);
-          });
-          if (model.fingers.empty()) at.fail("expected at least one finger type (e.g. 'narrow: {tip_offset_mm: …}')");
-        } else {
-          model.base_boxes = parse_boxes(value, at);
-        }
-      });
+  read_mapping(root, top,
+               {"tipforge_gripper", "name", "description", "mount", "finger_travel_mm", "grip_force_n", "slots",
+                "fingers", "base_boxes"},
+               [&](const std::string& key, const YAML::Node& value, const Where& at) {
+                 given.insert(key);
+                 if (key == "tipforge_gripper") return;  // checked by check_schema_version
+                 if (key == "name") {
+                   model.name = parse_scalar(value, at);
+                 } else if (key == "description") {
+                   model.description = parse_scalar(value, at);
+                 } else if (key == "mount") {
+                   model.mount = parse_scalar(value, at);
+                 } else if (key == "finger_travel_mm") {
+                   parse_travel(value, at, model);
+                 } else if (key == "grip_force_n") {
+                   model.grip_force_n = parse_number(value, at, "a force > 0 (N)");
+                   if (!(model.grip_force_n > 0)) at.fail("expected a force > 0 (N), got " + num(model.grip_force_n));
+                 } else if (key == "slots") {
+                   parse_slots(value, at, model);
+                 } else if (key == "fingers") {
+                   default_fingers_given = parse_fingers(value, at, model);
+                 } else {
+                   model.base_boxes = parse_boxes(value, at);
+                 }
+               });
   require_keys(given, {"tipforge_gripper", "name", "mount", "finger_travel_mm", "slots", "fingers"}, top);
   if (!default_fingers_given) model.default_fingers = model.fingers.front().name;
-  bool known = false;
-  std::vector<std::string> names;
-  for (const FingerType& f : model.fingers) {
-    names.push_back(f.name);
-    known = known || f.name == model.default_fingers;
-  }
-  if (!known) {
-    top.child("fingers.default", root["fingers"]["default"])
-        .fail("no finger type '" + model.default_fingers + "'" + suggestion(model.default_fingers, names) +
-              " (finger types: " + join(names) + ")");
-  }
+  check_default_fingers(model, root, top);
   validate_gripper_model(model);
   return model;
 }

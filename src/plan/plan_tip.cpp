@@ -6,11 +6,13 @@
 #include "tipforge/core/errors.hpp"
 #include "tipforge/geometry/aabb_tree.hpp"
 #include "tipforge/geometry/kd_tree.hpp"
+#include "tipforge/solid/solid.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace tipforge {
@@ -68,16 +70,65 @@ double node_y(const PlanTip& tip, int j) {
                               : -0.5 * tip.pad.length_mm + tip.pad.length_mm * j / (tip.count_y - 1);
 }
 
-/// Body box, F → T with the shift, index, flatness: everything but the heights.
-void finish(PlanTip& tip, const MountTemplate& mount, const MountGeometry& geometry) {
+/// F → T with the pad shift, flatness, the body's front face (at y = front_y in T) and the index:
+/// everything but the heights and the body box.
+void finish(PlanTip& tip, const MountTemplate& mount, double front_y) {
   tip.fingertip_to_tip = mount.fingertip_to_tip;
   tip.fingertip_to_tip.translation += mount.fingertip_to_tip.rotation.col(2) * tip.pad_shift_mm;
   const double lo = *std::min_element(tip.heights.begin(), tip.heights.end());
   const double hi = *std::max_element(tip.heights.begin(), tip.heights.end());
   tip.flat = lo == hi;
   // The front face in F: T's y of the front minus the reference's y (Z^F is T's +y).
-  tip.body_front_z_mm = geometry.front_y - tip.fingertip_to_tip.translation.y();
+  tip.body_front_z_mm = front_y - tip.fingertip_to_tip.translation.y();
   tip.index = std::make_shared<const TipSurfaceIndex>(tip);
+}
+
+/// H(x, y) of an STL along −Z^F from `above` at every τ node (border nodes 1 µm inward), in the
+/// template's F; and at the pad's centre.
+std::vector<double> stl_heights(const PlanTip& tip, const AabbTree& tree, const RigidTransform& f_to_t, double above,
+                                const std::string& source, double& centre) {
+  const Eigen::Vector3d down = -f_to_t.rotation.col(2);
+  const auto height_under = [&](double x, double y) -> std::optional<double> {
+    const std::optional<LineHit> hit = tree.first_hit(f_to_t.apply(Eigen::Vector3d(x, y, above)), down);
+    if (!hit) return std::nullopt;
+    return f_to_t.apply_inverse(hit->point).z();
+  };
+  constexpr double inset = 1e-3;
+  std::vector<double> raw(tip.heights.size());
+  for (int j = 0; j < tip.count_y; ++j) {
+    const double y = std::clamp(node_y(tip, j), -0.5 * tip.pad.length_mm + inset, 0.5 * tip.pad.length_mm - inset);
+    for (int i = 0; i < tip.count_x; ++i) {
+      const double x = std::clamp(node_x(tip, i), -0.5 * tip.pad.width_mm + inset, 0.5 * tip.pad.width_mm - inset);
+      const std::optional<double> h = height_under(x, y);
+      if (!h) {
+        throw InvalidInput("check: " + source + ": no pad surface under (x, y) = (" + num(x) + ", " + num(y) +
+                           ") mm of the fingertip frame (expected the tip's pad to cover the " + num(tip.pad.width_mm) +
+                           " × " + num(tip.pad.length_mm) +
+                           " mm pad; give a smaller --pad, the right --mount or --tip-unit)");
+      }
+      raw[grid_index(i, j, tip.count_x)] = *h;
+    }
+  }
+  const std::optional<double> h = height_under(0, 0);
+  if (!h) throw InvalidInput("check: " + source + ": no pad surface under the pad's centre");
+  centre = *h;
+  return raw;
+}
+
+/// The body of an STL tip: the bounding box (in T) of its vertices clearly below the pad's lowest
+/// point at z = lowest_pad in F; the part of the STL's box below that when there is none.
+Eigen::AlignedBox3d stl_body(const TriangleMesh& stl, const RigidTransform& f_to_t, double lowest_pad) {
+  const double limit_y = f_to_t.apply(Eigen::Vector3d(0, 0, lowest_pad)).y() - 0.05;
+  Eigen::AlignedBox3d body;
+  for (const Eigen::Vector3d& v : stl.vertices) {
+    if (v.y() < limit_y) body.extend(v);
+  }
+  if (body.isEmpty()) {
+    const Eigen::AlignedBox3d box = bounding_box(stl);
+    body = Eigen::AlignedBox3d(Eigen::Vector3d(box.min().x(), box.min().y(), box.min().z()),
+                               Eigen::Vector3d(box.max().x(), limit_y, box.max().z()));
+  }
+  return body;
 }
 
 MountGeometry checked_geometry(const MountTemplate& mount) {
@@ -89,33 +140,6 @@ MountGeometry checked_geometry(const MountTemplate& mount) {
 }
 
 }  // namespace
-
-double solid_pad_shift(const std::function<double(double, double)>& height, const PadSize& pad,
-                       const MountTemplate& mount, double print_resolution_mm) {
-  if (!(std::isfinite(print_resolution_mm) && print_resolution_mm >= 0.02 && print_resolution_mm <= 5)) {
-    throw InvalidInput("plan tip: print_resolution_mm expected in [0.02, 5] mm, got " + num(print_resolution_mm));
-  }
-  const MountGeometry geometry = checked_geometry(mount);
-  // The solid stage's grid (src/solid/solid.cpp, sample()): nodes only, last node exactly on the edge.
-  const auto nx =
-      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(pad.width_mm / print_resolution_mm - 1e-9)));
-  const auto ny =
-      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(pad.length_mm / print_resolution_mm - 1e-9)));
-  const double dx = pad.width_mm / static_cast<double>(nx);
-  const double dy = pad.length_mm / static_cast<double>(ny);
-  const double x0 = -pad.width_mm / 2;
-  const double y0 = -pad.length_mm / 2;
-  double lowest = std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j <= ny; ++j) {
-    const double y = j == ny ? -y0 : y0 + dy * static_cast<double>(j);
-    for (std::size_t i = 0; i <= nx; ++i) {
-      const double x = i == nx ? -x0 : x0 + dx * static_cast<double>(i);
-      lowest = std::min(lowest, height(x, y));
-    }
-  }
-  const double needed = geometry.front_y + mount.pad.min_height_mm;
-  return std::max(0.0, needed - (mount.fingertip_to_tip.translation.y() + lowest));
-}
 
 PlanTip plan_tip_from_patch(const std::string& name, const BezierPatch& patch, double depth_mm,
                             const MountTemplate& mount, const PlanTipOptions& options) {
@@ -143,12 +167,14 @@ PlanTip plan_tip_from_patch(const std::string& name, const BezierPatch& patch, d
       }
     }
   }
-  tip.pad_shift_mm =
-      solid_pad_shift([&patch, half](double x, double y) { return std::clamp(patch.height_at(x, y), -half, half); },
-                      tip.pad, mount, options.print_resolution_mm);
+  // The solid stage's own rule, on the surface it prints.
+  const PadSurface printed{
+      [&patch, half](double x, double y) { return std::clamp(patch.height_at(x, y), -half, half); }, tip.pad.width_mm,
+      tip.pad.length_mm};
+  tip.pad_shift_mm = solid_pad_shift(printed, mount, options.print_resolution_mm);
   tip.body_box_tip = Eigen::AlignedBox3d(Eigen::Vector3d(geometry.min_x, geometry.back_y, geometry.bottom_z),
                                          Eigen::Vector3d(geometry.max_x, geometry.front_y, geometry.top_z));
-  finish(tip, mount, geometry);
+  finish(tip, mount, geometry.front_y);
   return tip;
 }
 
@@ -172,60 +198,18 @@ PlanTip plan_tip_from_stl(const std::string& name, const std::string& source, co
   tip.depth_mm = depth_mm;
   tip.resolution_mm = options.resolution_mm;
   set_grid(tip);
-
+  // Every ray starts above the whole mesh along Z^F.
   const RigidTransform& f_to_t = mount.fingertip_to_tip;
-  const Eigen::Vector3d down = -f_to_t.rotation.col(2);
   const Eigen::AlignedBox3d box = bounding_box(stl);
-  // Start every ray above the whole mesh along Z^F.
-  const double above = (box.max() - f_to_t.translation).dot(-down) + (box.max() - box.min()).norm() + 1.0;
-  constexpr double inset = 1e-3;
-  std::vector<double> raw(tip.heights.size());
-  for (int j = 0; j < tip.count_y; ++j) {
-    const double y = std::clamp(node_y(tip, j), -0.5 * pad.length_mm + inset, 0.5 * pad.length_mm - inset);
-    for (int i = 0; i < tip.count_x; ++i) {
-      const double x = std::clamp(node_x(tip, i), -0.5 * pad.width_mm + inset, 0.5 * pad.width_mm - inset);
-      const Eigen::Vector3d start = f_to_t.apply(Eigen::Vector3d(x, y, above));
-      const std::optional<LineHit> hit = tree.first_hit(start, down);
-      if (!hit) {
-        throw InvalidInput("check: " + source + ": no pad surface under (x, y) = (" + num(x) + ", " + num(y) +
-                           ") mm of the fingertip frame (expected the tip's pad to cover the " + num(pad.width_mm) +
-                           " × " + num(pad.length_mm) +
-                           " mm pad; give a smaller --pad, the right --mount or --tip-unit)");
-      }
-      raw[grid_index(i, j, tip.count_x)] = f_to_t.apply_inverse(hit->point).z();
-    }
-  }
-  const double centre = [&] {
-    const Eigen::Vector3d start = f_to_t.apply(Eigen::Vector3d(0, 0, above));
-    const std::optional<LineHit> hit = tree.first_hit(start, down);
-    if (!hit) throw InvalidInput("check: " + source + ": no pad surface under the pad's centre");
-    return f_to_t.apply_inverse(hit->point).z();
-  }();
+  const double above =
+      (box.max() - f_to_t.translation).dot(f_to_t.rotation.col(2)) + (box.max() - box.min()).norm() + 1.0;
+  double centre = 0;
+  const std::vector<double> raw = stl_heights(tip, tree, f_to_t, above, source, centre);
   tip.pad_shift_mm = reference.at_pad_centre ? centre : reference.offset_mm;
   const double half = depth_mm / 2;
-  double lowest_pad = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < raw.size(); ++k) {
-    tip.heights[k] = std::clamp(raw[k] - tip.pad_shift_mm, -half, half);
-    lowest_pad = std::min(lowest_pad, raw[k]);
-  }
-  // The body: every vertex clearly below the pad (in T: y below the lowest pad point).
-  const double limit_y = f_to_t.apply(Eigen::Vector3d(0, 0, lowest_pad)).y() - 0.05;
-  Eigen::AlignedBox3d body;
-  for (const Eigen::Vector3d& v : stl.vertices) {
-    if (v.y() < limit_y) body.extend(v);
-  }
-  if (body.isEmpty()) {
-    body = Eigen::AlignedBox3d(Eigen::Vector3d(box.min().x(), box.min().y(), box.min().z()),
-                               Eigen::Vector3d(box.max().x(), limit_y, box.max().z()));
-  }
-  tip.body_box_tip = body;
-  tip.fingertip_to_tip = f_to_t;
-  tip.fingertip_to_tip.translation += f_to_t.rotation.col(2) * tip.pad_shift_mm;
-  const double lo = *std::min_element(tip.heights.begin(), tip.heights.end());
-  const double hi = *std::max_element(tip.heights.begin(), tip.heights.end());
-  tip.flat = lo == hi;
-  tip.body_front_z_mm = body.max().y() - tip.fingertip_to_tip.translation.y();
-  tip.index = std::make_shared<const TipSurfaceIndex>(tip);
+  for (std::size_t k = 0; k < raw.size(); ++k) tip.heights[k] = std::clamp(raw[k] - tip.pad_shift_mm, -half, half);
+  tip.body_box_tip = stl_body(stl, f_to_t, *std::min_element(raw.begin(), raw.end()));
+  finish(tip, mount, tip.body_box_tip.max().y());
   return tip;
 }
 
@@ -377,6 +361,60 @@ double pad_offset(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, 
   return std::clamp(offset, lo, hi);
 }
 
+namespace {
+
+/// Adds the squared z differences term(k) for k in `order` to a mean over n, stopping once the sum
+/// exceeds limit·n (the mean is then a lower bound, exact = false).
+template <class Order, class Term>
+BoundedGamma bounded_mean(const Order& order, double n, double limit, Term&& term) {
+  const double stop = limit * n;
+  double sum = 0;
+  for (const auto& k : order) {
+    const double dz = term(k);
+    sum += dz * dz;
+    if (sum > stop) return BoundedGamma{sum / n, false};
+  }
+  return BoundedGamma{sum / n, true};
+}
+
+/// γ as the mean over the area: each point's nearest τ node; points farthest from the node under
+/// them first when there is a limit (their terms are likely the largest, so a hopeless candidate
+/// stops after few nearest-node searches).
+BoundedGamma gamma_over_area(const TipSurfaceIndex& index, const std::vector<Eigen::Vector3d>& area, double limit) {
+  const double n = static_cast<double>(area.size());
+  const auto term = [&](std::size_t k) {
+    const Eigen::Vector3d& p = area[k];
+    return p.z() - index.nearest_z(p.x(), p.y(), p.z());
+  };
+  if (!std::isfinite(limit) || index.flat) {
+    double sum = 0;
+    for (std::size_t k = 0; k < area.size(); ++k) {
+      const double dz = term(k);
+      sum += dz * dz;
+    }
+    return BoundedGamma{sum / n, !(sum > limit * n)};
+  }
+  thread_local std::vector<std::pair<double, std::uint32_t>> order;
+  order.clear();
+  for (std::size_t k = 0; k < area.size(); ++k) {
+    const Eigen::Vector3d& p = area[k];
+    order.emplace_back(-std::abs(p.z() - index.z_under(p.x(), p.y())), static_cast<std::uint32_t>(k));
+  }
+  const auto head = order.begin() + static_cast<std::ptrdiff_t>(order.size() / 4);
+  std::nth_element(order.begin(), head, order.end());
+  return bounded_mean(order, n, limit, [&](const std::pair<double, std::uint32_t>& e) { return term(e.second); });
+}
+
+/// γ as the mean over τ: each node's nearest area point.
+BoundedGamma gamma_over_tau(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit) {
+  const KdTree tree(area);
+  const std::vector<Eigen::Vector3d> nodes = tip.samples();
+  return bounded_mean(nodes, static_cast<double>(nodes.size()), limit,
+                      [&](const Eigen::Vector3d& q) { return q.z() - area[tree.nearest(q).index].z(); });
+}
+
+}  // namespace
+
 BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit, double offset) {
   if (offset != 0.0) {
     // τ + δ against C is τ against C − δ (z differences and 3-D distances alike).
@@ -385,62 +423,9 @@ BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d
     for (Eigen::Vector3d& p : shifted) p.z() -= offset;
     return gamma_bounded(tip, shifted, limit, 0.0);
   }
-  const TipSurfaceIndex& index = *tip.index;
-  BoundedGamma out;
-  if (area.size() < tip.sample_count()) {
-    // Mean over the area: each point's nearest τ node.
-    const double n = static_cast<double>(area.size());
-    const double stop = limit * n;
-    double sum = 0;
-    if (!std::isfinite(limit) || index.flat) {
-      for (const Eigen::Vector3d& p : area) {
-        const double dz = p.z() - index.nearest_z(p.x(), p.y(), p.z());
-        sum += dz * dz;
-      }
-      out.value = sum / n;
-      out.exact = !(sum > stop);
-      return out;
-    }
-    // With a limit, the points whose height is farthest from the node under them go first (their
-    // terms are likely the largest), so a hopeless candidate stops after few nearest-node searches.
-    thread_local std::vector<std::pair<double, std::uint32_t>> order;
-    order.clear();
-    for (std::size_t k = 0; k < area.size(); ++k) {
-      const Eigen::Vector3d& p = area[k];
-      order.emplace_back(-std::abs(p.z() - index.z_under(p.x(), p.y())), static_cast<std::uint32_t>(k));
-    }
-    const auto head = order.begin() + static_cast<std::ptrdiff_t>(order.size() / 4);
-    std::nth_element(order.begin(), head, order.end());
-    for (const auto& [key, k] : order) {
-      const Eigen::Vector3d& p = area[k];
-      const double dz = p.z() - index.nearest_z(p.x(), p.y(), p.z());
-      sum += dz * dz;
-      if (sum > stop) {
-        out.value = sum / n;
-        out.exact = false;
-        return out;
-      }
-    }
-    out.value = sum / n;
-    return out;
-  }
-  // Mean over τ (equal sizes too: τ is the first argument): each node's nearest area point.
-  const KdTree tree(area);
-  const std::vector<Eigen::Vector3d> nodes = tip.samples();
-  const double n = static_cast<double>(nodes.size());
-  const double stop = limit * n;
-  double sum = 0;
-  for (const Eigen::Vector3d& q : nodes) {
-    const double dz = q.z() - area[tree.nearest(q).index].z();
-    sum += dz * dz;
-    if (sum > stop) {
-      out.value = sum / n;
-      out.exact = false;
-      return out;
-    }
-  }
-  out.value = sum / n;
-  return out;
+  // The mean runs over the smaller set (equal sizes: over τ, the first argument).
+  if (area.size() < tip.sample_count()) return gamma_over_area(*tip.index, area, limit);
+  return gamma_over_tau(tip, area, limit);
 }
 
 double gamma(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double offset) {

@@ -86,6 +86,12 @@ Samples sample(const PadSurface& surface, double resolution) {
   return g;
 }
 
+/// The shift of the pad along +Z^F that keeps its lowest sample pad.min_height above the body's front.
+double pad_shift(const Samples& g, const MountTemplate& mount, const MountGeometry& geometry) {
+  const double lowest_needed = geometry.front_y + mount.pad.min_height_mm;
+  return std::max(0.0, lowest_needed - (mount.fingertip_to_tip.translation.y() + g.min));
+}
+
 /// The pad block in T: the triangulated surface (each cell split along the diagonal whose midpoint
 /// is closer to S at the cell centre), vertical side walls and a flat floor at floor_y.
 /// Pad boundary coordinates closer than this to a body face plane are moved onto it (mm): faces
@@ -193,6 +199,19 @@ std::vector<Eigen::Vector2d> pad_footprint(const PadSurface& surface, const Rigi
 
 }  // namespace
 
+double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, double resolution_mm) {
+  if (!(resolution_mm >= 0.02 && resolution_mm <= 5.0)) {
+    throw InvalidInput("solid: resolution_mm expected in [0.02, 5] mm, got " + num(resolution_mm));
+  }
+  MountGeometry geometry;
+  try {
+    geometry = mount_geometry(mount);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(mount_name(mount) + ": " + e.what());
+  }
+  return pad_shift(sample(surface, resolution_mm), mount, geometry);
+}
+
 SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate& mount, const SolidOptions& options) {
   if (!surface.height) throw InvalidInput("solid: the pad surface has no height function S(x, y)");
   if (!(std::isfinite(surface.width_mm) && surface.width_mm > 0 && std::isfinite(surface.length_mm) &&
@@ -219,8 +238,7 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
 
   // Minimum wall over the slot: the body's front face lies min_wall above the slot's roof and every
   // pad point must stay pad.min_height above it. Otherwise shift the surface along +Z^F.
-  const double lowest_needed = geometry.front_y + mount.pad.min_height_mm;
-  const double shift = std::max(0.0, lowest_needed - (origin_y + g.min));
+  const double shift = pad_shift(g, mount, geometry);
   if (shift > 0 && options.thin_wall == ThinWallPolicy::fail) {
     throw InvalidInput("solid: the pad surface dips to S = " + num(g.min) + " mm, " + num(shift) +
                        " mm too low: it would leave less than slot.min_wall_mm = " + num(mount.slot.min_wall_mm) +

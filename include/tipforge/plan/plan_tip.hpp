@@ -5,7 +5,7 @@
 /// the tip (frame T of the mount template), and the tip body as a convex collision piece. Built
 /// once per tip, from a fitted Bézier surface (design.json) or from a printed STL.
 ///
-/// Conventions (DESIGN.md): F's origin is the contact point, Z^F the pad normal toward the object,
+/// Conventions (docs/verification.md, "Tips"): F's origin is the contact point, Z^F the pad normal toward the object,
 /// Y^F the finger direction t; pad material lies at z ≤ S(x, y) over x ∈ [−w/2, w/2],
 /// y ∈ [−l/2, l/2]. The printed surface is clamp(S, −h/2, h/2) (the solid stage prints that).
 
@@ -13,11 +13,11 @@
 #include "tipforge/core/rigid_transform.hpp"
 #include "tipforge/fit/bezier_patch.hpp"
 #include "tipforge/solid/mount.hpp"
+#include "tipforge/solid/solid.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -72,12 +72,13 @@ struct PlanTipOptions {
   /// by at most about (slope · r / 2)² per point.
   double resolution_mm = 0.5;
   /// Print resolution of the solid stage, mm: the grid on which it finds the lowest pad point to
-  /// decide the pad shift (SolidOptions::resolution_mm, default 0.2).
-  double print_resolution_mm = 0.2;
+  /// decide the pad shift (solid_pad_shift); by default the solid stage's own.
+  double print_resolution_mm = SolidOptions{}.resolution_mm;
 };
 
 /// A tip from a fitted surface (design.json): S = clamp(patch.height_at(x, y), −h/2, h/2) exactly as
-/// the solid stage prints it, on `mount`. The pad shift is the solid stage's (ThinWallPolicy::shift):
+/// the solid stage prints it, on `mount`. The pad shift is the solid stage's (solid_pad_shift of
+/// tipforge/solid/solid.hpp, ThinWallPolicy::shift):
 /// the lowest S on the print grid must stay pad.min_height_mm above the body's front face, else the
 /// whole surface moves out along +Z^F by the missing amount (docs/mounts.md, step 2); F's origin
 /// (the contact reference) moves with it, so S itself is unchanged. The body box is the mount's body.
@@ -114,12 +115,5 @@ struct StlPadReference {
 [[nodiscard]] PlanTip plan_tip_from_stl(const std::string& name, const std::string& source, const TriangleMesh& stl,
                                         const MountTemplate& mount, const PadSize& pad, double depth_mm,
                                         const StlPadReference& reference = {}, const PlanTipOptions& options = {});
-
-/// Where the solid stage puts the pad: the shift along +Z^F of docs/mounts.md step 2 for surface
-/// `height` (mm, before clamping is the caller's business) on `mount`, evaluated on the print grid
-/// of `print_resolution_mm` (cells ⌈w/r⌉ × ⌈l/r⌉, nodes only, as src/solid does).
-/// \throws InvalidInput for a bad resolution or a mount that does not validate
-[[nodiscard]] double solid_pad_shift(const std::function<double(double, double)>& height, const PadSize& pad,
-                                     const MountTemplate& mount, double print_resolution_mm);
 
 }  // namespace tipforge

@@ -30,6 +30,14 @@ enum class ThinWallPolicy {
   fail,   ///< throw InvalidInput
 };
 
+/// How far build_fingertip_solid moves `surface` out along +Z^F under ThinWallPolicy::shift, mm ≥ 0:
+/// the lowest S over the print grid's nodes (cells ⌈w/r⌉ × ⌈l/r⌉ of `resolution_mm`, last node on the
+/// edge) must stay pad.min_height_mm above the body's front face (docs/mounts.md, step 2). The
+/// planner places its tips with this same rule.
+/// \throws InvalidInput for a resolution outside [0.02, 5] mm, a mount that does not validate or a
+///         non-finite S
+[[nodiscard]] double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, double resolution_mm);
+
 /// Options of build_fingertip_solid.
 struct SolidOptions {
   double resolution_mm = 0.2;                        ///< pad grid spacing (print resolution), in [0.02, 5]
