@@ -4,6 +4,7 @@
 // against the flat-tip baseline on the same mount.
 
 #include "tipforge/core/atomic_file.hpp"
+#include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/io/mesh_io.hpp"
@@ -11,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -52,10 +54,15 @@ enum class PadOffsetWord {
   centre,     ///< "centre" (or "center"): the pad's centre height
 };
 
-/// The word `text` names, if any.
+constexpr std::array<EnumName<PadOffsetWord>, 3> enum_names(PadOffsetWord) {
+  return {{{PadOffsetWord::automatic, "auto"}, {PadOffsetWord::centre, "centre"}, {PadOffsetWord::centre, "center"}}};
+}
+
+/// The word `text` names, if any (else it should be a number).
 std::optional<PadOffsetWord> pad_offset_word(const std::string& text) {
-  if (text == "auto") return PadOffsetWord::automatic;
-  if (text == "centre" || text == "center") return PadOffsetWord::centre;
+  for (const auto& entry : enum_names(PadOffsetWord{})) {
+    if (entry.name == text) return entry.value;
+  }
   return std::nullopt;
 }
 

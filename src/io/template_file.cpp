@@ -17,7 +17,7 @@ std::filesystem::path resolve_template_file(const std::string& name, const std::
       throw InvalidInput(field + ": template file " + name + " not found");
     return as_path;
   }
-  const std::string what = kind == TemplateKind::mount ? "mount" : "gripper";
+  const std::string what(enum_name(kind));
   const std::filesystem::path dir = templates_dir / (what + "s");
   const std::filesystem::path file = dir / (name + ".yaml");
   if (std::filesystem::is_regular_file(file, ec)) return file;

@@ -4,6 +4,7 @@
 #include "tipforge/plan/collision.hpp"
 
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/mesh_check.hpp"
 
 #include <ccd/ccd.h>
 
@@ -110,23 +111,18 @@ struct CollisionMesh::Impl {
 
 namespace {
 
-/// The mesh's triangles, validated, and their bounding box.
+/// The mesh's triangles (validated by core's mesh check) and their bounding box.
 std::vector<std::array<Eigen::Vector3d, 3>> checked_triangles(const TriangleMesh& mesh, Eigen::AlignedBox3d& box) {
-  if (mesh.faces.empty()) throw InvalidInput("collision: the object mesh has no face");
+  require_usable_mesh(mesh, "collision", "a face of the object");
   if (mesh.faces.size() >= std::numeric_limits<std::uint32_t>::max()) {
     throw InvalidInput("collision: the object mesh has too many faces");
   }
   std::vector<std::array<Eigen::Vector3d, 3>> triangles;
   triangles.reserve(mesh.faces.size());
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+  for (const auto& face : mesh.faces) {
     std::array<Eigen::Vector3d, 3> t;
     for (std::size_t c = 0; c < 3; ++c) {
-      const int v = mesh.faces[f][c];
-      if (v < 0 || static_cast<std::size_t>(v) >= mesh.vertices.size()) {
-        throw InvalidInput("collision: face " + std::to_string(f) + " indexes missing vertex " + std::to_string(v));
-      }
-      t[c] = mesh.vertices[static_cast<std::size_t>(v)];
-      if (!t[c].allFinite()) throw InvalidInput("collision: vertex " + std::to_string(v) + " is not finite");
+      t[c] = mesh.vertices[static_cast<std::size_t>(face[c])];
       box.extend(t[c]);
     }
     triangles.push_back(t);

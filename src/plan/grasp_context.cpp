@@ -378,9 +378,9 @@ GraspPlan evaluate(const GraspContext& ctx, const Grasp& grasp) {
     plan.gripper_pose = pose;
     plan.finger_travel_mm = travel;
   }
-  const Clock::time_point start = Clock::now();
+  const Stopwatch watch;
   plan.collision = check_collision(ctx, grasp, offset1, offset2, true);
-  plan.diagnostics.timings.collision_s = seconds_since(start);
+  plan.diagnostics.timings.collision_s = watch.seconds();
   const bool reachable = ctx.omega1 <= plan.pad_opening_mm && plan.pad_opening_mm <= ctx.omega2 &&
                          plan.antipodal <= ctx.options->antipodal_tolerance;
   plan.feasible =

@@ -177,9 +177,9 @@ class LineSearch {
       record_body_collision(c, swapped, depth1, depth2);
     } else {
       // Only grasps that could enter the ranking get the full (costlier) collision check.
-      const Clock::time_point t0 = Clock::now();
+      const Stopwatch watch;
       c.collision = check_collision(ctx_, c.grasp, c.offset1, c.offset2, false);
-      out_.collision_seconds += seconds_since(t0);
+      out_.collision_seconds += watch.seconds();
       if (c.collision.checked) ++out_.checks;
     }
     if (c.collision.collides) {
@@ -261,7 +261,7 @@ class LineSearch {
 
 GraspSearch::GraspSearch(const GraspContext& ctx)
     : ctx_(ctx),
-      threads_(thread_count(ctx.options->threads)),
+      threads_(resolve_thread_count(ctx.options->threads)),
       keep_(static_cast<std::size_t>(ctx.options->ranked_candidates)),
       rng_(ctx.options->seed),
       spread_(ctx.options->centre_spread * (ctx.object->box.max() - ctx.object->box.min()).norm()) {}
@@ -276,7 +276,7 @@ void GraspSearch::add_centres(int attempt) {
   first_ = centres_.size();
   if (attempt == 0) centres_.push_back(ctx_.object->centroid);
   while (centres_.size() < first_ + static_cast<std::size_t>(ctx_.options->centre_count)) {
-    const Eigen::Vector3d u(2 * unit_random(rng_) - 1, 2 * unit_random(rng_) - 1, 2 * unit_random(rng_) - 1);
+    const Eigen::Vector3d u(2 * unit_uniform(rng_) - 1, 2 * unit_uniform(rng_) - 1, 2 * unit_uniform(rng_) - 1);
     if (u.squaredNorm() > 1.0) continue;
     centres_.push_back(ctx_.object->centroid + spread_ * u);
   }

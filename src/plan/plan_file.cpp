@@ -200,7 +200,7 @@ json options_json(const PlanFile& file) {
               {"normal_radius_mm", o.normal_radius_mm},
               {"min_area_fraction", o.min_area_fraction},
               {"ranked_candidates", o.ranked_candidates},
-              {"placement", to_string(o.placement)},
+              {"placement", enum_name(o.placement)},
               {"pad_press_mm", number(o.pad_press_mm)},
               {"contact_tolerance_mm", o.contact_tolerance_mm},
               {"contact_grid_mm", o.contact_grid_mm},
@@ -259,16 +259,6 @@ json pair_json(const PlanFilePair& pair) {
 
 }  // namespace
 
-const char* to_string(VerifyCommand command) {
-  return command == VerifyCommand::check ? "check" : "plan";
-}
-
-VerifyCommand verify_command_from_string(const std::string& text, const std::string& field) {
-  if (text == "plan") return VerifyCommand::plan;
-  if (text == "check") return VerifyCommand::check;
-  throw InvalidInput(field + ": expected plan or check, got '" + text + "'");
-}
-
 PlanFileTip plan_file_tip(const PlanTip& tip) {
   PlanFileTip out;
   out.name = tip.name;
@@ -288,7 +278,7 @@ std::string plan_json_text(const PlanFile& file) {
   json doc;
   doc["schema"] = plan_schema;
   doc["tipforge_version"] = file.tipforge_version;
-  doc["command"] = to_string(file.command);
+  doc["command"] = enum_name(file.command);
   doc["design"] = file.design;
   doc["object"] = object_json(file.object);
   doc["gripper"] = gripper_json(file.gripper);

@@ -33,6 +33,8 @@ class Node {
   [[nodiscard]] Node operator[](std::size_t index) const {
     return {value_->at(index), file_, pointer_ + "/" + std::to_string(index)};
   }
+  /// "file: pointer", for messages of other readers.
+  [[nodiscard]] std::string where() const { return file_ + ": " + pointer_; }
   [[nodiscard]] bool has(const std::string& key) const { return value_->is_object() && value_->contains(key); }
   [[nodiscard]] bool is_null() const { return value_->is_null(); }
   [[nodiscard]] std::size_t size(const std::string& expected = "an array") const {
@@ -239,7 +241,7 @@ PlanOptions read_options(const Node& n, PlanFile& file) {
   o.normal_radius_mm = n["normal_radius_mm"].number();
   o.min_area_fraction = n["min_area_fraction"].number();
   o.ranked_candidates = n["ranked_candidates"].integer<int>();
-  o.placement = pad_placement_from_string(n["placement"].text(), "options.placement");
+  o.placement = from_string<PadPlacement>(n["placement"].text(), n["placement"].where());
   o.pad_press_mm = n["pad_press_mm"].number_or_infinity();
   o.contact_tolerance_mm = n["contact_tolerance_mm"].number();
   o.contact_grid_mm = n["contact_grid_mm"].number();
@@ -350,7 +352,7 @@ PlanFile read_plan_json(const std::filesystem::path& path) {
   const Node root(doc, path.string(), "");
   PlanFile file;
   file.tipforge_version = root["tipforge_version"].text();
-  file.command = verify_command_from_string(root["command"].text(), path.string() + ": /command");
+  file.command = from_string<VerifyCommand>(root["command"].text(), path.string() + ": /command");
   file.design = root["design"].text();
   file.object = read_object(root["object"]);
   if (!root["gripper"].is_null()) {

@@ -47,7 +47,7 @@ void CloudGrid::build(const PointCloud& cloud, double cell_mm) {
 
 PlanObject::PlanObject(TriangleMesh mesh, std::string name, const PlanObjectOptions& options)
     : impl_(std::make_unique<Impl>()) {
-  const plan_detail::Clock::time_point start = plan_detail::Clock::now();
+  const Stopwatch watch;
   Impl& m = *impl_;
   m.name = std::move(name);
   m.mesh = std::move(mesh);
@@ -65,7 +65,7 @@ PlanObject::PlanObject(TriangleMesh mesh, std::string name, const PlanObjectOpti
   m.centroid = sum / static_cast<double>(m.cloud.size());
   m.box = bounding_box(m.mesh);
   m.closed = report_mesh(m.mesh).closed;
-  m.seconds = plan_detail::seconds_since(start);
+  m.seconds = watch.seconds();
 }
 
 PlanObject::~PlanObject() = default;

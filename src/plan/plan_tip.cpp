@@ -3,7 +3,9 @@
 #include "tipforge/plan/plan_tip.hpp"
 
 #include "plan_internal.hpp"
+#include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 #include "tipforge/geometry/aabb_tree.hpp"
 #include "tipforge/geometry/kd_tree.hpp"
 #include "tipforge/solid/solid.hpp"
@@ -13,7 +15,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
-#include <sstream>
+#include <string>
 
 namespace tipforge {
 namespace {
@@ -23,11 +25,9 @@ std::size_t grid_index(int i, int j, int nx) {
   return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
 }
 
+/// `v` in the tip builders' messages: 5 significant digits.
 std::string num(double v) {
-  std::ostringstream s;
-  s.precision(5);
-  s << v;
-  return s.str();
+  return format_number(v, 5);
 }
 
 void check_common(const PadSize& pad, double depth_mm, const PlanTipOptions& options) {
@@ -41,9 +41,8 @@ void check_common(const PadSize& pad, double depth_mm, const PlanTipOptions& opt
   if (!(std::isfinite(options.resolution_mm) && options.resolution_mm >= 0.01 && options.resolution_mm <= 5)) {
     throw InvalidInput("plan tip: resolution_mm expected in [0.01, 5] mm, got " + num(options.resolution_mm));
   }
-  if (!(std::isfinite(options.print_resolution_mm) && options.print_resolution_mm >= 0.02 &&
-        options.print_resolution_mm <= 5)) {
-    throw InvalidInput("plan tip: print_resolution_mm expected in [0.02, 5] mm, got " +
+  if (!(std::isfinite(options.print_resolution_mm) && resolution_in_range(options.print_resolution_mm))) {
+    throw InvalidInput(std::string("plan tip: print_resolution_mm expected in ") + resolution_range_text + " mm, got " +
                        num(options.print_resolution_mm));
   }
 }

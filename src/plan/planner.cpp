@@ -62,16 +62,6 @@ void record_search(GraspSearch& search, double search_seconds, PlanDiagnostics& 
 
 }  // namespace
 
-const char* to_string(PadPlacement placement) {
-  return placement == PadPlacement::contact_point ? "contact_point" : "pressed";
-}
-
-PadPlacement pad_placement_from_string(const std::string& text, const std::string& field) {
-  if (text == "pressed") return PadPlacement::pressed;
-  if (text == "contact_point") return PadPlacement::contact_point;
-  throw InvalidInput(field + ": expected pressed or contact_point, got '" + text + "'");
-}
-
 GraspPlan evaluate_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTip& tip2, const Grasp& grasp,
                          const GripperSetup* gripper, const PlanOptions& options) {
   (void)fingertip_frame(grasp, 1);  // validates the grasp
@@ -81,7 +71,7 @@ GraspPlan evaluate_grasp(const PlanObject& object, const PlanTip& tip1, const Pl
 
 GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTip& tip2, const GripperSetup* gripper,
                      const PlanOptions& options) {
-  const plan_detail::Clock::time_point start = plan_detail::Clock::now();
+  const Stopwatch watch;
   const GraspContext ctx = plan_detail::make_context(object, tip1, tip2, gripper, options);
   GraspSearch search(ctx);
   for (int attempt = 0; attempt <= options.restarts && search.attempt_worthwhile(attempt); ++attempt) {
@@ -91,10 +81,10 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
       search.narrow();
     }
   }
-  const double search_seconds = plan_detail::seconds_since(start);
+  const double search_seconds = watch.seconds();
   GraspPlan plan = answer(ctx, search);
   record_search(search, search_seconds, plan.diagnostics);
-  plan.diagnostics.timings.total_s = plan_detail::seconds_since(start);
+  plan.diagnostics.timings.total_s = watch.seconds();
   return plan;
 }
 

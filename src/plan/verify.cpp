@@ -7,10 +7,10 @@
 #include "tipforge/contact/contact_area.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
+#include "tipforge/core/stopwatch.hpp"
 #include "tipforge/core/version.hpp"
 #include "tipforge/io/mesh_io.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -18,12 +18,6 @@
 
 namespace tipforge {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 /// The object's cloud (grey), the searched points of every level (yellow, orange, red, then darker
 /// reds), the final contact areas (green, blue) and the contacts (magenta).
@@ -102,7 +96,7 @@ class Progress {
 ObjectVerification verify_object(const VerifyObject& input, const std::filesystem::path& dir,
                                  const std::vector<PlanTip>& tips, const std::vector<VerifyPair>& pairs,
                                  const PlanTip& flat, const VerifyOptions& options, Progress& progress) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch watch;
   const GripperSetup* gripper = options.gripper ? &*options.gripper : nullptr;
   ObjectVerification ov;
   ov.object = input;
@@ -114,7 +108,7 @@ ObjectVerification verify_object(const VerifyObject& input, const std::filesyste
   ov.closed = object.closed();
   ov.cloud_points = object.cloud().size();
   ov.bbox_mm = bounding_box(object.mesh());
-  ov.prepare_seconds = seconds_since(start);
+  ov.prepare_seconds = watch.seconds();
 
   progress.report(ov.name + ": flat baseline");
   const GraspPlan flat_plan = plan_grasp(object, flat, flat, gripper, options.plan);
@@ -148,7 +142,7 @@ ObjectVerification verify_object(const VerifyObject& input, const std::filesyste
     ov.flat_ply = dir / "plan_flat.ply";
     write_plan_ply(ov.flat_ply, object, flat_plan, flat, flat);
   }
-  ov.total_seconds = seconds_since(start);
+  ov.total_seconds = watch.seconds();
   return ov;
 }
 

@@ -4,6 +4,7 @@
 #include "tipforge/solid/solid.hpp"
 
 #include "solid_internal.hpp"
+#include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
 
@@ -200,8 +201,9 @@ std::vector<Eigen::Vector2d> pad_footprint(const PadSurface& surface, const Rigi
 }  // namespace
 
 double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, double resolution_mm) {
-  if (!(resolution_mm >= 0.02 && resolution_mm <= 5.0)) {
-    throw InvalidInput("solid: resolution_mm expected in [0.02, 5] mm, got " + num(resolution_mm));
+  if (!resolution_in_range(resolution_mm)) {
+    throw InvalidInput(std::string("solid: resolution_mm expected in ") + resolution_range_text + " mm, got " +
+                       num(resolution_mm));
   }
   MountGeometry geometry;
   try {

@@ -173,15 +173,17 @@ TEST(PlanFile, SummaryReadsBack) {
 }
 
 TEST(PlanFile, ChoicesRejectUnknownWords) {
-  EXPECT_EQ(pad_placement_from_string(to_string(PadPlacement::contact_point), "x"), PadPlacement::contact_point);
-  EXPECT_EQ(verify_command_from_string(to_string(VerifyCommand::check), "x"), VerifyCommand::check);
+  EXPECT_EQ(from_string<PadPlacement>(enum_name(PadPlacement::contact_point), "x"), PadPlacement::contact_point);
+  EXPECT_EQ(from_string<VerifyCommand>(enum_name(VerifyCommand::check), "x"), VerifyCommand::check);
   try {
-    (void)pad_placement_from_string("least_squares", "--placement");
+    (void)from_string<PadPlacement>("presed", "--placement");
     FAIL();
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("--placement"), std::string::npos) << e.what();
+    const std::string message = e.what();
+    EXPECT_NE(message.find("--placement"), std::string::npos) << message;
+    EXPECT_NE(message.find("did you mean 'pressed'"), std::string::npos) << message;
   }
-  EXPECT_THROW((void)verify_command_from_string("Plan", "command"), InvalidInput);
+  EXPECT_THROW((void)from_string<VerifyCommand>("Plan", "command"), InvalidInput);
 }
 
 TEST(TemplateFile, NamesAndPathsResolveAndUnknownNamesListTheChoices) {

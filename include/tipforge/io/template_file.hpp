@@ -3,6 +3,9 @@
 /// Where a template named in a job or on the command line lives: templates/<kind>s/<name>.yaml, or
 /// the name itself when it is a .yaml / .yml path.
 
+#include "tipforge/core/enum_names.hpp"
+
+#include <array>
 #include <filesystem>
 #include <string>
 
@@ -13,6 +16,11 @@ enum class TemplateKind {
   mount,    ///< templates/mounts/ (tip mounts: slot, body, pad frame)
   gripper,  ///< templates/grippers/ (gripper models)
 };
+
+/// The spellings of TemplateKind (the folder is the spelling plus "s").
+constexpr std::array<EnumName<TemplateKind>, 2> enum_names(TemplateKind) {
+  return {{{TemplateKind::mount, "mount"}, {TemplateKind::gripper, "gripper"}}};
+}
 
 /// The template file of `name`: `name` itself when it ends in .yaml or .yml, else
 /// <templates_dir>/<kind>s/<name>.yaml.

@@ -11,6 +11,7 @@
 /// searched contacts beyond 0.1 µm (rounded), the opening range's closed_opening_mm, and the
 /// options restarts, min/max_opening_mm (Ω1, Ω2 are in each plan's range).
 
+#include "tipforge/core/enum_names.hpp"
 #include "tipforge/plan/plan_tip.hpp"
 #include "tipforge/plan/planner.hpp"
 #include "tipforge/stability/stability.hpp"
@@ -33,12 +34,10 @@ enum class VerifyCommand {
   check,  ///< `tipforge check`: tips from STL files
 };
 
-/// "plan" or "check".
-[[nodiscard]] const char* to_string(VerifyCommand command);
-
-/// The command named `text` ("plan" or "check").
-/// \throws InvalidInput naming `field` and the choices for any other text
-[[nodiscard]] VerifyCommand verify_command_from_string(const std::string& text, const std::string& field);
+/// The spellings of VerifyCommand in plan.json (from_string / enum_name).
+constexpr std::array<EnumName<VerifyCommand>, 2> enum_names(VerifyCommand) {
+  return {{{VerifyCommand::plan, "plan"}, {VerifyCommand::check, "check"}}};
+}
 
 /// The object a plan.json is about.
 struct PlanFileObject {

@@ -41,6 +41,7 @@
 /// results do not depend on the thread count.
 
 #include "tipforge/contact/grasp.hpp"
+#include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/mesh.hpp"
 #include "tipforge/core/point_cloud.hpp"
 #include "tipforge/core/rigid_transform.hpp"
@@ -101,7 +102,6 @@ struct GripperSetup {
 };
 
 /// How a tip is placed along Z^F on its contact area (the pad offset δ, see the file comment).
-/// Named in plan.json's options as "pressed" or "contact_point" (to_string / pad_placement_from_string).
 enum class PadPlacement {
   /// δ = min(min_p r_p + press, mean_p r_p), r_p = p_z − S(x_p, y_p): the pad advanced along Z^F
   /// until it touches the area, then pressed in by at most PlanOptions::pad_press_mm, never beyond
@@ -112,12 +112,10 @@ enum class PadPlacement {
   contact_point,  ///< δ = 0: S = 0 at the contact point, as in the paper
 };
 
-/// "pressed" or "contact_point".
-[[nodiscard]] const char* to_string(PadPlacement placement);
-
-/// The placement named `text` ("pressed" or "contact_point").
-/// \throws InvalidInput naming `field` and the choices (with a did-you-mean) for any other text
-[[nodiscard]] PadPlacement pad_placement_from_string(const std::string& text, const std::string& field);
+/// The spellings of PadPlacement in plan.json's options (from_string / enum_name).
+constexpr std::array<EnumName<PadPlacement>, 2> enum_names(PadPlacement) {
+  return {{{PadPlacement::pressed, "pressed"}, {PadPlacement::contact_point, "contact_point"}}};
+}
 
 /// Options of plan_grasp(). Defaults: the paper's L = 3, iter = 10 and κ = 4 (the paper asks κ ∈ N;
 /// with iter = 10, level 1 samples every 20°, so level 2 must span at least ±10°: π/(2κ) ≥ π/18
