@@ -1,6 +1,7 @@
 #include "tipforge/core/mesh_report.hpp"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <numeric>
 #include <vector>
@@ -31,40 +32,51 @@ class DisjointSets {
   std::vector<std::size_t> parent_;
 };
 
-// A vertex is manifold when its incident faces form one fan: connected through edges that are
-// shared by exactly two faces around it.
-std::size_t count_non_manifold_vertices(const TriangleMesh& mesh) {
-  const std::size_t nv = mesh.vertices.size();
-  // For each vertex, group its incident faces by shared edges (through another vertex).
-  std::vector<std::vector<std::size_t>> roots(nv);
-  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
-    for (int v : mesh.faces[f]) roots[static_cast<std::size_t>(v)].push_back(f);
-  std::size_t bad = 0;
-  for (std::size_t v = 0; v < nv; ++v) {
-    auto& list = roots[v];
-    if (list.size() < 2) continue;
-    std::vector<std::size_t> local(list.size());
-    std::iota(local.begin(), local.end(), 0);
-    auto find = [&](std::size_t x) {
-      while (local[x] != x) x = local[x] = local[local[x]];
-      return x;
-    };
-    for (std::size_t a = 0; a < list.size(); ++a) {
-      for (std::size_t b = a + 1; b < list.size(); ++b) {
-        const auto& fa = mesh.faces[list[a]];
-        const auto& fb = mesh.faces[list[b]];
-        int shared = 0;
-        for (int x : fa)
-          for (int y : fb) shared += (x == y && x != static_cast<int>(v)) ? 1 : 0;
-        if (shared > 0) local[find(a)] = find(b);
+// A vertex is manifold when its incident faces form one fan: connected through the edges they
+// share around it. Each face corner (face, vertex) is a set; the faces sharing an edge lo–hi join
+// their lo corners and their hi corners. A vertex whose corners end in more than one set is not
+// manifold. Linear in the mesh whatever the valence (the former pairwise test per vertex grew with
+// the square of its valence: a cone of 150,000 faces around one apex took minutes).
+class CornerFans {
+ public:
+  explicit CornerFans(const TriangleMesh& mesh) : mesh_(mesh), sets_(3 * mesh.faces.size()) {
+    // A face repeating a vertex is one corner of it.
+    for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+      const auto& t = mesh.faces[f];
+      for (std::size_t a = 0; a < 3; ++a)
+        for (std::size_t b = a + 1; b < 3; ++b)
+          if (t[a] == t[b]) sets_.unite(3 * f + a, 3 * f + b);
+    }
+  }
+
+  /// Joins, at `v`, the corners of two faces that share an edge through `v`.
+  void join(int v, std::size_t face_a, std::size_t face_b) { sets_.unite(corner(face_a, v), corner(face_b, v)); }
+
+  [[nodiscard]] std::size_t count_non_manifold_vertices() {
+    std::vector<std::size_t> first(mesh_.vertices.size(), SIZE_MAX);
+    std::vector<char> bad(mesh_.vertices.size(), 0);
+    for (std::size_t c = 0; c < sets_size(); ++c) {
+      const auto v = static_cast<std::size_t>(mesh_.faces[c / 3][c % 3]);
+      const std::size_t root = sets_.find(c);
+      if (first[v] == SIZE_MAX) {
+        first[v] = root;
+      } else if (first[v] != root) {
+        bad[v] = 1;
       }
     }
-    std::size_t groups = 0;
-    for (std::size_t a = 0; a < list.size(); ++a) groups += (find(a) == a) ? 1 : 0;
-    if (groups > 1) ++bad;
+    return static_cast<std::size_t>(std::count(bad.begin(), bad.end(), 1));
   }
-  return bad;
-}
+
+ private:
+  [[nodiscard]] std::size_t corner(std::size_t face, int v) const {
+    const auto& t = mesh_.faces[face];
+    return 3 * face + (t[0] == v ? 0 : (t[1] == v ? 1 : 2));
+  }
+  [[nodiscard]] std::size_t sets_size() const { return 3 * mesh_.faces.size(); }
+
+  const TriangleMesh& mesh_;
+  DisjointSets sets_;
+};
 
 }  // namespace
 
@@ -95,6 +107,7 @@ MeshReport report_mesh(const TriangleMesh& mesh) {
   // Components are face-connected through shared edges (as CGAL's PMP::connected_components):
   // parts that only touch at a vertex, or whose seams are not stitched, count separately.
   DisjointSets components(mesh.faces.size());
+  CornerFans fans(mesh);
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
     while (j < edges.size() && edges[j].lo == edges[i].lo && edges[j].hi == edges[i].hi) ++j;
@@ -104,14 +117,18 @@ MeshReport report_mesh(const TriangleMesh& mesh) {
     if (incident == 2 && edges[i].forward == edges[i + 1].forward) oriented = false;
     const std::size_t first_face = edges[i].face;
     for (auto e = edges.begin() + static_cast<std::ptrdiff_t>(i) + 1;
-         e != edges.begin() + static_cast<std::ptrdiff_t>(j); ++e)
+         e != edges.begin() + static_cast<std::ptrdiff_t>(j); ++e) {
       components.unite(first_face, e->face);
+      if (e->lo == e->hi) continue;  // a degenerate edge v–v joins nothing around v
+      fans.join(e->lo, first_face, e->face);
+      fans.join(e->hi, first_face, e->face);
+    }
     i = j;
   }
   for (std::size_t f = 0; f < mesh.faces.size(); ++f)
     if (components.find(f) == f) ++report.components;
 
-  report.non_manifold_vertices = count_non_manifold_vertices(mesh);
+  report.non_manifold_vertices = fans.count_non_manifold_vertices();
   report.manifold = report.non_manifold_edges == 0 && report.non_manifold_vertices == 0;
   report.closed = report.boundary_edges == 0 && report.non_manifold_edges == 0;
   report.consistently_oriented = oriented && report.non_manifold_edges == 0;

@@ -1,5 +1,5 @@
 tipforge_add_module(io DEPS tipforge::core
-                    PRIVATE_DEPS assimp::assimp yaml-cpp PkgConfig::LIBZIP)
+                    PRIVATE_DEPS assimp::assimp yaml-cpp PkgConfig::LIBZIP nlohmann_json::nlohmann_json)
 # yaml_fields.hpp (YAML field validation: "file:line: key: expected ..., got ...", did-you-mean) is
 # private to tipforge: solid and plan reach it through tipforge::io_yaml_fields, in the build tree
 # only (not installed; it shows yaml-cpp types, which public headers never do).

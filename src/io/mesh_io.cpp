@@ -293,6 +293,22 @@ const char* non_mesh_signature(const std::string& head) {
   return nullptr;
 }
 
+/// The triangles of an indexed mesh as a soup (file units, float), to be joined by position like
+/// the formats assimp reads were before tipforge had its own PLY and OFF readers. Indices are in
+/// range (both readers check them).
+io_detail::TriangleSoup soup_of(const io_detail::IndexedTriangles& indexed) {
+  io_detail::TriangleSoup soup;
+  soup.xyz.reserve(9 * indexed.faces.size());
+  for (const auto& face : indexed.faces) {
+    for (const int v : face) {
+      const Eigen::Vector3d& p = indexed.positions[static_cast<std::size_t>(v)];
+      for (int k = 0; k < 3; ++k) soup.xyz.push_back(static_cast<float>(p[k]));
+    }
+  }
+  soup.warnings = indexed.warnings;
+  return soup;
+}
+
 }  // namespace
 
 MeshLoadResult load_mesh(const fs::path& path, double scale_to_mm) {
@@ -308,18 +324,30 @@ MeshLoadResult load_mesh(const fs::path& path, double scale_to_mm) {
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) throw IoError(prefix(path) + "cannot read the file size: " + ec.message());
   if (size == 0) throw InvalidInput(prefix(path) + "file is empty, expected a mesh");
+  if (size > max_mesh_file_bytes) {
+    throw InvalidInput(prefix(path) + "is " + std::to_string(size >> 20) + " MiB, more than the limit of " +
+                       std::to_string(max_mesh_file_bytes >> 20) + " MiB for a mesh file");
+  }
 
   const std::string extension = lower_extension(path);
-  if (extension == ".stl" || extension == ".obj") {
+  if (extension == ".stl" || extension == ".obj" || extension == ".ply" || extension == ".off") {
     const MappedFile file(path, size);  // outlives the soup, which may view it
     if (const char* what = non_mesh_signature(std::string(file.bytes().substr(0, 16)))) {
       throw InvalidInput(prefix(path) + "is " + what + ", not a mesh");
     }
-    // OBJ keeps the file's own vertices (its `v` list); an STL soup is joined by position.
-    MeshLoadResult result =
-        extension == ".obj"
-            ? io_detail::finish_indexed_mesh(path, io_detail::parse_obj(path, file.bytes()), scale_to_mm)
-            : io_detail::finish_mesh(path, io_detail::parse_stl(path, file.bytes()), scale_to_mm);
+    // OBJ keeps the file's own vertices (its `v` list); the others are joined by position.
+    MeshLoadResult result;
+    if (extension == ".obj") {
+      result = io_detail::finish_indexed_mesh(path, io_detail::parse_obj(path, file.bytes()), scale_to_mm);
+    } else if (extension == ".stl") {
+      result = io_detail::finish_mesh(path, io_detail::parse_stl(path, file.bytes()), scale_to_mm);
+    } else if (extension == ".off") {
+      result = io_detail::finish_mesh(path, soup_of(io_detail::parse_off(path, file.bytes())), scale_to_mm);
+    } else {
+      io_detail::PlyData ply = io_detail::parse_ply(path, file.bytes());
+      result = io_detail::finish_mesh(
+          path, soup_of(io_detail::IndexedTriangles{std::move(ply.positions), std::move(ply.faces), {}}), scale_to_mm);
+    }
     for (const std::string& warning : result.warnings) log_warning(warning);
     return result;
   }
@@ -333,6 +361,7 @@ MeshLoadResult load_mesh(const fs::path& path, double scale_to_mm) {
     std::fclose(file);
   }
   if (const char* what = non_mesh_signature(head)) throw InvalidInput(prefix(path) + "is " + what + ", not a mesh");
+  io_detail::check_before_assimp(path, head, size);
   // assimp may split or duplicate a file's vertices (by normal, UV, or one per face corner), so the
   // file's vertex identity is lost: these formats are read as a soup and joined by position.
   io_detail::TriangleSoup soup = io_detail::read_with_assimp(path);

@@ -53,6 +53,35 @@ struct IndexedTriangles {
 /// \throws InvalidInput naming `path` for a truncated or malformed file
 [[nodiscard]] TriangleSoup parse_stl(const std::filesystem::path& path, std::string_view bytes);
 
+/// Vertices (and normals when the file has nx ny nz) and fanned faces of a PLY, in file units.
+struct PlyData {
+  std::vector<Eigen::Vector3d> positions;  ///< the `vertex` element's x y z, in file order
+  std::vector<Eigen::Vector3d> normals;    ///< nx ny nz per vertex, or empty
+  std::vector<std::array<int, 3>> faces;   ///< the `face` element's polygons, fanned; indices in range
+};
+
+/// Parses a PLY (ASCII, binary little- or big-endian) already read into memory. The body starts
+/// right after the line break ending `end_header`; the header's counts must match the data
+/// exactly (neither fewer bytes nor more bytes or values than promised).
+/// \throws InvalidInput naming `path` and the element for a malformed header, counts the data
+///         cannot hold, truncated or trailing data, a malformed ASCII value (with its line), a face
+///         with fewer than 3 vertices or an index out of range
+[[nodiscard]] PlyData parse_ply(const std::filesystem::path& path, std::string_view bytes);
+
+/// Parses an ASCII OFF (also COFF, NOFF, CNOFF, STOFF, ...: extra columns are ignored); polygons
+/// are fanned.
+/// \throws InvalidInput naming `path` and the line for a bad header, counts larger than the lines
+///         present, a malformed vertex or face, an index out of range, or lines after the faces
+[[nodiscard]] IndexedTriangles parse_off(const std::filesystem::path& path, std::string_view bytes);
+
+/// Refuses files that would make assimp assert, allocate without bound or recurse deeply, before
+/// assimp opens them: a zip archive (3MF) whose entries unpack to more than
+/// max_archive_unpacked_bytes in all or than max_archive_ratio times their packed size, and a glTF
+/// (.gltf, or the JSON chunk of a .glb) nested deeper than max_json_depth or whose buffers need
+/// more than max_mesh_file_bytes or name a file that is not a regular file of the promised size.
+/// \throws InvalidInput naming `path`, the entry or field, and the limit
+void check_before_assimp(const std::filesystem::path& path, std::string_view head, std::uintmax_t size);
+
 /// Reads any assimp-supported format (OBJ, PLY, OFF, glTF/GLB, 3MF, ...) into a soup, with
 /// scene-graph transforms applied and all meshes merged.
 /// \throws InvalidInput naming `path` when assimp cannot read it

@@ -26,7 +26,7 @@ struct MeshReport {
   std::optional<double> area_mm2;                      ///< surface area, always set for a non-empty mesh
 };
 
-/// Computes the report in O(F log F).
+/// Computes the report in O(F log F), whatever the vertex valences (no per-vertex pairwise test).
 [[nodiscard]] MeshReport report_mesh(const TriangleMesh& mesh);
 
 }  // namespace tipforge

@@ -18,6 +18,20 @@ namespace tipforge {
 /// \throws InvalidInput naming `field` when the text is neither a unit nor a positive number
 [[nodiscard]] double parse_length_unit(const std::string& unit, const std::string& field = "unit");
 
+/// Largest mesh or point-cloud file load_mesh and load_point_cloud read (1 GiB); a larger file is
+/// refused before it is read. See docs/mesh-formats.md, "Limits".
+inline constexpr std::uintmax_t max_mesh_file_bytes = std::uintmax_t{1} << 30;
+
+/// Largest total unpacked size of a 3MF package's zip entries (256 MiB).
+inline constexpr std::uintmax_t max_archive_unpacked_bytes = std::uintmax_t{256} << 20;
+
+/// Largest unpacked-to-packed size ratio of a 3MF zip entry larger than 1 MiB unpacked (a zip bomb
+/// has ratios of 1000 and more; deflated XML stays well below 100).
+inline constexpr double max_archive_ratio = 100.0;
+
+/// Deepest nesting of JSON arrays and objects accepted in a glTF file (glTF itself needs < 10).
+inline constexpr int max_json_depth = 64;
+
 /// A mesh read from a file, with what the reader had to fix.
 struct MeshLoadResult {
   TriangleMesh mesh;                         ///< triangulated, mm; vertices as described at load_mesh
@@ -31,18 +45,21 @@ struct MeshLoadResult {
 /// Vertex identity: an OBJ keeps the file's own vertices (its `v` lines, in file order; faces index
 /// them, so normals and UVs never split a vertex and parts that only touch stay separate). STL, a
 /// triangle soup, has no vertex identity: corners with identical positions (exact float
-/// coordinates) are joined. PLY, OFF, glTF/GLB and 3MF are read through assimp, which may split
-/// vertices, and are joined by position likewise; glTF node transforms are applied.
+/// coordinates) are joined. PLY and OFF (tipforge's own readers, header counts checked against
+/// the data exactly), glTF/GLB and 3MF (assimp, which may split vertices, behind the checks of
+/// docs/mesh-formats.md "Limits") are joined by position likewise; glTF node transforms are applied.
 /// Warnings (missing .mtl, ignored trailing bytes or statements, dropped faces) are returned and
-/// also logged with log_warning. The format is chosen by the extension (any case): ".stl" and
-/// ".obj" use tipforge's own readers, everything else assimp.
+/// also logged with log_warning. The format is chosen by the extension (any case): ".stl", ".obj",
+/// ".ply" and ".off" use tipforge's own readers, everything else assimp.
 /// Formats, units and errors: docs/mesh-formats.md.
 /// \pre scale_to_mm > 0 and finite (else InvalidInput)
-/// \throws IoError for a missing file, a folder or an unreadable file
+/// \throws IoError for a missing file, a folder, a FIFO or device, or an unreadable file
 /// \throws InvalidInput for an empty file, a truncated binary STL (also when the header promises
 ///         more triangles than the file holds), a malformed OBJ line (bad number, bad or
-///         out-of-range index, face with fewer than 3 vertices; the message names the line), a file
-///         that is not a mesh, no triangles, or NaN / infinite coordinates; the message names the file
+///         out-of-range index, face with fewer than 3 vertices; the message names the line), a PLY
+///         or OFF whose header disagrees with its data, a file over max_mesh_file_bytes, a 3MF over
+///         the archive limits, a glTF nested deeper than max_json_depth, a file that is not a mesh,
+///         no triangles, or NaN / infinite coordinates; the message names the file
 [[nodiscard]] MeshLoadResult load_mesh(const std::filesystem::path& path, double scale_to_mm = 1.0);
 
 /// 8-bit RGB colour.
