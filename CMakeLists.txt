@@ -13,6 +13,7 @@ endif()
 option(TIPFORGE_WERROR "Treat warnings in tipforge's own code as errors" ON)
 option(TIPFORGE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TIPFORGE_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+option(TIPFORGE_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz with ASan and UBSan (needs clang)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -44,6 +45,16 @@ add_library(tipforge_warnings INTERFACE)
 target_compile_options(tipforge_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor $<$<BOOL:${TIPFORGE_WERROR}>:-Werror>)
 
+if(TIPFORGE_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TIPFORGE_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Every library is instrumented for coverage and checked by ASan and UBSan; only the fuzz
+  # executables link libFuzzer's driver (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Source and install locations the program searches for templates/ (see src/core/paths.cpp).
 set(TIPFORGE_INSTALL_TEMPLATES_DIR "${CMAKE_INSTALL_DATADIR}/tipforge/templates")
 
@@ -54,6 +65,9 @@ if(TIPFORGE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+elseif(TIPFORGE_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 install(DIRECTORY templates/ DESTINATION ${TIPFORGE_INSTALL_TEMPLATES_DIR})

@@ -96,7 +96,12 @@ LoadedObject load_object(const ObjectSpec& spec, const SamplingOptions& sampling
   } else {
     throw InvalidInput(object_location(spec) + ": gives neither `mesh` nor `shape` (expected exactly one)");
   }
-  object.cloud = sample_surface(object.mesh, sampling);
+  try {
+    object.cloud = sample_surface(object.mesh, sampling);
+  } catch (const InvalidInput& error) {
+    throw InvalidInput(object_location(spec) + ": fingertip.sampling " + std::to_string(sampling.spacing_mm) +
+                       " mm: " + error.what());
+  }
   return object;
 }
 

@@ -64,10 +64,20 @@ void write_text_file_atomically(const fs::path& path, const std::string& content
       path, [&](std::ostream& out) { out.write(contents.data(), static_cast<std::streamsize>(contents.size())); });
 }
 
-std::string read_file(const fs::path& path) {
+std::string read_file(const fs::path& path, std::uintmax_t max_bytes) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw IoError(path.string() + ": file not found");
-  if (fs::is_directory(path, ec)) throw IoError(path.string() + ": is a folder, expected a file");
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw IoError(path.string() + ": file not found");
+  if (fs::is_directory(status)) throw IoError(path.string() + ": is a folder, expected a file");
+  if (!fs::is_regular_file(status)) {
+    throw IoError(path.string() + ": is not a regular file (a FIFO or device?), expected a file");
+  }
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw IoError(path.string() + ": cannot read the file size: " + ec.message());
+  if (size > max_bytes) {
+    throw IoError(path.string() + ": is " + std::to_string(size) + " bytes, more than the limit of " +
+                  std::to_string(max_bytes) + " bytes for this kind of file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError(path.string() + ": cannot open for reading: " + std::strerror(errno));
   std::ostringstream buffer;

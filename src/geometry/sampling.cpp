@@ -23,8 +23,10 @@ namespace {
 /// cloud does not depend on how chunks are spread over threads.
 constexpr std::size_t chunk_size = 16384;
 
-/// Refuse clouds that would not fit in memory rather than crash in an allocation.
-constexpr double max_samples = 2.0e8;
+/// Refuse clouds that would not fit in memory rather than crash in an allocation: 1e7 samples of
+/// point and normal are 480 MB, and the cloud is indexed and cut into contact areas after (2e8,
+/// the former cap, let `fingertip.sampling: 0.007` reach 9.7 GB).
+constexpr double max_samples = 1.0e7;
 
 /// Face areas as a cumulative table for area-weighted face choice by binary search. (A guide
 /// table for O(1) picks measured no faster on a 1.3M-face mesh: the vertex fetches dominate.)
@@ -265,7 +267,7 @@ PointCloud sample_surface(const TriangleMesh& mesh, const SamplingOptions& optio
   if (!(drawn <= max_samples)) {
     throw InvalidInput("sample_surface: spacing_mm " + std::to_string(options.spacing_mm) + " on " +
                        std::to_string(area) + " mm² would draw " + std::to_string(drawn) +
-                       " samples (expected at most 2e8): increase spacing_mm");
+                       " samples (expected at most 1e7, about 480 MB): increase spacing_mm");
   }
   const auto count = static_cast<std::size_t>(wanted);
   if (!options.blue_noise) return uniform_samples(mesh, table, count, options.seed, options.threads);

@@ -365,13 +365,34 @@ ObjectSpec parse_object(const Value& item, const std::vector<std::string>& known
   if (auto v = m.get("grasps")) {
     for (const Value& g : v->list("a list of grasps {c1, c2, t, label}")) o.grasps.push_back(parse_grasp(g));
   }
-  if (auto v = m.get("auto"))
-    o.auto_grasps = static_cast<int>(v->integer(1, 100000, "a whole number of grasps in 1 … 100000"));
+  if (auto v = m.get("auto")) {
+    const std::string range = "a whole number of grasps in 1 … " + std::to_string(max_job_grasps);
+    o.auto_grasps = static_cast<int>(v->integer(1, max_job_grasps, range));
+  }
   return o;
 }
 
-/// Checks that need more than one section: grasp openings against the gripper range.
+/// Grasps the job asks for in all: explicit ones, `auto: N`, and the 2 automatic grasps of an
+/// object that gives neither (ContactOptions::default_auto_grasps).
+void check_grasp_total(const Job& job) {
+  long long total = 0;
+  for (const ObjectSpec& o : job.objects) {
+    total += static_cast<long long>(o.grasps.size()) + o.auto_grasps.value_or(o.grasps.empty() ? 2 : 0);
+    if (total > max_job_grasps) {
+      std::ostringstream s;
+      s << format_location(o.where) << ": the job asks for more than " << max_job_grasps
+        << " example grasps in all (explicit grasps plus auto, counted up to this object), the limit: the contact "
+           "difference matrix grows with the square of the number of contact areas (two per grasp); use fewer "
+           "grasps or auto";
+      throw InvalidInput(s.str());
+    }
+  }
+}
+
+/// Checks that need more than one section: grasp openings against the gripper range, and the
+/// total number of grasps.
 void validate_job(const Job& job) {
+  check_grasp_total(job);
   for (const ObjectSpec& o : job.objects) {
     for (const GraspSpec& g : o.grasps) {
       const double opening = (g.c2 - g.c1).norm() * o.scale_to_mm;
@@ -404,7 +425,7 @@ std::string format_location(const SourceLocation& where) {
 }
 
 Job load_job(const fs::path& path, const std::vector<std::string>& known_shapes) {
-  const std::string bytes = read_file(path);
+  const std::string bytes = read_file(path, yaml_detail::max_yaml_file_bytes);
   Context context{path, fs::absolute(path).parent_path()};
   Job job;
   job.path = fs::absolute(path).lexically_normal();

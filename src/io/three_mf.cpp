@@ -8,8 +8,11 @@
 
 #include <zip.h>
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <string>
 
@@ -93,10 +96,49 @@ struct SourceDeleter {
   throw IoError(prefix(path) + "cannot build the 3MF package (" + what + "): " + reason);
 }
 
+/// The same mesh with vertices sorted by position (x, then y, then z) and faces rotated to start
+/// at their smallest index (orientation kept) and sorted: the package's bytes then depend on the
+/// geometry only, not on the order a boolean (CGAL corefinement) happened to create vertices in,
+/// which varies between identical runs.
+TriangleMesh canonical_order(const TriangleMesh& mesh) {
+  std::vector<int> order(mesh.vertices.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  const auto position_less = [&](int a, int b) {
+    const Eigen::Vector3d& p = mesh.vertices[static_cast<std::size_t>(a)];
+    const Eigen::Vector3d& q = mesh.vertices[static_cast<std::size_t>(b)];
+    if (p.x() != q.x()) return p.x() < q.x();
+    if (p.y() != q.y()) return p.y() < q.y();
+    if (p.z() != q.z()) return p.z() < q.z();
+    return a < b;
+  };
+  std::sort(order.begin(), order.end(), position_less);
+  std::vector<int> rank(order.size());
+  TriangleMesh out;
+  out.vertices.reserve(order.size());
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    rank[static_cast<std::size_t>(order[r])] = static_cast<int>(r);
+    out.vertices.push_back(mesh.vertices[static_cast<std::size_t>(order[r])]);
+  }
+  out.faces.reserve(mesh.faces.size());
+  for (const auto& face : mesh.faces) {
+    std::array<int, 3> t{rank[static_cast<std::size_t>(face[0])], rank[static_cast<std::size_t>(face[1])],
+                         rank[static_cast<std::size_t>(face[2])]};
+    const auto first = static_cast<std::size_t>(std::min_element(t.begin(), t.end()) - t.begin());
+    std::rotate(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(first), t.end());
+    out.faces.push_back(t);
+  }
+  std::sort(out.faces.begin(), out.faces.end());
+  return out;
+}
+
+/// A fixed entry time (2000-01-01 12:00 UTC, in 2000 in every time zone), so that identical
+/// meshes give identical packages whenever they are written.
+constexpr time_t entry_time = 946728000;
+
 }  // namespace
 
 std::string build_3mf_package(const std::filesystem::path& path, const TriangleMesh& mesh) {
-  const std::string model = model_xml(mesh);
+  const std::string model = model_xml(canonical_order(mesh));
   zip_error_t error;
   zip_error_init(&error);
   std::unique_ptr<zip_source_t, SourceDeleter> buffer(zip_source_buffer_create(nullptr, 0, 0, &error));
@@ -121,7 +163,8 @@ std::string build_3mf_package(const std::filesystem::path& path, const TriangleM
         source == nullptr ? -1 : zip_file_add(archive, entry.name, source, ZIP_FL_OVERWRITE | ZIP_FL_ENC_UTF_8);
     // Fast deflate: the model is repetitive XML, level 1 already shrinks it ~4x at a fraction of
     // the default level's time.
-    if (index < 0 || zip_set_file_compression(archive, static_cast<zip_uint64_t>(index), ZIP_CM_DEFLATE, 1) < 0) {
+    if (index < 0 || zip_set_file_compression(archive, static_cast<zip_uint64_t>(index), ZIP_CM_DEFLATE, 1) < 0 ||
+        zip_file_set_mtime(archive, static_cast<zip_uint64_t>(index), entry_time, 0) < 0) {
       if (source != nullptr && index < 0) zip_source_free(source);
       const std::string reason = zip_strerror(archive);
       zip_discard(archive);

@@ -58,13 +58,47 @@ std::string num(double value) {
   return s.str();
 }
 
+namespace {
+
+/// Adds the expanded size of `node` to `total`; false once it passes `limit` or nests deeper than
+/// yaml-cpp's own parser allows (aliases are walked each time they are used, so the walk stops
+/// early; an alias inside its own anchor would otherwise recurse for ever).
+bool add_expanded_size(const YAML::Node& node, std::uintmax_t& total, std::uintmax_t limit, int depth = 0) {
+  total += 1;
+  if (depth > 2000) total = limit + 1;
+  if (node.IsScalar()) total += node.Scalar().size();
+  if (total > limit) return false;
+  if (node.IsSequence() || node.IsMap()) {
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (node.IsMap()) {
+        if (!add_expanded_size(it->first, total, limit, depth + 1) ||
+            !add_expanded_size(it->second, total, limit, depth + 1))
+          return false;
+      } else if (!add_expanded_size(*it, total, limit, depth + 1)) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 YAML::Node load_document(const std::string& bytes, const std::string& file) {
+  YAML::Node root;
   try {
-    return YAML::Load(bytes);
+    root = YAML::Load(bytes);
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 0 : e.mark.line + 1;
     Where{file, line, ""}.fail("not valid YAML: " + e.msg);
   }
+  std::uintmax_t total = 0;
+  if (!add_expanded_size(root, total, max_yaml_expanded_bytes)) {
+    Where{file, 0, ""}.fail("with its aliases (*name) expanded the document holds more than " +
+                            std::to_string(max_yaml_expanded_bytes >> 20) +
+                            " MiB, the limit; use fewer aliases of long values");
+  }
+  return root;
 }
 
 void check_schema_version(const YAML::Node& root, const std::string& file, const std::string& version_key,
@@ -82,7 +116,7 @@ void check_schema_version(const YAML::Node& root, const std::string& file, const
 YAML::Node load_versioned_file(const std::filesystem::path& path, const std::string& version_key,
                                const std::string& kind) {
   const std::string file = path.string();
-  YAML::Node root = load_document(read_file(path), file);
+  YAML::Node root = load_document(read_file(path, max_yaml_file_bytes), file);
   check_schema_version(root, file, version_key, kind);
   return root;
 }

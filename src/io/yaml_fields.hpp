@@ -57,8 +57,18 @@ struct Where {
 using tipforge::edit_distance;
 using tipforge::suggestion;
 
-/// Parses a whole YAML document.
-/// \throws InvalidInput "file:line: not valid YAML: ..." on a syntax error.
+/// Largest YAML file tipforge reads (jobs, mount templates, gripper models): 4 MiB.
+inline constexpr std::uintmax_t max_yaml_file_bytes = std::uintmax_t{4} << 20;
+
+/// Largest size of a YAML document with every alias expanded (text of all scalars plus one byte
+/// per node): 16 MiB. An anchor aliased many times (`*label` 400 times over 1 MB) is refused here
+/// rather than copied into every stage file.
+inline constexpr std::uintmax_t max_yaml_expanded_bytes = std::uintmax_t{16} << 20;
+
+/// Parses a whole YAML document and bounds its expanded size (max_yaml_expanded_bytes; yaml-cpp
+/// itself bounds the nesting depth).
+/// \throws InvalidInput "file:line: not valid YAML: ..." on a syntax error or too deep nesting,
+///         "file: ... expands to more than ..." past the expanded-size limit.
 [[nodiscard]] YAML::Node load_document(const std::string& bytes, const std::string& file);
 
 /// Checks that `root` is a mapping whose `version_key` (e.g. "tipforge_job") is 1, before any other

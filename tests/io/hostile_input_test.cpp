@@ -10,6 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -291,6 +294,50 @@ TEST(HostileInput, FifoAndDevicesAreNotRead) {
   expect_error<IoError>([&] { (void)load_mesh(dir / "pipe.ply"); }, {"pipe.ply", "not a regular file"});
   expect_error<IoError>([&] { (void)load_point_cloud(dir / "pipe.ply"); }, {"pipe.ply", "not a regular file"});
   expect_error<IoError>([&] { (void)load_point_cloud("/dev/zero"); }, {"/dev/zero", "not a regular file"});
+}
+
+std::string file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {(std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()};
+}
+
+// Issue 17: tip_*.3mf differed between identical runs (vertex order of the boolean, entry times).
+TEST(HostileInput, ThreeMfBytesDependOnTheGeometryOnly) {
+  const fs::path dir = fresh_temp_dir();
+  TriangleMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0, 0, 2}, {3, 3, 3}};
+  mesh.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {1, 4, 2}};
+  // The same mesh with vertices permuted, faces reordered and their corners rotated.
+  TriangleMesh shuffled;
+  const int perm[5] = {3, 0, 4, 1, 2};  // old index i becomes perm[i]
+  shuffled.vertices.resize(5);
+  for (int i = 0; i < 5; ++i)
+    shuffled.vertices[static_cast<std::size_t>(perm[i])] = mesh.vertices[static_cast<std::size_t>(i)];
+  for (auto it = mesh.faces.rbegin(); it != mesh.faces.rend(); ++it) {
+    shuffled.faces.push_back({perm[(*it)[1]], perm[(*it)[2]], perm[(*it)[0]]});
+  }
+  write_3mf(dir / "a.3mf", mesh);
+  write_3mf(dir / "b.3mf", shuffled);
+  const std::string a = file_bytes(dir / "a.3mf");
+  EXPECT_EQ(a, file_bytes(dir / "b.3mf"));
+  // The entry's DOS date (local header bytes 12–13) is fixed in 2000, not today's.
+  ASSERT_GT(a.size(), 14u);
+  const unsigned date = static_cast<unsigned char>(a[12]) | (static_cast<unsigned char>(a[13]) << 8);
+  EXPECT_EQ(1980 + (date >> 9), 2000u);
+  // The orientation survives: the closed tetrahedron part keeps its positive volume.
+  TriangleMesh back = load_mesh(dir / "b.3mf").mesh;
+  ASSERT_EQ(back.faces.size(), 5u);
+  back.faces.erase(std::remove_if(back.faces.begin(), back.faces.end(),
+                                  [&](const std::array<int, 3>& f) {
+                                    for (const int v : f)
+                                      if (back.vertices[static_cast<std::size_t>(v)].x() == 3.0) return true;
+                                    return false;
+                                  }),
+                   back.faces.end());
+  TriangleMesh tet = mesh;
+  tet.faces.pop_back();
+  EXPECT_NEAR(signed_volume(back), signed_volume(tet), 1e-9);
+  EXPECT_GT(std::abs(signed_volume(tet)), 1.0);
 }
 
 }  // namespace

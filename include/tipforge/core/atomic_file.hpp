@@ -3,6 +3,7 @@
 /// Atomic file output: every file tipforge writes goes through here (DESIGN.md, "Errors and
 /// outputs"), so a failed run never leaves a truncated file nor replaces a good one.
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
@@ -21,8 +22,13 @@ void write_file_atomically(const std::filesystem::path& path, const std::functio
 /// \throws IoError as write_file_atomically
 void write_text_file_atomically(const std::filesystem::path& path, const std::string& contents);
 
-/// Reads a whole file.
-/// \throws IoError naming the path when it is missing, a folder or unreadable
-[[nodiscard]] std::string read_file(const std::filesystem::path& path);
+/// Default bound of read_file (64 MiB): stage files are tens of kilobytes, job files smaller.
+inline constexpr std::uintmax_t max_input_file_bytes = std::uintmax_t{64} << 20;
+
+/// Reads a whole regular file of at most `max_bytes` bytes (checked before reading, so a FIFO or
+/// /dev/zero never blocks or exhausts memory).
+/// \throws IoError naming the path when it is missing, a folder, not a regular file (FIFO,
+///         device), larger than `max_bytes` or unreadable
+[[nodiscard]] std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes = max_input_file_bytes);
 
 }  // namespace tipforge

@@ -97,6 +97,11 @@ struct SolidSpec {
   SourceLocation where;                                              ///< location of the section
 };
 
+/// Most example grasps one job may ask for, explicit plus automatic (`auto`, and 2 per object that
+/// gives neither): 250 grasps are 500 contact areas, whose difference matrix (quadratic in the
+/// areas) takes about 18 s on two cores (extrapolated from contact_bench). See docs/job-file.md.
+inline constexpr int max_job_grasps = 250;
+
 /// A whole job.
 struct Job {
   int version = 1;                  ///< `tipforge_job`
@@ -118,7 +123,10 @@ struct Job {
 /// \param path the job file
 /// \param known_shapes when not empty, the valid values of `shape:` (the CLI passes
 ///        training_shape_names() of tipforge/geometry/shapes.hpp; io does not depend on geometry)
-/// \throws IoError when the file cannot be read
+/// \throws IoError when the file cannot be read, is not a regular file (FIFO, device) or is larger
+///         than 4 MiB
+/// \throws InvalidInput when its aliases expand past 16 MiB or it asks for more than
+///         max_job_grasps grasps
 /// \throws InvalidInput for bad YAML, a wrong version, a missing, unknown or duplicate key, a bad
 ///         value, a duplicate object name or a missing mesh file; the message starts with
 ///         "file:line: key.path: " and says what was expected (and the closest known key for a typo)

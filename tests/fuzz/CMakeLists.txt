@@ -1,0 +1,27 @@
+# Fuzz targets of the readers that take hostile input (issue 17): tipforge's own mesh readers
+# (PLY, OFF, OBJ, STL) and the job loader; seeds in corpus/<target>/.
+# - Ordinary builds: fuzz_<t>_replay runs each target on its corpus and on deterministic variants
+#   of it (replay_main.cpp), as a CTest test.
+# - -DTIPFORGE_BUILD_FUZZERS=ON with clang: libFuzzer binaries fuzz_<t> (ASan + UBSan), and a CTest
+#   test fuzz_<t>_run fuzzing each for TIPFORGE_FUZZ_SECONDS. See docs/contributing.md, "Fuzzing".
+set(TIPFORGE_FUZZ_SECONDS 5 CACHE STRING "Seconds each fuzz_<t>_run test fuzzes")
+set(fuzz_targets ply off obj stl job)
+foreach(t ${fuzz_targets})
+  set(source ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${t}.cpp)
+  if(TIPFORGE_BUILD_FUZZERS)
+    set(exe fuzz_${t})
+    add_executable(${exe} ${source})
+    target_link_options(${exe} PRIVATE -fsanitize=fuzzer)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus_${t})
+    add_test(NAME fuzz_${t}_run
+             COMMAND ${exe} -max_total_time=${TIPFORGE_FUZZ_SECONDS} -rss_limit_mb=2048 -timeout=10
+                     -print_final_stats=1 ${CMAKE_CURRENT_BINARY_DIR}/corpus_${t}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
+  else()
+    set(exe fuzz_${t}_replay)
+    add_executable(${exe} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/replay_main.cpp)
+    add_test(NAME ${exe} COMMAND ${exe} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
+  endif()
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
+  target_link_libraries(${exe} PRIVATE tipforge::io tipforge_warnings)
+endforeach()
