@@ -97,6 +97,12 @@ void add_stability_options(CLI::App* command, VerifyCliOptions& o) {
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
   command->add_flag("--no-stability", o.no_stability, "Skip the pull test (stability and robustness)");
+  command
+      ->add_option("--objective", o.objective,
+                   "Grasp choice: residual (eq. 12, the paper) or stability (of the 16 best by eq. 12, the one "
+                   "holding best)")
+      ->check(CLI::IsMember({"residual", "stability"}))
+      ->capture_default_str();
 }
 
 }  // namespace
@@ -206,6 +212,10 @@ int run_verify(const VerifyCliOptions& options, const std::vector<PlanTip>& tips
     }
     verify.robustness = options.robustness;
     verify.robustness.seed = options.plan.seed;
+  }
+  if (options.objective == "stability") {
+    if (options.no_stability) throw InvalidInput("--objective stability: needs the pull test (drop --no-stability)");
+    verify.objective = PlanObjective::stability;
   }
   verify.write_ply = !options.no_ply;
   verify.command = command;

@@ -39,6 +39,7 @@ struct VerifyCliOptions {
   std::optional<double> grip_force_n;  ///< --grip-force (default: the gripper model's grip_force_n)
   RobustnessOptions robustness;        ///< --perturb N (samples; 0 turns robustness off)
   bool no_stability = false;           ///< --no-stability
+  std::string objective = "residual";  ///< --objective residual | stability
 };
 
 /// Registers the shared flags on a subcommand.

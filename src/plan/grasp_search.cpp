@@ -387,6 +387,16 @@ const Candidate* GraspSearch::best_free() const {
   return chosen;
 }
 
+std::vector<const Candidate*> GraspSearch::best_free(std::size_t n) const {
+  std::vector<const Candidate*> all;
+  for (const std::vector<Candidate>& list : ranked_) {
+    for (const Candidate& c : list) all.push_back(&c);
+  }
+  std::sort(all.begin(), all.end(), [](const Candidate* a, const Candidate* b) { return before(*a, *b); });
+  if (all.size() > n) all.resize(n);
+  return all;
+}
+
 const Candidate* GraspSearch::least_colliding() const {
   return least_colliding_ ? &*least_colliding_ : nullptr;
 }

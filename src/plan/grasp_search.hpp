@@ -76,6 +76,11 @@ class GraspSearch {
 
   /// The best collision-free candidate over all centres, or null.
   [[nodiscard]] const Candidate* best_free() const;
+  /// The `n` best collision-free candidates over all centres (each centre keeps its K best), best
+  /// first in the ranking order.
+  [[nodiscard]] std::vector<const Candidate*> best_free(std::size_t n) const;
+  /// K, the collision-free candidates ranked per centre.
+  [[nodiscard]] std::size_t kept() const { return keep_; }
   /// The least colliding candidate over all centres, or null.
   [[nodiscard]] const Candidate* least_colliding() const;
   /// The grasp centres so far, mm.

@@ -49,6 +49,10 @@ GraspPlan answer(const GraspContext& ctx, const GraspSearch& search) {
 /// What the search did, for the plan's diagnostics (timings but the total).
 void record_search(GraspSearch& search, double search_seconds, PlanDiagnostics& diagnostics) {
   const plan_detail::SearchTotals& totals = search.totals();
+  for (const plan_detail::Candidate* c : search.best_free(search.kept())) {
+    diagnostics.ranked.push_back(
+        RankedGrasp{c->grasp, c->cost, c->level, c->centre_index, c->alpha, c->beta, c->theta, c->swapped});
+  }
   diagnostics.grasp_centres = search.centres();
   diagnostics.levels = search.take_levels();
   diagnostics.min_width_mm = totals.min_width;

@@ -15,6 +15,8 @@
 #include <cstdio>
 #include <map>
 #include <set>
+#include <tuple>
+#include <utility>
 
 namespace tipforge {
 namespace {
@@ -91,6 +93,49 @@ class Progress {
   std::size_t done_ = 0;
 };
 
+/// The plan of a pair under the options' objective, and its pull test (none without `solid`).
+std::pair<GraspPlan, PlanStability> plan_pair(const PlanObject& object, const StabilityObject* solid, const PlanTip& a,
+                                              const PlanTip& b, const GripperSetup* gripper,
+                                              const VerifyOptions& options) {
+  if (solid == nullptr) return {plan_grasp(object, a, b, gripper, options.plan), PlanStability{}};
+  if (options.objective == PlanObjective::residual) {
+    GraspPlan plan = plan_grasp(object, a, b, gripper, options.plan);
+    PlanStability s = plan_stability(*solid, plan, a, b, *options.stability, options.robustness);
+    return {std::move(plan), s};
+  }
+  PlanOptions ranked = options.plan;
+  ranked.ranked_candidates = std::max(ranked.ranked_candidates, options.objective_candidates);
+  const GraspPlan first = plan_grasp(object, a, b, gripper, ranked);
+  if (!first.feasible) return {first, PlanStability{}};
+  RobustnessOptions without = options.robustness;
+  without.samples = 0;
+  const std::vector<RankedGrasp>& candidates = first.diagnostics.ranked;
+  const std::size_t count = std::min(candidates.size(), static_cast<std::size_t>(options.objective_candidates));
+  GraspPlan chosen = first;
+  double best = -1;
+  for (std::size_t k = 0; k < count; ++k) {
+    const RankedGrasp& r = candidates[k];
+    GraspPlan p = k == 0 ? first : evaluate_grasp(object, a, b, r.grasp, gripper, ranked);
+    if (!p.feasible) continue;
+    const PlanStability s = plan_stability(*solid, p, a, b, *options.stability, without);
+    if (s.stability.min_n <= best + 1e-9) continue;
+    best = s.stability.min_n;
+    if (k > 0) {  // the search's record of the candidate, and the search itself
+      p.level = r.level;
+      p.centre_index = r.centre_index;
+      p.alpha_rad = r.alpha_rad;
+      p.beta_rad = r.beta_rad;
+      p.theta_rad = r.theta_rad;
+      p.swapped = r.swapped;
+      p.grasp_centre = first.diagnostics.grasp_centres[static_cast<std::size_t>(r.centre_index)];
+      p.diagnostics = first.diagnostics;
+    }
+    chosen = std::move(p);
+  }
+  PlanStability s = plan_stability(*solid, chosen, a, b, *options.stability, options.robustness);
+  return {std::move(chosen), s};
+}
+
 /// Plans the flat baseline and every pair on one object (read from `input`), writing the PLY files
 /// into `dir` when asked.
 ObjectVerification verify_object(const VerifyObject& input, const std::filesystem::path& dir,
@@ -111,15 +156,14 @@ ObjectVerification verify_object(const VerifyObject& input, const std::filesyste
   ov.prepare_seconds = watch.seconds();
 
   progress.report(ov.name + ": flat baseline");
-  const GraspPlan flat_plan = plan_grasp(object, flat, flat, gripper, options.plan);
   // The pull test (docs/stability.md) on the same mesh: its centre of mass and signed distances.
   std::optional<StabilityObject> solid;
-  PlanStability flat_stability;
   if (options.stability) {
     solid.emplace(object.mesh());
     if (!solid->warning().empty()) log_warning(input.path.string() + ": " + solid->warning());
-    flat_stability = plan_stability(*solid, flat_plan, flat, flat, *options.stability, options.robustness);
   }
+  const StabilityObject* tested = solid ? &*solid : nullptr;
+  const auto [flat_plan, flat_stability] = plan_pair(object, tested, flat, flat, gripper, options);
   progress.advance();
   for (const VerifyPair& p : pairs) {
     const PlanTip& a = tips[p.first];
@@ -127,10 +171,9 @@ ObjectVerification verify_object(const VerifyObject& input, const std::filesyste
     progress.report(ov.name + ": pair " + a.name + "," + b.name);
     PairVerification pv;
     pv.tips = {a.name, b.name};
-    pv.designed = plan_grasp(object, a, b, gripper, options.plan);
+    std::tie(pv.designed, pv.stability) = plan_pair(object, tested, a, b, gripper, options);
     pv.flat = flat_plan;
     pv.flat_stability = flat_stability;
-    if (solid) pv.stability = plan_stability(*solid, pv.designed, a, b, *options.stability, options.robustness);
     if (options.write_ply) {
       pv.ply = dir / ("plan_" + safe_name(a.name) + "_" + safe_name(b.name) + ".ply");
       write_plan_ply(pv.ply, object, pv.designed, a, b);

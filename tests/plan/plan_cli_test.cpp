@@ -130,6 +130,15 @@ TEST(PlanCli, StabilityFlagsReachThePullTest) {
   ASSERT_EQ(c.exit_code, 0) << c.err;
   EXPECT_FALSE(read_json(dir / "c" / "plan.json").contains("stability"));
   EXPECT_EQ(c.out.find("stab N"), std::string::npos) << c.out;
+  // Beyond the paper: of the 16 best candidates by eq. 12, the one that holds best; the residual
+  // objective's grasp is among them, so the chosen one holds at least as much.
+  const RunResult e = run(dir, base + " --out e --perturb 0 --objective stability");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_GE(read_json(dir / "e" / "plan.json")["stability"]["min_n"].get<double>(),
+            read_json(dir / "b" / "plan.json")["stability"]["min_n"].get<double>() - 1e-9);
+  EXPECT_GE(read_json(dir / "e" / "plan.json")["flat"]["stability"]["min_n"].get<double>(),
+            read_json(dir / "b" / "plan.json")["flat"]["stability"]["min_n"].get<double>() - 1e-9);
+  EXPECT_NE(run(dir, base + " --out f --objective stability --no-stability").exit_code, 0);
   const RunResult bad = run(dir, base + " --out d --friction -1");
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("--friction"), std::string::npos) << bad.err;

@@ -224,9 +224,24 @@ struct PlanTimings {
   double total_s = 0;      ///< wall time of plan_grasp
 };
 
+/// A collision-free candidate of the search (for objectives other than eq. 12's cost).
+struct RankedGrasp {
+  Grasp grasp;           ///< tips[0] at c1
+  double cost_mm2 = 0;   ///< eq. 12
+  int level = 0;         ///< level that found it
+  int centre_index = 0;  ///< its grasp centre
+  double alpha_rad = 0;  ///< α of its line
+  double beta_rad = 0;   ///< β
+  double theta_rad = 0;  ///< θ of t
+  bool swapped = false;  ///< the finger swap won
+};
+
 /// How plan_grasp found its answer: the searched lines (the paper's Fig. 5), counts and timings.
 /// Not part of the answer; evaluate_grasp leaves it empty but for the collision timing.
 struct PlanDiagnostics {
+  /// The best collision-free candidates over all centres by eq. 12, best first: at most
+  /// PlanOptions::ranked_candidates (each centre keeps that many). Not written to plan.json.
+  std::vector<RankedGrasp> ranked;
   std::vector<Eigen::Vector3d> grasp_centres;  ///< the grasp centres g_c searched, mm
   std::vector<SearchLevel> levels;             ///< the searched lines per level and attempt
   double min_width_mm = 0;                     ///< narrowest |c1 − c2| over the lines that hit (+∞ when none)

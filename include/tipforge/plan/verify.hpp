@@ -33,6 +33,12 @@ struct VerifyPair {
   std::size_t second = 0;  ///< tip on finger 2
 };
 
+/// What picks a pair's grasp among the planner's candidates.
+enum class PlanObjective {
+  residual,   ///< the paper's: the lowest eq. 12 cost (plan_grasp's answer)
+  stability,  ///< beyond the paper: of the best candidates by eq. 12, the one with the highest min_n
+};
+
 /// Options of run_verification().
 struct VerifyOptions {
   PlanOptions plan;                             ///< planner options (shared by every pair and the baseline)
@@ -45,6 +51,11 @@ struct VerifyOptions {
   /// (`--no-stability`). Its grip force is the caller's: the CLI takes the gripper model's.
   std::optional<StabilityOptions> stability = StabilityOptions{};
   RobustnessOptions robustness;  ///< perturbed executions of each plan (samples = 0: off)
+  /// PlanObjective::stability (needs `stability`): the planner ranks at least this many
+  /// collision-free candidates per centre (PlanOptions::ranked_candidates), the best this many by
+  /// eq. 12 get the pull test, and the one with the highest min_n is planned (ties: the lower cost).
+  PlanObjective objective = PlanObjective::residual;
+  int objective_candidates = 16;  ///< see objective, ≥ 1
   /// Called before each object and pair (done, total, what), e.g. for a progress bar; may be empty.
   std::function<void(std::size_t, std::size_t, const std::string&)> progress;
 };
