@@ -1,5 +1,6 @@
-# The one executable, `tipforge` (DESIGN.md): main.cpp plus one file per subcommand, each exposing
-# add_<name>_command(CLI::App&, Context&) (declared in commands.hpp and called from main.cpp).
+# The one executable, `tipforge` (docs/architecture.md, "Data flow"): main.cpp plus one file per
+# subcommand, each exposing add_<name>_command(CLI::App&, Context&) (declared in commands.hpp and
+# called from main.cpp).
 # The subcommands only parse flags and call library entry points.
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(tipforge ${cli_sources})

@@ -1,4 +1,4 @@
-// tipforge: one executable, one subcommand per stage (DESIGN.md). Exit codes: 0 ok, 1 usage,
+// tipforge: one executable, one subcommand per stage (docs/architecture.md). Exit codes: 0 ok, 1 usage,
 // 2 input or I/O, 3 algorithm could not meet its contract, 4 a verification found the design
 // wanting (returned by the verifying subcommands themselves).
 

@@ -1,5 +1,5 @@
-// build_fingertip_solid: pad block + mount body − slot, then validation (DESIGN.md, "Stage notes:
-// Solid, Mount"; construction documented in docs/mounts.md). The booleans are in cgal_solid.cpp.
+// build_fingertip_solid: pad block + mount body − slot, then validation (docs/architecture.md,
+// "Solid" and "Mount"; construction documented in docs/mounts.md). The booleans are in cgal_solid.cpp.
 
 #include "tipforge/solid/solid.hpp"
 

@@ -131,7 +131,7 @@ TEST(BaxterFit, FingerDoesNotTouchOurTipAndTheRailHasTheClearance) {
 }
 
 TEST(BaxterFit, StockTipPlacedByTheXacroCutsIntoTheRail) {
-  // DESIGN.md: the two Rethink meshes disagree; the stock rubber tip is a press fit that, placed
+  // docs/architecture.md, "Mount": the two Rethink meshes disagree; the stock rubber tip is a press fit that, placed
   // as the xacro says, overlaps the flange along the whole rail. Our tip is placed on the rail.
   TIPFORGE_REQUIRE_SHARED_DATA(data);
   const TriangleMesh finger = finger_in_tip_frame(data);

@@ -6,7 +6,7 @@
 /// differences γ(C_j, C_k) of eq. 3 (symmetric, zero diagonal, non-negative; units of γ, i.e. mm²).
 /// The in-class difference of a class Q is Γ(Q) = Σ over ORDERED pairs j ≠ k in Q of γ(C_j, C_k)
 /// (eq. 4), i.e. twice the sum over unordered pairs. Clustering minimises Σ_i Γ(Q_i) over all
-/// partitions of the N areas into EXACTLY K non-empty classes (DESIGN.md, "Stage notes").
+/// partitions of the N areas into EXACTLY K non-empty classes (docs/architecture.md, "Clustering").
 ///
 /// Exact searches offered:
 /// - `ClusteringSearch::automatic` (default): the depth-first branch-and-bound below with a node

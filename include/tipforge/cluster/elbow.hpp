@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// Choice of the number of contact primitives K by the elbow method on the W(K) curve (paper §III-B,
-/// DESIGN.md "Stage notes").
+/// docs/architecture.md, "Elbow").
 
 #include <string>
 #include <vector>

@@ -70,7 +70,7 @@ struct ContactSet {
 /// The stage entry point: for every object, its explicit grasps snapped to the surface
 /// (snap_grasp), plus `auto: N` automatic grasps (or default_auto_grasps when it lists none),
 /// then the two contact areas of each grasp (extract_contact_area with the fingertip frames of
-/// DESIGN.md). Automatic grasps whose areas would be too small are skipped by the planner; an
+/// docs/architecture.md, "Frames"). Automatic grasps whose areas would be too small are skipped by the planner; an
 /// object for which fewer automatic grasps qualify than asked (possibly none: a cone has no
 /// antipodal pair) is a logged warning, not an error — the set may then hold fewer areas.
 /// Deterministic for the options' seed.

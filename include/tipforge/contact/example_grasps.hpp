@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// Example grasps for contact extraction: explicit grasps of the job snapped to the surface, and
-/// automatic antipodal grasps by line casting (DESIGN.md, planner notes; paper §V-A).
+/// automatic antipodal grasps by line casting (docs/architecture.md, "Planner"; paper §V-A).
 
 #include "tipforge/contact/grasp.hpp"
 #include "tipforge/core/point_cloud.hpp"
@@ -41,7 +41,7 @@ struct AutoGraspOptions {
   double centre_radius_fraction = 0.3;
 };
 
-/// Automatic example grasps (DESIGN.md planner notes): `lines` lines through centres g_c near the
+/// Automatic example grasps (docs/architecture.md, "Planner"): `lines` lines through centres g_c near the
 /// centroid of `cloud`, with direction d(α, β) = (cos β cos α, cos β sin α, sin β) (uniform on the
 /// sphere); the two extreme intersections with the mesh are c1, c2 with normals n1, n2. Lines with
 /// Ω1 ≤ |c1 − c2| ≤ Ω2 and |n1 + n2| ≤ ε are kept, each with a random t orthogonal to the axis.

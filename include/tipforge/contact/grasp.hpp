@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// A parallel-gripper grasp (c1, c2, t) on an object and the fingertip frames it defines
-/// (DESIGN.md, "Conventions"; paper §III-A).
+/// (docs/architecture.md, "Frames"; paper §III-A).
 
 #include "tipforge/core/rigid_transform.hpp"
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// Atomic file output: every file tipforge writes goes through here (DESIGN.md, "Errors and
-/// outputs"), so a failed run never leaves a truncated file nor replaces a good one.
+/// Atomic file output: every file tipforge writes goes through here (docs/architecture.md,
+/// "Atomic writes"), so a failed run never leaves a truncated file nor replaces a good one.
 
 #include <cstdint>
 #include <filesystem>

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
-/// Typed errors of tipforge. Each carries the process exit code of DESIGN.md ("Errors and
-/// outputs"): 2 for bad input or I/O, 3 when an algorithm could not meet its contract.
+/// Typed errors of tipforge. Each carries the process exit code of docs/architecture.md
+/// ("Errors and exit codes"): 2 for bad input or I/O, 3 when an algorithm could not meet its contract.
 
 #include <stdexcept>
 #include <string>
@@ -14,7 +14,7 @@ class Error : public std::runtime_error {
   /// \param message one clear sentence naming the file, the field and what was expected.
   /// \param exit_code process exit code the CLI returns for this error.
   Error(const std::string& message, int exit_code) : std::runtime_error(message), exit_code_(exit_code) {}
-  /// Exit code of DESIGN.md for this error.
+  /// Exit code for this error (docs/architecture.md, "Errors and exit codes").
   [[nodiscard]] int exit_code() const noexcept { return exit_code_; }
 
  private:

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Minimal logging to stderr (DESIGN.md: logs to stderr, data to files). Tests may install a
+/// Minimal logging to stderr (docs/architecture.md, "Logs": logs to stderr, data to files). Tests may install a
 /// sink to capture messages.
 
 #include <functional>

@@ -37,7 +37,7 @@ struct RigidTransform {
 };
 
 /// Right-handed frame with origin `origin`, Z axis along `z` and Y axis along the part of
-/// `y_hint` orthogonal to Z; X = Y × Z. This is the fingertip frame F of DESIGN.md when
+/// `y_hint` orthogonal to Z; X = Y × Z. This is the fingertip frame F (docs/architecture.md, "Frames") when
 /// z is the pad normal toward the object and y_hint the finger pointing direction t.
 /// \pre |z| > 0 and y_hint not parallel to z
 /// \throws InvalidInput when z is zero or y_hint is (nearly) parallel to z

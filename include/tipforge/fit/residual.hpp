@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Residual maps (DESIGN.md, "Residual map"): how far each point of a contact area is from a
+/// Residual maps (docs/architecture.md, "Residual map"): how far each point of a contact area is from a
 /// fingertip surface along Z^F. Positive residual = the object is above the pad surface (a gap the
 /// soft material must bridge), negative = the pad would press into the object.
 

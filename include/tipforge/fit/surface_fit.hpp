@@ -4,7 +4,7 @@
 /// Bézier surface whose discretisation τ(ρ) minimises Σ_{C_i ∈ Q} γ(τ(ρ), C_i), solved with NLopt's
 /// SLSQP and analytic gradients. All points are in the fingertip frame F, mm.
 ///
-/// The difference γ(A, B) (DESIGN.md, eq. 3) is the mean over the smaller set of the squared z
+/// The difference γ(A, B) (eq. 3, docs/architecture.md, "Difference") is the mean over the smaller set of the squared z
 /// difference to its 3-D nearest neighbour in the other set. In γ(τ, C) the surface samples τ are
 /// the first argument, so with equal sizes the mean runs over τ. At the default resolution τ has
 /// about 4,900 samples on a 15 × 20 mm pad, so usually the mean runs over the area's points.
@@ -83,7 +83,7 @@ using AreaPoints = std::vector<Eigen::Vector3d>;
 /// Which control coordinates the fit may change.
 enum class SurfaceParameterisation {
   /// Control points on the fixed uniform x-y grid, only the 16 heights free: S(x, y) is a height
-  /// field by construction (DESIGN.md default).
+  /// field by construction (the default, docs/architecture.md, "Bézier surface").
   height_field,
   /// All 48 coordinates free (the paper): eq. 8 as equality constraints (x, y of the four corner
   /// control points at the pad corners) and monotone control rows plus a positive xy Jacobian as

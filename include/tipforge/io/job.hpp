@@ -49,7 +49,8 @@ struct ObjectSpec {
   SourceLocation where;            ///< location of this object in the job
 };
 
-/// `fingertip` section: pad size and sampling (DESIGN.md: contact area cuboid ψ of eq. 1).
+/// `fingertip` section: pad size and sampling (the contact area cuboid ψ of eq. 1,
+/// docs/architecture.md, "Contact area").
 struct FingertipSpec {
   double width_mm = 15.0;    ///< w: pad extent along X^F
   double length_mm = 20.0;   ///< l: pad extent along Y^F (finger direction)

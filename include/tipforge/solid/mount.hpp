@@ -2,7 +2,7 @@
 /// \file
 /// Gripper mount templates (templates/mounts/*.yaml, schema in docs/mounts.md): the tip body, the
 /// T-slot that slides onto the finger's rail, the pad's place on the body and the transform from
-/// the fingertip frame F to the gripper maker's tip frame T (DESIGN.md, "Stage notes: Mount").
+/// the fingertip frame F to the gripper maker's tip frame T (docs/architecture.md, "Mount").
 ///
 /// Frames: every length here is in mm in the tip frame T of the template (for the Baxter gripper
 /// Rethink's tip frame: x across the finger, y from the finger face toward the object, z along the
@@ -36,7 +36,8 @@ struct RailSpec {
 };
 
 /// The T-slot in the tip, derived from the rail. Clearance is signed and per side: positive = a
-/// gap (rigid prints), negative = a press fit (soft prints). DESIGN.md: nothing else holds the tip.
+/// gap (rigid prints), negative = a press fit (soft prints). Nothing else holds the tip
+/// (docs/architecture.md, "Mount").
 struct SlotSpec {
   double clearance_mm = 0.2;   ///< signed gap between rail and slot on every face, |c| < 1
   double neck_depth_mm = 2.6;  ///< lip thickness: from the tip's back face to the chamber floor, > 0

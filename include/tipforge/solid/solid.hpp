@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The printable fingertip solid (DESIGN.md, "Stage notes: Solid, Mount"): the pad height field
+/// The printable fingertip solid (docs/architecture.md, "Solid", "Mount"): the pad height field
 /// S(x, y), triangulated at the print resolution and closed by side walls down to a flat floor that
 /// lies inside the tip body, unioned with the mount body minus its T-slot (CGAL corefinement), then
 /// validated (closed, 2-manifold, outward, no self-intersection, one shell, volume).
