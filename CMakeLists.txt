@@ -55,7 +55,8 @@ if(TIPFORGE_BUILD_FUZZERS)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Source and install locations the program searches for templates/ (see src/core/paths.cpp).
+# Install location of templates/, relative to the prefix; find_templates_dir (src/core/version.cpp)
+# looks there next to the executable, then in the source tree.
 set(TIPFORGE_INSTALL_TEMPLATES_DIR "${CMAKE_INSTALL_DATADIR}/tipforge/templates")
 
 add_subdirectory(src)
