@@ -1,6 +1,7 @@
 #pragma once
 // Private helpers of the fit module shared by its translation units.
 
+#include "surface_fit_steps.hpp"
 #include "tipforge/fit/surface_fit.hpp"
 #include "tipforge/geometry/kd_tree.hpp"
 

@@ -1,8 +1,9 @@
 #include "tipforge/contact/difference.hpp"
 
+#include "expect_error.hpp"
 #include "tipforge/core/errors.hpp"
 
-#include "../../src/contact/area_index.hpp"
+#include "area_index.hpp"
 
 #include <gtest/gtest.h>
 
@@ -153,7 +154,7 @@ TEST(Difference, EmptyAreasAreRejected) {
   const ContactArea a = synthetic_area(10, 0.0, 0.0, 30);
   ContactArea empty;
   empty.object = "hollow";
-  EXPECT_THROW((void)contact_difference(a, empty), InvalidInput);
+  EXPECT_THROW_NAMING((void)contact_difference(a, empty), InvalidInput, "contact difference", "hollow");
   try {
     (void)difference_matrix({a, empty});
     FAIL() << "expected InvalidInput";

@@ -1,7 +1,7 @@
 // PlanTip builders: the printed surface of design.json tips (clamp, the solid stage's pad shift),
 // the flat baseline, tips recovered from STL by ray casting, and γ against the fit's definition.
 
-#include "../../src/plan/plan_internal.hpp"
+#include "plan_internal.hpp"
 #include "plan_test_support.hpp"
 #include "tipforge/fit/surface_fit.hpp"
 #include "tipforge/geometry/kd_tree.hpp"

@@ -5,6 +5,8 @@
 
 #include "tipforge/fit/surface_fit.hpp"
 
+#include "surface_fit_steps.hpp"
+
 #include <benchmark/benchmark.h>
 
 #include <cmath>
