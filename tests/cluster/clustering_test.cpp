@@ -1,6 +1,8 @@
 #include "tipforge/cluster/clustering.hpp"
 #include "tipforge/cluster/elbow.hpp"
 
+#include "expect_error.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -237,14 +239,7 @@ TEST(ClusterAllK, SweepsEveryK) {
 
 TEST(ClusterAreas, RejectsBadInput) {
   const Eigen::MatrixXd good = random_matrix(5, 1);
-  const auto message = [](const auto& call) {
-    try {
-      call();
-    } catch (const InvalidInput& e) {
-      return std::string(e.what());
-    }
-    return std::string("no InvalidInput thrown");
-  };
+  const auto message = [](const auto& call) { return testing::error_message<InvalidInput>(call); };
   EXPECT_NE(message([&] { (void)cluster_areas(Eigen::MatrixXd(3, 4), 2); }).find("square"), std::string::npos);
   EXPECT_NE(message([&] { (void)cluster_areas(Eigen::MatrixXd(0, 0), 1); }).find("square"), std::string::npos);
   EXPECT_NE(message([&] { (void)cluster_areas(good, 0); }).find("K is 0"), std::string::npos);

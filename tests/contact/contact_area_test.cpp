@@ -1,6 +1,7 @@
 #include "tipforge/contact/contact_area.hpp"
 
 #include "contact_test_support.hpp"
+#include "expect_error.hpp"
 #include "tipforge/contact/difference.hpp"
 #include "tipforge/contact/grasp.hpp"
 #include "tipforge/core/errors.hpp"
@@ -55,9 +56,12 @@ TEST(FingertipFrame, OrthonormalRightHandedAndAsDesigned) {
 }
 
 TEST(FingertipFrame, BadGraspsAreRejected) {
-  EXPECT_THROW((void)fingertip_frame(make_grasp({0, 0, 0}, {0, 0, 0}, {0, 1, 0}), 1), InvalidInput);
-  EXPECT_THROW((void)fingertip_frame(make_grasp({0, 0, 0}, {0, 0, 5}, {0, 0, 1}), 1), InvalidInput);
-  EXPECT_THROW((void)fingertip_frame(make_grasp({0, 0, 0}, {0, 0, 5}, {0, 1, 0}), 3), InvalidInput);
+  EXPECT_THROW_NAMING((void)fingertip_frame(make_grasp({0, 0, 0}, {0, 0, 0}, {0, 1, 0}), 1), InvalidInput,
+                      "fingertip_frame", "c1 and c2 coincide");
+  EXPECT_THROW_NAMING((void)fingertip_frame(make_grasp({0, 0, 0}, {0, 0, 5}, {0, 0, 1}), 1), InvalidInput,
+                      "finger pointing direction t is parallel");
+  EXPECT_THROW_NAMING((void)fingertip_frame(make_grasp({0, 0, 0}, {0, 0, 5}, {0, 1, 0}), 3), InvalidInput,
+                      "fingertip_frame: finger must be 1 or 2, got 3");
 }
 
 TEST(ContactArea, FlatFaceLiesInThePadPlane) {
@@ -143,11 +147,13 @@ TEST(ContactArea, CuboidBoundsAreRespected) {
 TEST(ContactArea, BadInputIsRejected) {
   PointCloud cloud;
   cloud.points = {{0, 0, 0}};
-  EXPECT_THROW((void)extract_contact_area(cloud, RigidTransform{}), InvalidInput);
+  EXPECT_THROW_NAMING((void)extract_contact_area(cloud, RigidTransform{}), InvalidInput, "extract_contact_area",
+                      "normals");
   cloud.normals = {{0, 0, -1}};
   PadBox pad;
   pad.depth_mm = 0;
-  EXPECT_THROW((void)extract_contact_area(cloud, RigidTransform{}, pad), InvalidInput);
+  EXPECT_THROW_NAMING((void)extract_contact_area(cloud, RigidTransform{}, pad), InvalidInput,
+                      "extract_contact_area: the pad box", "depth");
   EXPECT_EQ(extract_contact_area(cloud, RigidTransform{}).size(), 1U);
 }
 

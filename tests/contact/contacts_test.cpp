@@ -1,6 +1,7 @@
 #include "tipforge/contact/contacts.hpp"
 
 #include "contact_test_support.hpp"
+#include "expect_error.hpp"
 #include "tipforge/contact/difference.hpp"
 #include "tipforge/core/errors.hpp"
 
@@ -33,7 +34,7 @@ TEST(LoadObject, BuildsATrainingShapeAndSamplesIt) {
 TEST(LoadObject, BadSpecsNameTheObject) {
   ObjectSpec spec;
   spec.name = "mystery";
-  EXPECT_THROW((void)load_object(spec, {}), InvalidInput);  // neither mesh nor shape
+  EXPECT_THROW_NAMING((void)load_object(spec, {}), InvalidInput, "mystery");  // neither mesh nor shape
   spec.shape = "dodecahedron";
   try {
     (void)load_object(spec, {});
@@ -152,7 +153,8 @@ TEST(ExtractContactAreas, NoQualifyingAutomaticGraspIsAWarning) {
 TEST(ExtractContactAreas, DuplicateNamesAreRejected) {
   LoadedObject a = sampled_object("same", make_box(20, 20, 20), 1.0);
   a.spec.grasps = {grasp_spec({-10, 0, 0}, {10, 0, 0}, {0, 0, 1})};
-  EXPECT_THROW((void)extract_contact_areas({a, a}, ContactOptions{}), InvalidInput);
+  EXPECT_THROW_NAMING((void)extract_contact_areas({a, a}, ContactOptions{}), InvalidInput, "objects 'same'",
+                      "unique names");
 }
 
 TEST(ExtractContactAreas, InvariantUnderARigidMotionOfObjectAndGrasp) {

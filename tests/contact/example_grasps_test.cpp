@@ -1,6 +1,7 @@
 #include "tipforge/contact/example_grasps.hpp"
 
 #include "contact_test_support.hpp"
+#include "expect_error.hpp"
 #include "tipforge/core/errors.hpp"
 
 #include <gtest/gtest.h>
@@ -70,16 +71,20 @@ TEST(SnapGrasp, FailsPastTheLimit) {
   }
   SnapOptions strict;
   strict.limit_mm = 0.1;
-  EXPECT_THROW((void)snap_grasp(grasp_spec({-20.5, 0, 0}, {20, 0, 0}, {0, 0, 1}), box_spec(), 0, tree, strict),
-               InvalidInput);
+  EXPECT_THROW_NAMING((void)snap_grasp(grasp_spec({-20.5, 0, 0}, {20, 0, 0}, {0, 0, 1}), box_spec(), 0, tree, strict),
+                      InvalidInput, "job.yaml:4", "grasps[0].c1", "grasping.snap_limit_mm");
 }
 
 TEST(SnapGrasp, BadFingerDirectionsAndCoincidentContactsFail) {
   const AabbTree tree(make_box(40, 30, 50));
-  EXPECT_THROW((void)snap_grasp(grasp_spec({-20, 0, 0}, {20, 0, 0}, {2, 0, 0}), box_spec(), 0, tree), InvalidInput);
-  EXPECT_THROW((void)snap_grasp(grasp_spec({-20, 0, 0}, {20, 0, 0}, {0, 0, 0}), box_spec(), 0, tree), InvalidInput);
-  EXPECT_THROW((void)snap_grasp(grasp_spec({-20, 0, 0}, {-20, 0, 0}, {0, 0, 1}), box_spec(), 0, tree), InvalidInput);
-  EXPECT_THROW((void)snap_grasp(grasp_spec({NAN, 0, 0}, {20, 0, 0}, {0, 0, 1}), box_spec(), 0, tree), InvalidInput);
+  EXPECT_THROW_NAMING((void)snap_grasp(grasp_spec({-20, 0, 0}, {20, 0, 0}, {2, 0, 0}), box_spec(), 0, tree),
+                      InvalidInput, "job.yaml:4", "grasps[0].t", "parallel to the grasp axis");
+  EXPECT_THROW_NAMING((void)snap_grasp(grasp_spec({-20, 0, 0}, {20, 0, 0}, {0, 0, 0}), box_spec(), 0, tree),
+                      InvalidInput, "job.yaml:4", "grasps[0].t", "non-zero finite finger direction");
+  EXPECT_THROW_NAMING((void)snap_grasp(grasp_spec({-20, 0, 0}, {-20, 0, 0}, {0, 0, 1}), box_spec(), 0, tree),
+                      InvalidInput, "job.yaml:4", "grasps[0]", "same point");
+  EXPECT_THROW_NAMING((void)snap_grasp(grasp_spec({NAN, 0, 0}, {20, 0, 0}, {0, 0, 1}), box_spec(), 0, tree),
+                      InvalidInput, "job.yaml:4", "grasps[0].c1", "finite coordinates");
 }
 
 void expect_valid_automatic_grasps(const std::vector<Grasp>& grasps, const AabbTree& tree,
@@ -153,7 +158,8 @@ TEST(AutomaticGrasps, AcceptFilterAndImpossibleRange) {
   options.max_opening_mm = 30;
   EXPECT_TRUE(automatic_grasps(tree, sphere.cloud, 3, options, 2).empty());
   options.min_opening_mm = 40;
-  EXPECT_THROW((void)automatic_grasps(tree, sphere.cloud, 3, options, 2), InvalidInput);
+  EXPECT_THROW_NAMING((void)automatic_grasps(tree, sphere.cloud, 3, options, 2), InvalidInput, "grasping",
+                      "opening range", "min_opening_mm");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "tipforge/core/atomic_file.hpp"
 
+#include "expect_error.hpp"
 #include "test_support.hpp"
 #include "tipforge/core/errors.hpp"
 
@@ -40,7 +41,7 @@ TEST(AtomicFile, ReadErrorsNameThePath) {
     EXPECT_NE(std::string(e.what()).find("missing.txt"), std::string::npos);
     EXPECT_EQ(e.exit_code(), 2);
   }
-  EXPECT_THROW((void)read_file(dir), IoError);
+  EXPECT_THROW_NAMING((void)read_file(dir), IoError, dir.string(), "is a folder, expected a file");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "tipforge/core/rigid_transform.hpp"
 
+#include "expect_error.hpp"
 #include "tipforge/core/errors.hpp"
 
 #include <gtest/gtest.h>
@@ -19,8 +20,10 @@ TEST(RigidTransform, FrameFromZAndYIsRightHandedOrthonormal) {
 }
 
 TEST(RigidTransform, ParallelHintIsRejected) {
-  EXPECT_THROW((void)frame_from_z_and_y({0, 0, 0}, {0, 0, 1}, {0, 0, 3}), InvalidInput);
-  EXPECT_THROW((void)frame_from_z_and_y({0, 0, 0}, {0, 0, 0}, {0, 1, 0}), InvalidInput);
+  EXPECT_THROW_NAMING((void)frame_from_z_and_y({0, 0, 0}, {0, 0, 1}, {0, 0, 3}), InvalidInput,
+                      "frame: the finger pointing direction t is parallel");
+  EXPECT_THROW_NAMING((void)frame_from_z_and_y({0, 0, 0}, {0, 0, 0}, {0, 1, 0}), InvalidInput,
+                      "frame: the Z direction is zero");
 }
 
 }  // namespace

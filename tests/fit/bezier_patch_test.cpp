@@ -1,5 +1,6 @@
 #include "tipforge/fit/bezier_patch.hpp"
 
+#include "expect_error.hpp"
 #include "fit_test_support.hpp"
 #include "tipforge/core/errors.hpp"
 
@@ -248,17 +249,17 @@ TEST(ThinPlateEnergy, MatrixIsSymmetricSemidefiniteWithThePlanesAsNullSpace) {
     }
   }
   EXPECT_LE((k * plane).norm(), 1e-13 * k.norm() * plane.norm());
-  EXPECT_THROW((void)thin_plate_energy_matrix(PadSize{-1.0, 20.0}), InvalidInput);
+  EXPECT_THROW_NAMING((void)thin_plate_energy_matrix(PadSize{-1.0, 20.0}), InvalidInput, "width_mm = -1");
 }
 
 TEST(BezierPatch, BadInputIsRejected) {
-  EXPECT_THROW(BezierPatch(PadSize{0.0, 20.0}), InvalidInput);
-  EXPECT_THROW(BezierPatch(PadSize{15.0, std::nan("")}), InvalidInput);
+  EXPECT_THROW_NAMING(BezierPatch(PadSize{0.0, 20.0}), InvalidInput, "width_mm = 0");
+  EXPECT_THROW_NAMING(BezierPatch(PadSize{15.0, std::nan("")}), InvalidInput, "length_mm = nan");
   BezierPatch::ControlPoints control = BezierPatch(test_pad).control_points();
   control[5].z() = std::numeric_limits<double>::infinity();
-  EXPECT_THROW(BezierPatch(test_pad, control), InvalidInput);
-  EXPECT_THROW((void)discretise_surface(BezierPatch(test_pad), 0.0), InvalidInput);
-  EXPECT_THROW((void)discretise_surface(BezierPatch(test_pad), 1e-4), InvalidInput);
+  EXPECT_THROW_NAMING(BezierPatch(test_pad, control), InvalidInput, "rho_11");
+  EXPECT_THROW_NAMING((void)discretise_surface(BezierPatch(test_pad), 0.0), InvalidInput, "resolution_mm = 0");
+  EXPECT_THROW_NAMING((void)discretise_surface(BezierPatch(test_pad), 1e-4), InvalidInput, "resolution_mm = 0.0001");
 }
 
 }  // namespace

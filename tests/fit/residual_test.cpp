@@ -1,5 +1,6 @@
 #include "tipforge/fit/residual.hpp"
 
+#include "expect_error.hpp"
 #include "fit_test_support.hpp"
 #include "tipforge/core/errors.hpp"
 
@@ -43,8 +44,9 @@ TEST(Residuals, FlatTipResidualIsTheHeight) {
 }
 
 TEST(Residuals, BadAreasAreRejected) {
-  EXPECT_THROW((void)flat_residuals({}), InvalidInput);
-  EXPECT_THROW((void)surface_residuals(BezierPatch(test_pad), {{0, 0, std::nan("")}}), InvalidInput);
+  EXPECT_THROW_NAMING((void)flat_residuals({}), InvalidInput, "empty contact area");
+  EXPECT_THROW_NAMING((void)surface_residuals(BezierPatch(test_pad), {{0, 0, std::nan("")}}), InvalidInput, "point 0",
+                      "non-finite");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "tipforge/fit/surface_fit.hpp"
 
+#include "expect_error.hpp"
 #include "fit_internal.hpp"
 #include "fit_test_support.hpp"
 #include "tipforge/core/errors.hpp"
@@ -512,12 +513,7 @@ TEST(LeastSquaresStart, HandlesPartialCoverage) {
 // --- bad input ----------------------------------------------------------------------------------
 
 void expect_invalid(const std::vector<AreaPoints>& members, const FitOptions& options, const std::string& text) {
-  try {
-    (void)fit_primitive_surface(members, test_pad, options);
-    ADD_FAILURE() << "expected InvalidInput mentioning \"" << text << "\"";
-  } catch (const InvalidInput& e) {
-    EXPECT_THAT(e.what(), HasSubstr(text));
-  }
+  EXPECT_THROW_NAMING((void)fit_primitive_surface(members, test_pad, options), InvalidInput, text);
 }
 
 TEST(FitPrimitiveSurface, BadInputGivesInvalidInput) {
@@ -546,7 +542,8 @@ TEST(FitPrimitiveSurface, BadInputGivesInvalidInput) {
   bad = options;
   bad.monotone_margin_mm = 0;
   expect_invalid(fit_testing::groove_primitive(100), bad, "monotone_margin_mm");
-  EXPECT_THROW((void)fit_primitive_surface(fit_testing::groove_primitive(100), PadSize{-1, 20}, options), InvalidInput);
+  EXPECT_THROW_NAMING((void)fit_primitive_surface(fit_testing::groove_primitive(100), PadSize{-1, 20}, options),
+                      InvalidInput, "width_mm = -1");
 }
 
 }  // namespace

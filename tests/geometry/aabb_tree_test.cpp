@@ -1,5 +1,6 @@
 #include "tipforge/geometry/aabb_tree.hpp"
 
+#include "expect_error.hpp"
 #include "geometry_test_meshes.hpp"
 #include "tipforge/core/errors.hpp"
 
@@ -228,19 +229,22 @@ TEST(AabbTree, ConcurrentQueriesAgree) {
 }
 
 TEST(AabbTree, BadInputThrowsInvalidInput) {
-  EXPECT_THROW(AabbTree(TriangleMesh{}), InvalidInput);
+  EXPECT_THROW_NAMING(AabbTree(TriangleMesh{}), InvalidInput, "AabbTree: the mesh has no face");
   TriangleMesh bad_index = make_box({0, 0, 0}, {1, 1, 1});
   bad_index.faces[3][1] = 99;
-  EXPECT_THROW(AabbTree{bad_index}, InvalidInput);
+  EXPECT_THROW_NAMING(AabbTree{bad_index}, InvalidInput, "AabbTree: face", "has vertex index");
   TriangleMesh degenerate;
   degenerate.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   degenerate.faces = {{0, 1, 2}};
-  EXPECT_THROW(AabbTree{degenerate}, InvalidInput);
+  EXPECT_THROW_NAMING(AabbTree{degenerate}, InvalidInput, "AabbTree: every face of the mesh is degenerate");
 
   const AabbTree tree(make_box({0, 0, 0}, {1, 1, 1}));
-  EXPECT_THROW((void)tree.line_intersections({0, 0, 0}, {0, 0, 0}), InvalidInput);
-  EXPECT_THROW((void)tree.first_hit({std::nan(""), 0, 0}, {1, 0, 0}), InvalidInput);
-  EXPECT_THROW((void)tree.closest_point({std::nan(""), 0, 0}), InvalidInput);
+  EXPECT_THROW_NAMING((void)tree.line_intersections({0, 0, 0}, {0, 0, 0}), InvalidInput, "AabbTree::line_intersections",
+                      "direction");
+  EXPECT_THROW_NAMING((void)tree.first_hit({std::nan(""), 0, 0}, {1, 0, 0}), InvalidInput, "AabbTree::first_hit",
+                      "origin is not finite");
+  EXPECT_THROW_NAMING((void)tree.closest_point({std::nan(""), 0, 0}), InvalidInput, "AabbTree::closest_point",
+                      "query point is not finite");
 }
 
 TEST(AabbTree, MovedTreeStillAnswers) {

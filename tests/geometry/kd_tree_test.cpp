@@ -1,5 +1,6 @@
 #include "tipforge/geometry/kd_tree.hpp"
 
+#include "expect_error.hpp"
 #include "tipforge/core/errors.hpp"
 
 #include <gtest/gtest.h>
@@ -106,14 +107,17 @@ TEST(KdTree, TiesResolveToLowestIndexAndRadiusIsInclusive) {
 TEST(KdTree, EmptyAndBadInput) {
   const KdTree empty(std::vector<Eigen::Vector3d>{});
   EXPECT_EQ(empty.size(), 0u);
-  EXPECT_THROW((void)empty.nearest(Eigen::Vector3d::Zero()), InvalidInput);
+  EXPECT_THROW_NAMING((void)empty.nearest(Eigen::Vector3d::Zero()), InvalidInput, "KdTree::nearest", "holds no point");
   EXPECT_TRUE(empty.k_nearest(Eigen::Vector3d::Zero(), 3).empty());
   EXPECT_TRUE(empty.within_radius(Eigen::Vector3d::Zero(), 1.0).empty());
 
-  EXPECT_THROW(KdTree(std::vector<Eigen::Vector3d>{{0, 0, std::nan("")}}), InvalidInput);
+  EXPECT_THROW_NAMING(KdTree(std::vector<Eigen::Vector3d>{{0, 0, std::nan("")}}), InvalidInput,
+                      "KdTree: point 0 is not finite");
   const KdTree tree(random_points(10, 1));
-  EXPECT_THROW((void)tree.within_radius(Eigen::Vector3d::Zero(), -1.0), InvalidInput);
-  EXPECT_THROW((void)tree.nearest(Eigen::Vector3d(std::nan(""), 0, 0)), InvalidInput);
+  EXPECT_THROW_NAMING((void)tree.within_radius(Eigen::Vector3d::Zero(), -1.0), InvalidInput, "KdTree::within_radius",
+                      "radius");
+  EXPECT_THROW_NAMING((void)tree.nearest(Eigen::Vector3d(std::nan(""), 0, 0)), InvalidInput, "KdTree::nearest",
+                      "query point is not finite");
 }
 
 TEST(KdTree, MovedTreeStillAnswers) {

@@ -1,5 +1,6 @@
 #include "tipforge/geometry/sampling.hpp"
 
+#include "expect_error.hpp"
 #include "geometry_test_meshes.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/geometry/kd_tree.hpp"
@@ -203,24 +204,24 @@ TEST(Sampling, BadInputThrowsInvalidInput) {
   const TriangleMesh box = make_box({0, 0, 0}, {1, 1, 1});
   SamplingOptions options;
   options.spacing_mm = 0.0;
-  EXPECT_THROW((void)sample_surface(box, options), InvalidInput);
+  EXPECT_THROW_NAMING((void)sample_surface(box, options), InvalidInput, "sample_surface", "spacing_mm");
   options.spacing_mm = std::nan("");
-  EXPECT_THROW((void)sample_surface(box, options), InvalidInput);
+  EXPECT_THROW_NAMING((void)sample_surface(box, options), InvalidInput, "sample_surface", "spacing_mm");
   options.spacing_mm = 1e-6;  // 6e12 points
-  EXPECT_THROW((void)sample_surface(box, options), InvalidInput);
+  EXPECT_THROW_NAMING((void)sample_surface(box, options), InvalidInput, "sample_surface", "spacing_mm");
   options.spacing_mm = 0.5;
   options.blue_noise = true;
   options.blue_noise_oversampling = 0.5;
-  EXPECT_THROW((void)sample_surface(box, options), InvalidInput);
+  EXPECT_THROW_NAMING((void)sample_surface(box, options), InvalidInput, "sample_surface", "blue_noise_oversampling");
 
-  EXPECT_THROW((void)sample_surface(TriangleMesh{}), InvalidInput);
+  EXPECT_THROW_NAMING((void)sample_surface(TriangleMesh{}), InvalidInput, "sample_surface: the mesh has no face");
   TriangleMesh flat;
   flat.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   flat.faces = {{0, 1, 2}};
-  EXPECT_THROW((void)sample_surface(flat), InvalidInput);
+  EXPECT_THROW_NAMING((void)sample_surface(flat), InvalidInput, "sample_surface: the mesh has no area");
   TriangleMesh bad_index = box;
   bad_index.faces[0][2] = -1;
-  EXPECT_THROW((void)sample_surface(bad_index), InvalidInput);
+  EXPECT_THROW_NAMING((void)sample_surface(bad_index), InvalidInput, "sample_surface: face 0 has vertex index -1");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "tipforge/geometry/shapes.hpp"
 
+#include "expect_error.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/mesh_report.hpp"
 
@@ -106,15 +107,16 @@ TEST(Shapes, CurvedSurfacesAreSmooth) {
 }
 
 TEST(Shapes, BadParametersThrow) {
-  EXPECT_THROW((void)make_box(0, 1, 1), InvalidInput);
-  EXPECT_THROW((void)make_box(1, std::nan(""), 1), InvalidInput);
-  EXPECT_THROW((void)make_cylinder(-1, 1), InvalidInput);
-  EXPECT_THROW((void)make_sphere(1, 2), InvalidInput);
-  EXPECT_THROW((void)make_cone(1, 1, 16, 0), InvalidInput);
-  EXPECT_THROW((void)make_regular_prism(2, 1, 1), InvalidInput);
+  EXPECT_THROW_NAMING((void)make_box(0, 1, 1), InvalidInput, "box size x");
+  EXPECT_THROW_NAMING((void)make_box(1, std::nan(""), 1), InvalidInput, "box size y");
+  EXPECT_THROW_NAMING((void)make_cylinder(-1, 1), InvalidInput, "cylinder radius");
+  EXPECT_THROW_NAMING((void)make_sphere(1, 2), InvalidInput, "segments must be at least 3");
+  EXPECT_THROW_NAMING((void)make_cone(1, 1, 16, 0), InvalidInput, "max_edge_mm");
+  EXPECT_THROW_NAMING((void)make_regular_prism(2, 1, 1), InvalidInput,
+                      "prism: a regular polygon needs at least 3 sides");
   // Clockwise and non-convex polygons are rejected.
-  EXPECT_THROW((void)make_prism({{0, 0}, {0, 1}, {1, 0}}, 1), InvalidInput);
-  EXPECT_THROW((void)make_prism({{0, 0}, {4, 0}, {1, 1}, {0, 4}}, 1), InvalidInput);
+  EXPECT_THROW_NAMING((void)make_prism({{0, 0}, {0, 1}, {1, 0}}, 1), InvalidInput, "prism");
+  EXPECT_THROW_NAMING((void)make_prism({{0, 0}, {4, 0}, {1, 1}, {0, 4}}, 1), InvalidInput, "prism");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "tipforge/io/job.hpp"
 
+#include "expect_error.hpp"
 #include "test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
@@ -26,14 +27,12 @@ fs::path write_job(const std::string& text) {
 // load_job must throw InvalidInput whose message contains every fragment.
 void expect_invalid(const std::string& text, std::initializer_list<std::string> fragments) {
   const fs::path job = write_job(text);
-  try {
-    (void)load_job(job, training_shape_names());
-    ADD_FAILURE() << "expected InvalidInput for:\n" << text;
-  } catch (const InvalidInput& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find(job.string()), std::string::npos) << "file name missing: " << message;
-    for (const auto& fragment : fragments) EXPECT_NE(message.find(fragment), std::string::npos) << message;
-  }
+  std::vector<std::string> expected{job.string()};
+  expected.insert(expected.end(), fragments.begin(), fragments.end());
+  EXPECT_TRUE(testing::throws_naming<InvalidInput>([&] { (void)load_job(job, training_shape_names()); }, "InvalidInput",
+                                                   expected))
+      << "for:\n"
+      << text;
 }
 
 const char* const valid_job = R"(tipforge_job: 1
@@ -295,12 +294,8 @@ TEST(JobFitSolidSections, ParsedWithDefaultsAndOverrides) {
 TEST(JobFitSolidSections, BadValuesNameTheKey) {
   const auto dir = testing::fresh_temp_dir();
   const auto expect_error = [&](const std::string& text, const std::string& key) {
-    try {
-      (void)load_job(write_job_text(dir, "tipforge_job: 1\nobjects:\n  - shape: box\n" + text));
-      ADD_FAILURE() << "no error for " << text;
-    } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
+    EXPECT_THROW_NAMING((void)load_job(write_job_text(dir, "tipforge_job: 1\nobjects:\n  - shape: box\n" + text)),
+                        InvalidInput, key);
   };
   expect_error("fit:\n  parameterisation: spline\n", "fit.parameterisation");
   expect_error("fit:\n  resolutoin: 0.2\n", "fit.resolutoin");

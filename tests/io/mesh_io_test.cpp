@@ -3,6 +3,7 @@
 
 #include "tipforge/io/mesh_io.hpp"
 
+#include "expect_error.hpp"
 #include "test_support.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
@@ -220,14 +221,7 @@ void expect_same_shape(const TriangleMesh& expected, const TriangleMesh& actual,
 /// Runs `f`, expects an exception of type E whose message contains `needle`.
 template <typename E>
 void expect_error(const std::function<void()>& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an error mentioning " << needle;
-  } catch (const E& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "wrong exception type: " << e.what();
-  }
+  EXPECT_TRUE(testing::throws_naming<E>(f, "the expected error type", {needle}));
 }
 
 /// Captures log warnings for the lifetime of the object.

@@ -3,6 +3,7 @@
 
 #include "yaml_fields.hpp"
 
+#include "expect_error.hpp"
 #include "test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
@@ -22,13 +23,7 @@ const Where top{"model.yaml", 1, ""};
 
 // `action` must throw InvalidInput whose message contains every fragment.
 void expect_invalid(const std::function<void()>& action, std::initializer_list<std::string> fragments) {
-  try {
-    action();
-    ADD_FAILURE() << "expected InvalidInput";
-  } catch (const InvalidInput& e) {
-    const std::string message = e.what();
-    for (const auto& fragment : fragments) EXPECT_NE(message.find(fragment), std::string::npos) << message;
-  }
+  EXPECT_TRUE(testing::throws_naming<InvalidInput>(action, "InvalidInput", fragments));
 }
 
 // Reads every key of `text` (allowed: `allowed`) and nothing else.

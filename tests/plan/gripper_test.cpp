@@ -1,6 +1,7 @@
 // Gripper models: the Baxter template (travel, slots, finger types, boxes), opening ranges with the
 // tips' pad height, the loader's errors, and collision boxes (libccd) against meshes.
 
+#include "expect_error.hpp"
 #include "plan_test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/geometry/shapes.hpp"
@@ -74,14 +75,7 @@ TEST(Gripper, LoaderErrorsNameFileLineAndKey) {
   const auto expect_error = [&](const std::string& text, const std::string& words) {
     const std::filesystem::path file = dir / "g.yaml";
     write_text_file_atomically(file, text);
-    try {
-      (void)load_gripper_model(file);
-      ADD_FAILURE() << "no error for: " << words;
-    } catch (const InvalidInput& e) {
-      const std::string message = e.what();
-      EXPECT_NE(message.find(file.string()), std::string::npos) << message;
-      EXPECT_NE(message.find(words), std::string::npos) << message;
-    }
+    EXPECT_THROW_NAMING((void)load_gripper_model(file), InvalidInput, file.string(), words);
   };
   std::string typo = good;
   typo.replace(typo.find("\nfinger_travel_mm") + 1, 16, "finger_travle_mm");

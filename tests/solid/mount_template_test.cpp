@@ -1,5 +1,6 @@
 #include "tipforge/solid/mount.hpp"
 
+#include "expect_error.hpp"
 #include "solid_test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
@@ -37,13 +38,7 @@ int line_of(const std::string& needle) {
 }
 
 std::string load_error(const fs::path& path, const std::map<std::string, std::string>& overrides = {}) {
-  try {
-    (void)load_mount_template(path, overrides);
-  } catch (const InvalidInput& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected InvalidInput for " << path;
-  return {};
+  return testing::error_message<InvalidInput>([&] { (void)load_mount_template(path, overrides); });
 }
 
 TEST(MountTemplate, BaxterValuesAndDerivedSlot) {

@@ -8,9 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <exception>
-#include <initializer_list>
 #include <string>
 #include <typeinfo>
+#include <vector>
 
 namespace tipforge::testing {
 
@@ -18,7 +18,7 @@ namespace tipforge::testing {
 /// one of `fragments` (case-sensitive); otherwise a failure saying what happened instead.
 template <class Error, class Run>
 ::testing::AssertionResult throws_naming(const Run& run, const char* error_name,
-                                         std::initializer_list<std::string> fragments) {
+                                         const std::vector<std::string>& fragments) {
   try {
     run();
   } catch (const Error& error) {
