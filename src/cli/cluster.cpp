@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "tipforge/io/job.hpp"
+#include "tipforge/io/output_folder.hpp"
 #include "tipforge/pipeline/cluster_stage.hpp"
 
 #include <iostream>
@@ -20,6 +21,7 @@ struct ClusterCommandOptions {
 
 int run_cluster(const ClusterCommandOptions& options) {
   const Job job = load_job(options.job);
+  const OutputFolder out(options.out, OutputScope::whole_run);  // before any work; clears earlier outputs
   ClusterStageOptions stage;
   stage.threads = options.threads;
   const ClusterStageResult result = run_cluster_stage(job, options.out, stage);

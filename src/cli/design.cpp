@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "tipforge/io/job.hpp"
+#include "tipforge/io/output_folder.hpp"
 #include "tipforge/pipeline/design_stage.hpp"
 
 #include <iostream>
@@ -29,6 +30,7 @@ struct SolidCommandOptions {
 
 int run_design_command(const DesignCommandOptions& options, const Context& context) {
   const Job job = load_job(options.job);
+  const OutputFolder out(options.out, OutputScope::whole_run);  // before any work; clears earlier outputs
   DesignStageOptions stage;
   stage.cluster.threads = options.threads;
   stage.templates_dir = context.templates_dir();
@@ -51,6 +53,7 @@ int run_solid_command(const SolidCommandOptions& options, const Context& context
   if (!job_path.empty()) stage = solid_stage_options_from_job(load_job(job_path), stage.templates_dir);
   if (options.resolution) stage.solid.resolution_mm = *options.resolution;
   if (!options.mount.empty()) stage.mount = options.mount;
+  const OutputFolder out(options.dir, OutputScope::from_solid);
   const SolidStageResult result = run_solid_stage(design_path, options.dir, stage);
   std::cout << format_solid_summary(result);
   return 0;

@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/io/job.hpp"
+#include "tipforge/io/output_folder.hpp"
 #include "tipforge/pipeline/design_stage.hpp"
 #include "tipforge/pipeline/fit_stage.hpp"
 
@@ -28,6 +29,7 @@ int run_fit(const FitCommandOptions& options) {
   stage.fit.parameterisation =
       options.parameterisation == "paper" ? SurfaceParameterisation::paper : SurfaceParameterisation::height_field;
   stage.fit.resolution_mm = options.resolution_mm;
+  const OutputFolder out(options.dir, OutputScope::from_fit);
   const FitStageResult result = run_fit_stage(options.dir, stage);
   std::cout << format_fit_summary(result);
   std::cout << "wrote " << result.design.path.string() << '\n';

@@ -7,6 +7,7 @@
 #include "tipforge/core/version.hpp"
 #include "tipforge/fit/residual.hpp"
 #include "tipforge/io/mesh_io.hpp"
+#include "tipforge/io/output_folder.hpp"
 #include "tipforge/io/point_cloud_io.hpp"
 #include "tipforge/report/plots.hpp"
 
@@ -62,9 +63,10 @@ ClusterFile read_clusters(const std::filesystem::path& dir) {
     for (std::size_t i = 0; i < areas.size(); ++i) {
       const std::string where = "areas[" + std::to_string(i) + "]";
       file.ids.push_back(json_field(areas[i], "id", file.path, where).get<std::string>());
+      check_file_name_part(file.ids.back(), file.path + ": " + where + ".id");  // it names residual files
       file.labels.push_back(json_field(areas[i], "label", file.path, where).get<std::string>());
       const std::string area_file = json_field(areas[i], "file", file.path, where).get<std::string>();
-      file.points.push_back(load_point_cloud(dir / area_file).points);
+      file.points.push_back(load_point_cloud(path_inside(dir, area_file, file.path + ": " + where + ".file")).points);
     }
   } catch (const nlohmann::json::exception& e) {
     throw InvalidInput(file.path + ": unexpected value type (" + e.what() + ")");

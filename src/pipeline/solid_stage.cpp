@@ -6,10 +6,12 @@
 #include "tipforge/core/log.hpp"
 #include "tipforge/core/version.hpp"
 #include "tipforge/io/mesh_io.hpp"
+#include "tipforge/io/output_folder.hpp"
 #include "tipforge/io/template_file.hpp"
 #include "tipforge/solid/mount.hpp"
 
 #include <algorithm>
+#include <set>
 #include <system_error>
 
 namespace tipforge {
@@ -52,9 +54,32 @@ std::filesystem::path resolve_mount_template(const std::string& mount, const std
   return resolve_template_file(mount, templates_dir, TemplateKind::mount, "solid.mount");
 }
 
+namespace {
+
+/// Tip names become file names (tip_<name>.stl, next to the baseline's tip_flat.stl) and the pad
+/// becomes geometry: refuse what would escape the folder, overwrite another tip or be no solid.
+void check_tips_for_solids(const std::string& file, const Design& design) {
+  if (design.tips.empty()) throw InvalidInput(file + ": tips: expected at least one tip, got none");
+  if (!(design.pad.width_mm > 0 && design.pad.length_mm > 0 && design.depth_mm > 0)) {
+    throw InvalidInput(file + ": pad: expected w, l and h > 0 mm, got " + std::to_string(design.pad.width_mm) + ", " +
+                       std::to_string(design.pad.length_mm) + " and " + std::to_string(design.depth_mm));
+  }
+  std::set<std::string> names;
+  for (std::size_t t = 0; t < design.tips.size(); ++t) {
+    const std::string where = file + ": tips[" + std::to_string(t) + "].name";
+    check_file_name_part(design.tips[t].name, where, {"flat"});
+    if (!names.insert(design.tips[t].name).second) {
+      throw InvalidInput(where + ": '" + design.tips[t].name + "' names another tip too (expected unique names)");
+    }
+  }
+}
+
+}  // namespace
+
 SolidStageResult run_solid_stage(const std::filesystem::path& design_path, const std::filesystem::path& out_dir,
                                  const SolidStageOptions& options) {
   const Design design = load_design(design_path);
+  check_tips_for_solids(design_path.string(), design);
   SolidStageResult result;
   result.mount_file = resolve_mount_template(options.mount, options.templates_dir);
   const MountTemplate mount = load_mount_template(result.mount_file, options.mount_overrides);

@@ -103,6 +103,18 @@ struct CollisionMesh::Impl {
                static_cast<std::size_t>(cells[0]) +
            static_cast<std::size_t>(i);
   }
+  /// Sum over the triangles of the cells their bounding boxes cover (what binning would store).
+  [[nodiscard]] double bounding_box_cells() const {
+    double total = 0;
+    for (const auto& t : triangles) {
+      const Eigen::Vector3d lo = t[0].cwiseMin(t[1]).cwiseMin(t[2]);
+      const Eigen::Vector3d hi = t[0].cwiseMax(t[1]).cwiseMax(t[2]);
+      double count = 1;
+      for (int a = 0; a < 3; ++a) count *= cell_of(hi[a], a) - cell_of(lo[a], a) + 1;
+      total += count;
+    }
+    return total;
+  }
   /// Sets the cell size, counts and origin for `box`.
   void size_grid(const Eigen::AlignedBox3d& box);
   /// Fills start / members: each triangle in every cell its bounding box touches.
@@ -149,6 +161,14 @@ void CollisionMesh::Impl::size_grid(const Eigen::AlignedBox3d& box) {
     count_cells();
   }
   origin = box.min();
+  // A triangle is binned into every cell of its bounding box, so long thin triangles (a closed cone
+  // fan of 150,000 faces around one apex) each cover a large part of the grid: 2·10⁹ entries, 8 GB.
+  // Coarsen until the entries, counted without binning, fit a budget linear in the faces.
+  const double budget = 16.0 * static_cast<double>(triangles.size()) + 1e6;
+  while (cells[0] * cells[1] * cells[2] > 1 && bounding_box_cells() > budget) {
+    cell *= 1.5;
+    count_cells();
+  }
 }
 
 void CollisionMesh::Impl::bin_triangles() {
@@ -189,6 +209,10 @@ CollisionMesh& CollisionMesh::operator=(CollisionMesh&& other) noexcept = defaul
 
 std::size_t CollisionMesh::size() const {
   return impl_->triangles.size();
+}
+
+std::size_t CollisionMesh::grid_entries() const {
+  return impl_->members.size();
 }
 
 namespace {

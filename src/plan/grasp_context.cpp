@@ -103,6 +103,16 @@ void validate(const PlanOptions& o, const PlanTip& tip1, const PlanTip& tip2) {
     fail("centres expected in 1 … 1000, got " + std::to_string(o.centre_count));
   }
   if (o.restarts < 0 || o.restarts > 100) fail("restarts expected in 0 … 100, got " + std::to_string(o.restarts));
+  // Each level of each attempt samples centres × iter² lines of iter rotations each; the default
+  // (3 × 10³ × 3 levels × 3 attempts = 27,000) takes seconds, 200 iterations with 1000 centres
+  // would be 8·10⁹ samples per level (and 11 GB of line tasks): bound the work before starting.
+  const double samples = static_cast<double>(o.restarts + 1) * o.levels * o.centre_count *
+                         std::pow(static_cast<double>(o.iterations), 3.0);
+  if (samples > max_search_samples) {
+    fail("the search would sample (restarts + 1) × levels × centres × iterations³ = " + num(samples) +
+         " grasps, more than the limit of " + num(max_search_samples) +
+         " (about a minute); lower --iterations, --centres, --levels or restarts");
+  }
   if (!(o.centre_spread >= 0 && o.centre_spread <= 1))
     fail("centre_spread expected in [0, 1], got " + num(o.centre_spread));
   if (!(o.normal_radius_mm > 0 && std::isfinite(o.normal_radius_mm))) {

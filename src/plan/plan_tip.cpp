@@ -51,9 +51,13 @@ void check_common(const PadSize& pad, double depth_mm, const PlanTipOptions& opt
 void set_grid(PlanTip& tip) {
   const double nu = std::ceil(tip.pad.width_mm / tip.resolution_mm - 1e-9);
   const double nv = std::ceil(tip.pad.length_mm / tip.resolution_mm - 1e-9);
-  if ((nu + 1) * (nv + 1) > 4e6) {
-    throw InvalidInput("plan tip: resolution_mm = " + num(tip.resolution_mm) +
-                       " gives more than 4e6 surface samples; expected a coarser resolution");
+  // Every candidate grasp walks the tip's samples: 7.5e5 of them (0.02 mm on a 15 × 20 mm pad) took
+  // 71 s for the default search, 0.01 mm (3e6) several minutes (issue 17).
+  if ((nu + 1) * (nv + 1) > 2.5e5) {
+    throw InvalidInput("plan tip: resolution_mm (--resolution) = " + num(tip.resolution_mm) + " gives " +
+                       num((nu + 1) * (nv + 1)) + " surface samples on the " + num(tip.pad.width_mm) + " × " +
+                       num(tip.pad.length_mm) +
+                       " mm pad, more than the limit of 250000; expected a coarser resolution");
   }
   tip.count_x = std::max(1, static_cast<int>(nu)) + 1;
   tip.count_y = std::max(1, static_cast<int>(nv)) + 1;

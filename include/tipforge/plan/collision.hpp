@@ -35,7 +35,8 @@ struct BoxCollision {
 class CollisionMesh {
  public:
   /// Copies the triangles (mm) and bins them into a grid of about two triangles per cell (at most
-  /// 2·10⁶ cells). Degenerate faces are kept (they are still surface).
+  /// 2·10⁶ cells), coarser when long triangles would fill it past the grid_entries() budget.
+  /// Degenerate faces are kept (they are still surface).
   /// \throws InvalidInput when the mesh has no face, a non-finite vertex or a face indexes a missing vertex
   explicit CollisionMesh(const TriangleMesh& mesh);
   ~CollisionMesh();
@@ -54,6 +55,10 @@ class CollisionMesh {
 
   /// Number of triangles.
   [[nodiscard]] std::size_t size() const;
+
+  /// Triangle entries of the broad-phase grid (a triangle counts once per cell it is binned in):
+  /// at most 16 per triangle plus 10⁶, whatever the triangles' shape or a vertex's valence.
+  [[nodiscard]] std::size_t grid_entries() const;
 
  private:
   struct Impl;

@@ -120,6 +120,10 @@ constexpr std::array<EnumName<PadPlacement>, 2> enum_names(PadPlacement) {
 /// Options of plan_grasp(). Defaults: the paper's L = 3, iter = 10 and κ = 4 (the paper asks κ ∈ N;
 /// with iter = 10, level 1 samples every 20°, so level 2 must span at least ±10°: π/(2κ) ≥ π/18
 /// means κ ≤ 9; κ = 4 gives ±22.5° / 5° steps at level 2 and ±5.6° / 1.25° at level 3).
+/// Most grasps one search may sample, (restarts + 1) × levels × centre_count × iterations³ (the
+/// default samples 27,000): PlanOptions beyond it are refused before any work (docs/cli.md).
+inline constexpr double max_search_samples = 2.5e5;
+
 struct PlanOptions {
   int levels = 3;       ///< L, ≥ 1
   int iterations = 10;  ///< iter, samples per range and level, ≥ 2
