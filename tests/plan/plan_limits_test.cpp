@@ -45,7 +45,7 @@ TEST(PlanLimits, SearchWorkBeyondTheBudgetIsRefusedBeforeSearching) {
     const Outcome o = plan_with(options);
     EXPECT_EQ(o.exit_code, 2) << options << "\n" << o.err;
     EXPECT_NE(o.err.find("iterations"), std::string::npos) << o.err;
-    EXPECT_NE(o.err.find("more than the limit of 250000"), std::string::npos) << o.err;
+    EXPECT_NE(o.err.find("more than the limit of 2.5e+05"), std::string::npos) << o.err;
   }
 }
 
