@@ -277,8 +277,10 @@ std::vector<MeshView> tip_frame_views() {
           {"top (from +z)", Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}};
 }
 
-void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh& mesh,
-                          const MeshRenderOptions& options) {
+namespace {
+
+void check_mesh_views_input(const std::filesystem::path& path, const TriangleMesh& mesh,
+                            const std::vector<MeshView>& views, const MeshRenderOptions& options) {
   if (mesh.faces.empty()) throw InvalidInput(path.string() + ": cannot render a mesh without triangles");
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     if (!mesh.vertices[i].allFinite()) {
@@ -294,7 +296,6 @@ void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh&
       }
     }
   }
-  const std::vector<MeshView> views = options.views.empty() ? tip_frame_views() : options.views;
   for (const MeshView& view : views) {
     if (std::abs(view.right.norm() - 1) > 1e-6 || std::abs(view.up.norm() - 1) > 1e-6 ||
         std::abs(view.right.dot(view.up)) > 1e-6) {
@@ -304,183 +305,257 @@ void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh&
   if (options.view_size_px < 32 || options.view_size_px > 4000) {
     throw InvalidInput(path.string() + ": view size must be 32 … 4000 pixels");
   }
-  const Eigen::Vector3d light = options.light.normalized();
-  const double ambient = std::clamp(options.ambient, 0.0, 1.0);
-  const double panel = options.view_size_px;
-  const double title_h = options.title.empty() ? 0 : 24;
-  const double caption_h = 20;
-  const double margin = 14;
+}
 
-  // One scale for every panel: the largest screen extent over the views fits a panel.
-  double extent = 1e-9;
+/// The fixed layout of the mesh views picture.
+struct ViewsLayout {
+  double panel = 0;       ///< square panel size, pixels
+  double title_h = 0;     ///< title band height, pixels
+  double caption_h = 20;  ///< band above each view for its name, pixels
+  double margin = 14;     ///< panel margin, pixels
+  double extent = 1e-9;   ///< largest screen extent of the mesh over the views, mm
+  double scale = 0;       ///< pixels per mm, the same in every panel
+};
+
+// One scale for every panel: the largest screen extent over the views fits a panel.
+ViewsLayout views_layout(const TriangleMesh& mesh, const std::vector<MeshView>& views,
+                         const MeshRenderOptions& options) {
+  ViewsLayout layout;
+  layout.panel = options.view_size_px;
+  layout.title_h = options.title.empty() ? 0 : 24;
   for (const MeshView& view : views) {
     Eigen::AlignedBox2d box;
     for (const Eigen::Vector3d& v : mesh.vertices) box.extend(Eigen::Vector2d(v.dot(view.right), v.dot(view.up)));
-    extent = std::max({extent, box.sizes().x(), box.sizes().y()});
+    layout.extent = std::max({layout.extent, box.sizes().x(), box.sizes().y()});
   }
-  const double scale = (panel - 2 * margin - caption_h) / extent;  // pixels per mm
+  layout.scale = (layout.panel - 2 * layout.margin - layout.caption_h) / layout.extent;
+  return layout;
+}
 
+/// One view's projection: the mesh in screen coordinates and the map to panel pixels.
+struct ViewProjection {
+  Eigen::Vector3d toward;               ///< direction toward the viewer
+  std::vector<Eigen::Vector3d> screen;  ///< vertices as (right, up, toward) coordinates, mm
+  double ox = 0;                        ///< panel's left edge, pixels
+  Eigen::Vector2d view_centre;          ///< centre of the mesh's screen box, mm
+  double cx = 0, cy = 0;                ///< where view_centre lands, pixels
+  double scale = 0;                     ///< pixels per mm
+
+  [[nodiscard]] double px(double sx) const { return cx + (sx - view_centre.x()) * scale; }
+  [[nodiscard]] double py(double sy) const { return cy - (sy - view_centre.y()) * scale; }
+};
+
+ViewProjection project_view(const TriangleMesh& mesh, const MeshView& view, std::size_t index,
+                            const ViewsLayout& layout) {
+  ViewProjection p;
+  p.toward = view.right.cross(view.up);
+  p.screen.resize(mesh.vertices.size());
+  Eigen::AlignedBox2d box;
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    p.screen[i] = to_screen(mesh.vertices[i], view, p.toward);
+    box.extend(p.screen[i].head<2>());
+  }
+  p.ox = layout.panel * static_cast<double>(index);
+  const double oy = layout.title_h + layout.caption_h;
+  p.view_centre = box.center();
+  p.cx = p.ox + layout.panel / 2;
+  p.cy = oy + (layout.panel - layout.caption_h) / 2;
+  p.scale = layout.scale;
+  return p;
+}
+
+/// What is drawn, far to near: a face, a marker or a feature edge.
+struct DepthItem {
+  enum class Kind { face, marker, edge };
+  double depth;
+  Kind kind;
+  std::size_t index;
+};
+
+std::vector<DepthItem> depth_sorted_items(const TriangleMesh& mesh, const ViewProjection& p,
+                                          const std::vector<MeshMarker>& markers, const std::vector<FeatureEdge>& edges,
+                                          double extent) {
+  std::vector<DepthItem> items;
+  items.reserve(mesh.faces.size() + markers.size() + edges.size());
+  std::vector<double> face_depth(mesh.faces.size());
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
+    const auto& face = mesh.faces[f];
+    face_depth[f] = (p.screen[static_cast<std::size_t>(face[0])].z() + p.screen[static_cast<std::size_t>(face[1])].z() +
+                     p.screen[static_cast<std::size_t>(face[2])].z()) /
+                    3.0;
+    items.push_back({face_depth[f], DepthItem::Kind::face, f});
+  }
+  const double lift = 0.01 * extent;
+  for (std::size_t m = 0; m < markers.size(); ++m) {
+    const MeshMarker& marker = markers[m];
+    const Eigen::Vector3d n = marker.normal.norm() > 0 ? marker.normal.normalized() : Eigen::Vector3d::Zero();
+    // Slightly toward the viewer too, so a contact on the silhouette is not lost among its faces.
+    items.push_back({(marker.position + lift * n).dot(p.toward) + 3 * lift, DepthItem::Kind::marker, m});
+  }
+  // A feature edge right after the nearer of its faces: faces in front of it still cover it.
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    double depth = face_depth[edges[e].faces[0]];
+    if (edges[e].faces[1] != npos) depth = std::max(depth, face_depth[edges[e].faces[1]]);
+    items.push_back({depth + 1e-9 * extent, DepthItem::Kind::edge, e});
+  }
+  std::stable_sort(items.begin(), items.end(),
+                   [](const DepthItem& a, const DepthItem& b) { return a.depth < b.depth; });
+  return items;
+}
+
+void draw_face(cairo_t* l, const TriangleMesh& mesh, std::size_t f, const MeshView& view, const ViewProjection& p,
+               const MeshRenderOptions& options, const Eigen::Vector3d& light, double ambient) {
+  const Eigen::Vector3d n = face_normal(mesh, f);
+  const Eigen::Vector3d ns(n.dot(view.right), n.dot(view.up), n.dot(p.toward));
+  const double shade = ambient + (1 - ambient) * std::abs(ns.dot(light));
+  set_source(l, options.color, shade);
+  const auto& face = mesh.faces[f];
+  for (int c = 0; c < 3; ++c) {
+    const Eigen::Vector3d& s = p.screen[static_cast<std::size_t>(face[static_cast<std::size_t>(c)])];
+    if (c == 0) {
+      cairo_move_to(l, p.px(s.x()), p.py(s.y()));
+    } else {
+      cairo_line_to(l, p.px(s.x()), p.py(s.y()));
+    }
+  }
+  cairo_close_path(l);
+  cairo_set_antialias(l, CAIRO_ANTIALIAS_NONE);
+  cairo_fill(l);
+  cairo_set_antialias(l, CAIRO_ANTIALIAS_DEFAULT);
+}
+
+void draw_marker(cairo_t* l, const MeshMarker& marker, const MeshView& view, const ViewProjection& p) {
+  const Eigen::Vector3d s = to_screen(marker.position, view, p.toward);
+  cairo_arc(l, p.px(s.x()), p.py(s.y()), 6, 0, 2 * M_PI);
+  set_source(l, marker.color);
+  cairo_fill_preserve(l);
+  cairo_set_source_rgb(l, 0, 0, 0);
+  cairo_set_line_width(l, 1.5);
+  cairo_stroke(l);
+  if (!marker.label.empty()) draw_label(l, p.px(s.x()) + 9, p.py(s.y()) - 7, marker.label, 12);
+}
+
+// The depth-ordered items go to a layer at twice the resolution, triangles without antialiasing
+// (no seams between neighbours, and fast), then the layer is scaled down onto the panel, which
+// smooths the edges.
+constexpr int supersample = 2;
+
+report_detail::CairoSurface draw_view_layer(const std::filesystem::path& path, const TriangleMesh& mesh,
+                                            const MeshView& view, const ViewProjection& p,
+                                            const std::vector<FeatureEdge>& edges, const ViewsLayout& layout,
+                                            const MeshRenderOptions& options) {
+  const Eigen::Vector3d light = options.light.normalized();
+  const double ambient = std::clamp(options.ambient, 0.0, 1.0);
+  const std::vector<DepthItem> items = depth_sorted_items(mesh, p, options.markers, edges, layout.extent);
+  const int layer_px = static_cast<int>(layout.panel) * supersample;
+  report_detail::CairoSurface layer(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, layer_px, layer_px));
+  check_cairo(cairo_surface_status(layer.get()), path);
+  report_detail::CairoContext lc(cairo_create(layer.get()));
+  cairo_t* l = lc.get();
+  cairo_select_font_face(l, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_scale(l, supersample, supersample);
+  cairo_translate(l, -p.ox, -layout.title_h);
+  for (const DepthItem& item : items) {
+    if (item.kind == DepthItem::Kind::edge) {
+      const Eigen::Vector3d& a = p.screen[edges[item.index].a];
+      const Eigen::Vector3d& b = p.screen[edges[item.index].b];
+      set_source(l, options.color, 0.3);
+      cairo_set_line_width(l, 0.9);
+      cairo_move_to(l, p.px(a.x()), p.py(a.y()));
+      cairo_line_to(l, p.px(b.x()), p.py(b.y()));
+      cairo_stroke(l);
+    } else if (item.kind == DepthItem::Kind::face) {
+      draw_face(l, mesh, item.index, view, p, options, light, ambient);
+    } else {
+      draw_marker(l, options.markers[item.index], view, p);
+    }
+  }
+  check_cairo(cairo_status(l), path);
+  return layer;
+}
+
+void draw_segments(cairo_t* cr, const std::vector<MeshSegment>& segments, const MeshView& view,
+                   const ViewProjection& p) {
+  for (const MeshSegment& segment : segments) {
+    const Eigen::Vector3d a = to_screen(segment.a, view, p.toward);
+    const Eigen::Vector3d b = to_screen(segment.b, view, p.toward);
+    set_source(cr, segment.color);
+    cairo_set_line_width(cr, 1.5);
+    if (segment.dashed) {
+      const std::array<double, 2> dash = {6.0, 4.0};
+      cairo_set_dash(cr, dash.data(), 2, 0);
+    }
+    cairo_move_to(cr, p.px(a.x()), p.py(a.y()));
+    cairo_line_to(cr, p.px(b.x()), p.py(b.y()));
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+  }
+}
+
+// The view's name, the scale bar and the separator to the previous panel.
+void draw_view_frame(cairo_t* cr, const MeshView& view, std::size_t index, const ViewProjection& p,
+                     const ViewsLayout& layout, bool show_scale) {
+  const double ox = p.ox;
+  const double title_h = layout.title_h;
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  draw_label(cr, ox + 8, title_h + 6, view.name, 12, 0.0, 1.0);
+  if (show_scale) {
+    const double bar_mm = nice_length(0.25 * (layout.panel - 2 * layout.margin) / layout.scale);
+    const double x1 = ox + layout.margin;
+    const double y1 = title_h + layout.panel - 10;
+    cairo_set_line_width(cr, 2);
+    cairo_move_to(cr, x1, y1);
+    cairo_line_to(cr, x1 + bar_mm * layout.scale, y1);
+    cairo_stroke(cr);
+    draw_label(cr, x1 + bar_mm * layout.scale + 6, y1, short_number(bar_mm, 3) + " mm", 11, 0.0, 0.5);
+  }
+  if (index > 0) {
+    cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
+    cairo_set_line_width(cr, 1);
+    cairo_move_to(cr, ox + 0.5, title_h);
+    cairo_line_to(cr, ox + 0.5, title_h + layout.panel);
+    cairo_stroke(cr);
+  }
+}
+
+void draw_view(cairo_t* cr, const std::filesystem::path& path, const TriangleMesh& mesh, const MeshView& view,
+               std::size_t index, const std::vector<FeatureEdge>& edges, const ViewsLayout& layout,
+               const MeshRenderOptions& options) {
+  const ViewProjection p = project_view(mesh, view, index, layout);
+  report_detail::CairoSurface layer = draw_view_layer(path, mesh, view, p, edges, layout, options);
+  cairo_surface_flush(layer.get());
+  cairo_save(cr);
+  cairo_rectangle(cr, p.ox, layout.title_h, layout.panel, layout.panel);
+  cairo_clip(cr);
+  cairo_save(cr);
+  cairo_translate(cr, p.ox, layout.title_h);
+  cairo_scale(cr, 1.0 / supersample, 1.0 / supersample);
+  cairo_set_source_surface(cr, layer.get(), 0, 0);
+  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_GOOD);
+  cairo_paint(cr);
+  cairo_restore(cr);
+  draw_segments(cr, options.segments, view, p);
+  cairo_restore(cr);
+  draw_view_frame(cr, view, index, p, layout, options.show_scale);
+}
+
+}  // namespace
+
+void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh& mesh,
+                          const MeshRenderOptions& options) {
+  const std::vector<MeshView> views = options.views.empty() ? tip_frame_views() : options.views;
+  check_mesh_views_input(path, mesh, views, options);
+  const ViewsLayout layout = views_layout(mesh, views, options);
   const std::vector<FeatureEdge> edges =
       options.feature_angle_deg > 0 ? feature_edges(mesh, options.feature_angle_deg) : std::vector<FeatureEdge>{};
-
-  const int width = static_cast<int>(panel * static_cast<double>(views.size()));
-  const int height = static_cast<int>(panel + title_h);
+  const int width = static_cast<int>(layout.panel * static_cast<double>(views.size()));
+  const int height = static_cast<int>(layout.panel + layout.title_h);
   render_png(path, width, height, [&](cairo_t* cr) {
     if (!options.title.empty()) {
       cairo_set_source_rgb(cr, 0, 0, 0);
       draw_label(cr, 10, 8, options.title, 13, 0.0, 1.0);
     }
-    for (std::size_t vi = 0; vi < views.size(); ++vi) {
-      const MeshView& view = views[vi];
-      const Eigen::Vector3d toward = view.right.cross(view.up);
-      std::vector<Eigen::Vector3d> screen(mesh.vertices.size());
-      Eigen::AlignedBox2d box;
-      for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-        screen[i] = to_screen(mesh.vertices[i], view, toward);
-        box.extend(screen[i].head<2>());
-      }
-      const double ox = panel * static_cast<double>(vi);
-      const double oy = title_h + caption_h;
-      const Eigen::Vector2d centre = box.center();
-      const double cx = ox + panel / 2;
-      const double cy = oy + (panel - caption_h) / 2;
-      const auto px = [&](double sx) { return cx + (sx - centre.x()) * scale; };
-      const auto py = [&](double sy) { return cy - (sy - centre.y()) * scale; };
-
-      // Depth-sorted items: faces (index ≥ 0) and markers (encoded as -1 - index).
-      enum class Kind { face, marker, edge };
-      struct Item {
-        double depth;
-        Kind kind;
-        std::size_t index;
-      };
-      std::vector<Item> items;
-      items.reserve(mesh.faces.size() + options.markers.size() + edges.size());
-      std::vector<double> face_depth(mesh.faces.size());
-      for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
-        const auto& face = mesh.faces[f];
-        face_depth[f] = (screen[static_cast<std::size_t>(face[0])].z() + screen[static_cast<std::size_t>(face[1])].z() +
-                         screen[static_cast<std::size_t>(face[2])].z()) /
-                        3.0;
-        items.push_back({face_depth[f], Kind::face, f});
-      }
-      const double lift = 0.01 * extent;
-      for (std::size_t m = 0; m < options.markers.size(); ++m) {
-        const MeshMarker& marker = options.markers[m];
-        const Eigen::Vector3d n = marker.normal.norm() > 0 ? marker.normal.normalized() : Eigen::Vector3d::Zero();
-        // Slightly toward the viewer too, so a contact on the silhouette is not lost among its faces.
-        items.push_back({(marker.position + lift * n).dot(toward) + 3 * lift, Kind::marker, m});
-      }
-      // A feature edge right after the nearer of its faces: faces in front of it still cover it.
-      for (std::size_t e = 0; e < edges.size(); ++e) {
-        double depth = face_depth[edges[e].faces[0]];
-        if (edges[e].faces[1] != npos) depth = std::max(depth, face_depth[edges[e].faces[1]]);
-        items.push_back({depth + 1e-9 * extent, Kind::edge, e});
-      }
-      std::stable_sort(items.begin(), items.end(), [](const Item& a, const Item& b) { return a.depth < b.depth; });
-
-      // The depth-ordered items go to a layer at twice the resolution, triangles without
-      // antialiasing (no seams between neighbours, and fast), then the layer is scaled down onto the
-      // panel, which smooths the edges.
-      constexpr int supersample = 2;
-      const int layer_px = static_cast<int>(panel) * supersample;
-      report_detail::CairoSurface layer(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, layer_px, layer_px));
-      check_cairo(cairo_surface_status(layer.get()), path);
-      {
-        report_detail::CairoContext lc(cairo_create(layer.get()));
-        cairo_t* l = lc.get();
-        cairo_select_font_face(l, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-        cairo_scale(l, supersample, supersample);
-        cairo_translate(l, -ox, -title_h);
-        for (const Item& item : items) {
-          if (item.kind == Kind::edge) {
-            const Eigen::Vector3d& a = screen[edges[item.index].a];
-            const Eigen::Vector3d& b = screen[edges[item.index].b];
-            set_source(l, options.color, 0.3);
-            cairo_set_line_width(l, 0.9);
-            cairo_move_to(l, px(a.x()), py(a.y()));
-            cairo_line_to(l, px(b.x()), py(b.y()));
-            cairo_stroke(l);
-          } else if (item.kind == Kind::face) {
-            const std::size_t f = item.index;
-            const Eigen::Vector3d n = face_normal(mesh, f);
-            const Eigen::Vector3d ns(n.dot(view.right), n.dot(view.up), n.dot(toward));
-            const double shade = ambient + (1 - ambient) * std::abs(ns.dot(light));
-            set_source(l, options.color, shade);
-            const auto& face = mesh.faces[f];
-            for (int c = 0; c < 3; ++c) {
-              const Eigen::Vector3d& s = screen[static_cast<std::size_t>(face[static_cast<std::size_t>(c)])];
-              if (c == 0) {
-                cairo_move_to(l, px(s.x()), py(s.y()));
-              } else {
-                cairo_line_to(l, px(s.x()), py(s.y()));
-              }
-            }
-            cairo_close_path(l);
-            cairo_set_antialias(l, CAIRO_ANTIALIAS_NONE);
-            cairo_fill(l);
-            cairo_set_antialias(l, CAIRO_ANTIALIAS_DEFAULT);
-          } else {
-            const MeshMarker& marker = options.markers[item.index];
-            const Eigen::Vector3d s = to_screen(marker.position, view, toward);
-            cairo_arc(l, px(s.x()), py(s.y()), 6, 0, 2 * M_PI);
-            set_source(l, marker.color);
-            cairo_fill_preserve(l);
-            cairo_set_source_rgb(l, 0, 0, 0);
-            cairo_set_line_width(l, 1.5);
-            cairo_stroke(l);
-            if (!marker.label.empty()) draw_label(l, px(s.x()) + 9, py(s.y()) - 7, marker.label, 12);
-          }
-        }
-        check_cairo(cairo_status(l), path);
-      }
-      cairo_surface_flush(layer.get());
-      cairo_save(cr);
-      cairo_rectangle(cr, ox, title_h, panel, panel);
-      cairo_clip(cr);
-      cairo_save(cr);
-      cairo_translate(cr, ox, title_h);
-      cairo_scale(cr, 1.0 / supersample, 1.0 / supersample);
-      cairo_set_source_surface(cr, layer.get(), 0, 0);
-      cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_GOOD);
-      cairo_paint(cr);
-      cairo_restore(cr);
-      for (const MeshSegment& segment : options.segments) {
-        const Eigen::Vector3d a = to_screen(segment.a, view, toward);
-        const Eigen::Vector3d b = to_screen(segment.b, view, toward);
-        set_source(cr, segment.color);
-        cairo_set_line_width(cr, 1.5);
-        if (segment.dashed) {
-          const std::array<double, 2> dash = {6.0, 4.0};
-          cairo_set_dash(cr, dash.data(), 2, 0);
-        }
-        cairo_move_to(cr, px(a.x()), py(a.y()));
-        cairo_line_to(cr, px(b.x()), py(b.y()));
-        cairo_stroke(cr);
-        cairo_set_dash(cr, nullptr, 0, 0);
-      }
-      cairo_restore(cr);
-
-      cairo_set_source_rgb(cr, 0, 0, 0);
-      draw_label(cr, ox + 8, title_h + 6, view.name, 12, 0.0, 1.0);
-      if (options.show_scale) {
-        const double bar_mm = nice_length(0.25 * (panel - 2 * margin) / scale);
-        const double x1 = ox + margin;
-        const double y1 = title_h + panel - 10;
-        cairo_set_line_width(cr, 2);
-        cairo_move_to(cr, x1, y1);
-        cairo_line_to(cr, x1 + bar_mm * scale, y1);
-        cairo_stroke(cr);
-        draw_label(cr, x1 + bar_mm * scale + 6, y1, short_number(bar_mm, 3) + " mm", 11, 0.0, 0.5);
-      }
-      if (vi > 0) {
-        cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
-        cairo_set_line_width(cr, 1);
-        cairo_move_to(cr, ox + 0.5, title_h);
-        cairo_line_to(cr, ox + 0.5, title_h + panel);
-        cairo_stroke(cr);
-      }
-    }
+    for (std::size_t vi = 0; vi < views.size(); ++vi) draw_view(cr, path, mesh, views[vi], vi, edges, layout, options);
   });
 }
 

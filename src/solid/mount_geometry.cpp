@@ -205,9 +205,9 @@ std::string num(double v) {
 [[noreturn]] void bad(const std::string& key, const std::string& message) {
   throw InvalidInput(key + ": " + message);
 }
-}  // namespace
 
-MountGeometry mount_geometry(const MountTemplate& mount) {
+// Every length finite, and the rail, slot and pad dimensions consistent with each other.
+void check_template_lengths(const MountTemplate& mount) {
   const RailSpec& r = mount.rail;
   const SlotSpec& s = mount.slot;
   const BodySpec& b = mount.body;
@@ -261,18 +261,14 @@ MountGeometry mount_geometry(const MountTemplate& mount) {
     bad("pad.max_height_mm", "expected 0 < pad.min_height_mm < pad.max_height_mm, got " + num(p.min_height_mm) +
                                  " and " + num(p.max_height_mm));
   }
+}
 
-  solid_detail::SlotProfileInput in;
-  in.centre_x = r.centre_x_mm;
-  in.web_half = r.web_width_mm / 2;
-  in.gusset = r.gusset_mm;
-  in.flange_half = r.flange_width_mm / 2;
-  in.flange_bottom = r.flange_bottom_y_mm;
-  in.flange_top = r.flange_top_y_mm;
-  in.ridge_half = r.ridge_width_mm / 2;
-  in.ridge_height = r.ridge_height_mm;
-  in.clearance = c;
-
+// The body's faces and the slot's levels in T (no profile yet).
+MountGeometry body_levels(const MountTemplate& mount) {
+  const RailSpec& r = mount.rail;
+  const SlotSpec& s = mount.slot;
+  const BodySpec& b = mount.body;
+  const double c = s.clearance_mm;
   MountGeometry g;
   g.chamber_floor_y = r.flange_bottom_y_mm - c;
   g.back_y = g.chamber_floor_y - s.neck_depth_mm;
@@ -285,6 +281,15 @@ MountGeometry mount_geometry(const MountTemplate& mount) {
   g.top_z = g.slot_top_z + s.cap_mm;
   g.bottom_z = g.top_z - b.length_mm;
 
+  return g;
+}
+
+// The body holds the slot with min_wall on each side, and clears the finger behind the rail.
+void check_body_fits_slot(const MountTemplate& mount, const MountGeometry& g) {
+  const RailSpec& r = mount.rail;
+  const SlotSpec& s = mount.slot;
+  const BodySpec& b = mount.body;
+  const double c = s.clearance_mm;
   const double chamfer_start = r.flange_bottom_y_mm - r.gusset_mm - c * (std::sqrt(2.0) - 1.0);
   if (r.gusset_mm > 0 && !(chamfer_start > g.back_y + 0.05)) {
     bad("slot.neck_depth_mm", "expected a neck deeper than the rail's gussets (" +
@@ -303,8 +308,10 @@ MountGeometry mount_geometry(const MountTemplate& mount) {
   if (!(b.length_mm > s.cap_mm + 1.0)) {
     bad("body.length_mm", "expected a body longer than the cap plus 1 mm, got " + num(b.length_mm));
   }
+}
 
-  // Fingertip frame: orthonormal, right-handed, Z^F = +y of T, origin on the body's front.
+// Fingertip frame: orthonormal, right-handed, Z^F = +y of T, origin on the body's front.
+void check_fingertip_frame(const MountTemplate& mount, const MountGeometry& g) {
   const Eigen::Matrix3d& R = mount.fingertip_to_tip.rotation;
   if (!R.allFinite() || !((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
       !(std::abs(R.determinant() - 1.0) < 1e-6)) {
@@ -319,8 +326,31 @@ MountGeometry mount_geometry(const MountTemplate& mount) {
                                          num(g.max_x) + ", z " + num(g.bottom_z) + " … " + num(g.top_z) +
                                          " mm), got [" + num(o.x()) + ", " + num(o.y()) + ", " + num(o.z()) + "]");
   }
+}
 
-  g.slot_profile = solid_detail::slot_profile(in, g.back_y);
+solid_detail::SlotProfileInput slot_profile_input(const MountTemplate& mount) {
+  const RailSpec& r = mount.rail;
+  solid_detail::SlotProfileInput in;
+  in.centre_x = r.centre_x_mm;
+  in.web_half = r.web_width_mm / 2;
+  in.gusset = r.gusset_mm;
+  in.flange_half = r.flange_width_mm / 2;
+  in.flange_bottom = r.flange_bottom_y_mm;
+  in.flange_top = r.flange_top_y_mm;
+  in.ridge_half = r.ridge_width_mm / 2;
+  in.ridge_height = r.ridge_height_mm;
+  in.clearance = mount.slot.clearance_mm;
+  return in;
+}
+
+}  // namespace
+
+MountGeometry mount_geometry(const MountTemplate& mount) {
+  check_template_lengths(mount);
+  MountGeometry g = body_levels(mount);
+  check_body_fits_slot(mount, g);
+  check_fingertip_frame(mount, g);
+  g.slot_profile = solid_detail::slot_profile(slot_profile_input(mount), g.back_y);
   g.slot_area_mm2 = 0.5 * solid_detail::twice_signed_area(g.slot_profile);
   if (!(g.slot_area_mm2 > 0)) bad("rail", "the slot profile is empty or not counter-clockwise");
   g.volume_mm3 = (g.max_x - g.min_x) * (g.front_y - g.back_y) * (g.top_z - g.bottom_z) -
