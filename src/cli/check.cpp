@@ -8,6 +8,7 @@
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/io/mesh_io.hpp"
+#include "tipforge/stage_files/solids_file.hpp"
 #include "verify_cli.hpp"
 
 #include <nlohmann/json.hpp>
@@ -37,11 +38,9 @@ std::optional<double> recorded_shift(const std::filesystem::path& stl) {
   const std::filesystem::path file = stl.parent_path() / "solids.json";
   if (!std::filesystem::is_regular_file(file, ec)) return std::nullopt;
   try {
-    const nlohmann::json doc = nlohmann::json::parse(read_file(file));
-    for (const nlohmann::json& tip : doc.at("tips")) {
-      if (tip.at("stl").get<std::string>() == stl.filename().string()) return tip.at("pad_shift_mm").get<double>();
-    }
-  } catch (const nlohmann::json::exception& e) {
+    const SolidsFile solids = load_solids(file);
+    if (const SolidsFileTip* tip = find_solid_by_stl(solids, stl.filename().string())) return tip->pad_shift_mm;
+  } catch (const InvalidInput& e) {
     log_warning(file.string() + ": not a readable solids.json (" + e.what() + "); pad shift of " + stl.string() +
                 " not taken from it");
   }

@@ -8,7 +8,7 @@
 #include "tipforge/io/job.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "tipforge/io/template_file.hpp"
-#include "tipforge/pipeline/design_file.hpp"
+#include "tipforge/stage_files/design_file.hpp"
 #include "tipforge/pipeline/design_stage.hpp"
 #include "verify_cli.hpp"
 

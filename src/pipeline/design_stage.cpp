@@ -40,8 +40,8 @@ DesignStageResult run_design(const Job& job, const std::filesystem::path& out_di
   (void)resolve_mount_template(solid_options.mount, solid_options.templates_dir);
   result.cluster = run_cluster_stage(job, out_dir, options.cluster);
   log_info("fitting " + std::to_string(result.cluster.k) + " fingertip surfaces");
-  result.fit = run_fit_stage(out_dir, fit_stage_options_from_job(job));
-  result.solid = run_solid_stage(out_dir / "design.json", out_dir, solid_options);
+  result.fit = run_fit_stage(fit_stage_input(result.cluster), out_dir, fit_stage_options_from_job(job));
+  result.solid = run_solid_stage(result.fit.design, out_dir, solid_options);
   result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
@@ -90,7 +90,7 @@ std::string format_design_summary(const DesignStageResult& result) {
     out << line;
   }
   std::snprintf(line, sizeof line, "K = %d (%s), %zu contact areas, %.1f s\n", result.cluster.k,
-                result.cluster.k_source.c_str(), result.cluster.contacts.areas.size(), result.time_s);
+                to_string(result.cluster.k_source), result.cluster.contacts.areas.size(), result.time_s);
   out << line;
   return out.str();
 }

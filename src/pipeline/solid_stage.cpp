@@ -1,7 +1,5 @@
 #include "tipforge/pipeline/solid_stage.hpp"
 
-#include "json_util.hpp"
-#include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/core/version.hpp"
@@ -9,6 +7,7 @@
 #include "tipforge/io/output_folder.hpp"
 #include "tipforge/io/template_file.hpp"
 #include "tipforge/solid/mount.hpp"
+#include "tipforge/stage_files/solids_file.hpp"
 
 #include <algorithm>
 #include <set>
@@ -17,35 +16,51 @@
 namespace tipforge {
 namespace {
 
-// DIR/solids.json (schema tipforge.solids/1): what was built and how it validated, so the design
-// review report (docs/report.md) shows these numbers from a file instead of recomputing them.
-void write_solids_json(const std::filesystem::path& path, const SolidStageResult& result) {
-  nlohmann::json tips = nlohmann::json::array();
-  for (const SolidStageTip& tip : result.tips) {
-    nlohmann::json checks = nlohmann::json::array();
-    for (const ValidationCheck& check : tip.solid.validation) {
-      checks.push_back({{"name", check.name}, {"passed", check.passed}, {"detail", check.detail}});
-    }
-    tips.push_back({{"name", tip.name},
-                    {"stl", tip.stl.filename().string()},
-                    {"three_mf", tip.three_mf.empty() ? "" : tip.three_mf.filename().string()},
-                    {"volume_mm3", tip.solid.volume_mm3},
-                    {"expected_volume_mm3", tip.solid.expected_volume_mm3},
-                    {"triangles", tip.solid.triangles},
-                    {"valid", tip.solid.valid},
-                    {"validation", checks},
-                    {"pad_shift_mm", tip.solid.pad_shift_mm},
-                    {"min_wall_over_slot_mm", tip.solid.min_wall_over_slot_mm},
-                    {"max_pad_height_mm", tip.solid.max_pad_height_mm},
-                    {"floor_y_mm", tip.solid.floor_y_mm},
-                    {"grid", {tip.solid.grid_x, tip.solid.grid_y}}});
+// The printed pad of `tip`: the contact areas only saw the object within |z| <= h/2 of the pad;
+// where the fitted surface leaves that slab (it is unconstrained over pad regions no area covered)
+// the object was never observed, so the printed pad stops at the slab instead of following the
+// extrapolation.
+PadSurface printed_pad(const DesignedTip& tip, const Design& design) {
+  PadSurface surface;
+  const BezierPatch patch = tip.surface;
+  const double half_depth = design.depth_mm / 2.0;
+  surface.height = [patch, half_depth](double x, double y) {
+    return std::clamp(patch.height_at(x, y), -half_depth, half_depth);
+  };
+  surface.width_mm = design.pad.width_mm;
+  surface.length_mm = design.pad.length_mm;
+  return surface;
+}
+
+SolidResult build_tip(const DesignedTip& tip, const Design& design, const MountTemplate& mount,
+                      const SolidOptions& options) {
+  log_info("building solid of tip " + tip.name);
+  SolidResult solid;
+  try {
+    solid = build_fingertip_solid(printed_pad(tip, design), mount, options);
+  } catch (const SolverError& e) {
+    throw SolverError("tip " + tip.name + ": " + e.what());
+  } catch (const InvalidInput& e) {
+    throw InvalidInput("tip " + tip.name + ": " + e.what());
   }
-  const nlohmann::json doc = {{"schema", "tipforge.solids/1"},
-                              {"tipforge_version", version()},
-                              {"mount", result.mount_file.string()},
-                              {"frame", "mount template tip frame T, mm"},
-                              {"tips", tips}};
-  write_text_file_atomically(path, doc.dump(2) + "\n");
+  if (solid.pad_shift_mm > 0) {
+    log_warning("tip " + tip.name + ": pad surface shifted " + std::to_string(solid.pad_shift_mm) +
+                " mm outward to keep the minimum wall over the slot");
+  }
+  return solid;
+}
+
+// DIR/solids.json: what was built and how it validated, so the design review report
+// (docs/report.md) shows these numbers from a file instead of recomputing them.
+SolidsFile solids_record(const SolidStageResult& result) {
+  SolidsFile file;
+  file.tipforge_version = version();
+  file.mount = result.mount_file.string();
+  for (const SolidStageTip& tip : result.tips) {
+    file.tips.push_back(solids_file_tip(tip.name, tip.solid, tip.stl.filename().string(),
+                                        tip.three_mf.empty() ? "" : tip.three_mf.filename().string()));
+  }
+  return file;
 }
 
 }  // namespace
@@ -74,44 +89,18 @@ void check_tips_for_solids(const std::string& file, const Design& design) {
   }
 }
 
-}  // namespace
-
-SolidStageResult run_solid_stage(const std::filesystem::path& design_path, const std::filesystem::path& out_dir,
-                                 const SolidStageOptions& options) {
-  const Design design = load_design(design_path);
-  check_tips_for_solids(design_path.string(), design);
+SolidStageResult build_and_write_solids(const Design& design, const std::string& where,
+                                        const std::filesystem::path& out_dir, const SolidStageOptions& options) {
+  check_tips_for_solids(where, design);
   SolidStageResult result;
   result.mount_file = resolve_mount_template(options.mount, options.templates_dir);
   const MountTemplate mount = load_mount_template(result.mount_file, options.mount_overrides);
-
   std::vector<DesignedTip> tips = design.tips;
   tips.push_back(find_tip(design, "flat"));
   for (const DesignedTip& tip : tips) {
-    log_info("building solid of tip " + tip.name);
-    PadSurface surface;
-    const BezierPatch patch = tip.surface;
-    // The contact areas only saw the object within |z| <= h/2 of the pad; where the fitted surface
-    // leaves that slab (it is unconstrained over pad regions no area covered) the object was never
-    // observed, so the printed pad stops at the slab instead of following the extrapolation.
-    const double half_depth = design.depth_mm / 2.0;
-    surface.height = [patch, half_depth](double x, double y) {
-      return std::clamp(patch.height_at(x, y), -half_depth, half_depth);
-    };
-    surface.width_mm = design.pad.width_mm;
-    surface.length_mm = design.pad.length_mm;
     SolidStageTip out;
     out.name = tip.name;
-    try {
-      out.solid = build_fingertip_solid(surface, mount, options.solid);
-    } catch (const SolverError& e) {
-      throw SolverError("tip " + tip.name + ": " + e.what());
-    } catch (const InvalidInput& e) {
-      throw InvalidInput("tip " + tip.name + ": " + e.what());
-    }
-    if (out.solid.pad_shift_mm > 0) {
-      log_warning("tip " + tip.name + ": pad surface shifted " + std::to_string(out.solid.pad_shift_mm) +
-                  " mm outward to keep the minimum wall over the slot");
-    }
+    out.solid = build_tip(tip, design, mount, options.solid);
     out.stl = out_dir / ("tip_" + tip.name + ".stl");
     if (options.write_3mf) out.three_mf = out_dir / ("tip_" + tip.name + ".3mf");
     result.tips.push_back(std::move(out));
@@ -121,8 +110,20 @@ SolidStageResult run_solid_stage(const std::filesystem::path& design_path, const
     write_stl(tip.stl, tip.solid.mesh);
     if (!tip.three_mf.empty()) write_3mf(tip.three_mf, tip.solid.mesh);
   }
-  write_solids_json(out_dir / "solids.json", result);
+  write_solids(out_dir / "solids.json", solids_record(result));
   return result;
+}
+
+}  // namespace
+
+SolidStageResult run_solid_stage(const Design& design, const std::filesystem::path& out_dir,
+                                 const SolidStageOptions& options) {
+  return build_and_write_solids(design, "design", out_dir, options);
+}
+
+SolidStageResult run_solid_stage(const std::filesystem::path& design_path, const std::filesystem::path& out_dir,
+                                 const SolidStageOptions& options) {
+  return build_and_write_solids(load_design(design_path), design_path.string(), out_dir, options);
 }
 
 }  // namespace tipforge

@@ -8,6 +8,7 @@
 #include "tipforge/io/point_cloud_io.hpp"
 #include "tipforge/report/plots.hpp"
 #include "tipforge/report/render.hpp"
+#include "tipforge/stage_files/design_file.hpp"
 
 #include <algorithm>
 #include <map>
@@ -67,23 +68,6 @@ std::size_t find_area(const std::map<std::string, std::size_t>& index, const std
     throw InvalidInput(file.path.string() + ": " + ptr.text + ": area '" + id + "' is not an area of clusters.json");
   }
   return it->second;
-}
-
-BezierPatch patch_from_json(const JsonFile& design, const Ptr& tip, const PadSize& pad) {
-  const Ptr cp = tip / "control_points";
-  if (design.size(cp) != 4) throw InvalidInput(design.path.string() + ": " + cp.text + ": expected 4 rows of 4 points");
-  BezierPatch::ControlPoints points;
-  for (std::size_t i = 0; i < 4; ++i) {
-    if (design.size(cp / i) != 4) {
-      throw InvalidInput(design.path.string() + ": " + (cp / i).text + ": expected 4 control points");
-    }
-    for (std::size_t j = 0; j < 4; ++j) {
-      const Ptr p = cp / i / j;
-      if (design.size(p) != 3) throw InvalidInput(design.path.string() + ": " + p.text + ": expected [x, y, z]");
-      points[i * 4 + j] = Eigen::Vector3d(design.number(p / 0), design.number(p / 1), design.number(p / 2));
-    }
-  }
-  return BezierPatch(pad, points);
 }
 
 /// The residuals.json map of `area` against tip `tip`, or npos.
@@ -342,8 +326,10 @@ std::string surfaces_section(Page& page, const JsonFile& clusters, const JsonFil
         "<code>tipforge fit DIR</code>).");
   }
   std::string html;
-  const PadSize pad{design->number(root / "pad" / "w"), design->number(root / "pad" / "l")};
-  const double h = design->number(root / "pad" / "h");
+  // The surfaces through design.json's one reader; the page's numbers from the file's pointers.
+  const Design fitted = load_design(design->path);
+  const PadSize pad = fitted.pad;
+  const double h = fitted.depth_mm;
   const std::map<std::string, std::size_t> areas = area_indices(clusters);
   const std::size_t n_tips = design->size(root / "tips");
   std::vector<std::string> tip_names;
@@ -370,7 +356,7 @@ std::string surfaces_section(Page& page, const JsonFile& clusters, const JsonFil
   heat_options.max_abs_mm = design->number(root / "residual_scale_mm");
   heat_options.pixels_per_mm = page.options.pixels_per_mm;
 
-  for (std::size_t t = 0; t < n_tips; ++t) {
+  for (std::size_t t = 0; t < n_tips && t < fitted.tips.size(); ++t) {
     const Ptr tip = root / "tips" / t;
     const std::string name = tip_names[t];
     html += "<div class=\"card\">\n<h3>Tip " + page.text(*design, tip / "name") + "</h3>\n";
@@ -382,7 +368,7 @@ std::string surfaces_section(Page& page, const JsonFile& clusters, const JsonFil
     }
     html += "<p>Members: " + members + ".</p>\n";
 
-    const BezierPatch patch = patch_from_json(*design, tip, pad);
+    const BezierPatch& patch = fitted.tips[t].surface;
     const std::filesystem::path surface_file = page.img_dir / ("surface_" + safe_name(name) + ".png");
     surface_options.title = "S(x, y) of tip " + name;
     // As printed (solid stage): the pad stops at the contact slab where the fit extrapolates.

@@ -69,26 +69,32 @@ bool to_surface_mesh(const TriangleMesh& in, Mesh& out, std::string* why) {
   return true;
 }
 
+// Vertices are numbered in the order the faces first use them: the corefinement's vertex order
+// varies from run to run while its face order does not, so this keeps the 3MF files reproducible.
 TriangleMesh from_surface_mesh(const Mesh& in) {
   TriangleMesh out;
   std::unordered_map<std::uint32_t, int> index;
   index.reserve(in.number_of_vertices());
-  for (const VertexIndex v : in.vertices()) {
-    const Point& p = in.point(v);
-    index.emplace(static_cast<std::uint32_t>(v), static_cast<int>(out.vertices.size()));
-    out.vertices.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
-  }
+  const auto number = [&](VertexIndex v) {
+    const auto [it, added] = index.emplace(static_cast<std::uint32_t>(v), static_cast<int>(out.vertices.size()));
+    if (added) {
+      const Point& p = in.point(v);
+      out.vertices.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+    }
+    return it->second;
+  };
   out.faces.reserve(in.number_of_faces());
   for (const FaceIndex f : in.faces()) {
     std::array<int, 3> t{};
     int k = 0;
     for (const VertexIndex v : CGAL::vertices_around_face(in.halfedge(f), in)) {
-      if (k < 3) t[static_cast<std::size_t>(k)] = index.at(static_cast<std::uint32_t>(v));
+      if (k < 3) t[static_cast<std::size_t>(k)] = number(v);
       ++k;
     }
     if (k != 3) throw SolverError("solid: a boolean produced a face with " + std::to_string(k) + " vertices");
     out.faces.push_back(t);
   }
+  for (const VertexIndex v : in.vertices()) (void)number(v);  // isolated vertices last
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include "tipforge/io/job.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "tipforge/pipeline/design_stage.hpp"
+#include "tipforge/stage_files/solids_file.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -121,7 +122,9 @@ TEST(BaxterExample, DesignJsonRoundTrips) {
   EXPECT_EQ(doc["tips"][0]["control_points"][0].size(), 4u);
   EXPECT_EQ(doc["tips"][0]["control_points"][0][0].size(), 3u);
   EXPECT_TRUE(doc.contains("tipforge_version"));
-  EXPECT_TRUE(doc.contains("seed"));
+  EXPECT_TRUE(doc["job"].contains("seed"));
+  EXPECT_FALSE(doc.contains("seed")) << "provenance is written once, under job";
+  EXPECT_FALSE(doc.contains("job_hash")) << "provenance is written once, under job";
   const nlohmann::json residuals = read_json(dir / "residuals" / "residuals.json");
   EXPECT_GT(residuals["scale_mm"].get<double>(), 0.0);
   for (const auto& map : residuals["maps"]) {
@@ -229,6 +232,113 @@ TEST(BaxterExample, PrusaSlicerSeesOneManifoldPartPerTipAndSlicesOne) {
             0)
       << log;
   EXPECT_GT(std::filesystem::file_size(gcode), 10000u);
+}
+
+// An empty folder beside the shared example run (a fresh temporary folder would remove the run
+// when this test is the one that owns it).
+std::filesystem::path scratch_beside(const std::filesystem::path& example_dir, const std::string& name) {
+  const std::filesystem::path dir = example_dir.parent_path() / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// Each stage file read by its one reader and written by its one writer comes back byte for byte:
+// the reader keeps every field the writer writes.
+TEST(StageFiles, EveryStageFileRoundTripsByteForByte) {
+  std::filesystem::path dir;
+  (void)example_run(&dir);
+  const auto out = scratch_beside(dir, "round_trip");
+  write_clusters(out / "clusters.json", load_clusters(dir / "clusters.json"));
+  EXPECT_EQ(read_file(out / "clusters.json"), read_file(dir / "clusters.json"));
+  write_design(out / "design.json", load_design(dir / "design.json"));
+  EXPECT_EQ(read_file(out / "design.json"), read_file(dir / "design.json"));
+  write_solids(out / "solids.json", load_solids(dir / "solids.json"));
+  EXPECT_EQ(read_file(out / "solids.json"), read_file(dir / "solids.json"));
+}
+
+// `tipforge design` hands the clustering to the fit in memory; `tipforge fit` reads it from the
+// folder. Both must fit the same surfaces.
+TEST(StageFiles, FitInMemoryEqualsFitFromTheFolder) {
+  std::filesystem::path dir;
+  const DesignStageResult& run = example_run(&dir);
+  const auto copy = scratch_beside(dir, "refit");
+  std::filesystem::copy(dir / "clusters.json", copy / "clusters.json");
+  std::filesystem::copy(dir / "areas", copy / "areas", std::filesystem::copy_options::recursive);
+  FitStageOptions options = fit_stage_options_from_job(load_job(example_job()));
+  options.write_residual_maps = false;
+  const FitStageResult refit = run_fit_stage(copy, options);
+  EXPECT_EQ(read_file(copy / "design.json"), read_file(dir / "design.json"));
+  ASSERT_EQ(refit.design.tips.size(), run.fit.design.tips.size());
+  EXPECT_EQ(refit.design.tips[0].objective, run.fit.design.tips[0].objective);
+}
+
+TEST(StageFiles, ReadersNameTheFileAndTheField) {
+  std::filesystem::path dir;
+  (void)example_run(&dir);
+  const auto out = scratch_beside(dir, "broken");
+  nlohmann::json clusters = read_json(dir / "clusters.json");
+  clusters["K"] = "three";
+  write_text_file_atomically(out / "clusters.json", clusters.dump());
+  try {
+    (void)load_clusters(out / "clusters.json");
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("clusters.json: K: expected an integer"), std::string::npos) << e.what();
+  }
+  clusters = read_json(dir / "clusters.json");
+  clusters["assignment"][1] = 7;
+  write_text_file_atomically(out / "clusters.json", clusters.dump());
+  try {
+    (void)load_clusters(out / "clusters.json");
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("assignment[1]: expected a class index"), std::string::npos) << e.what();
+  }
+  nlohmann::json design = read_json(dir / "design.json");
+  design["tips"][1]["control_points"][2][3] = {1.0, 2.0};
+  write_text_file_atomically(out / "design.json", design.dump());
+  try {
+    (void)load_design(out / "design.json");
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("design.json: tips[1].control_points[2][3]: expected [x, y, z]"),
+              std::string::npos)
+        << e.what();
+  }
+  nlohmann::json solids = read_json(dir / "solids.json");
+  solids["tips"][0].erase("pad_shift_mm");
+  write_text_file_atomically(out / "solids.json", solids.dump());
+  try {
+    (void)load_solids(out / "solids.json");
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("solids.json: tips[0].pad_shift_mm: missing"), std::string::npos) << e.what();
+  }
+  write_text_file_atomically(out / "solids.json", R"({"schema": "tipforge.design/1"})");
+  try {
+    (void)load_solids(out / "solids.json");
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("schema: expected \"tipforge.solids/1\""), std::string::npos) << e.what();
+  }
+}
+
+// Files written before the duplicate top-level provenance was dropped still read.
+TEST(StageFiles, DesignReaderAcceptsTheOlderTopLevelProvenance) {
+  std::filesystem::path dir;
+  (void)example_run(&dir);
+  nlohmann::json design = read_json(dir / "design.json");
+  const std::string hash = design["job"]["hash"];
+  design["job"].erase("hash");
+  design["job"].erase("seed");
+  design["job_hash"] = hash;
+  design["seed"] = 42;
+  const auto out = scratch_beside(dir, "older");
+  write_text_file_atomically(out / "design.json", design.dump());
+  const Design read = load_design(out / "design.json");
+  EXPECT_EQ(read.job_hash, hash);
+  EXPECT_EQ(read.seed, 42u);
 }
 
 TEST(Pipeline, FitStageRejectsMissingOrBrokenClusters) {

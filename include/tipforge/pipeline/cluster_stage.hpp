@@ -8,6 +8,7 @@
 #include "tipforge/cluster/elbow.hpp"
 #include "tipforge/contact/contacts.hpp"
 #include "tipforge/io/job.hpp"
+#include "tipforge/stage_files/clusters_file.hpp"
 
 #include <Eigen/Core>
 
@@ -30,8 +31,12 @@ struct ClusterStageResult {
   ClusteringSweep sweep;                ///< exact clustering for K = 1 … Kmax
   ElbowResult elbow;                    ///< elbow of the W(K) curve
   int k = 1;                            ///< chosen K (the job's `cluster.k` or the elbow's)
-  std::string k_source;                 ///< "job" or "elbow"
+  KSource k_source = KSource::elbow;    ///< who chose K
   std::vector<std::string> area_files;  ///< PLY of each area, relative to the output folder
+  ClustersFile file;                    ///< what clusters.json holds
+
+  /// The clustering of the chosen K (in `sweep`, whose last entry when the job's K exceeds Kmax).
+  [[nodiscard]] const ClusteringResult& chosen() const;
 };
 
 /// Runs the stage on a loaded job and writes its outputs into `out_dir` (created when missing).

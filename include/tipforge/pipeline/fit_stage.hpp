@@ -5,7 +5,9 @@
 /// baseline, residual maps, and DIR/design.json.
 
 #include "tipforge/fit/surface_fit.hpp"
-#include "tipforge/pipeline/design_file.hpp"
+#include "tipforge/pipeline/cluster_stage.hpp"
+#include "tipforge/stage_files/clusters_file.hpp"
+#include "tipforge/stage_files/design_file.hpp"
 
 #include <filesystem>
 #include <optional>
@@ -29,9 +31,30 @@ struct FitStageResult {
   std::vector<std::vector<double>> rms_by_tip;
 };
 
-/// Runs the stage on `dir` (which holds clusters.json) and writes design.json and the residual maps.
+/// What the fit stage fits: clusters.json and the points of every contact area it lists.
+struct FitStageInput {
+  ClustersFile clusters;                ///< the clustering
+  std::vector<AreaPoints> area_points;  ///< points of clusters.areas[i] in its frame F, mm
+};
+
+/// Reads DIR/clusters.json and the area PLY files it names.
 /// \throws IoError / InvalidInput when clusters.json or an area file is missing or malformed
-///         (naming the file and field), InvalidInput from fitting (too few points, a primitive with no member)
+///         (naming the file and field)
+[[nodiscard]] FitStageInput load_fit_stage_input(const std::filesystem::path& dir);
+
+/// The fit stage's input straight from the cluster stage, without reading its files back. The
+/// points are rounded to float as the area PLY files store them, so the fit sees exactly what
+/// `tipforge fit` reads from disk and `tipforge design` equals `tipforge cluster` + `tipforge fit`.
+[[nodiscard]] FitStageInput fit_stage_input(const ClusterStageResult& cluster);
+
+/// Fits one surface per primitive of `input` and writes out_dir/design.json and the residual maps.
+/// \throws InvalidInput from fitting (too few points, a primitive with no member); IoError when an
+///         output cannot be written
+[[nodiscard]] FitStageResult run_fit_stage(const FitStageInput& input, const std::filesystem::path& out_dir,
+                                           const FitStageOptions& options = {});
+
+/// run_fit_stage(load_fit_stage_input(dir), dir, options): the stage on a folder holding clusters.json.
+/// \throws as load_fit_stage_input and the overload above
 [[nodiscard]] FitStageResult run_fit_stage(const std::filesystem::path& dir, const FitStageOptions& options = {});
 
 /// The human summary printed by `tipforge fit`: one line per tip with its members' labels and the

@@ -5,8 +5,8 @@
 /// DIR/tip_<name>.stl (binary) and DIR/tip_<name>.3mf in the mount's tip frame (Rethink's tip
 /// frame for the Baxter template), mm, plus DIR/solids.json (volumes, triangles, validation checks).
 
-#include "tipforge/pipeline/design_file.hpp"
 #include "tipforge/solid/solid.hpp"
+#include "tipforge/stage_files/design_file.hpp"
 
 #include <filesystem>
 #include <map>
@@ -41,11 +41,16 @@ struct SolidStageResult {
   std::filesystem::path mount_file;  ///< the template used
 };
 
-/// Builds, validates and writes every tip of `design_path`'s design into `out_dir`. All solids are
-/// built and validated before the first file is written, so a failure leaves earlier outputs as
-/// they were.
-/// \throws InvalidInput / IoError for a bad design.json or mount template; InvalidInput or
-///         SolverError from build_fingertip_solid (the message names the tip)
+/// Builds, validates and writes every tip of `design` and the flat baseline into `out_dir`
+/// (tip_<name>.stl, .3mf and solids.json). All solids are built and validated before the first
+/// file is written, so a failure leaves earlier outputs as they were.
+/// \throws InvalidInput / IoError for a bad mount template; InvalidInput or SolverError from
+///         build_fingertip_solid (the message names the tip); IoError when a file cannot be written
+[[nodiscard]] SolidStageResult run_solid_stage(const Design& design, const std::filesystem::path& out_dir,
+                                               const SolidStageOptions& options);
+
+/// run_solid_stage(load_design(design_path), out_dir, options).
+/// \throws InvalidInput / IoError for a bad design.json, and as the overload above
 [[nodiscard]] SolidStageResult run_solid_stage(const std::filesystem::path& design_path,
                                                const std::filesystem::path& out_dir, const SolidStageOptions& options);
 
