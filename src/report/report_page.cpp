@@ -264,6 +264,72 @@ void remove_stale_images(const std::filesystem::path& img_dir, const std::vector
   for (const auto& p : stale) std::filesystem::remove(p, ec);
 }
 
+/// The design folder's stage files the page reads; only clusters.json is required.
+struct ReportInputs {
+  JsonFile clusters;
+  std::optional<JsonFile> design;
+  std::optional<JsonFile> residuals;
+  std::optional<JsonFile> solids;
+};
+
+ReportInputs load_report_inputs(const std::filesystem::path& dir) {
+  std::error_code ec;
+  ReportInputs in{load_json_file(dir, "clusters.json"), std::nullopt, std::nullopt, std::nullopt};
+  if (std::filesystem::is_regular_file(dir / "design.json", ec)) in.design = load_json_file(dir, "design.json");
+  if (std::filesystem::is_regular_file(dir / "residuals" / "residuals.json", ec)) {
+    in.residuals = load_json_file(dir, "residuals/residuals.json");
+  }
+  if (std::filesystem::is_regular_file(dir / "solids.json", ec)) in.solids = load_json_file(dir, "solids.json");
+  return in;
+}
+
+struct Section {
+  std::string id;
+  std::string title;
+  std::string html;
+};
+
+std::vector<Section> page_sections(Page& page, const ReportInputs& in, const std::vector<JsonFile>& plans) {
+  const JsonFile* design = in.design ? &*in.design : nullptr;
+  const JsonFile* residuals = in.residuals ? &*in.residuals : nullptr;
+  const JsonFile* solids = in.solids ? &*in.solids : nullptr;
+  std::vector<Section> sections;
+  sections.push_back({"summary", "Summary", summary_section(page, in.clusters, design, solids)});
+  sections.push_back({"job", "The job", job_section(page, in.clusters, design)});
+  sections.push_back({"elbow", "Number of primitives", elbow_section(page, in.clusters)});
+  sections.push_back({"primitives", "Contact primitives", primitives_section(page, in.clusters, design)});
+  sections.push_back(
+      {"surfaces", "Fingertip surfaces and residuals", surfaces_section(page, in.clusters, design, residuals)});
+  sections.push_back({"solids", "Printable solids", solids_section(page, solids)});
+  sections.push_back({"verification", "Verification", verification_section(page, plans, design)});
+  return sections;
+}
+
+// The page template with its placeholders filled.
+std::string fill_page_template(Page& page, const std::filesystem::path& templates, const JsonFile& clusters,
+                               const std::vector<Section>& sections) {
+  const std::filesystem::path page_template = templates / "report" / "page.html";
+  std::string nav;
+  std::string content;
+  for (const Section& s : sections) {
+    nav += "<a href=\"#" + s.id + "\">" + escape_html(s.title) + "</a>";
+    content += "<section id=\"" + s.id + "\">\n<h2>" + escape_html(s.title) + "</h2>\n" + s.html + "</section>\n";
+  }
+  std::string html = read_text(page_template);
+  std::string style = read_text(templates / "report" / "style.css");
+  std::string subtitle =
+      "Design folder <code>" + escape_html(std::filesystem::absolute(page.dir).lexically_normal().string()) + "</code>";
+  if (clusters.has(Ptr{} / "job" / "path")) subtitle += ", job " + page.code(clusters, Ptr{} / "job" / "path");
+  replace_all(html, "title", "tipforge design review", page_template, true);
+  replace_all(html, "subtitle", subtitle, page_template, false);
+  replace_all(html, "version", escape_html(version()), page_template, false);
+  replace_all(html, "style", style, page_template, false);
+  replace_all(html, "nav", nav, page_template, false);
+  replace_all(html, "script", page.options.image_check_script ? image_check_script : "", page_template, false);
+  replace_all(html, "content", content, page_template, true);  // last: the content holds no placeholders
+  return html;
+}
+
 }  // namespace
 
 ReportResult write_report(const std::filesystem::path& dir, const ReportOptions& options) {
@@ -276,8 +342,6 @@ ReportResult write_report(const std::filesystem::path& dir, const ReportOptions&
   }
   const std::filesystem::path templates =
       options.templates_dir.empty() ? find_templates_dir(std::nullopt, {}) : options.templates_dir;
-  const std::filesystem::path page_template = templates / "report" / "page.html";
-  const std::filesystem::path style_file = templates / "report" / "style.css";
 
   Page page;
   page.dir = dir;
@@ -287,54 +351,10 @@ ReportResult write_report(const std::filesystem::path& dir, const ReportOptions&
   std::filesystem::create_directories(page.img_dir, ec);
   if (ec) throw IoError(page.img_dir.string() + ": cannot create folder: " + ec.message());
 
-  const JsonFile clusters = load_json_file(dir, "clusters.json");
-  std::optional<JsonFile> design;
-  std::optional<JsonFile> residuals;
-  std::optional<JsonFile> solids;
-  if (std::filesystem::is_regular_file(dir / "design.json", ec)) design = load_json_file(dir, "design.json");
-  if (std::filesystem::is_regular_file(dir / "residuals" / "residuals.json", ec)) {
-    residuals = load_json_file(dir, "residuals/residuals.json");
-  }
-  if (std::filesystem::is_regular_file(dir / "solids.json", ec)) solids = load_json_file(dir, "solids.json");
-  std::vector<JsonFile> plans = load_plan_files(page, options.plan_files);
-
-  struct Section {
-    std::string id;
-    std::string title;
-    std::string html;
-  };
-  std::vector<Section> sections;
-  sections.push_back({"summary", "Summary",
-                      summary_section(page, clusters, design ? &*design : nullptr, solids ? &*solids : nullptr)});
-  sections.push_back({"job", "The job", job_section(page, clusters, design ? &*design : nullptr)});
-  sections.push_back({"elbow", "Number of primitives", elbow_section(page, clusters)});
-  sections.push_back(
-      {"primitives", "Contact primitives", primitives_section(page, clusters, design ? &*design : nullptr)});
-  sections.push_back(
-      {"surfaces", "Fingertip surfaces and residuals",
-       surfaces_section(page, clusters, design ? &*design : nullptr, residuals ? &*residuals : nullptr)});
-  sections.push_back({"solids", "Printable solids", solids_section(page, solids ? &*solids : nullptr)});
-  sections.push_back({"verification", "Verification", verification_section(page, plans, design ? &*design : nullptr)});
-
-  std::string nav;
-  std::string content;
-  for (const Section& s : sections) {
-    nav += "<a href=\"#" + s.id + "\">" + escape_html(s.title) + "</a>";
-    content += "<section id=\"" + s.id + "\">\n<h2>" + escape_html(s.title) + "</h2>\n" + s.html + "</section>\n";
-  }
-
-  std::string html = read_text(page_template);
-  std::string style = read_text(style_file);
-  std::string subtitle =
-      "Design folder <code>" + escape_html(std::filesystem::absolute(dir).lexically_normal().string()) + "</code>";
-  if (clusters.has(Ptr{} / "job" / "path")) subtitle += ", job " + page.code(clusters, Ptr{} / "job" / "path");
-  replace_all(html, "title", "tipforge design review", page_template, true);
-  replace_all(html, "subtitle", subtitle, page_template, false);
-  replace_all(html, "version", escape_html(version()), page_template, false);
-  replace_all(html, "style", style, page_template, false);
-  replace_all(html, "nav", nav, page_template, false);
-  replace_all(html, "script", options.image_check_script ? image_check_script : "", page_template, false);
-  replace_all(html, "content", content, page_template, true);  // last: the content holds no placeholders
+  const ReportInputs inputs = load_report_inputs(dir);
+  const std::vector<JsonFile> plans = load_plan_files(page, options.plan_files);
+  const std::vector<Section> sections = page_sections(page, inputs, plans);
+  const std::string html = fill_page_template(page, templates, inputs.clusters, sections);
 
   ReportResult result;
   result.index_html = page.out_dir / "index.html";

@@ -318,6 +318,160 @@ std::string primitives_section(Page& page, const JsonFile& clusters, const JsonF
   return html;
 }
 
+namespace {
+
+/// "area_00 corner, area_01 corner" of a tip's members, each printed from design.json.
+std::string member_list(Page& page, const JsonFile& design, const Ptr& tip) {
+  std::string members;
+  const std::size_t n_members = design.size(tip / "members");
+  for (std::size_t m = 0; m < n_members; ++m) {
+    members +=
+        (m == 0 ? "" : ", ") + page.code(design, tip / "members" / m) + " " + page.text(design, tip / "labels" / m);
+  }
+  return members;
+}
+
+// The surface's height map and its objective values, as the solid stage prints it: the pad stops
+// at the contact slab where the fit extrapolates.
+std::string surface_panel(Page& page, const JsonFile& design, const Ptr& tip, const std::string& name,
+                          const BezierPatch& patch, double h, HeightMapOptions options) {
+  const std::filesystem::path surface_file = page.img_dir / ("surface_" + safe_name(name) + ".png");
+  options.title = "S(x, y) of tip " + name;
+  write_surface_height_map_png(
+      surface_file, [&patch, h](double x, double y) { return std::clamp(patch.height_at(x, y), -h / 2, h / 2); },
+      options, 1.0);
+  std::string html = "<div class=\"gallery\">" +
+                     page.image(surface_file, "surface of tip " + name,
+                                "Height map of S over the pad, from the control points in <code>design.json</code>.");
+  html += "<div><dl class=\"kv\">";
+  html += "<dt>objective " + ref("(eq. 10)") + " at the start</dt><dd>" +
+          page.general(design, tip / "objective" / "start", 5) + "</dd>";
+  html += "<dt>objective, final</dt><dd>" + page.general(design, tip / "objective" / "final", 5) + "</dd>";
+  html += "<dt>objective of the flat tip</dt><dd>" + page.general(design, tip / "objective" / "flat", 5) + "</dd>";
+  if (design.has(tip / "nlopt")) html += settings_rows(page, design, tip / "nlopt");
+  html += "</dl></div></div>\n";
+  return html;
+}
+
+// Per member: residual statistics against the tip and the flat tip, and the RMS on every tip.
+std::string residual_table(Page& page, const JsonFile& design, const Ptr& tip,
+                           const std::vector<std::string>& tip_names) {
+  std::string html =
+      "<table><tr><th>member</th><th>label</th><th class=\"n\">RMS, mm</th><th class=\"n\">mean |r|, mm</th>"
+      "<th class=\"n\">max |r|, mm</th><th class=\"n\">flat RMS</th><th class=\"n\">flat mean |r|</th>"
+      "<th class=\"n\">flat max |r|</th>";
+  for (const std::string& other : tip_names) html += "<th class=\"n\">RMS on tip " + escape_html(other) + "</th>";
+  html += "</tr>\n";
+  const std::size_t n_res = design.size(tip / "residual");
+  for (std::size_t r = 0; r < n_res; ++r) {
+    const Ptr p = tip / "residual" / r;
+    html += "<tr><td>" + page.code(design, p / "area") + "</td><td>" + page.text(design, p / "label") +
+            "</td><td class=\"n\">" + page.fixed(design, p / "rms_mm", 3) + "</td><td class=\"n\">" +
+            page.fixed(design, p / "mean_abs_mm", 3) + "</td><td class=\"n\">" + page.fixed(design, p / "max_mm", 3) +
+            "</td><td class=\"n\">" + page.fixed(design, p / "flat" / "rms_mm", 3) + "</td><td class=\"n\">" +
+            page.fixed(design, p / "flat" / "mean_abs_mm", 3) + "</td><td class=\"n\">" +
+            page.fixed(design, p / "flat" / "max_mm", 3) + "</td>";
+    for (const std::string& other : tip_names) {
+      const Ptr q = p / "rms_mm_by_tip" / other;
+      html += "<td class=\"n\">" + (design.has(q) ? page.fixed(design, q, 3) : std::string()) + "</td>";
+    }
+    html += "</tr>\n";
+  }
+  return html + "</table>\n";
+}
+
+/// The designed and the flat residual maps of one residuals.json entry.
+struct ResidualMapPair {
+  HeatMap designed;
+  HeatMap flat;
+};
+
+ResidualMapPair read_residual_maps(const JsonFile& residuals, const Ptr& map, const PadSize& pad) {
+  const Ptr pts = map / "points_x_y_designed_flat_mm";
+  const std::size_t n_points = residuals.size(pts);
+  ResidualMapPair pair;
+  pair.designed.pad_width_mm = pair.flat.pad_width_mm = pad.width_mm;
+  pair.designed.pad_length_mm = pair.flat.pad_length_mm = pad.length_mm;
+  for (std::size_t i = 0; i < n_points; ++i) {
+    const nlohmann::json& row = residuals.at(pts / i);
+    if (!row.is_array() || row.size() != 4 || !row[0].is_number() || !row[1].is_number() || !row[2].is_number() ||
+        !row[3].is_number()) {
+      throw InvalidInput(residuals.path.string() + ": " + (pts / i).text + ": expected [x, y, designed, flat] in mm");
+    }
+    const Eigen::Vector2d xy(row[0].get<double>(), row[1].get<double>());
+    pair.designed.xy.push_back(xy);
+    pair.flat.xy.push_back(xy);
+    pair.designed.residual_mm.push_back(row[2].get<double>());
+    pair.flat.residual_mm.push_back(row[3].get<double>());
+  }
+  return pair;
+}
+
+// The residual maps of one member against tip `name` and the flat tip, on the shared scale.
+std::string residual_map_pair(Page& page, const JsonFile& residuals, std::size_t map, const std::string& name,
+                              const std::string& area, const PadSize& pad, const HeatMapOptions& options) {
+  const Ptr mp = root / "maps" / map;
+  ResidualMapPair pair = read_residual_maps(residuals, mp, pad);
+  pair.designed.title = "tip " + name + " vs " + area;
+  pair.flat.title = "flat tip vs " + area;
+  const std::filesystem::path designed_file =
+      page.img_dir / ("residual_" + safe_name(name) + "_" + safe_name(area) + ".png");
+  const std::filesystem::path flat_file = page.img_dir / ("residual_flat_" + safe_name(area) + ".png");
+  write_heat_map_png(designed_file, pair.designed, options);
+  write_heat_map_png(flat_file, pair.flat, options);
+  std::string html = "<div class=\"pair\">";
+  html += page.image(designed_file, "residual map of tip " + name + " against " + area,
+                     "tip " + escape_html(name) + " vs " + page.code(residuals, mp / "area") + ": RMS " +
+                         page.fixed(residuals, mp / "designed" / "rms_mm", 3) + " mm, max " +
+                         page.fixed(residuals, mp / "designed" / "max_mm", 3) + " mm");
+  html += page.image(flat_file, "residual map of the flat tip against " + area,
+                     "flat tip vs " + page.code(residuals, mp / "area") + ": RMS " +
+                         page.fixed(residuals, mp / "flat" / "rms_mm", 3) + " mm, max " +
+                         page.fixed(residuals, mp / "flat" / "max_mm", 3) + " mm");
+  return html + "</div>";
+}
+
+/// What every tip card of the surfaces section shares.
+struct SurfaceContext {
+  const JsonFile& clusters;
+  const JsonFile& design;
+  const JsonFile* residuals;
+  const Design& fitted;
+  std::vector<std::string> tip_names;
+  HeightMapOptions surface_options;
+  HeatMapOptions heat_options;
+};
+
+std::string tip_card(Page& page, const SurfaceContext& c, std::size_t t) {
+  const Ptr tip = root / "tips" / t;
+  const std::string& name = c.tip_names[t];
+  std::string html = "<div class=\"card\">\n<h3>Tip " + page.text(c.design, tip / "name") + "</h3>\n";
+  html += "<p>Members: " + member_list(page, c.design, tip) + ".</p>\n";
+  html += surface_panel(page, c.design, tip, name, c.fitted.tips[t].surface, c.fitted.depth_mm, c.surface_options);
+  html += residual_table(page, c.design, tip, c.tip_names);
+  if (c.residuals == nullptr) {
+    html += note("No <code>residuals/residuals.json</code>: no residual maps.");
+    return html + "</div>\n";
+  }
+  const std::map<std::string, std::size_t> areas = area_indices(c.clusters);
+  html += "<div class=\"gallery\">";
+  const std::size_t n_members = c.design.size(tip / "members");
+  for (std::size_t m = 0; m < n_members; ++m) {
+    const std::string area = c.design.string(tip / "members" / m);
+    (void)find_area(areas, area, c.design, tip / "members" / m);
+    const std::size_t map = find_map(*c.residuals, name, area);
+    if (map == std::string::npos) {
+      html +=
+          note("No residual map of " + escape_html(area) + " against tip " + escape_html(name) + " in residuals.json.");
+      continue;
+    }
+    html += residual_map_pair(page, *c.residuals, map, name, area, c.fitted.pad, c.heat_options);
+  }
+  return html + "</div>\n</div>\n";
+}
+
+}  // namespace
+
 std::string surfaces_section(Page& page, const JsonFile& clusters, const JsonFile* design, const JsonFile* residuals) {
   if (design == nullptr) {
     page.notes.push_back("no design.json");
@@ -325,147 +479,30 @@ std::string surfaces_section(Page& page, const JsonFile& clusters, const JsonFil
         "No <code>design.json</code> in the folder: the surfaces are not fitted yet (run "
         "<code>tipforge fit DIR</code>).");
   }
-  std::string html;
   // The surfaces through design.json's one reader; the page's numbers from the file's pointers.
   const Design fitted = load_design(design->path);
-  const PadSize pad = fitted.pad;
+  SurfaceContext c{clusters, *design, residuals, fitted, {}, {}, {}};
+  for (const DesignedTip& tip : fitted.tips) c.tip_names.push_back(tip.name);
   const double h = fitted.depth_mm;
-  const std::map<std::string, std::size_t> areas = area_indices(clusters);
-  const std::size_t n_tips = design->size(root / "tips");
-  std::vector<std::string> tip_names;
-  for (std::size_t t = 0; t < n_tips; ++t) tip_names.push_back(design->string(root / "tips" / t / "name"));
+  c.surface_options.pad_width_mm = fitted.pad.width_mm;
+  c.surface_options.pad_length_mm = fitted.pad.length_mm;
+  c.surface_options.z_min_mm = -h / 2;
+  c.surface_options.z_max_mm = h / 2;
+  c.surface_options.pixels_per_mm = page.options.pixels_per_mm;
+  c.heat_options.max_abs_mm = design->number(root / "residual_scale_mm");
+  c.heat_options.pixels_per_mm = page.options.pixels_per_mm;
 
-  html += "<p>Each fitted pad surface S(x, y) " + ref("(eq. 6–10)") +
-          " as a height map over the pad (same colours as the contact areas, iso-height lines every "
-          "millimetre; the printed pad is clamped to the contact slab " +
-          math("|z| ≤ h/2") + "), then its residual maps " + ref("(Fig. 7)") +
-          ": for every member contact area, the residual z − S(x, y) of each point against the designed "
-          "tip and against the flat tip " +
-          math("S = 0") + ", on one shared colour scale of ± " + page.general(*design, root / "residual_scale_mm") +
-          " mm (blue: object below the surface, red: above), set so that nearly all residuals of the "
-          "designed tips' own members fall inside it; the few beyond it saturate.</p>\n";
-
-  HeightMapOptions surface_options;
-  surface_options.pad_width_mm = pad.width_mm;
-  surface_options.pad_length_mm = pad.length_mm;
-  surface_options.z_min_mm = -h / 2;
-  surface_options.z_max_mm = h / 2;
-  surface_options.pixels_per_mm = page.options.pixels_per_mm;
-
-  HeatMapOptions heat_options;
-  heat_options.max_abs_mm = design->number(root / "residual_scale_mm");
-  heat_options.pixels_per_mm = page.options.pixels_per_mm;
-
-  for (std::size_t t = 0; t < n_tips && t < fitted.tips.size(); ++t) {
-    const Ptr tip = root / "tips" / t;
-    const std::string name = tip_names[t];
-    html += "<div class=\"card\">\n<h3>Tip " + page.text(*design, tip / "name") + "</h3>\n";
-    std::string members;
-    const std::size_t n_members = design->size(tip / "members");
-    for (std::size_t m = 0; m < n_members; ++m) {
-      members +=
-          (m == 0 ? "" : ", ") + page.code(*design, tip / "members" / m) + " " + page.text(*design, tip / "labels" / m);
-    }
-    html += "<p>Members: " + members + ".</p>\n";
-
-    const BezierPatch& patch = fitted.tips[t].surface;
-    const std::filesystem::path surface_file = page.img_dir / ("surface_" + safe_name(name) + ".png");
-    surface_options.title = "S(x, y) of tip " + name;
-    // As printed (solid stage): the pad stops at the contact slab where the fit extrapolates.
-    write_surface_height_map_png(
-        surface_file, [&patch, h](double x, double y) { return std::clamp(patch.height_at(x, y), -h / 2, h / 2); },
-        surface_options, 1.0);
-    html += "<div class=\"gallery\">" +
-            page.image(surface_file, "surface of tip " + name,
-                       "Height map of S over the pad, from the control points in <code>design.json</code>.");
-
-    html += "<div><dl class=\"kv\">";
-    html += "<dt>objective " + ref("(eq. 10)") + " at the start</dt><dd>" +
-            page.general(*design, tip / "objective" / "start", 5) + "</dd>";
-    html += "<dt>objective, final</dt><dd>" + page.general(*design, tip / "objective" / "final", 5) + "</dd>";
-    html += "<dt>objective of the flat tip</dt><dd>" + page.general(*design, tip / "objective" / "flat", 5) + "</dd>";
-    if (design->has(tip / "nlopt")) html += settings_rows(page, *design, tip / "nlopt");
-    html += "</dl></div></div>\n";
-
-    html +=
-        "<table><tr><th>member</th><th>label</th><th class=\"n\">RMS, mm</th><th class=\"n\">mean |r|, mm</th>"
-        "<th class=\"n\">max |r|, mm</th><th class=\"n\">flat RMS</th><th class=\"n\">flat mean |r|</th>"
-        "<th class=\"n\">flat max |r|</th>";
-    for (const std::string& other : tip_names) html += "<th class=\"n\">RMS on tip " + escape_html(other) + "</th>";
-    html += "</tr>\n";
-    const std::size_t n_res = design->size(tip / "residual");
-    for (std::size_t r = 0; r < n_res; ++r) {
-      const Ptr p = tip / "residual" / r;
-      html += "<tr><td>" + page.code(*design, p / "area") + "</td><td>" + page.text(*design, p / "label") +
-              "</td><td class=\"n\">" + page.fixed(*design, p / "rms_mm", 3) + "</td><td class=\"n\">" +
-              page.fixed(*design, p / "mean_abs_mm", 3) + "</td><td class=\"n\">" +
-              page.fixed(*design, p / "max_mm", 3) + "</td><td class=\"n\">" +
-              page.fixed(*design, p / "flat" / "rms_mm", 3) + "</td><td class=\"n\">" +
-              page.fixed(*design, p / "flat" / "mean_abs_mm", 3) + "</td><td class=\"n\">" +
-              page.fixed(*design, p / "flat" / "max_mm", 3) + "</td>";
-      for (const std::string& other : tip_names) {
-        const Ptr q = p / "rms_mm_by_tip" / other;
-        html += "<td class=\"n\">" + (design->has(q) ? page.fixed(*design, q, 3) : std::string()) + "</td>";
-      }
-      html += "</tr>\n";
-    }
-    html += "</table>\n";
-
-    if (residuals == nullptr) {
-      html += note("No <code>residuals/residuals.json</code>: no residual maps.");
-      html += "</div>\n";
-      continue;
-    }
-    html += "<div class=\"gallery\">";
-    for (std::size_t m = 0; m < n_members; ++m) {
-      const std::string area = design->string(tip / "members" / m);
-      (void)find_area(areas, area, *design, tip / "members" / m);
-      const std::size_t map = find_map(*residuals, name, area);
-      if (map == std::string::npos) {
-        html += note("No residual map of " + escape_html(area) + " against tip " + escape_html(name) +
-                     " in residuals.json.");
-        continue;
-      }
-      const Ptr mp = root / "maps" / map;
-      const Ptr pts = mp / "points_x_y_designed_flat_mm";
-      const std::size_t n_points = residuals->size(pts);
-      HeatMap designed;
-      HeatMap flat;
-      designed.pad_width_mm = flat.pad_width_mm = pad.width_mm;
-      designed.pad_length_mm = flat.pad_length_mm = pad.length_mm;
-      for (std::size_t i = 0; i < n_points; ++i) {
-        const nlohmann::json& row = residuals->at(pts / i);
-        if (!row.is_array() || row.size() != 4 || !row[0].is_number() || !row[1].is_number() || !row[2].is_number() ||
-            !row[3].is_number()) {
-          throw InvalidInput(residuals->path.string() + ": " + (pts / i).text +
-                             ": expected [x, y, designed, flat] in mm");
-        }
-        const Eigen::Vector2d xy(row[0].get<double>(), row[1].get<double>());
-        designed.xy.push_back(xy);
-        flat.xy.push_back(xy);
-        designed.residual_mm.push_back(row[2].get<double>());
-        flat.residual_mm.push_back(row[3].get<double>());
-      }
-      designed.title = "tip " + name + " vs " + area;
-      flat.title = "flat tip vs " + area;
-      const std::filesystem::path designed_file =
-          page.img_dir / ("residual_" + safe_name(name) + "_" + safe_name(area) + ".png");
-      const std::filesystem::path flat_file = page.img_dir / ("residual_flat_" + safe_name(area) + ".png");
-      write_heat_map_png(designed_file, designed, heat_options);
-      write_heat_map_png(flat_file, flat, heat_options);
-      html += "<div class=\"pair\">";
-      html += page.image(designed_file, "residual map of tip " + name + " against " + area,
-                         "tip " + escape_html(name) + " vs " + page.code(*residuals, mp / "area") + ": RMS " +
-                             page.fixed(*residuals, mp / "designed" / "rms_mm", 3) + " mm, max " +
-                             page.fixed(*residuals, mp / "designed" / "max_mm", 3) + " mm");
-      html += page.image(flat_file, "residual map of the flat tip against " + area,
-                         "flat tip vs " + page.code(*residuals, mp / "area") + ": RMS " +
-                             page.fixed(*residuals, mp / "flat" / "rms_mm", 3) + " mm, max " +
-                             page.fixed(*residuals, mp / "flat" / "max_mm", 3) + " mm");
-      html += "</div>";
-    }
-    html += "</div>\n</div>\n";
-  }
+  std::string html = "<p>Each fitted pad surface S(x, y) " + ref("(eq. 6–10)") +
+                     " as a height map over the pad (same colours as the contact areas, iso-height lines every "
+                     "millimetre; the printed pad is clamped to the contact slab " +
+                     math("|z| ≤ h/2") + "), then its residual maps " + ref("(Fig. 7)") +
+                     ": for every member contact area, the residual z − S(x, y) of each point against the designed "
+                     "tip and against the flat tip " +
+                     math("S = 0") + ", on one shared colour scale of ± " +
+                     page.general(*design, root / "residual_scale_mm") +
+                     " mm (blue: object below the surface, red: above), set so that nearly all residuals of the "
+                     "designed tips' own members fall inside it; the few beyond it saturate.</p>\n";
+  for (std::size_t t = 0; t < fitted.tips.size(); ++t) html += tip_card(page, c, t);
   return html;
 }
 

@@ -11,6 +11,7 @@
 #include "report_internal.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/fit/bezier_patch.hpp"
 #include "tipforge/geometry/shapes.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "tipforge/report/render.hpp"
@@ -322,6 +323,104 @@ std::vector<JsonFile> load_plan_files(Page& page, const std::vector<std::filesys
   return plans;
 }
 
+namespace {
+
+// The block's leading cells: name, tips, feasibility (with the reason), collision, width and cost.
+std::string block_head_cells(Page& page, const JsonFile& plan, const Ptr& block) {
+  std::string feasible = page.flag(plan, block / "feasible");
+  if (!plan.at(block / "feasible").get<bool>() && plan.has(block / "reason") && plan.at(block / "reason").is_string()) {
+    feasible += ": " + page.text(plan, block / "reason");
+  }
+  const Ptr collision = block / "collision";
+  const auto is_true = [&](const Ptr& p) { return plan.has(p) && plan.at(p).is_boolean() && plan.at(p).get<bool>(); };
+  const std::string collision_html =
+      is_true(collision / "checked") && plan.has(collision / "collides") && plan.at(collision / "collides").is_boolean()
+          ? page.choice(plan, collision / "collides", "collides", "free")
+          : std::string("not checked");
+  return "<td>" + (block.text.empty() ? std::string("top level") : "<code>" + escape_html(block.text) + "</code>") +
+         "</td><td>" + tips_of(page, plan, block) + "</td><td>" + feasible + "</td><td>" + collision_html +
+         "</td><td class=\"n\">" + cell(page, plan, block, {"width_mm", "grasp/width_mm"}, 2) +
+         "</td><td class=\"n\">" + cell(page, plan, block, {"cost_mm2", "cost", "grasp/cost_mm2"}, 3) + "</td>";
+}
+
+// RMS, max |r|, contact fraction and penetration of a finger (or of a block without fingers).
+std::string match_cells(Page& page, const JsonFile& plan, const Ptr& base) {
+  return "<td class=\"n\">" + cell(page, plan, base, {"residual_rms_mm", "residual/rms_mm", "rms_mm"}, 3) +
+         "</td><td class=\"n\">" + cell(page, plan, base, {"residual_max_mm", "residual/max_mm", "max_mm"}, 3) +
+         "</td><td class=\"n\">" + cell(page, plan, base, {"contact_fraction"}, 3) + "</td><td class=\"n\">" +
+         cell(page, plan, base, {"penetration_mm"}, 3) + "</td></tr>\n";
+}
+
+// Fig. 11: one row per planned grasp and finger.
+std::string grasp_table(Page& page, const JsonFile& plan, const std::vector<Ptr>& blocks) {
+  std::string html =
+      "<table><tr><th>block</th><th>tips</th><th>feasible</th><th>collision</th><th class=\"n\">width, mm</th>"
+      "<th class=\"n\">cost, mm²</th><th class=\"n\">finger</th><th>tip</th><th class=\"n\">RMS, mm</th>"
+      "<th class=\"n\">max |r|, mm</th><th class=\"n\">contact fraction</th>"
+      "<th class=\"n\">penetration, mm</th></tr>\n";
+  for (const Ptr& block : blocks) {
+    const std::string head = block_head_cells(page, plan, block);
+    const Ptr fingers = block / "fingers";
+    const std::size_t n_fingers =
+        plan.has(fingers) && plan.at(fingers).is_array() ? plan.size(fingers) : static_cast<std::size_t>(0);
+    if (n_fingers == 0) html += "<tr>" + head + "<td></td><td></td>" + match_cells(page, plan, block);
+    for (std::size_t f = 0; f < n_fingers; ++f) {
+      const Ptr finger = fingers / f;
+      const std::optional<Ptr> tip = first_of(plan, finger, {"tip"}, false);
+      html += "<tr>" + (f == 0 ? head : "<td></td><td></td><td></td><td></td><td></td><td></td>") + "<td class=\"n\">" +
+              cell(page, plan, finger, {"finger"}, 0) + "</td><td>" +
+              (tip && plan.at(*tip).is_string() ? page.text(plan, *tip) : std::string()) + "</td>" +
+              match_cells(page, plan, finger);
+    }
+  }
+  return html + "</table>\n";
+}
+
+// Fig. 10: each feasible grasp drawn on the object; `picture` numbers the files across plans.
+std::string grasp_gallery(Page& page, const JsonFile& plan, const std::vector<Ptr>& blocks, const TriangleMesh& object,
+                          const PadSize& pad, std::size_t& picture) {
+  std::string html = "<div class=\"gallery\">";
+  for (const Ptr& block : blocks) {
+    const std::optional<Ptr> grasp = grasp_of(plan, block);
+    if (!grasp) continue;
+    const nlohmann::json& feasible = plan.at(block / "feasible");
+    if (!feasible.get<bool>()) continue;
+    const std::filesystem::path file = page.img_dir / ("grasp_" + std::to_string(picture++) + ".png");
+    write_grasp_picture(file, object, plan, *grasp, pad.width_mm, pad.length_mm);
+    std::string caption = tips_of(page, plan, block) + ": " + math("c<sub>1</sub>") + " " +
+                          page.vector3(plan, *grasp / "c1", 5) + ", " + math("c<sub>2</sub>") + " " +
+                          page.vector3(plan, *grasp / "c2", 5);
+    html += page.image(file, "planned grasp " + block.text, caption);
+  }
+  return html + "</div>\n";
+}
+
+std::string plan_card(Page& page, const JsonFile& plan, const PadSize& pad, std::size_t& picture) {
+  const std::filesystem::path plan_dir = (plan.origin.empty() ? plan.path : plan.origin).parent_path();
+  std::string html = "<div class=\"card\">\n<h3>Plan <code>" + escape_html(plan.name) + "</code>";
+  if (!plan.origin.empty()) html += " (a copy of <code>" + escape_html(plan.origin.string()) + "</code>)";
+  html += "</h3>\n";
+  std::vector<Ptr> blocks;
+  find_plan_blocks(plan.doc, root, blocks, 0);
+  const std::optional<PlanObjectMesh> object = plan_object_mesh(page, plan, plan_dir);
+  if (object) {
+    html += "<p>Object: " + object->caption + ".</p>\n";
+  } else {
+    html += note("The plan names no object mesh the report can find: no pictures.");
+  }
+  if (blocks.empty()) {
+    html += note("No planned grasp (no object with a <code>feasible</code> flag) in this file.");
+    return html + "</div>\n";
+  }
+  html += grasp_table(page, plan, blocks);
+  // Fig. 11: per designed pair and finger, the designed tip against the flat baseline.
+  html += comparison_charts(page, plan, blocks);
+  if (object) html += grasp_gallery(page, plan, blocks, object->mesh, pad, picture);
+  return html + "</div>\n";
+}
+
+}  // namespace
+
 std::string verification_section(Page& page, const std::vector<JsonFile>& plans, const JsonFile* design) {
   if (plans.empty()) {
     page.notes.push_back("no verification run");
@@ -330,11 +429,9 @@ std::string verification_section(Page& page, const std::vector<JsonFile>& plans,
         "<code>tipforge plan</code> with this design and an object, then "
         "<code>tipforge report DIR --plan OUT/plan.json</code>).");
   }
-  double pad_w = 15;
-  double pad_l = 20;
+  PadSize pad{15, 20};
   if (design != nullptr && design->has(root / "pad" / "w") && design->has(root / "pad" / "l")) {
-    pad_w = design->number(root / "pad" / "w");
-    pad_l = design->number(root / "pad" / "l");
+    pad = PadSize{design->number(root / "pad" / "w"), design->number(root / "pad" / "l")};
   }
   std::string html;
   html += "<p>Planned grasps " + ref("(Alg. 2)") + " of the tip pairs on each object " + ref("(Fig. 10)") +
@@ -345,99 +442,7 @@ std::string verification_section(Page& page, const std::vector<JsonFile>& plans,
           ", RMS and largest residual of the contact area against the printed pad, the share of the pad "
           "within the contact tolerance of the object, and the deepest pad penetration.</p>\n";
   std::size_t picture = 0;
-  for (const JsonFile& plan : plans) {
-    const std::filesystem::path plan_dir = (plan.origin.empty() ? plan.path : plan.origin).parent_path();
-    html += "<div class=\"card\">\n<h3>Plan <code>" + escape_html(plan.name) + "</code>";
-    if (!plan.origin.empty()) html += " (a copy of <code>" + escape_html(plan.origin.string()) + "</code>)";
-    html += "</h3>\n";
-    std::vector<Ptr> blocks;
-    find_plan_blocks(plan.doc, root, blocks, 0);
-    const std::optional<PlanObjectMesh> object = plan_object_mesh(page, plan, plan_dir);
-    if (object) {
-      html += "<p>Object: " + object->caption + ".</p>\n";
-    } else {
-      html += note("The plan names no object mesh the report can find: no pictures.");
-    }
-    if (blocks.empty()) {
-      html += note("No planned grasp (no object with a <code>feasible</code> flag) in this file.");
-      html += "</div>\n";
-      continue;
-    }
-
-    // Fig. 11: one row per planned grasp and finger.
-    html +=
-        "<table><tr><th>block</th><th>tips</th><th>feasible</th><th>collision</th><th class=\"n\">width, mm</th>"
-        "<th class=\"n\">cost, mm²</th><th class=\"n\">finger</th><th>tip</th><th class=\"n\">RMS, mm</th>"
-        "<th class=\"n\">max |r|, mm</th><th class=\"n\">contact fraction</th>"
-        "<th class=\"n\">penetration, mm</th></tr>\n";
-    for (const Ptr& block : blocks) {
-      const std::optional<Ptr> grasp = grasp_of(plan, block);
-      std::string feasible = page.flag(plan, block / "feasible");
-      if (!plan.at(block / "feasible").get<bool>() && plan.has(block / "reason") &&
-          plan.at(block / "reason").is_string()) {
-        feasible += ": " + page.text(plan, block / "reason");
-      }
-      const Ptr collision = block / "collision";
-      const auto is_true = [&](const Ptr& p) {
-        return plan.has(p) && plan.at(p).is_boolean() && plan.at(p).get<bool>();
-      };
-      const std::string collision_html = is_true(collision / "checked") && plan.has(collision / "collides") &&
-                                                 plan.at(collision / "collides").is_boolean()
-                                             ? page.choice(plan, collision / "collides", "collides", "free")
-                                             : std::string("not checked");
-      const std::string head =
-          "<td>" + (block.text.empty() ? std::string("top level") : "<code>" + escape_html(block.text) + "</code>") +
-          "</td><td>" + tips_of(page, plan, block) + "</td><td>" + feasible + "</td><td>" + collision_html +
-          "</td><td class=\"n\">" + cell(page, plan, block, {"width_mm", "grasp/width_mm"}, 2) +
-          "</td><td class=\"n\">" + cell(page, plan, block, {"cost_mm2", "cost", "grasp/cost_mm2"}, 3) + "</td>";
-      const Ptr fingers = block / "fingers";
-      const std::size_t n_fingers =
-          plan.has(fingers) && plan.at(fingers).is_array() ? plan.size(fingers) : static_cast<std::size_t>(0);
-      if (n_fingers == 0) {
-        html += "<tr>" + head + "<td></td><td></td><td class=\"n\">" +
-                cell(page, plan, block, {"residual_rms_mm", "residual/rms_mm", "rms_mm"}, 3) + "</td><td class=\"n\">" +
-                cell(page, plan, block, {"residual_max_mm", "residual/max_mm", "max_mm"}, 3) + "</td><td class=\"n\">" +
-                cell(page, plan, block, {"contact_fraction"}, 3) + "</td><td class=\"n\">" +
-                cell(page, plan, block, {"penetration_mm"}, 3) + "</td></tr>\n";
-      }
-      for (std::size_t f = 0; f < n_fingers; ++f) {
-        const Ptr finger = fingers / f;
-        const std::optional<Ptr> tip = first_of(plan, finger, {"tip"}, false);
-        html += "<tr>" + (f == 0 ? head : "<td></td><td></td><td></td><td></td><td></td><td></td>") +
-                "<td class=\"n\">" + cell(page, plan, finger, {"finger"}, 0) + "</td><td>" +
-                (tip && plan.at(*tip).is_string() ? page.text(plan, *tip) : std::string()) + "</td><td class=\"n\">" +
-                cell(page, plan, finger, {"residual_rms_mm", "residual/rms_mm", "rms_mm"}, 3) +
-                "</td><td class=\"n\">" +
-                cell(page, plan, finger, {"residual_max_mm", "residual/max_mm", "max_mm"}, 3) +
-                "</td><td class=\"n\">" + cell(page, plan, finger, {"contact_fraction"}, 3) + "</td><td class=\"n\">" +
-                cell(page, plan, finger, {"penetration_mm"}, 3) + "</td></tr>\n";
-      }
-      (void)grasp;
-    }
-    html += "</table>\n";
-
-    // Fig. 11: per designed pair and finger, the designed tip against the flat baseline.
-    html += comparison_charts(page, plan, blocks);
-
-    // Fig. 10: each feasible grasp drawn on the object.
-    if (object) {
-      html += "<div class=\"gallery\">";
-      for (const Ptr& block : blocks) {
-        const std::optional<Ptr> grasp = grasp_of(plan, block);
-        if (!grasp) continue;
-        const nlohmann::json& feasible = plan.at(block / "feasible");
-        if (!feasible.get<bool>()) continue;
-        const std::filesystem::path file = page.img_dir / ("grasp_" + std::to_string(picture++) + ".png");
-        write_grasp_picture(file, object->mesh, plan, *grasp, pad_w, pad_l);
-        std::string caption = tips_of(page, plan, block) + ": " + math("c<sub>1</sub>") + " " +
-                              page.vector3(plan, *grasp / "c1", 5) + ", " + math("c<sub>2</sub>") + " " +
-                              page.vector3(plan, *grasp / "c2", 5);
-        html += page.image(file, "planned grasp " + block.text, caption);
-      }
-      html += "</div>\n";
-    }
-    html += "</div>\n";
-  }
+  for (const JsonFile& plan : plans) html += plan_card(page, plan, pad, picture);
   return html;
 }
 

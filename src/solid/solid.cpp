@@ -29,12 +29,12 @@ std::string mount_name(const MountTemplate& mount) {
   return mount.path.empty() ? "mount '" + mount.name + "'" : mount.path.string();
 }
 
-/// S sampled on the pad grid: nodes (nx+1)×(ny+1) and cell centres nx×ny.
+/// S sampled on the pad grid: at the (nx+1)×(ny+1) nodes and at the nx×ny cell centres.
 struct Samples {
   std::size_t nx = 0, ny = 0;
   double dx = 0, dy = 0, x0 = 0, y0 = 0;
-  std::vector<double> node;    ///< node(i, j) at index j·(nx+1) + i
-  std::vector<double> centre;  ///< centre(i, j) at index j·nx + i
+  std::vector<double> node;           ///< S at node (i, j), index j·(nx+1) + i
+  std::vector<double> cell_centre_s;  ///< S at the centre of cell (i, j), index j·nx + i
   double min = 0, max = 0;
 
   [[nodiscard]] double x(std::size_t i) const { return i == nx ? -x0 : x0 + dx * static_cast<double>(i); }
@@ -51,7 +51,8 @@ double evaluate(const PadSurface& surface, double x, double y) {
   return s;
 }
 
-Samples sample(const PadSurface& surface, double resolution) {
+// The print grid over the pad (no heights yet).
+Samples pad_grid(const PadSurface& surface, double resolution) {
   Samples g;
   const double cells_x = std::ceil(surface.width_mm / resolution - 1e-9);
   const double cells_y = std::ceil(surface.length_mm / resolution - 1e-9);
@@ -66,8 +67,12 @@ Samples sample(const PadSurface& surface, double resolution) {
   g.dy = surface.length_mm / static_cast<double>(g.ny);
   g.x0 = -surface.width_mm / 2;
   g.y0 = -surface.length_mm / 2;
+  return g;
+}
+
+// S at every node of the grid, and its range.
+void sample_nodes(const PadSurface& surface, Samples& g) {
   g.node.resize((g.nx + 1) * (g.ny + 1));
-  g.centre.resize(g.nx * g.ny);
   g.min = std::numeric_limits<double>::infinity();
   g.max = -std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j <= g.ny; ++j) {
@@ -78,23 +83,21 @@ Samples sample(const PadSurface& surface, double resolution) {
       g.max = std::max(g.max, s);
     }
   }
+}
+
+Samples sample(const PadSurface& surface, double resolution) {
+  Samples g = pad_grid(surface, resolution);
+  sample_nodes(surface, g);
+  g.cell_centre_s.resize(g.nx * g.ny);
   for (std::size_t j = 0; j < g.ny; ++j) {
     for (std::size_t i = 0; i < g.nx; ++i) {
-      g.centre[j * g.nx + i] =
+      g.cell_centre_s[j * g.nx + i] =
           evaluate(surface, g.x0 + g.dx * (static_cast<double>(i) + 0.5), g.y0 + g.dy * (static_cast<double>(j) + 0.5));
     }
   }
   return g;
 }
 
-/// The shift of the pad along +Z^F that keeps its lowest sample pad.min_height above the body's front.
-double pad_shift(const Samples& g, const MountTemplate& mount, const MountGeometry& geometry) {
-  const double lowest_needed = geometry.front_y + mount.pad.min_height_mm;
-  return std::max(0.0, lowest_needed - (mount.fingertip_to_tip.translation.y() + g.min));
-}
-
-/// The pad block in T: the triangulated surface (each cell split along the diagonal whose midpoint
-/// is closer to S at the cell centre), vertical side walls and a flat floor at floor_y.
 /// Pad boundary coordinates closer than this to a body face plane are moved onto it (mm): faces
 /// that are nearly but not exactly coplanar make corefinement round its result into slivers.
 constexpr double kSnapTolerance = 0.01;
@@ -105,6 +108,8 @@ double snap(double v, double a, double b) {
   return v;
 }
 
+/// The pad block in T: the triangulated surface (each cell split along the diagonal whose midpoint
+/// is closer to S at the cell centre), vertical side walls and a flat floor at floor_y.
 TriangleMesh pad_block(const Samples& g, const RigidTransform& f_to_t, double floor_y, const MountGeometry& body) {
   TriangleMesh mesh;
   const std::size_t row = g.nx + 1;
@@ -131,10 +136,10 @@ TriangleMesh pad_block(const Samples& g, const RigidTransform& f_to_t, double fl
   for (std::size_t j = 0; j < g.ny; ++j) {
     for (std::size_t i = 0; i < g.nx; ++i) {
       const int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
-      const double centre = g.centre[j * g.nx + i];
+      const double centre_s = g.cell_centre_s[j * g.nx + i];
       const double along_ac = 0.5 * (g.at(i, j) + g.at(i + 1, j + 1));
       const double along_bd = 0.5 * (g.at(i + 1, j) + g.at(i, j + 1));
-      if (std::abs(along_ac - centre) <= std::abs(along_bd - centre)) {
+      if (std::abs(along_ac - centre_s) <= std::abs(along_bd - centre_s)) {
         mesh.faces.push_back({a, b, c});
         mesh.faces.push_back({a, c, d});
       } else {
@@ -198,50 +203,50 @@ std::vector<Eigen::Vector2d> pad_footprint(const PadSurface& surface, const Rigi
   return corners;
 }
 
-}  // namespace
-
-double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, double resolution_mm) {
-  if (!resolution_in_range(resolution_mm)) {
-    throw InvalidInput(std::string("solid: resolution_mm expected in ") + resolution_range_text + " mm, got " +
-                       num(resolution_mm));
-  }
-  MountGeometry geometry;
-  try {
-    geometry = mount_geometry(mount);
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(mount_name(mount) + ": " + e.what());
-  }
-  return pad_shift(sample(surface, resolution_mm), mount, geometry);
-}
-
-SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate& mount, const SolidOptions& options) {
+void check_solid_inputs(const PadSurface& surface, double resolution_mm) {
   if (!surface.height) throw InvalidInput("solid: the pad surface has no height function S(x, y)");
   if (!(std::isfinite(surface.width_mm) && surface.width_mm > 0 && std::isfinite(surface.length_mm) &&
         surface.length_mm > 0)) {
     throw InvalidInput("solid: expected a positive pad size, got width " + num(surface.width_mm) + " mm, length " +
                        num(surface.length_mm) + " mm");
   }
-  if (!(options.resolution_mm >= 0.02 && options.resolution_mm <= 5.0)) {
-    throw InvalidInput("solid: resolution_mm expected in [0.02, 5] mm, got " + num(options.resolution_mm));
+  if (!resolution_in_range(resolution_mm)) {
+    throw InvalidInput(std::string("solid: resolution_mm expected in ") + resolution_range_text + " mm, got " +
+                       num(resolution_mm));
   }
-  if (!(options.volume_tolerance > 0 && options.volume_tolerance < 1)) {
-    throw InvalidInput("solid: volume_tolerance expected in (0, 1), got " + num(options.volume_tolerance, 4));
-  }
-  MountGeometry geometry;
+}
+
+MountGeometry checked_mount_geometry(const MountTemplate& mount) {
   try {
-    geometry = mount_geometry(mount);
+    return mount_geometry(mount);
   } catch (const InvalidInput& e) {
     throw InvalidInput(mount_name(mount) + ": " + e.what());
   }
+}
 
-  const Samples g = sample(surface, options.resolution_mm);
+// Minimum wall over the slot: the body's front face lies min_wall above the slot's roof and every
+// pad point must stay pad.min_height above it. Otherwise the surface is shifted along +Z^F.
+double shift_for_lowest(double lowest_s, const MountTemplate& mount, const MountGeometry& geometry) {
+  const double lowest_needed = geometry.front_y + mount.pad.min_height_mm;
+  return std::max(0.0, lowest_needed - (mount.fingertip_to_tip.translation.y() + lowest_s));
+}
+
+/// Where the printed pad sits in T.
+struct PadPlacement {
+  double shift = 0;        ///< along +Z^F, mm
+  RigidTransform printed;  ///< F → T of the printed pad (the template's frame moved by the shift)
+  double floor_y = 0;      ///< the pad block's flat floor, y in T
+  double highest = 0;      ///< highest pad point above the body's front face
+};
+
+PadPlacement place_pad(const Samples& g, const MountTemplate& mount, const MountGeometry& geometry,
+                       ThinWallPolicy thin_wall) {
   const RigidTransform& frame = mount.fingertip_to_tip;
   const double origin_y = frame.translation.y();
-
-  // Minimum wall over the slot: the body's front face lies min_wall above the slot's roof and every
-  // pad point must stay pad.min_height above it. Otherwise shift the surface along +Z^F.
-  const double shift = pad_shift(g, mount, geometry);
-  if (shift > 0 && options.thin_wall == ThinWallPolicy::fail) {
+  PadPlacement place;
+  place.shift = shift_for_lowest(g.min, mount, geometry);
+  const double shift = place.shift;
+  if (shift > 0 && thin_wall == ThinWallPolicy::fail) {
     throw InvalidInput("solid: the pad surface dips to S = " + num(g.min) + " mm, " + num(shift) +
                        " mm too low: it would leave less than slot.min_wall_mm = " + num(mount.slot.min_wall_mm) +
                        " mm over the slot of " + mount_name(mount) +
@@ -251,24 +256,27 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
     log_info("solid: pad surface shifted by " + num(shift) + " mm along +Z^F to keep " + num(mount.slot.min_wall_mm) +
              " mm of wall over the slot");
   }
-  const double highest = origin_y + shift + g.max - geometry.front_y;
-  if (highest > mount.pad.max_height_mm + 1e-9) {
+  place.highest = origin_y + shift + g.max - geometry.front_y;
+  if (place.highest > mount.pad.max_height_mm + 1e-9) {
     throw InvalidInput(
-        "solid: the pad surface rises " + num(highest) + " mm above the body's front face" +
+        "solid: the pad surface rises " + num(place.highest) + " mm above the body's front face" +
         (shift > 0 ? " (after a shift of " + num(shift) + " mm for the minimum wall over the slot)" : std::string()) +
         ", more than pad.max_height_mm = " + num(mount.pad.max_height_mm) + " mm of " + mount_name(mount) +
         "; its height range is " + num(g.max - g.min) + " mm (S from " + num(g.min) + " to " + num(g.max) + " mm)");
   }
-
-  RigidTransform printed = frame;
-  printed.translation = frame.translation + frame.rotation * Eigen::Vector3d(0, 0, shift);
+  place.printed = frame;
+  place.printed.translation = frame.translation + frame.rotation * Eigen::Vector3d(0, 0, shift);
   const double lowest = origin_y + shift + g.min;
   // Flat floor inside the body's front wall: halfway into it, and at least min_wall under the lowest
   // pad point, but always above the slot's roof (lowest ≥ front + min_height keeps it there).
-  const double floor_y =
-      std::max(geometry.slot_roof_y + 0.5 * mount.pad.min_height_mm,
-               std::min(geometry.front_y - 0.5 * mount.slot.min_wall_mm, lowest - mount.slot.min_wall_mm));
+  place.floor_y = std::max(geometry.slot_roof_y + 0.5 * mount.pad.min_height_mm,
+                           std::min(geometry.front_y - 0.5 * mount.slot.min_wall_mm, lowest - mount.slot.min_wall_mm));
+  return place;
+}
 
+// Area of the pad's footprint on the body's front face; warns when the pad overhangs the body.
+double pad_overlap_area(const PadSurface& surface, const RigidTransform& printed, const MountGeometry& geometry,
+                        const MountTemplate& mount) {
   const std::vector<Eigen::Vector2d> footprint = pad_footprint(surface, printed);
   const std::vector<Eigen::Vector2d> body_rect = {{geometry.min_x, geometry.bottom_z},
                                                   {geometry.max_x, geometry.bottom_z},
@@ -282,62 +290,52 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
                 " mm pad overhangs the tip body of " + mount_name(mount) + " (" +
                 num(100 * (1 - overlap_area / pad_area), 1) + " % of its area)");
   }
+  return overlap_area;
+}
 
-  // Meshes: pad block, slot prism (through the back face and the open lower end), and the body
-  // box with its faces split where the pad block and the slot meet them.
-  const TriangleMesh pad = pad_block(g, printed, floor_y, geometry);
-  std::vector<double> xs, ys = {floor_y}, zs;
+/// The three meshes the booleans combine, in T.
+struct TipParts {
+  TriangleMesh pad;   ///< pad block
+  TriangleMesh body;  ///< body box, faces split where the pad block and the slot meet them
+  TriangleMesh slot;  ///< slot prism, through the back face and the open lower end
+};
+
+TipParts tip_parts(const Samples& g, const PadPlacement& place, const MountGeometry& geometry) {
+  TipParts parts;
+  parts.pad = pad_block(g, place.printed, place.floor_y, geometry);
+  std::vector<double> xs, ys = {place.floor_y}, zs;
   for (const auto& p : geometry.slot_profile) {
     ys.push_back(p.y());
     if (std::abs(p.y() - geometry.back_y) < 1e-12) xs.push_back(p.x());
   }
-  const Eigen::Matrix3d& R = printed.rotation;
+  const Eigen::Matrix3d& R = place.printed.rotation;
   const bool axis_aligned =
       (std::abs(R(0, 0)) == 1.0 || std::abs(R(2, 0)) == 1.0) && (std::abs(R(0, 1)) == 1.0 || std::abs(R(2, 1)) == 1.0);
   if (axis_aligned) {  // the pad's walls are planes x = const and z = const: put body edges there
-    const Eigen::Vector3d& first = pad.vertices.front();
-    const Eigen::Vector3d& last = pad.vertices[(g.nx + 1) * (g.ny + 1) - 1];
+    const Eigen::Vector3d& first = parts.pad.vertices.front();
+    const Eigen::Vector3d& last = parts.pad.vertices[(g.nx + 1) * (g.ny + 1) - 1];
     xs.insert(xs.end(), {first.x(), last.x()});
     zs.insert(zs.end(), {first.z(), last.z()});
   }
-  const TriangleMesh body =
-      solid_detail::make_grid_box({solid_detail::box_levels(geometry.min_x, geometry.max_x, xs),
-                                   solid_detail::box_levels(geometry.back_y, geometry.front_y, ys),
-                                   solid_detail::box_levels(geometry.bottom_z, geometry.top_z, zs)});
+  parts.body = solid_detail::make_grid_box({solid_detail::box_levels(geometry.min_x, geometry.max_x, xs),
+                                            solid_detail::box_levels(geometry.back_y, geometry.front_y, ys),
+                                            solid_detail::box_levels(geometry.bottom_z, geometry.top_z, zs)});
   std::vector<Eigen::Vector2d> slot_profile = geometry.slot_profile;
   const double slot_back = geometry.back_y - 1.0;
   for (auto& p : slot_profile) {
     if (std::abs(p.y() - geometry.back_y) < 1e-12) p.y() = slot_back;
   }
-  const TriangleMesh slot = solid_detail::make_prism(slot_profile, geometry.bottom_z - 1.0, geometry.slot_top_z);
+  parts.slot = solid_detail::make_prism(slot_profile, geometry.bottom_z - 1.0, geometry.slot_top_z);
+  return parts;
+}
 
-  using Clock = std::chrono::steady_clock;
-  const auto seconds_since = [](Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-  };
-  SolidResult result;
-  auto phase = Clock::now();
-  result.mesh = solid_detail::boolean_tip(body, slot, pad);
-  log_debug("solid: booleans on " + std::to_string(pad.faces.size()) + " pad triangles took " +
-            num(seconds_since(phase)) + " s");
-  result.triangles = result.mesh.faces.size();
-  result.pad_shift_mm = shift;
-  result.fingertip_to_tip = printed;
-  result.floor_y_mm = floor_y;
-  result.grid_x = g.nx;
-  result.grid_y = g.ny;
-  result.max_pad_height_mm = highest;
-  result.expected_volume_mm3 = geometry.volume_mm3 + integrate(surface, origin_y + shift - floor_y) -
-                               (geometry.front_y - floor_y) * overlap_area;
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 
-  phase = Clock::now();
-  result.validation = validate_solid_mesh(result.mesh, result.expected_volume_mm3, options.volume_tolerance);
-  log_debug("solid: validation of " + std::to_string(result.mesh.faces.size()) + " triangles took " +
-            num(seconds_since(phase)) + " s");
-  result.volume_mm3 = signed_volume(result.mesh);
-
-  // Design checks on the output mesh itself: no vertex of the solid in the band between the slot's
-  // roof and min_wall above it (over the slot's footprint), none higher than max_height.
+// Design checks on the output mesh itself: no vertex of the solid in the band between the slot's
+// roof and min_wall above it (over the slot's footprint), none higher than max_height.
+void add_design_checks(const MountTemplate& mount, const MountGeometry& geometry, SolidResult& result) {
   const double band_low = geometry.slot_roof_y + 1e-6;
   const double band_high = geometry.slot_roof_y + mount.slot.min_wall_mm - 1e-6;
   double slot_min_x = std::numeric_limits<double>::infinity(), slot_max_x = -slot_min_x;
@@ -363,7 +361,10 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
   result.validation.push_back({"max_pad_height", top - geometry.front_y <= mount.pad.max_height_mm + 1e-6,
                                "highest point " + num(top - geometry.front_y) +
                                    " mm above the body's front face (limit " + num(mount.pad.max_height_mm) + " mm)"});
+}
 
+// valid = every check passed; with throw_on_invalid a failure is a SolverError listing the failed checks.
+void conclude_validation(const SolidOptions& options, SolidResult& result) {
   result.valid = std::all_of(result.validation.begin(), result.validation.end(),
                              [](const ValidationCheck& c) { return c.passed; });
   if (!result.valid && options.throw_on_invalid) {
@@ -373,6 +374,52 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
     }
     throw SolverError("solid: the fingertip solid failed validation: " + failed);
   }
+}
+
+}  // namespace
+
+double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, double resolution_mm) {
+  check_solid_inputs(surface, resolution_mm);
+  const MountGeometry geometry = checked_mount_geometry(mount);
+  Samples g = pad_grid(surface, resolution_mm);
+  sample_nodes(surface, g);
+  return shift_for_lowest(g.min, mount, geometry);
+}
+
+SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate& mount, const SolidOptions& options) {
+  check_solid_inputs(surface, options.resolution_mm);
+  if (!(options.volume_tolerance > 0 && options.volume_tolerance < 1)) {
+    throw InvalidInput("solid: volume_tolerance expected in (0, 1), got " + num(options.volume_tolerance, 4));
+  }
+  const MountGeometry geometry = checked_mount_geometry(mount);
+  const Samples g = sample(surface, options.resolution_mm);
+  const PadPlacement place = place_pad(g, mount, geometry, options.thin_wall);
+  const double overlap_area = pad_overlap_area(surface, place.printed, geometry, mount);
+  const TipParts parts = tip_parts(g, place, geometry);
+
+  SolidResult result;
+  auto phase = std::chrono::steady_clock::now();
+  result.mesh = solid_detail::boolean_tip(parts.body, parts.slot, parts.pad);
+  log_debug("solid: booleans on " + std::to_string(parts.pad.faces.size()) + " pad triangles took " +
+            num(seconds_since(phase)) + " s");
+  result.triangles = result.mesh.faces.size();
+  result.pad_shift_mm = place.shift;
+  result.fingertip_to_tip = place.printed;
+  result.floor_y_mm = place.floor_y;
+  result.grid_x = g.nx;
+  result.grid_y = g.ny;
+  result.max_pad_height_mm = place.highest;
+  const double origin_y = mount.fingertip_to_tip.translation.y();
+  result.expected_volume_mm3 = geometry.volume_mm3 + integrate(surface, origin_y + place.shift - place.floor_y) -
+                               (geometry.front_y - place.floor_y) * overlap_area;
+
+  phase = std::chrono::steady_clock::now();
+  result.validation = validate_solid_mesh(result.mesh, result.expected_volume_mm3, options.volume_tolerance);
+  log_debug("solid: validation of " + std::to_string(result.mesh.faces.size()) + " triangles took " +
+            num(seconds_since(phase)) + " s");
+  result.volume_mm3 = signed_volume(result.mesh);
+  add_design_checks(mount, geometry, result);
+  conclude_validation(options, result);
   return result;
 }
 

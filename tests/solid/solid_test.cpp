@@ -96,6 +96,8 @@ TEST(Solid, DeepGrooveIsShiftedToKeepTheMinimumWall) {
   const Eigen::Vector3d bottom = r.fingertip_to_tip.apply({0, 0, deep.height(0, 0)});
   EXPECT_NEAR(bottom.y(), g.front_y + mount.pad.min_height_mm, 1e-6);
   EXPECT_GE(r.min_wall_over_slot_mm, mount.slot.min_wall_mm - 1e-9);
+  // The exported rule gives the shift the solid applied, without building it.
+  EXPECT_EQ(solid_pad_shift(deep, mount, SolidOptions{}.resolution_mm), r.pad_shift_mm);
 
   // With the policy 'fail' the same surface is an input error naming the wall.
   SolidOptions strict;
@@ -106,6 +108,19 @@ TEST(Solid, DeepGrooveIsShiftedToKeepTheMinimumWall) {
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("slot.min_wall_mm"), std::string::npos) << e.what();
   }
+}
+
+TEST(Solid, PadShiftRuleUsesTheLowestPrintGridNode) {
+  const MountTemplate mount = baxter_mount();
+  const MountGeometry g = mount_geometry(mount);
+  // A pad high above the body needs no shift.
+  EXPECT_EQ(solid_pad_shift({[](double, double) { return 0.0; }, 15, 20}, mount, 0.2), 0.0);
+  // A dip at x = 0.1 mm: on the 0.2 mm grid a node sits on it, on the 0.4 mm grid none does.
+  const PadSurface dip{[](double x, double) { return std::abs(x - 0.1) - 6.0; }, 15, 20};
+  const double needed = g.front_y + mount.pad.min_height_mm;
+  EXPECT_NEAR(solid_pad_shift(dip, mount, 0.2), needed - (9.2 - 6.0), 1e-9);
+  EXPECT_LT(solid_pad_shift(dip, mount, 0.4), needed - (9.2 - 6.0) - 0.05);
+  EXPECT_THROW((void)solid_pad_shift(dip, mount, 0.01), InvalidInput);
 }
 
 TEST(Solid, VeryDeepGrooveThatWouldExceedTheMaxHeightIsAClearError) {

@@ -30,13 +30,6 @@ enum class ThinWallPolicy {
   fail,   ///< throw InvalidInput
 };
 
-/// How far build_fingertip_solid moves `surface` out along +Z^F under ThinWallPolicy::shift, mm ≥ 0:
-/// the lowest S over the print grid's nodes (cells ⌈w/r⌉ × ⌈l/r⌉ of `resolution_mm`, last node on the
-/// edge) must stay pad.min_height_mm above the body's front face (docs/mounts.md, step 2). The
-/// planner places its tips with this same rule.
-/// \throws InvalidInput for a resolution outside [0.02, 5] mm, a mount that does not validate or a
-///         non-finite S
-[[nodiscard]] double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, double resolution_mm);
 
 /// Options of build_fingertip_solid.
 struct SolidOptions {
@@ -86,6 +79,15 @@ struct SolidResult {
 ///         the message lists the failed checks
 [[nodiscard]] SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate& mount,
                                                 const SolidOptions& options = {});
+
+/// How far build_fingertip_solid moves `surface` along +Z^F on `mount` at `resolution_mm` (the
+/// reported SolidResult::pad_shift_mm), mm: max(0, front_y + pad.min_height_mm − (y of F's origin in
+/// T + the lowest S on the print grid's nodes)), so every pad point keeps pad.min_height_mm above
+/// the body's front face, which lies slot.min_wall_mm over the slot's roof (docs/mounts.md).
+/// The planner calls it to place a designed tip exactly where the solid stage prints it.
+/// \throws InvalidInput for an empty height function, a non-positive pad size, a resolution outside
+///         [0.02, 5] mm, a bad mount geometry or a non-finite S (naming the point)
+[[nodiscard]] double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, double resolution_mm);
 
 /// Validates a closed solid, e.g. a printed STL read back: triangle mesh, closed, 2-manifold,
 /// consistently and outward oriented, no self-intersection, one connected component, one shell,
