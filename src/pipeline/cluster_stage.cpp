@@ -1,13 +1,14 @@
 #include "tipforge/pipeline/cluster_stage.hpp"
 
 #include "tipforge/contact/difference.hpp"
+#include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
+#include "tipforge/core/stopwatch.hpp"
 #include "tipforge/core/version.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "tipforge/report/plots.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -17,9 +18,7 @@ namespace {
 
 ClusteringOptions clustering_options(const Job& job) {
   ClusteringOptions options;
-  for (ClusteringSearch search : {ClusteringSearch::automatic, ClusteringSearch::branch_and_bound,
-                                  ClusteringSearch::branch_and_price, ClusteringSearch::uniform_cost})
-    if (job.cluster.search == to_string(search)) options.search = search;
+  options.search = from_string<ClusteringSearch>(job.cluster.search, job.path.string() + ": cluster.search");
   if (job.cluster.node_limit) options.node_limit = *job.cluster.node_limit;
   if (job.cluster.time_limit_s) options.time_limit_s = *job.cluster.time_limit_s;
   options.seed = job.seed;
@@ -97,7 +96,7 @@ ClustersFile clusters_record(const Job& job, const ClusterStageResult& result, d
 
 // The areas first, clusters.json last (it is what later stages look for).
 void write_cluster_outputs(const Job& job, const std::filesystem::path& out_dir, ClusterStageResult& result,
-                           std::chrono::steady_clock::time_point start) {
+                           const Stopwatch& clock) {
   const auto& areas = result.contacts.areas;
   for (std::size_t i = 0; i < areas.size(); ++i) {
     const std::string file = "areas/" + area_id(i) + ".ply";
@@ -111,8 +110,7 @@ void write_cluster_outputs(const Job& job, const std::filesystem::path& out_dir,
   }
   const int k_max = std::min(job.cluster.k_max, static_cast<int>(areas.size()));
   write_elbow_plot(out_dir / "elbow.svg", result.sweep.w, std::min(result.k, k_max));
-  result.file =
-      clusters_record(job, result, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  result.file = clusters_record(job, result, clock.seconds());
   write_clusters(out_dir / "clusters.json", result.file);
 }
 
@@ -130,7 +128,7 @@ std::string area_id(std::size_t index) {
 
 ClusterStageResult run_cluster_stage(const Job& job, const std::filesystem::path& out_dir,
                                      const ClusterStageOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch clock;
   ClusterStageResult result;
   result.contacts = job_contact_areas(job);
   log_info("difference matrix of " + std::to_string(result.contacts.areas.size()) + " contact areas");
@@ -138,7 +136,7 @@ ClusterStageResult run_cluster_stage(const Job& job, const std::filesystem::path
   difference_options.threads = options.threads;
   result.difference = difference_matrix(result.contacts.areas, difference_options);
   choose_primitives(job, result);
-  write_cluster_outputs(job, out_dir, result, start);
+  write_cluster_outputs(job, out_dir, result, clock);
   return result;
 }
 

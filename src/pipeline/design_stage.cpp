@@ -1,8 +1,10 @@
 #include "tipforge/pipeline/design_stage.hpp"
 
+#include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/log.hpp"
+#include "tipforge/core/stopwatch.hpp"
+#include "tipforge/stage_files/choices.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -13,7 +15,7 @@ namespace tipforge {
 FitStageOptions fit_stage_options_from_job(const Job& job) {
   FitStageOptions options;
   options.fit.parameterisation =
-      job.fit.parameterisation == "paper" ? SurfaceParameterisation::paper : SurfaceParameterisation::height_field;
+      from_string<SurfaceParameterisation>(job.fit.parameterisation, job.path.string() + ": fit.parameterisation");
   options.fit.resolution_mm = job.fit.resolution_mm;
   options.fit.max_outer_rounds = job.fit.max_outer_rounds;
   options.fit.max_inner_evaluations = job.fit.max_inner_evaluations;
@@ -28,12 +30,12 @@ SolidStageOptions solid_stage_options_from_job(const Job& job, const std::filesy
   options.templates_dir = templates_dir;
   for (const auto& [key, value] : job.solid.mount_overrides) options.mount_overrides[key] = value;
   options.solid.resolution_mm = job.solid.resolution_mm;
-  options.solid.thin_wall = job.solid.thin_wall == "fail" ? ThinWallPolicy::fail : ThinWallPolicy::shift;
+  options.solid.thin_wall = from_string<ThinWallPolicy>(job.solid.thin_wall, job.path.string() + ": solid.thin_wall");
   return options;
 }
 
 DesignStageResult run_design(const Job& job, const std::filesystem::path& out_dir, const DesignStageOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch clock;
   DesignStageResult result;
   // Mount problems are input errors: find them before minutes of work.
   const SolidStageOptions solid_options = solid_stage_options_from_job(job, options.templates_dir);
@@ -42,7 +44,7 @@ DesignStageResult run_design(const Job& job, const std::filesystem::path& out_di
   log_info("fitting " + std::to_string(result.cluster.k) + " fingertip surfaces");
   result.fit = run_fit_stage(fit_stage_input(result.cluster), out_dir, fit_stage_options_from_job(job));
   result.solid = run_solid_stage(result.fit.design, out_dir, solid_options);
-  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.time_s = clock.seconds();
   return result;
 }
 

@@ -2,6 +2,7 @@
 
 #include "cairo_util.hpp"
 
+#include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
 
 #include <cairo.h>
@@ -85,13 +86,13 @@ void write_elbow_plot(const std::filesystem::path& path, const std::vector<doubl
     }
     cairo_stroke(cr);
     for (int k = 1; k <= n; ++k) {
-      cairo_arc(cr, px(k), py(w[static_cast<std::size_t>(k - 1)]), 3.5, 0, 2 * M_PI);
+      cairo_arc(cr, px(k), py(w[static_cast<std::size_t>(k - 1)]), 3.5, 0, 2 * pi);
       cairo_fill(cr);
     }
     const double cx = px(chosen_k);
     const double cy = py(w[static_cast<std::size_t>(chosen_k - 1)]);
     cairo_set_source_rgb(cr, 0.85, 0.2, 0.1);
-    cairo_arc(cr, cx, cy, 7, 0, 2 * M_PI);
+    cairo_arc(cr, cx, cy, 7, 0, 2 * pi);
     cairo_set_line_width(cr, 2);
     cairo_stroke(cr);
     draw_label(cr, cx + 10, cy - 10, "chosen K = " + std::to_string(chosen_k), 12);
@@ -130,7 +131,7 @@ void write_heat_map_png(const std::filesystem::path& path, const HeatMap& map, c
       cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
       const double px = x0 + (map.xy[i].x() + map.pad_width_mm / 2) * s;
       const double py = y0 + (map.pad_length_mm / 2 - map.xy[i].y()) * s;
-      cairo_arc(cr, px, py, r, 0, 2 * M_PI);
+      cairo_arc(cr, px, py, r, 0, 2 * pi);
       cairo_fill(cr);
     }
     cairo_set_source_rgb(cr, 0, 0, 0);

@@ -1,6 +1,7 @@
 #include "tipforge/report/render.hpp"
 
 #include "cairo_util.hpp"
+#include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
 
 #include <algorithm>
@@ -136,7 +137,7 @@ std::vector<FeatureEdge> feature_edges(const TriangleMesh& mesh, double angle_de
       }
     }
   }
-  const double cos_limit = std::cos(angle_deg * M_PI / 180.0);
+  const double cos_limit = std::cos(angle_deg * pi / 180.0);
   std::vector<FeatureEdge> edges;
   for (const auto& [key, edge] : by_key) {
     if (edge.faces[1] == npos) {
@@ -199,7 +200,7 @@ void write_points_height_map_png(const std::filesystem::path& path, const std::v
       const Eigen::Vector3d& p = points_f[i];
       set_source(cr, height_color(p.z(), options.z_min_mm, options.z_max_mm));
       cairo_arc(cr, l.x0 + (p.x() + options.pad_width_mm / 2) * s, l.y0 + (options.pad_length_mm / 2 - p.y()) * s, r, 0,
-                2 * M_PI);
+                2 * pi);
       cairo_fill(cr);
     }
     cairo_restore(cr);
@@ -426,7 +427,7 @@ void draw_face(cairo_t* l, const TriangleMesh& mesh, std::size_t f, const MeshVi
 
 void draw_marker(cairo_t* l, const MeshMarker& marker, const MeshView& view, const ViewProjection& p) {
   const Eigen::Vector3d s = to_screen(marker.position, view, p.toward);
-  cairo_arc(l, p.px(s.x()), p.py(s.y()), 6, 0, 2 * M_PI);
+  cairo_arc(l, p.px(s.x()), p.py(s.y()), 6, 0, 2 * pi);
   set_source(l, marker.color);
   cairo_fill_preserve(l);
   cairo_set_source_rgb(l, 0, 0, 0);
@@ -596,7 +597,7 @@ void write_bar_chart_png(const std::filesystem::path& path, const BarChart& char
     }
     cairo_save(cr);
     cairo_translate(cr, 14, title_h + h / 2);
-    cairo_rotate(cr, -M_PI / 2);
+    cairo_rotate(cr, -pi / 2);
     draw_label(cr, 0, 0, chart.y_label, 11, 0.5, 0.0);
     cairo_restore(cr);
     const double group_w = w / static_cast<double>(chart.groups.size());

@@ -3,6 +3,7 @@
 #include "report_internal.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/core/version.hpp"
 #include "tipforge/fit/bezier_patch.hpp"
@@ -50,15 +51,11 @@ std::string escape_html(const std::string& text) {
 }
 
 std::string format_fixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  return buffer;
+  return format_number(value, decimals, NumberStyle::fixed);
 }
 
 std::string format_general(double value, int significant) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", significant, value);
-  return buffer;
+  return format_number(value, significant);
 }
 
 Ptr Ptr::operator/(const std::string& key) const {

@@ -245,10 +245,46 @@ std::string elbow_section(Page& page, const JsonFile& clusters) {
   return html;
 }
 
+namespace {
+
+/// Index into design.json's tips of each primitive (class) that has a tip.
+std::map<int, std::size_t> tip_of_primitive(const JsonFile* design) {
+  std::map<int, std::size_t> tip_index;
+  if (design == nullptr) return tip_index;
+  const std::size_t n_tips = design->size(root / "tips");
+  for (std::size_t t = 0; t < n_tips; ++t) {
+    if (design->has(root / "tips" / t / "primitive")) {
+      tip_index[static_cast<int>(design->number(root / "tips" / t / "primitive"))] = t;
+    }
+  }
+  return tip_index;
+}
+
+// One contact area as a height map with its caption (or the caption and a note when its PLY is missing).
+std::string contact_area_figure(Page& page, const JsonFile& clusters, std::size_t a, HeightMapOptions& options) {
+  const Ptr p = root / "areas" / a;
+  const std::string id = clusters.string(p / "id");
+  const std::filesystem::path ply = page.dir / clusters.string(p / "file");
+  std::error_code ec;
+  const std::string caption = page.code(clusters, p / "id") + " " + page.text(clusters, p / "label") + ", " +
+                              page.code(clusters, p / "object") + " grasp " + page.integer(clusters, p / "grasp") +
+                              ", finger " + page.integer(clusters, p / "finger") + ", " +
+                              page.integer(clusters, p / "points") + " points";
+  if (!std::filesystem::is_regular_file(ply, ec)) {
+    page.notes.push_back("missing contact area " + ply.string());
+    return "<figure><figcaption>" + caption + "<br>(missing " + escape_html(ply.string()) + ")</figcaption></figure>";
+  }
+  const PointCloud cloud = load_point_cloud(ply);
+  const std::filesystem::path file = page.img_dir / ("contact_" + safe_name(id) + ".png");
+  options.title = id + " (" + clusters.string(p / "label") + ")";
+  write_points_height_map_png(file, cloud.points, options);
+  return page.image(file, "contact area " + id, caption);
+}
+
+}  // namespace
+
 std::string primitives_section(Page& page, const JsonFile& clusters, const JsonFile* design) {
   std::string html;
-  const double w = clusters.number(root / "fingertip" / "width_mm");
-  const double l = clusters.number(root / "fingertip" / "length_mm");
   const double h = clusters.number(root / "fingertip" / "depth_mm");
   html += "<p>Each primitive with its member contact areas " + ref("(Fig. 6)") +
           ": the object's surface points inside the pad's cuboid, in the fingertip frame F, seen from the pad "
@@ -262,28 +298,21 @@ std::string primitives_section(Page& page, const JsonFile& clusters, const JsonF
                        std::to_string(n_areas) + ")");
   }
   const int k = static_cast<int>(clusters.number(root / "K"));
-  std::map<int, std::size_t> tip_index;
-  if (design != nullptr) {
-    const std::size_t n_tips = design->size(root / "tips");
-    for (std::size_t t = 0; t < n_tips; ++t) {
-      if (design->has(root / "tips" / t / "primitive")) {
-        tip_index[static_cast<int>(design->number(root / "tips" / t / "primitive"))] = t;
-      }
-    }
-  }
+  const std::map<int, std::size_t> tip_index = tip_of_primitive(design);
   HeightMapOptions options;
-  options.pad_width_mm = w;
-  options.pad_length_mm = l;
+  options.pad_width_mm = clusters.number(root / "fingertip" / "width_mm");
+  options.pad_length_mm = clusters.number(root / "fingertip" / "length_mm");
   options.z_min_mm = -h / 2;
   options.z_max_mm = h / 2;
   options.pixels_per_mm = page.options.pixels_per_mm;
   // Discs about as wide as the sampling spacing, so the area reads as a surface.
   options.dot_radius_mm = std::clamp(0.6 * clusters.number(root / "fingertip" / "sampling_mm"), 0.1, 2.0);
+  const auto class_of = [&](std::size_t a) { return static_cast<int>(clusters.number(root / "assignment" / a)); };
   for (int c = 0; c < k; ++c) {
     // The class number as stored: the assignment of its first member.
     std::size_t first = n_areas;
     for (std::size_t a = 0; a < n_areas && first == n_areas; ++a) {
-      if (static_cast<int>(clusters.number(root / "assignment" / a)) == c) first = a;
+      if (class_of(a) == c) first = a;
     }
     if (first == n_areas) continue;  // an empty class (never for an exact K-clustering)
     html += "<div class=\"card\">\n<h3>Class " + page.integer(clusters, root / "assignment" / first);
@@ -292,26 +321,7 @@ std::string primitives_section(Page& page, const JsonFile& clusters, const JsonF
     }
     html += "</h3>\n<div class=\"gallery\">";
     for (std::size_t a = 0; a < n_areas; ++a) {
-      if (static_cast<int>(clusters.number(root / "assignment" / a)) != c) continue;
-      const Ptr p = root / "areas" / a;
-      const std::string id = clusters.string(p / "id");
-      const std::filesystem::path ply = page.dir / clusters.string(p / "file");
-      std::error_code ec;
-      const std::string caption = page.code(clusters, p / "id") + " " + page.text(clusters, p / "label") + ", " +
-                                  page.code(clusters, p / "object") + " grasp " + page.integer(clusters, p / "grasp") +
-                                  ", finger " + page.integer(clusters, p / "finger") + ", " +
-                                  page.integer(clusters, p / "points") + " points";
-      if (!std::filesystem::is_regular_file(ply, ec)) {
-        html +=
-            "<figure><figcaption>" + caption + "<br>(missing " + escape_html(ply.string()) + ")</figcaption></figure>";
-        page.notes.push_back("missing contact area " + ply.string());
-        continue;
-      }
-      const PointCloud cloud = load_point_cloud(ply);
-      const std::filesystem::path file = page.img_dir / ("contact_" + safe_name(id) + ".png");
-      options.title = id + " (" + clusters.string(p / "label") + ")";
-      write_points_height_map_png(file, cloud.points, options);
-      html += page.image(file, "contact area " + id, caption);
+      if (class_of(a) == c) html += contact_area_figure(page, clusters, a, options);
     }
     html += "</div>\n</div>\n";
   }

@@ -4,6 +4,7 @@
 #include "solid_internal.hpp"
 
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 #include "tipforge/solid/mount.hpp"
 
 #include <algorithm>
@@ -197,10 +198,7 @@ std::vector<Eigen::Vector2d> slot_profile(const SlotProfileInput& in, double bac
 
 namespace {
 std::string num(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
+  return format_number(v, 4);
 }
 [[noreturn]] void bad(const std::string& key, const std::string& message) {
   throw InvalidInput(key + ": " + message);

@@ -6,23 +6,19 @@
 #include "solid_internal.hpp"
 #include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 #include "tipforge/core/log.hpp"
+#include "tipforge/core/stopwatch.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace tipforge {
 namespace {
 
 std::string num(double v, int digits = 3) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
+  return format_number(v, digits, NumberStyle::fixed);
 }
 
 std::string mount_name(const MountTemplate& mount) {
@@ -211,7 +207,7 @@ void check_solid_inputs(const PadSurface& surface, double resolution_mm) {
                        num(surface.length_mm) + " mm");
   }
   if (!resolution_in_range(resolution_mm)) {
-    throw InvalidInput(std::string("solid: resolution_mm expected in ") + resolution_range_text + " mm, got " +
+    throw InvalidInput("solid: resolution_mm expected in " + std::string(resolution_range_text) + " mm, got " +
                        num(resolution_mm));
   }
 }
@@ -329,10 +325,6 @@ TipParts tip_parts(const Samples& g, const PadPlacement& place, const MountGeome
   return parts;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
 // Design checks on the output mesh itself: no vertex of the solid in the band between the slot's
 // roof and min_wall above it (over the slot's footprint), none higher than max_height.
 void add_design_checks(const MountTemplate& mount, const MountGeometry& geometry, SolidResult& result) {
@@ -398,10 +390,10 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
   const TipParts parts = tip_parts(g, place, geometry);
 
   SolidResult result;
-  auto phase = std::chrono::steady_clock::now();
+  Stopwatch phase;
   result.mesh = solid_detail::boolean_tip(parts.body, parts.slot, parts.pad);
   log_debug("solid: booleans on " + std::to_string(parts.pad.faces.size()) + " pad triangles took " +
-            num(seconds_since(phase)) + " s");
+            num(phase.seconds()) + " s");
   result.triangles = result.mesh.faces.size();
   result.pad_shift_mm = place.shift;
   result.fingertip_to_tip = place.printed;
@@ -413,10 +405,10 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
   result.expected_volume_mm3 = geometry.volume_mm3 + integrate(surface, origin_y + place.shift - place.floor_y) -
                                (geometry.front_y - place.floor_y) * overlap_area;
 
-  phase = std::chrono::steady_clock::now();
+  phase.restart();
   result.validation = validate_solid_mesh(result.mesh, result.expected_volume_mm3, options.volume_tolerance);
   log_debug("solid: validation of " + std::to_string(result.mesh.faces.size()) + " triangles took " +
-            num(seconds_since(phase)) + " s");
+            num(phase.seconds()) + " s");
   result.volume_mm3 = signed_volume(result.mesh);
   add_design_checks(mount, geometry, result);
   conclude_validation(options, result);

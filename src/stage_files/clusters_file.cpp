@@ -43,23 +43,9 @@ ClusteringResult read_clustering_result(const JsonNode& node) {
   return r;
 }
 
-ClusteringSearch read_search_method(const JsonNode& node) {
-  const std::string text = node.get<std::string>("a string");
-  std::string names;
-  for (const ClusteringSearch search : {ClusteringSearch::automatic, ClusteringSearch::branch_and_bound,
-                                        ClusteringSearch::branch_and_price, ClusteringSearch::uniform_cost}) {
-    if (text == to_string(search)) return search;
-    names += (names.empty() ? "" : ", ") + std::string(to_string(search));
-  }
-  node.fail("expected one of " + names + ", got \"" + text + "\"");
-}
-
-KSource read_k_source(const JsonNode& node) {
-  const std::string text = node.get<std::string>("a string");
-  for (const KSource source : {KSource::job, KSource::elbow}) {
-    if (text == to_string(source)) return source;
-  }
-  node.fail("expected \"job\" or \"elbow\", got \"" + text + "\"");
+template <typename E>
+E read_choice(const JsonNode& node) {
+  return from_string<E>(node.get<std::string>("a string"), node.file() + ": " + node.where());
 }
 
 nlohmann::json area_json(const ClustersArea& a) {
@@ -142,7 +128,7 @@ void read_chosen(const JsonNode& doc, ClustersFile& clusters) {
   chosen.lower_bound = doc["lower_bound"].get<double>("a number (mm²)");
   chosen.gap = doc["gap"].get<double>("a number (mm²)");
   const JsonNode search = doc["search"];
-  chosen.search = read_search_method(search["method"]);
+  chosen.search = read_choice<ClusteringSearch>(search["method"]);
   chosen.nodes_expanded = search["nodes_expanded"].get<std::int64_t>("an integer");
   chosen.time_s = search["time_s"].get<double>("a number (s)");
   clusters.sweep_time_s = search["sweep_time_s"].get<double>("a number (s)");
@@ -159,7 +145,7 @@ void read_chosen(const JsonNode& doc, ClustersFile& clusters) {
 }  // namespace
 
 const char* to_string(KSource source) {
-  return source == KSource::job ? "job" : "elbow";
+  return enum_name(source).data();
 }
 
 ClustersFile load_clusters(const std::filesystem::path& path) {
@@ -191,7 +177,7 @@ ClustersFile load_clusters(const std::filesystem::path& path) {
   clusters.elbow.reason = elbow["reason"].get<std::string>("a string");
   clusters.k = doc["K"].get<int>("an integer");
   if (clusters.k < 1) doc["K"].fail("expected K ≥ 1, got " + std::to_string(clusters.k));
-  clusters.k_source = read_k_source(doc["K_source"]);
+  clusters.k_source = read_choice<KSource>(doc["K_source"]);
   read_chosen(doc, clusters);
   const JsonNode per_k = doc["per_k"];
   for (std::size_t i = 0; i < per_k.size(); ++i) clusters.per_k.push_back(read_clustering_result(per_k[i]));

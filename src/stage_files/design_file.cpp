@@ -2,6 +2,7 @@
 
 #include "stage_json.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/stage_files/choices.hpp"
 
 namespace tipforge {
 namespace {
@@ -32,11 +33,7 @@ nlohmann::json pad_json(const Design& design) {
 }
 
 SurfaceParameterisation read_parameterisation(const JsonNode& node) {
-  const std::string text = node.get<std::string>("a string");
-  for (const auto p : {SurfaceParameterisation::height_field, SurfaceParameterisation::paper}) {
-    if (text == to_string(p)) return p;
-  }
-  node.fail("expected \"height_field\" or \"paper\", got \"" + text + "\"");
+  return from_string<SurfaceParameterisation>(node.get<std::string>("a string"), node.file() + ": " + node.where());
 }
 
 FitOptions read_fit_options(const JsonNode& fit) {

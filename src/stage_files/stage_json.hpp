@@ -78,6 +78,8 @@ class JsonNode {
   }
   /// The raw JSON value.
   [[nodiscard]] const nlohmann::json& json() const { return *value_; }
+  /// The file this value is from.
+  [[nodiscard]] const std::string& file() const { return file_; }
   /// Where this value is ("tips[0].pad").
   [[nodiscard]] const std::string& where() const { return where_; }
   /// \throws InvalidInput "file: where: what"

@@ -377,6 +377,31 @@ TEST(Pipeline, FailedSolidStageKeepsEarlierOutputs) {
   EXPECT_EQ(good.tips.size(), 4u);
 }
 
+// A job built in code bypasses the job reader's checks: an unknown choice is an error naming the
+// field, never a silent fallback to the default.
+TEST(Pipeline, UnknownChoicesInAJobAreErrorsNamingTheField) {
+  Job job = load_job(example_job());
+  job.fit.parameterisation = "papr";
+  try {
+    (void)fit_stage_options_from_job(job);
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("fit.parameterisation: expected one of height_field, paper, got 'papr'"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("did you mean 'paper'"), std::string::npos) << e.what();
+  }
+  job = load_job(example_job());
+  job.solid.thin_wall = "fial";
+  try {
+    (void)solid_stage_options_from_job(job, testing::source_dir() / "templates");
+    ADD_FAILURE() << "expected InvalidInput";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("solid.thin_wall"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("did you mean 'fail'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Pipeline, UnknownMountTemplateNamesTheChoices) {
   try {
     (void)resolve_mount_template("robotiq", testing::source_dir() / "templates");

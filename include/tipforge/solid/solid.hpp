@@ -5,10 +5,12 @@
 /// lies inside the tip body, unioned with the mount body minus its T-slot (CGAL corefinement), then
 /// validated (closed, 2-manifold, outward, no self-intersection, one shell, volume).
 
+#include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/mesh.hpp"
 #include "tipforge/core/rigid_transform.hpp"
 #include "tipforge/solid/mount.hpp"
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -30,6 +32,10 @@ enum class ThinWallPolicy {
   fail,   ///< throw InvalidInput
 };
 
+/// The spellings of ThinWallPolicy in job files ("shift", "fail"), for from_string.
+constexpr std::array<EnumName<ThinWallPolicy>, 2> enum_names(ThinWallPolicy) {
+  return {{{ThinWallPolicy::shift, "shift"}, {ThinWallPolicy::fail, "fail"}}};
+}
 
 /// Options of build_fingertip_solid.
 struct SolidOptions {

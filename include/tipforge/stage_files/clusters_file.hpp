@@ -7,10 +7,13 @@
 #include "tipforge/cluster/clustering.hpp"
 #include "tipforge/cluster/elbow.hpp"
 #include "tipforge/contact/grasp.hpp"
+#include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/rigid_transform.hpp"
+#include "tipforge/stage_files/choices.hpp"
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -27,6 +30,11 @@ enum class KSource {
   job,    ///< the job's `cluster.k`
   elbow,  ///< the elbow of the W(K) curve
 };
+
+/// The spellings of KSource in clusters.json ("job", "elbow"), for from_string.
+constexpr std::array<EnumName<KSource>, 2> enum_names(KSource) {
+  return {{{KSource::job, "job"}, {KSource::elbow, "elbow"}}};
+}
 
 /// "job" or "elbow", as clusters.json stores it.
 [[nodiscard]] const char* to_string(KSource source);
