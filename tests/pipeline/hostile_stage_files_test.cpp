@@ -6,6 +6,7 @@
 #include "tipforge/core/errors.hpp"
 #include "tipforge/pipeline/fit_stage.hpp"
 #include "tipforge/pipeline/solid_stage.hpp"
+#include "tipforge/stage_files/clusters_file.hpp"
 
 #include "test_support.hpp"
 
@@ -62,17 +63,24 @@ TEST(HostileStageFiles, FitRefusesAreaFilesAndIdsThatLeaveTheFolder) {
   const fs::path root = testing::fresh_temp_dir();
   const fs::path dir = root / "out";
   auto clusters = [](const std::string& id, const std::string& file) {
-    return json{{"schema", "tipforge.clusters/1"},
-                {"fingertip", {{"width_mm", 15.0}, {"length_mm", 20.0}, {"depth_mm", 10.0}, {"sampling_mm", 0.5}}},
-                {"K", 1},
-                {"assignment", {0}},
-                {"areas", {{{"id", id}, {"label", ""}, {"file", file}}}}};
+    ClustersFile c;
+    c.fingertip = {15.0, 20.0, 10.0, 0.5};
+    ClustersArea area;
+    area.id = id;
+    area.file = file;
+    c.areas.push_back(area);
+    c.difference = Eigen::MatrixXd::Zero(1, 1);
+    c.w = {0.0};
+    c.chosen.k = 1;
+    c.chosen.assignment = {0};
+    c.per_k = {c.chosen};
+    return c;
   };
   for (const auto& [id, file, needle] :
        {std::tuple<std::string, std::string, std::string>{"area_00", "../../outside.ply", "areas[0].file"},
         {"area_00", "/etc/hostname", "areas[0].file"},
         {"../../area", "areas/area_00.ply", "areas[0].id"}}) {
-    write_text_file_atomically(dir / "clusters.json", clusters(id, file).dump());
+    write_clusters(dir / "clusters.json", clusters(id, file));
     try {
       (void)run_fit_stage(dir);
       ADD_FAILURE() << "accepted " << id << " " << file;
