@@ -3,19 +3,17 @@
 #include "tipforge/cluster/clustering.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include <unistd.h>
 
 #include "cluster_internal.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/parallel.hpp"
 
 namespace tipforge {
 namespace {
@@ -199,7 +197,8 @@ Searched run_exact(const Eigen::MatrixXd& s, int k, const ClusteringOptions& opt
   if (dfs) {
     std::int64_t limit = options.node_limit;
     if (bp) {
-      const std::int64_t budget = s.rows() >= 25 * k ? options.dfs_node_budget_large_classes : options.dfs_node_budget;
+      const std::int64_t budget = s.rows() >= 25 * static_cast<Eigen::Index>(k) ? options.dfs_node_budget_large_classes
+                                                                                : options.dfs_node_budget;
       limit = limit > 0 ? std::min(limit, budget) : budget;
     }
     Budget budget(limit, seconds_left(options, elapsed()), options.max_stored_nodes);
@@ -312,26 +311,10 @@ ClusteringSweep cluster_all_k(const Eigen::MatrixXd& difference, int k_max, cons
   sweep.results.resize(static_cast<std::size_t>(k_max));
   // Each K is an independent, deterministic search: workers take the next K, so the results do not
   // depend on the thread count (only the wall time does).
-  unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : std::thread::hardware_concurrency();
-  threads = std::max(1U, std::min(threads, static_cast<unsigned>(k_max)));
-  std::atomic<int> next{1};
-  std::mutex failure_mutex;
-  std::exception_ptr failure;
-  const auto work = [&] {
-    for (int k = next++; k <= k_max; k = next++) {
-      try {
-        sweep.results[static_cast<std::size_t>(k) - 1] = solve(s, k, options, threads > 1);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  const unsigned threads =
+      std::min(resolve_thread_count(static_cast<unsigned>(std::max(0, options.threads))), static_cast<unsigned>(k_max));
+  parallel_for(static_cast<std::size_t>(k_max), threads,
+               [&](std::size_t i) { sweep.results[i] = solve(s, static_cast<int>(i) + 1, options, threads > 1); });
   for (const ClusteringResult& r : sweep.results) {
     sweep.w.push_back(r.w);
     sweep.all_optimal = sweep.all_optimal && r.optimal;

@@ -7,6 +7,21 @@
 #include <vector>
 
 namespace tipforge::cluster_detail {
+namespace {
+
+/// GLPK keeps one environment per thread, which a thread must free itself: parallel_for's
+/// workers free theirs when they exit, the main thread at program exit.
+void release_glpk_at_thread_exit() {
+  struct Release {
+    Release() = default;
+    Release(const Release&) = delete;
+    Release& operator=(const Release&) = delete;
+    ~Release() { glp_free_env(); }
+  };
+  thread_local const Release release;
+}
+
+}  // namespace
 
 struct MasterLp::Impl {
   glp_prob* lp = nullptr;
@@ -14,6 +29,7 @@ struct MasterLp::Impl {
 };
 
 MasterLp::MasterLp(int n, int k, double big_m) : impl_(std::make_unique<Impl>()), n_(n) {
+  release_glpk_at_thread_exit();
   glp_term_out(GLP_OFF);
   glp_prob* lp = glp_create_prob();
   impl_->lp = lp;

@@ -255,109 +255,135 @@ void AreaIndex::build(std::vector<std::uint32_t>& order, std::uint32_t begin, st
   build(order, middle, end, points);
 }
 
-/// The query loop, compiled twice (baseline x86-64 and AVX2) from one source.
+/// The query loop, compiled twice (baseline x86-64 and AVX2) from one source. Every step is
+/// always_inline so that the AVX2 instance compiles all of it for AVX2.
 struct AreaIndex::SearchKernel {
+  /// The target leaves that can hold the nearest point of some query in one block, nearest box
+  /// first, with their boxes as rows padded to fours with empty boxes at +∞ (never within reach).
+  struct Candidates {
+    std::vector<double> block_gap;  // per target leaf: squared gap to the block's box
+    std::vector<std::uint32_t> leaves;
+    std::vector<double> gap;
+    std::array<std::vector<double>, 3> lo;
+    std::array<std::vector<double>, 3> hi;
+    std::size_t padded = 0;
+  };
+
+  static inline __attribute__((always_inline)) void find_candidates(const AreaIndex& self, const AreaIndex& target,
+                                                                    std::size_t block, Candidates& c) {
+    // Any query in the block has its nearest point within `reach` (the smallest box-to-box
+    // farthest distance), so only target leaves whose box comes that close can hold it.
+    std::array<double, 3> block_lo{};
+    std::array<double, 3> block_hi{};
+    for (std::size_t d = 0; d < 3; ++d) {
+      block_lo[d] = self.box_lo_[d][block];
+      block_hi[d] = self.box_hi_[d][block];
+    }
+    const double reach = block_bounds(target.box_lo_, target.box_hi_, block_lo, block_hi, c.block_gap);
+    c.leaves.clear();
+    for (std::size_t t = 0; t < c.block_gap.size(); ++t) {
+      if (c.block_gap[t] <= reach) c.leaves.push_back(static_cast<std::uint32_t>(t));
+    }
+    // Nearest boxes first: a query stops at the first leaf whose box is farther than its best.
+    const std::vector<double>& block_gap = c.block_gap;
+    std::sort(c.leaves.begin(), c.leaves.end(), [&block_gap](std::uint32_t a, std::uint32_t b) {
+      return block_gap[a] < block_gap[b] || (block_gap[a] == block_gap[b] && a < b);
+    });
+    c.padded = (c.leaves.size() + 3) / 4 * 4;
+    const double inf = std::numeric_limits<double>::infinity();
+    c.gap.assign(c.padded, inf);
+    for (std::size_t d = 0; d < 3; ++d) {
+      c.lo[d].assign(c.padded, inf);
+      c.hi[d].assign(c.padded, inf);
+    }
+    for (std::size_t i = 0; i < c.leaves.size(); ++i) {
+      c.gap[i] = block_gap[c.leaves[i]];
+      for (std::size_t d = 0; d < 3; ++d) {
+        c.lo[d][i] = target.box_lo_[d][c.leaves[i]];
+        c.hi[d][i] = target.box_hi_[d][c.leaves[i]];
+      }
+    }
+  }
+
+  /// Squared distances from q to target leaf t's slots into `distance`; returns their minimum.
+  template <bool Avx2>
+  static inline __attribute__((always_inline)) double leaf_minimum(const AreaIndex& target, std::size_t t, double qx,
+                                                                   double qy, double qz, double* distance) {
+    const double* leaf = target.coordinates_.data() + t * leaf_stride;
+#if defined(__SSE2__)
+    return Avx2 ? leaf_distances(leaf, qx, qy, qz, distance) : leaf_distances_sse2(leaf, qx, qy, qz, distance);
+#else
+    return leaf_distances(leaf, qx, qy, qz, distance);
+#endif
+  }
+
+  template <bool Avx2>
+  static inline __attribute__((always_inline)) std::uint64_t lanes_equal(const double* distance, double value) {
+#if TIPFORGE_AREA_INDEX_AVX2
+    if constexpr (Avx2) return equal_lanes_avx2(distance, value);
+#endif
+    return equal_lanes(distance, value);
+  }
+
+  template <bool Avx2>
+  static inline __attribute__((always_inline)) void box_gaps(double qx, double qy, double qz, const Candidates& c,
+                                                             std::size_t i, double* gap) {
+#if defined(__SSE2__)
+    if constexpr (!Avx2) {
+      four_box_gaps_sse2(qx, qy, qz, c.lo, c.hi, i, gap);
+      return;
+    }
+#endif
+    four_box_gaps(qx, qy, qz, c.lo, c.hi, i, gap);
+  }
+
+  /// The target slot nearest to q (ties: the smaller original index), starting from the squared
+  /// distance to `seed`, the previous query's nearest slot.
+  template <bool Avx2>
+  static inline __attribute__((always_inline)) std::size_t nearest_slot(const AreaIndex& target, const Candidates& c,
+                                                                        double qx, double qy, double qz,
+                                                                        std::size_t seed) {
+    const double* seed_leaf = target.coordinates_.data() + (seed / slots) * leaf_stride + seed % slots;
+    const double sx = seed_leaf[0] - qx;
+    const double sy = seed_leaf[slots] - qy;
+    const double sz = seed_leaf[2 * slots] - qz;
+    double best = sx * sx + sy * sy + sz * sz;
+    std::size_t best_slot = seed;
+    std::array<double, slots> distance;  // written by leaf_minimum before any read
+    for (std::size_t i = 0; i < c.padded && c.gap[i] <= best; i += 4) {
+      std::array<double, 4> gap{};
+      box_gaps<Avx2>(qx, qy, qz, c, i, gap.data());
+      for (std::size_t j = 0; j < 4 && c.gap[i + j] <= best; ++j) {
+        if (gap[j] > best) continue;
+        const std::size_t t = c.leaves[i + j];
+        const double low = leaf_minimum<Avx2>(target, t, qx, qy, qz, distance.data());
+        if (low > best) continue;
+        for (std::uint64_t lanes = lanes_equal<Avx2>(distance.data(), low); lanes != 0; lanes &= lanes - 1) {
+          const std::size_t slot = t * slots + static_cast<std::size_t>(__builtin_ctzll(lanes));
+          if (low < best || target.original_[slot] < target.original_[best_slot]) {
+            best = low;
+            best_slot = slot;
+          }
+        }
+      }
+    }
+    return best_slot;
+  }
+
   template <bool Avx2>
   static inline __attribute__((always_inline)) double run(const AreaIndex& self, const AreaIndex& target) {
-    const std::size_t leaves = target.leaf_count_.size();
-    std::vector<double> block_gap(leaves);
-    std::vector<std::uint32_t> candidates;
-    candidates.reserve(leaves);
-    std::vector<double> candidate_gap;
-    std::array<std::vector<double>, 3> candidate_lo;
-    std::array<std::vector<double>, 3> candidate_hi;
-    std::array<double, slots> distance{};
+    Candidates candidates;
+    candidates.block_gap.resize(target.leaf_count_.size());
+    candidates.leaves.reserve(target.leaf_count_.size());
     double sum = 0.0;
     std::size_t seed = 0;  // slot of the previous query's nearest point
     for (std::size_t block = 0; block < self.leaf_count_.size(); ++block) {
-      // Any query in the block has its nearest point within `reach` (the smallest box-to-box
-      // farthest distance), so only target leaves whose box comes that close can hold it.
-      std::array<double, 3> block_lo{};
-      std::array<double, 3> block_hi{};
-      for (std::size_t d = 0; d < 3; ++d) {
-        block_lo[d] = self.box_lo_[d][block];
-        block_hi[d] = self.box_hi_[d][block];
-      }
-      const double reach = block_bounds(target.box_lo_, target.box_hi_, block_lo, block_hi, block_gap);
-      candidates.clear();
-      for (std::size_t t = 0; t < leaves; ++t) {
-        if (block_gap[t] <= reach) candidates.push_back(static_cast<std::uint32_t>(t));
-      }
-      // Nearest boxes first: a query stops at the first leaf whose box is farther than its best.
-      std::sort(candidates.begin(), candidates.end(), [&block_gap](std::uint32_t a, std::uint32_t b) {
-        return block_gap[a] < block_gap[b] || (block_gap[a] == block_gap[b] && a < b);
-      });
-      // The candidates' boxes as rows, padded to fours with empty boxes at +∞ (never within reach).
-      const std::size_t padded = (candidates.size() + 3) / 4 * 4;
-      const double inf = std::numeric_limits<double>::infinity();
-      candidate_gap.assign(padded, inf);
-      for (std::size_t d = 0; d < 3; ++d) {
-        candidate_lo[d].assign(padded, inf);
-        candidate_hi[d].assign(padded, inf);
-      }
-      for (std::size_t i = 0; i < candidates.size(); ++i) {
-        candidate_gap[i] = block_gap[candidates[i]];
-        for (std::size_t d = 0; d < 3; ++d) {
-          candidate_lo[d][i] = target.box_lo_[d][candidates[i]];
-          candidate_hi[d][i] = target.box_hi_[d][candidates[i]];
-        }
-      }
-
+      find_candidates(self, target, block, candidates);
       const double* query = self.coordinates_.data() + block * leaf_stride;
       for (std::size_t q = 0; q < self.leaf_count_[block]; ++q) {
-        const double qx = query[q];
-        const double qy = query[slots + q];
         const double qz = query[2 * slots + q];
-        const double* seed_leaf = target.coordinates_.data() + (seed / slots) * leaf_stride + seed % slots;
-        const double sx = seed_leaf[0] - qx;
-        const double sy = seed_leaf[slots] - qy;
-        const double sz = seed_leaf[2 * slots] - qz;
-        double best = sx * sx + sy * sy + sz * sz;
-        std::size_t best_slot = seed;
-        for (std::size_t i = 0; i < padded && candidate_gap[i] <= best; i += 4) {
-          std::array<double, 4> gap{};
-#if defined(__SSE2__)
-          if constexpr (Avx2) {
-            four_box_gaps(qx, qy, qz, candidate_lo, candidate_hi, i, gap.data());
-          } else {
-            four_box_gaps_sse2(qx, qy, qz, candidate_lo, candidate_hi, i, gap.data());
-          }
-#else
-          four_box_gaps(qx, qy, qz, candidate_lo, candidate_hi, i, gap.data());
-#endif
-          for (std::size_t j = 0; j < 4 && candidate_gap[i + j] <= best; ++j) {
-            if (gap[j] > best) continue;
-            const std::size_t t = candidates[i + j];
-#if defined(__SSE2__)
-            const double low =
-                Avx2 ? leaf_distances(target.coordinates_.data() + t * leaf_stride, qx, qy, qz, distance.data())
-                     : leaf_distances_sse2(target.coordinates_.data() + t * leaf_stride, qx, qy, qz, distance.data());
-#else
-            const double low =
-                leaf_distances(target.coordinates_.data() + t * leaf_stride, qx, qy, qz, distance.data());
-#endif
-            if (low > best) continue;
-            std::uint64_t lanes = 0;
-#if TIPFORGE_AREA_INDEX_AVX2
-            if constexpr (Avx2) {
-              lanes = equal_lanes_avx2(distance.data(), low);
-            } else {
-              lanes = equal_lanes(distance.data(), low);
-            }
-#else
-            lanes = equal_lanes(distance.data(), low);
-#endif
-            for (; lanes != 0; lanes &= lanes - 1) {
-              const std::size_t slot = t * slots + static_cast<std::size_t>(__builtin_ctzll(lanes));
-              if (low < best || target.original_[slot] < target.original_[best_slot]) {
-                best = low;
-                best_slot = slot;
-              }
-            }
-          }
-        }
-        seed = best_slot;
-        const double dz = qz - target.coordinates_[(best_slot / slots) * leaf_stride + 2 * slots + best_slot % slots];
+        seed = nearest_slot<Avx2>(target, candidates, query[q], query[slots + q], qz, seed);
+        const double dz = qz - target.coordinates_[(seed / slots) * leaf_stride + 2 * slots + seed % slots];
         sum += dz * dz;
       }
     }

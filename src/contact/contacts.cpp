@@ -3,6 +3,7 @@
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/format.hpp"
 #include "tipforge/core/log.hpp"
+#include "tipforge/core/random.hpp"
 #include "tipforge/geometry/aabb_tree.hpp"
 #include "tipforge/geometry/shapes.hpp"
 #include "tipforge/io/mesh_io.hpp"
@@ -25,11 +26,7 @@ std::uint64_t name_hash(const std::string& name) {
 
 /// SplitMix64 finaliser of (seed, stream, name): independent seeds per object and purpose.
 std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream, const std::string& name) {
-  std::uint64_t z = seed ^ name_hash(name);
-  z += 0x9E3779B97F4A7C15ULL * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return split_mix64((seed ^ name_hash(name)) + 0x9E3779B97F4A7C15ULL * stream);
 }
 
 constexpr std::uint64_t sampling_stream = 1;

@@ -18,6 +18,7 @@
 
 #include "stability_internal.hpp"
 
+#include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
 
 #include <glpk.h>
@@ -40,6 +41,23 @@ struct ProblemDeleter {
   void operator()(glp_prob* lp) const { glp_delete_prob(lp); }
 };
 using Problem = std::unique_ptr<glp_prob, ProblemDeleter>;
+
+/// GLPK keeps one environment per thread, which a thread must free itself: parallel_for's
+/// workers free theirs when they exit, the main thread at program exit.
+void release_glpk_at_thread_exit() {
+  struct Release {
+    Release() = default;
+    Release(const Release&) = delete;
+    Release& operator=(const Release&) = delete;
+    ~Release() { glp_free_env(); }
+  };
+  thread_local const Release release;
+}
+
+Problem new_problem() {
+  release_glpk_at_thread_exit();
+  return Problem(glp_create_prob());
+}
 
 /// Silences GLPK's terminal output for one scope and restores the caller's setting.
 class QuietGlpk {
@@ -79,11 +97,11 @@ Cone make_cone(const Contact& c, const PullProblem& problem) {
 class ColumnGeneration {
  public:
   ColumnGeneration(const PullProblem& problem, const StabilityOptions& options)
-      : problem_(problem), edges_(options.cone_edges), mu_(options.friction), lp_(glp_create_prob()) {
+      : problem_(problem), edges_(options.cone_edges), mu_(options.friction), lp_(new_problem()) {
     cones_.reserve(problem.contacts.size());
     for (const Contact& c : problem.contacts) cones_.push_back(make_cone(c, problem));
     for (int e = 0; e < edges_; ++e) {
-      const double phi = 2.0 * M_PI * e / edges_;
+      const double phi = 2.0 * pi * e / edges_;
       cos_.push_back(std::cos(phi));
       sin_.push_back(std::sin(phi));
     }

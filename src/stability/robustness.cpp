@@ -2,18 +2,15 @@
 // its planned press, the pull test recomputed; samples in parallel, each with its own random stream.
 
 #include "stability_internal.hpp"
+#include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/parallel.hpp"
+#include "tipforge/core/random.hpp"
 #include "tipforge/stability/stability.hpp"
 
-#include <glpk.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
-#include <mutex>
 #include <numeric>
-#include <thread>
 
 namespace tipforge {
 namespace {
@@ -22,16 +19,15 @@ namespace {
 class SampleStream {
  public:
   SampleStream(std::uint64_t seed, std::uint64_t sample) : state_(seed ^ (0x9E3779B97F4A7C15ULL * (sample + 1))) {}
-  double uniform() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53; }  // (0, 1)
+  double uniform() { return (static_cast<double>(next() >> 11U) + 0.5) * 0x1.0p-53; }  // (0, 1)
   /// Standard normal by Box–Muller (one value per call; portable, unlike std::normal_distribution).
-  double normal() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * M_PI * uniform()); }
+  double normal() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * pi * uniform()); }
 
  private:
   std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
+    const std::uint64_t z = split_mix64(state_);
+    state_ += 0x9E3779B97F4A7C15ULL;
+    return z;
   }
   std::uint64_t state_;
 };
@@ -39,7 +35,7 @@ class SampleStream {
 /// The object-frame motion of sample `i`: the gripper turned and moved about its own origin.
 RigidTransform perturbation(const RigidTransform& gripper, const RobustnessOptions& o, int i) {
   SampleStream rng(o.seed, static_cast<std::uint64_t>(i));
-  const double sigma_rad = o.sigma_deg * M_PI / 180.0;
+  const double sigma_rad = o.sigma_deg * pi / 180.0;
   const Eigen::Vector3d w(rng.normal() * sigma_rad, rng.normal() * sigma_rad, rng.normal() * sigma_rad);
   const Eigen::Vector3d t(rng.normal() * o.sigma_mm, rng.normal() * o.sigma_mm, rng.normal() * o.sigma_mm);
   RigidTransform local;
@@ -202,35 +198,6 @@ double percentile(std::vector<double> v, double q) {
   return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-/// Runs `job(i)` for i in [0, n) on up to `threads` threads (0 = all cores); rethrows the first error.
-template <class Job>
-void run_samples(int n, unsigned threads, const Job& job) {
-  unsigned workers = threads == 0 ? std::max(1U, std::thread::hardware_concurrency()) : threads;
-  workers = std::min<unsigned>(workers, static_cast<unsigned>(std::max(1, n)));
-  if (workers <= 1) {
-    for (int i = 0; i < n; ++i) job(i);
-    return;
-  }
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  std::vector<std::thread> pool;
-  for (unsigned w = 0; w < workers; ++w) {
-    pool.emplace_back([&] {
-      try {
-        for (int i = next++; i < n; i = next++) job(i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = n;
-      }
-      glp_free_env();  // GLPK's environment is per thread: release this worker's
-    });
-  }
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
-
 }  // namespace
 
 RobustnessResult grasp_robustness(const StabilityObject& object, const StabilityGrasp& grasp,
@@ -246,8 +213,8 @@ RobustnessResult grasp_robustness(const StabilityObject& object, const Stability
   if (robustness.samples == 0) return out;
   const std::array<NominalPad, 2> nominal{nominal_pad(object, grasp.pads[0]), nominal_pad(object, grasp.pads[1])};
   out.min_n.assign(static_cast<std::size_t>(robustness.samples), 0.0);
-  run_samples(robustness.samples, options.threads, [&](int i) {
-    out.min_n[static_cast<std::size_t>(i)] = sample_stability(object, grasp, options, robustness, nominal, i);
+  parallel_for(out.min_n.size(), options.threads, [&](std::size_t i) {
+    out.min_n[i] = sample_stability(object, grasp, options, robustness, nominal, static_cast<int>(i));
   });
   const auto n = static_cast<double>(out.min_n.size());
   out.hold_fraction = static_cast<double>(std::count_if(out.min_n.begin(), out.min_n.end(),

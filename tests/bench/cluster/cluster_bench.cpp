@@ -97,6 +97,17 @@ tipforge::ClusteringOptions options_for(int search, std::int64_t node_limit) {
   return o;
 }
 
+// The search's figures as benchmark counters.
+void record_search(benchmark::State& state, const tipforge::ClusteringResult& r) {
+  state.counters["nodes"] = static_cast<double>(r.nodes_expanded);
+  state.counters["optimal"] = r.optimal ? 1.0 : 0.0;
+  state.counters["rel_gap"] = r.relative_gap;
+  state.counters["objective"] = r.objective;
+  state.counters["lower_bound"] = r.lower_bound;
+  state.counters["bp_nodes"] = static_cast<double>(r.bp_nodes);
+  state.counters["columns"] = static_cast<double>(r.columns);
+}
+
 // Arg 0: search (0 = branch_and_bound, 1 = uniform_cost).
 void sweep12(benchmark::State& state) {
   const Eigen::MatrixXd d = structured_matrix(12, 3, 12, 1.0, 0.5);
@@ -154,13 +165,7 @@ void real30(benchmark::State& state) {
     r = tipforge::cluster_areas(d, static_cast<int>(state.range(2)), o);
     benchmark::DoNotOptimize(r.assignment.data());
   }
-  state.counters["nodes"] = static_cast<double>(r.nodes_expanded);
-  state.counters["optimal"] = r.optimal ? 1.0 : 0.0;
-  state.counters["rel_gap"] = r.relative_gap;
-  state.counters["objective"] = r.objective;
-  state.counters["lower_bound"] = r.lower_bound;
-  state.counters["bp_nodes"] = static_cast<double>(r.bp_nodes);
-  state.counters["columns"] = static_cast<double>(r.columns);
+  record_search(state, r);
   state.SetLabel(std::string(tipforge::to_string(r.search)) + " " + r.stop_reason);
 }
 BENCHMARK(real30)
@@ -187,13 +192,7 @@ void real_large(benchmark::State& state) {
     r = tipforge::cluster_areas(d, static_cast<int>(state.range(2)), o);
     benchmark::DoNotOptimize(r.assignment.data());
   }
-  state.counters["nodes"] = static_cast<double>(r.nodes_expanded);
-  state.counters["optimal"] = r.optimal ? 1.0 : 0.0;
-  state.counters["rel_gap"] = r.relative_gap;
-  state.counters["objective"] = r.objective;
-  state.counters["lower_bound"] = r.lower_bound;
-  state.counters["bp_nodes"] = static_cast<double>(r.bp_nodes);
-  state.counters["columns"] = static_cast<double>(r.columns);
+  record_search(state, r);
   state.SetLabel(r.method + " " + r.stop_reason);
 }
 BENCHMARK(real_large)
