@@ -2,6 +2,7 @@
 // MeshReport (closed, manifold, oriented, volume), as a table or as JSON on stdout.
 
 #include "commands.hpp"
+#include "tipforge/core/log.hpp"
 #include "tipforge/core/mesh_report.hpp"
 #include "tipforge/io/mesh_io.hpp"
 
@@ -96,7 +97,11 @@ void print_table(std::ostream& out, const InspectOptions& options, double scale,
 
 int run_inspect(const InspectOptions& options) {
   const double scale = parse_length_unit(options.unit, "--unit");
-  const MeshLoadResult loaded = load_mesh(options.mesh, scale);
+  MeshLoadResult loaded = load_mesh(options.mesh, scale);
+  if (const std::string warning = unit_size_warning(loaded.mesh, scale, "--unit"); !warning.empty()) {
+    log_warning(options.mesh + ": " + warning);
+    loaded.warnings.push_back(warning);
+  }
   const MeshReport report = report_mesh(loaded.mesh);
   if (options.json) {
     std::cout << report_json(options, scale, loaded, report).dump(2) << '\n';

@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
+#include "tipforge/core/text_match.hpp"
 #include "tipforge/core/version.hpp"
 
 #include <exception>
@@ -28,12 +29,16 @@ std::filesystem::path running_executable(const char* argv0) {
   return argv0 != nullptr ? std::filesystem::path(argv0) : std::filesystem::path();
 }
 
-std::string command_names(const CLI::App& app) {
-  std::string names;
+std::vector<std::string> command_list(const CLI::App& app) {
+  std::vector<std::string> names;
   for (const CLI::App* command : app.get_subcommands([](const CLI::App*) { return true; })) {
-    names += (names.empty() ? "" : ", ") + command->get_name();
+    names.push_back(command->get_name());
   }
   return names;
+}
+
+std::string command_names(const CLI::App& app) {
+  return join_words(command_list(app));
 }
 
 /// Exit code 1 with a message when no subcommand was chosen or arguments were left over (an
@@ -43,7 +48,8 @@ int check_command(const CLI::App& app) {
   const bool chose = !app.get_subcommands().empty();
   std::string message;
   if (!chose && !extras.empty() && !extras.front().empty() && extras.front().front() != '-') {
-    message = "unknown command '" + extras.front() + "' (expected one of " + command_names(app) + ")";
+    message = "unknown command '" + extras.front() + "'" + suggestion(extras.front(), command_list(app)) +
+              " (expected one of " + command_names(app) + ")";
   } else if (!extras.empty()) {
     message = "unexpected argument '" + extras.front() + "'";
   } else if (!chose) {

@@ -89,6 +89,11 @@ LoadedObject load_object(const ObjectSpec& spec, const SamplingOptions& sampling
     }
   } else if (!spec.mesh.empty()) {
     MeshLoadResult loaded = load_mesh(spec.mesh, spec.scale_to_mm);
+    const std::string unit_key = spec.where.key.empty() ? "unit" : spec.where.key + ".unit";
+    if (const std::string warning = unit_size_warning(loaded.mesh, spec.scale_to_mm, unit_key); !warning.empty()) {
+      log_warning(object_location(spec) + " (" + spec.mesh.filename().string() + ", unit " + spec.unit +
+                  "): " + warning);
+    }
     object.mesh = std::move(loaded.mesh);
   } else {
     throw InvalidInput(object_location(spec) + ": gives neither `mesh` nor `shape` (expected exactly one)");

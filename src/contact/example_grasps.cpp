@@ -12,6 +12,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace tipforge {
 namespace {
@@ -82,6 +83,27 @@ double grasp_distance(const Grasp& a, const Grasp& b, double diagonal) {
   return position / diagonal + angle / (0.5 * pi);
 }
 
+/// A pose given without a width: the contacts are the first and last crossing of the closing line
+/// with the mesh, as the fingers closing from outside would meet it.
+void cast_contacts(const GraspSpec& spec, const ObjectSpec& object, const std::string& where, const AabbTree& tree,
+                   Grasp& grasp) {
+  const Eigen::Vector3d origin = 0.5 * (spec.c1 + spec.c2) * object.scale_to_mm;
+  const Eigen::Vector3d axis = spec.c2 - spec.c1;
+  if (!origin.allFinite() || !axis.allFinite() || !(axis.norm() > 0.0)) {
+    throw InvalidInput(where + ": the pose's closing line is not finite");
+  }
+  const std::vector<LineHit> hits = tree.line_intersections(origin, axis.normalized());
+  if (hits.size() < 2) {
+    throw InvalidInput(where + ": the closing line of the pose through " + format_point(origin) + " mm misses '" +
+                       object.name + "' (" + std::to_string(hits.size()) +
+                       " crossing; give the row a width, or check the pose's unit and convention)");
+  }
+  grasp.c1 = hits.front().point;
+  grasp.n1 = hits.front().normal;
+  grasp.c2 = hits.back().point;
+  grasp.n2 = hits.back().normal;
+}
+
 }  // namespace
 
 Grasp snap_grasp(const GraspSpec& spec, const ObjectSpec& object, std::size_t index, const AabbTree& tree,
@@ -111,8 +133,12 @@ Grasp snap_grasp(const GraspSpec& spec, const ObjectSpec& object, std::size_t in
     point = closest.point;
     normal = closest.normal;
   };
-  snap(spec.c1, "c1", grasp.c1, grasp.n1);
-  snap(spec.c2, "c2", grasp.c2, grasp.n2);
+  if (spec.contacts_on_line) {
+    cast_contacts(spec, object, where, tree, grasp);
+  } else {
+    snap(spec.c1, "c1", grasp.c1, grasp.n1);
+    snap(spec.c2, "c2", grasp.c2, grasp.n2);
+  }
 
   const Eigen::Vector3d axis = grasp.c2 - grasp.c1;
   if (!(axis.norm() > 1e-9)) {

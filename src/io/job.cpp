@@ -11,12 +11,14 @@
 
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/io/grasps_file.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "yaml_fields.hpp"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -50,6 +52,7 @@ class Value {
   [[nodiscard]] const Where& at() const { return where_; }
   [[nodiscard]] const Context& context() const { return *context_; }
   [[nodiscard]] bool is_null() const { return !node_.IsDefined() || node_.IsNull(); }
+  [[nodiscard]] bool is_map() const { return node_.IsMap(); }
 
   /// Throws InvalidInput "file:line: key.path: message".
   [[noreturn]] void fail(const std::string& message) const { where_.fail(message); }
@@ -314,8 +317,53 @@ GraspSpec parse_grasp(const Value& item) {
   return g;
 }
 
+/// An axis of a grasp file's pose frame: x, y, z, -x, -y or -z.
+Eigen::Vector3d pose_axis(const Value& value) {
+  const std::string name = value.choice({"x", "y", "z", "-x", "-y", "-z"});
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+  axis[name.back() - 'x'] = name.front() == '-' ? -1.0 : 1.0;
+  return axis;
+}
+
+/// `grasps_file`: a path, or {path, unit, pose: {closing, approach, contact_centre}}.
+GraspsFileSpec parse_grasps_file(const Value& value) {
+  GraspsFileSpec spec;
+  spec.where = value.where();
+  std::optional<Value> path = value;
+  std::optional<Map> m;
+  if (value.is_map()) {
+    m = value.map({"path", "unit", "pose"});
+    path = m->required("path", "the grasp file, .csv or .json, relative to the job file");
+  }
+  const fs::path given = fs::u8path(path->text("a grasp file path (.csv or .json), relative to the job file"));
+  spec.path = (given.is_absolute() ? given : value.context().folder / given).lexically_normal();
+  std::error_code ec;
+  if (!fs::is_regular_file(spec.path, ec))
+    path->fail("grasp file " + spec.path.string() + " does not exist or is not a file");
+  if (!m) return spec;
+  if (auto v = m->get("unit")) {
+    spec.unit = v->scalar("m, cm, mm, in or a positive number (scale to mm)");
+    try {
+      spec.scale_to_mm = parse_length_unit(spec.unit, v->path());
+    } catch (const InvalidInput&) {
+      v->fail("expected m, cm, mm, in or a positive number (scale to mm), got " + v->describe());
+    }
+  }
+  if (auto v = m->get("pose")) {
+    const Map pose = v->map({"closing", "approach", "contact_centre"});
+    if (auto a = pose.get("closing")) spec.pose.closing = pose_axis(*a);
+    if (auto a = pose.get("approach")) spec.pose.approach = pose_axis(*a);
+    if (auto a = pose.get("contact_centre")) spec.pose.contact_centre = a->vector3("grasp file unit");
+    if (std::abs(spec.pose.closing.dot(spec.pose.approach)) > 0.5) {
+      (pose.has("approach") ? *pose.get("approach") : *pose.get("closing"))
+          .fail("expected closing and approach along different axes");
+    }
+  }
+  return spec;
+}
+
 ObjectSpec parse_object(const Value& item, const std::vector<std::string>& known_shapes) {
-  const Map m = item.map({"name", "mesh", "shape", "unit", "grasps", "auto"});
+  const Map m = item.map({"name", "mesh", "shape", "unit", "grasps", "grasps_file", "auto"});
   ObjectSpec o;
   o.where = item.where();
   const auto mesh = m.get("mesh");
@@ -365,6 +413,11 @@ ObjectSpec parse_object(const Value& item, const std::vector<std::string>& known
   if (auto v = m.get("grasps")) {
     for (const Value& g : v->list("a list of grasps {c1, c2, t, label}")) o.grasps.push_back(parse_grasp(g));
   }
+  if (auto v = m.get("grasps_file")) {
+    const GraspsFileSpec file = parse_grasps_file(*v);
+    o.grasps_file = file.path;
+    for (GraspSpec& g : read_grasps_file(file, o.scale_to_mm)) o.grasps.push_back(std::move(g));
+  }
   if (auto v = m.get("auto")) {
     const std::string range = "a whole number of grasps in 1 … " + std::to_string(max_job_grasps);
     o.auto_grasps = static_cast<int>(v->integer(1, max_job_grasps, range));
@@ -395,6 +448,7 @@ void validate_job(const Job& job) {
   check_grasp_total(job);
   for (const ObjectSpec& o : job.objects) {
     for (const GraspSpec& g : o.grasps) {
+      if (g.contacts_on_line) continue;  // the contacts are found on the mesh
       const double opening = (g.c2 - g.c1).norm() * o.scale_to_mm;
       if (opening < job.grasping.min_opening_mm || opening > job.grasping.max_opening_mm) {
         std::ostringstream s;

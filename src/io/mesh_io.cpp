@@ -309,6 +309,37 @@ io_detail::TriangleSoup soup_of(const io_detail::IndexedTriangles& indexed) {
   return soup;
 }
 
+/// Millimetres per unit of a 3MF model's `unit` attribute (3MF core specification, 3.4: micron,
+/// millimeter, centimeter, inch, foot, meter); 0 for anything else.
+double three_mf_unit_factor(const std::string& unit) {
+  static const std::pair<const char*, double> units[] = {{"micron", 0.001}, {"millimeter", 1.0}, {"centimeter", 10.0},
+                                                         {"inch", 25.4},    {"foot", 304.8},     {"meter", 1000.0}};
+  for (const auto& [name, factor] : units) {
+    if (unit == name) return factor;
+  }
+  return 0.0;
+}
+
+/// The scale a 3MF is read with: its declared unit (a 3MF states it, so it wins over the caller's
+/// scale, which is then reported as ignored unless it is the default 1 or the same factor).
+double three_mf_scale(const fs::path& path, double scale_to_mm, std::vector<std::string>& warnings) {
+  const std::string unit = io_detail::read_3mf_unit(path);
+  if (unit.empty()) return scale_to_mm;
+  const double factor = three_mf_unit_factor(unit);
+  if (factor == 0.0) {
+    warnings.push_back(prefix(path) + "3MF declares the unknown unit '" + unit +
+                       "'; coordinates are read as stored and multiplied by the given scale");
+    return scale_to_mm;
+  }
+  if (scale_to_mm != 1.0 && std::abs(scale_to_mm - factor) > 1e-9 * factor) {
+    std::ostringstream s;
+    s << prefix(path) << "3MF declares unit '" << unit << "' (" << factor << " mm); the given scale " << scale_to_mm
+      << " mm per unit is ignored";
+    warnings.push_back(s.str());
+  }
+  return factor;
+}
+
 }  // namespace
 
 MeshLoadResult load_mesh(const fs::path& path, double scale_to_mm) {
@@ -365,14 +396,8 @@ MeshLoadResult load_mesh(const fs::path& path, double scale_to_mm) {
   // assimp may split or duplicate a file's vertices (by normal, UV, or one per face corner), so the
   // file's vertex identity is lost: these formats are read as a soup and joined by position.
   io_detail::TriangleSoup soup = io_detail::read_with_assimp(path);
-  if (extension == ".3mf") {
-    const std::string unit = io_detail::read_3mf_unit(path);
-    if (!unit.empty() && unit != "millimeter") {
-      soup.warnings.push_back(prefix(path) + "3MF declares unit '" + unit +
-                              "'; coordinates are read as stored and multiplied by the given scale");
-    }
-  }
-  MeshLoadResult result = io_detail::finish_mesh(path, soup, scale_to_mm);
+  const double scale = extension == ".3mf" ? three_mf_scale(path, scale_to_mm, soup.warnings) : scale_to_mm;
+  MeshLoadResult result = io_detail::finish_mesh(path, soup, scale);
   for (const std::string& warning : result.warnings) log_warning(warning);
   return result;
 }

@@ -148,6 +148,9 @@ ObjectVerification verify_object(const VerifyObject& input, const std::filesyste
   ov.name = input.path.stem().string();
   progress.report(ov.name + ": loading");
   MeshLoadResult loaded = load_mesh(input.path, input.scale_to_mm);
+  if (const std::string warning = unit_size_warning(loaded.mesh, input.scale_to_mm, "--unit"); !warning.empty()) {
+    log_warning(input.path.string() + ": " + warning);
+  }
   ov.triangles = loaded.mesh.faces.size();
   const PlanObject object(std::move(loaded.mesh), ov.name, options.object);
   ov.closed = object.closed();

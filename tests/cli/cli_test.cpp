@@ -155,6 +155,30 @@ TEST(Cli, UsageErrorsExitOne) {
   EXPECT_FALSE(fs::exists(dir / "x"));
 }
 
+TEST(Cli, MistypedCommandGetsADidYouMean) {
+  const fs::path dir = testing::fresh_temp_dir();
+  const RunResult r = run(dir, "desing job.yaml --out x");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("unknown command 'desing'; did you mean 'design'?"), std::string::npos) << r.err;
+  const RunResult far = run(dir, "frobnicate");
+  EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
+}
+
+TEST(Cli, InspectWarnsWhenTheSizeLooksWrongForTheUnit) {
+  const fs::path dir = testing::fresh_temp_dir();
+  ASSERT_EQ(run(dir, "-q shapes --out s").exit_code, 0);
+  // The 50 mm box read as if its file were in micrometres (0.05 mm): likely mm.
+  const RunResult tiny = run(dir, "inspect s/box.stl --unit 0.001 --json");
+  ASSERT_EQ(tiny.exit_code, 0) << tiny.err;
+  EXPECT_NE(tiny.err.find("likely mm"), std::string::npos) << tiny.err;
+  EXPECT_NE(tiny.err.find("--unit"), std::string::npos) << tiny.err;
+  const nlohmann::json j = nlohmann::json::parse(tiny.out);
+  ASSERT_EQ(j.at("warnings").size(), 1u);
+  // Read as metres it is 50 m long: likely mm again.
+  EXPECT_NE(run(dir, "inspect s/box.stl --unit m").err.find("likely mm"), std::string::npos);
+  EXPECT_EQ(run(dir, "inspect s/box.stl").err.find("likely"), std::string::npos);
+}
+
 TEST(Cli, TemplatesFlagIsChecked) {
   const fs::path dir = testing::fresh_temp_dir();
   const RunResult r = run(dir, "--templates no_such_dir shapes --list");

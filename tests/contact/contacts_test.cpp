@@ -2,8 +2,11 @@
 
 #include "contact_test_support.hpp"
 #include "expect_error.hpp"
+#include "test_support.hpp"
 #include "tipforge/contact/difference.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/geometry/shapes.hpp"
+#include "tipforge/io/mesh_io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -29,6 +32,32 @@ TEST(LoadObject, BuildsATrainingShapeAndSamplesIt) {
   EXPECT_EQ(object.cloud.normals.size(), object.cloud.size());
   const LoadedObject again = load_object(spec, sampling);
   EXPECT_EQ(object.cloud.points, again.cloud.points);
+}
+
+TEST(LoadObject, AMeshWhoseSizeLooksWrongForItsUnitIsAWarningNamingTheLikelyUnit) {
+  // A 40 x 30 x 50 mm box stored in mm but declared in metres: 50 m long, likely mm.
+  const std::filesystem::path path = ::tipforge::testing::fresh_temp_dir() / "crate.stl";
+  write_stl(path, make_box(40, 30, 50));
+  ObjectSpec spec;
+  spec.name = "crate";
+  spec.mesh = path;
+  spec.unit = "m";
+  spec.scale_to_mm = 1000.0;
+  spec.where = {"job.yaml", 6, "objects[1]"};
+  SamplingOptions sampling;
+  sampling.spacing_mm = 500.0;
+  testing::LogCapture log;
+  (void)load_object(spec, sampling);
+  ASSERT_EQ(log.warnings.size(), 1u);
+  for (const char* part : {"job.yaml:6", "crate", "set objects[1].unit to mm", "likely mm"}) {
+    EXPECT_NE(log.warnings[0].find(part), std::string::npos) << part << " missing from " << log.warnings[0];
+  }
+  testing::LogCapture quiet;
+  spec.unit = "mm";
+  spec.scale_to_mm = 1.0;
+  sampling.spacing_mm = 2.0;
+  (void)load_object(spec, sampling);
+  EXPECT_TRUE(quiet.warnings.empty());
 }
 
 TEST(LoadObject, BadSpecsNameTheObject) {

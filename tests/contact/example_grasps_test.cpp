@@ -2,7 +2,11 @@
 
 #include "contact_test_support.hpp"
 #include "expect_error.hpp"
+#include "test_support.hpp"
+#include "tipforge/contact/contacts.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/geometry/shapes.hpp"
+#include "tipforge/io/job.hpp"
 
 #include <gtest/gtest.h>
 
@@ -38,6 +42,49 @@ TEST(SnapGrasp, ContactsOnTheSurfaceStayAndTIsOrthogonalised) {
   EXPECT_NEAR((grasp.t - Eigen::Vector3d(0, 0, 1)).norm(), 0.0, 1e-9);
   EXPECT_EQ(grasp.label, "flat");
   EXPECT_FALSE(grasp.automatic);
+}
+
+TEST(SnapGrasp, PoseWithoutWidthCastsTheClosingLineOntoTheMesh) {
+  // A pose's two points on its closing line (x), 3 mm above the centre: the contacts are the box
+  // faces at x = -20 and x = 20, finger 1 on the c1 side, whatever the points' spacing.
+  const AabbTree tree(make_box(40, 30, 50));
+  GraspSpec spec = grasp_spec({1, 0, 3}, {-1, 0, 3}, {0, 0, 1}, "pose");
+  spec.contacts_on_line = true;
+  const Grasp grasp = snap_grasp(spec, box_spec(), 0, tree);
+  EXPECT_NEAR((grasp.c1 - Eigen::Vector3d(20, 0, 3)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((grasp.c2 - Eigen::Vector3d(-20, 0, 3)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((grasp.n1 - Eigen::Vector3d(1, 0, 0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((grasp.t - Eigen::Vector3d(0, 0, 1)).norm(), 0.0, 1e-9);
+  // A line that misses the box names the grasp and suggests a width.
+  GraspSpec off = grasp_spec({-1, 100, 0}, {1, 100, 0}, {0, 0, 1}, "");
+  off.contacts_on_line = true;
+  EXPECT_THROW_NAMING((void)snap_grasp(off, box_spec(), 3, tree), InvalidInput, "job.yaml:4", "grasps[3]", "misses",
+                      "width");
+}
+
+TEST(SnapGrasp, TheGraspImportExampleGivesItsContacts) {
+  // examples/grasp_import: ACRONYM-layout poses in metres on the box, a JSON file on the cylinder.
+  const Job job =
+      load_job(::tipforge::testing::source_dir() / "examples" / "grasp_import" / "job.yaml", training_shape_names());
+  ASSERT_EQ(job.objects.size(), 2u);
+  const std::vector<double> openings = {40, 50, 30, 40, 40};  // box: across x, z, y; cylinder: both
+  std::size_t k = 0;
+  for (const ObjectSpec& spec : job.objects) {
+    const LoadedObject object = load_object(spec, object_sampling_options(job, spec));
+    const AabbTree tree(object.mesh);
+    for (std::size_t g = 0; g < spec.grasps.size(); ++g, ++k) {
+      const Grasp grasp = snap_grasp(spec.grasps[g], spec, g, tree);
+      ASSERT_LT(k, openings.size());
+      EXPECT_NEAR((grasp.c2 - grasp.c1).norm(), openings[k], 1e-6) << spec.name << " " << spec.grasps[g].label;
+      EXPECT_LT(std::abs(grasp.t.dot(grasp.c2 - grasp.c1)), 1e-9);
+      EXPECT_LT(grasp.n1.dot(grasp.c2 - grasp.c1), 0.0);  // finger 1's contact faces away from finger 2
+    }
+  }
+  EXPECT_EQ(k, openings.size());
+  // The box's top grasp approaches downward (the hand's z is world -z).
+  const Grasp top = snap_grasp(job.objects[0].grasps[0], job.objects[0], 0, AabbTree(make_box(40, 30, 50)));
+  EXPECT_NEAR(top.t.z(), -1.0, 1e-12);
+  EXPECT_NEAR(top.c1.z(), 15.0, 1e-6);
 }
 
 TEST(SnapGrasp, ScalesFromTheMeshUnit) {

@@ -156,6 +156,19 @@ TEST(PlanCli, TooLargeIsExitCodeFourWithAReason) {
   EXPECT_FALSE(fs::exists(dir / "out" / "plan_I_I.ply"));
 }
 
+TEST(PlanCli, AnObjectWhoseSizeLooksWrongForTheUnitIsAWarning) {
+  // A 120 mm sphere read with --unit 0.01 is 1.2 mm across: the warning names mm.
+  const fs::path dir = testing::fresh_temp_dir();
+  write_stl(dir / "ball.stl", make_sphere(60, 32, 8.0));
+  const fs::path design = bundled_design().dir / "design.json";
+  const RunResult r = run(dir, "plan --design '" + design.string() +
+                                   "' --object ball.stl --unit 0.01 --out out --no-ply --no-stability" + kFast);
+  EXPECT_GE(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("ball.stl: the mesh is 1.2 mm long"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("likely mm"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("set --unit to mm"), std::string::npos) << r.err;
+}
+
 TEST(PlanCli, BatchWritesOneFolderPerObjectAndASummary) {
   const fs::path dir = testing::fresh_temp_dir();
   const fs::path object = cylinder_stl(dir);

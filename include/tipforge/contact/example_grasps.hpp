@@ -23,10 +23,12 @@ struct SnapOptions {
 
 /// Turns the job's grasp `objects[…].grasps[index]` into a Grasp in mm: c1, c2 are scaled by
 /// `object.scale_to_mm` and moved to the closest surface point (normals from the hit faces);
-/// t is scaled-free, made orthogonal to the grasp axis and normalised.
+/// t is scaled-free, made orthogonal to the grasp axis and normalised. When
+/// `spec.contacts_on_line` (a pose imported without a width), c1 and c2 are instead the first and
+/// last crossing of the line through them with the mesh.
 /// \throws InvalidInput naming the job file, line, object and grasp when a contact is farther
 ///         than `options.limit_mm` from the surface, the snapped contacts coincide, or t is zero,
-///         not finite or (nearly) parallel to c2 − c1
+///         not finite or (nearly) parallel to c2 − c1, or a pose's closing line misses the mesh
 [[nodiscard]] Grasp snap_grasp(const GraspSpec& spec, const ObjectSpec& object, std::size_t index, const AabbTree& tree,
                                const SnapOptions& options = {});
 

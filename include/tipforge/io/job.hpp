@@ -34,7 +34,10 @@ struct GraspSpec {
   Eigen::Vector3d c2 = Eigen::Vector3d::Zero();  ///< contact of finger 2 (mesh unit)
   Eigen::Vector3d t = Eigen::Vector3d::UnitZ();  ///< finger pointing direction (any length > 0)
   std::string label;                             ///< free text (edge, corner, curved, ...), may be empty
-  SourceLocation where;                          ///< location of this grasp in the job
+  SourceLocation where;                          ///< location of this grasp in the job (or its grasps_file row)
+  /// c1 and c2 only fix the closing line (a gripper pose given without a width): the contacts are
+  /// where the line through them first and last meets the mesh, finger 1 on c1's side.
+  bool contacts_on_line = false;
 };
 
 /// One training or test object: `objects[i]` of the job.
@@ -44,9 +47,10 @@ struct ObjectSpec {
   std::string shape;           ///< built-in training shape (see geometry/shapes.hpp) instead of `mesh`, e.g. "box"
   std::string unit = "mm";     ///< unit as written: m, cm, mm or a number
   double scale_to_mm = 1.0;    ///< parsed unit
-  std::vector<GraspSpec> grasps;   ///< explicit example grasps (may be empty)
-  std::optional<int> auto_grasps;  ///< `auto: N`; automatic grasps also when `grasps` is empty
-  SourceLocation where;            ///< location of this object in the job
+  std::vector<GraspSpec> grasps;      ///< explicit example grasps (may be empty), those of `grasps_file` last
+  std::filesystem::path grasps_file;  ///< `grasps_file` the grasps were also read from, absolute (empty = none)
+  std::optional<int> auto_grasps;     ///< `auto: N`; automatic grasps also when `grasps` is empty
+  SourceLocation where;               ///< location of this object in the job
 };
 
 /// `fingertip` section: pad size and sampling (the contact area cuboid ψ of eq. 1,
@@ -71,11 +75,11 @@ struct GraspingSpec {
 
 /// `cluster` section.
 struct ClusterSpec {
-  int k_max = 6;                            ///< largest K tried (capped at the number of areas)
-  std::optional<int> k;                     ///< fixed K instead of the elbow
-  std::string search = "automatic";         ///< "automatic" (default), "branch_and_bound", "branch_and_price", "uniform_cost"
-  std::optional<long long> node_limit;      ///< stop after this many expanded nodes per K
-  std::optional<double> time_limit_s;       ///< stop after this many seconds per K
+  int k_max = 6;                     ///< largest K tried (capped at the number of areas)
+  std::optional<int> k;              ///< fixed K instead of the elbow
+  std::string search = "automatic";  ///< "automatic" (default), "branch_and_bound", "branch_and_price", "uniform_cost"
+  std::optional<long long> node_limit;  ///< stop after this many expanded nodes per K
+  std::optional<double> time_limit_s;   ///< stop after this many seconds per K
 };
 
 /// `fit` section: surface fitting (paper §IV); see FitOptions in tipforge/fit/surface_fit.hpp.

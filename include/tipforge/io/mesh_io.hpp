@@ -62,6 +62,22 @@ struct MeshLoadResult {
 ///         no triangles, or NaN / infinite coordinates; the message names the file
 [[nodiscard]] MeshLoadResult load_mesh(const std::filesystem::path& path, double scale_to_mm = 1.0);
 
+/// Smallest and largest extent (mm) an object a parallel gripper holds plausibly has: below 2 mm
+/// no pad of a few mm can touch it, above 3 m no gripper spans it. A YCB object (≈ 0.1–0.3 m) read
+/// as mm is 0.1–0.3 mm, read as metres with a file in mm 10⁵ mm: both far outside.
+inline constexpr double plausible_object_min_mm = 2.0;
+/// See plausible_object_min_mm.
+inline constexpr double plausible_object_max_mm = 3000.0;
+
+/// A warning when `mesh_mm` (read with `scale_to_mm`) has a largest bounding-box extent outside
+/// [plausible_object_min_mm, plausible_object_max_mm], naming the unit among m, cm, mm and in that
+/// gives the size nearest 100 mm within that range, e.g. "the mesh is 0.19 mm long ... its unit is
+/// likely m (it would be 190 mm): set --unit to m". `unit_field` names where the user sets the
+/// unit (`--unit`, `objects[2].unit`); callers prefix the file. Empty when the size is plausible
+/// or the mesh has no vertex.
+[[nodiscard]] std::string unit_size_warning(const TriangleMesh& mesh_mm, double scale_to_mm,
+                                            const std::string& unit_field);
+
 /// 8-bit RGB colour.
 struct Rgb {
   std::uint8_t r = 0;  ///< red
