@@ -43,6 +43,21 @@ json pose_json(const RigidTransform& pose) {
               {"quaternion_wxyz", json::array({q.w(), q.x(), q.y(), q.z()})}};
 }
 
+/// The pose as ROS's geometry_msgs/Pose names it: position {x, y, z} in metres, orientation
+/// {x, y, z, w} (the same quaternion as quaternion_wxyz).
+json ros_pose_json(const RigidTransform& pose) {
+  const Eigen::Quaterniond q(pose.rotation);
+  const Eigen::Vector3d p = pose.translation / 1000.0;
+  return json{{"position", {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}}},
+              {"orientation", {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}}}};
+}
+
+json gripper_pose_json(const RigidTransform& pose) {
+  json j = pose_json(pose);
+  j["ros"] = ros_pose_json(pose);
+  return j;
+}
+
 /// v rounded to `digits` decimals (the search trace is large; 0.1 µm is plenty).
 double rounded(double v, int digits) {
   const double f = std::pow(10.0, digits);
@@ -109,7 +124,7 @@ json grasp_json(const GraspPlan& plan) {
               {"swapped", plan.swapped},
               {"finger_travel_mm", plan.finger_travel_mm},
               {"pad_misalignment_mm", plan.range.misalignment_mm},
-              {"gripper_pose", pose_json(plan.gripper_pose)}};
+              {"gripper_pose", gripper_pose_json(plan.gripper_pose)}};
 }
 
 json finger_json(const PlannedFinger& f) {

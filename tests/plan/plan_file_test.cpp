@@ -119,6 +119,27 @@ TEST(PlanFile, WrittenFileReadsBackToTheSameText) {
   EXPECT_FALSE(read.flat_stability.has_value());
 }
 
+TEST(PlanFile, GripperPoseIsAlsoInMetresWithAQuaternionAsRosNamesThem) {
+  const PlanFile file = sample_file();
+  const std::filesystem::path path = testing::fresh_temp_dir() / "plan.json";
+  write_plan_json(path, file);
+  const nlohmann::json doc = nlohmann::json::parse(slurp(path));
+  const nlohmann::json& pose = doc.at("grasp").at("gripper_pose");
+  const nlohmann::json& ros = pose.at("ros");
+  const RigidTransform& g = file.pairs.front().plan.gripper_pose;
+  EXPECT_NEAR(ros.at("position").at("x").get<double>(), g.translation.x() / 1000, 1e-15);
+  EXPECT_NEAR(ros.at("position").at("y").get<double>(), g.translation.y() / 1000, 1e-15);
+  EXPECT_NEAR(ros.at("position").at("z").get<double>(), g.translation.z() / 1000, 1e-15);
+  const nlohmann::json& o = ros.at("orientation");
+  const Eigen::Quaterniond q(o.at("w").get<double>(), o.at("x").get<double>(), o.at("y").get<double>(),
+                             o.at("z").get<double>());
+  EXPECT_NEAR(q.norm(), 1.0, 1e-12);
+  EXPECT_LT((q.toRotationMatrix() - g.rotation).norm(), 1e-9);
+  EXPECT_GT(g.translation.norm(), 1.0);  // a real pose, not the identity
+  // It reads back (the reader takes the matrix) and writes the same text.
+  EXPECT_EQ(plan_json_text(read_plan_json(path)), slurp(path));
+}
+
 /// The message of read_plan_json on `doc`, or "" when it reads.
 std::string read_error(const nlohmann::ordered_json& doc) {
   const std::filesystem::path path = testing::fresh_temp_dir() / "plan.json";
