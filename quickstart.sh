@@ -16,7 +16,8 @@ packages=(build-essential cmake pkg-config ccache git
   libassimp-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libnanoflann-dev
   libcairo2-dev fonts-dejavu-core libzip-dev libtbb-dev libglpk-dev libgtest-dev libgmock-dev libbenchmark-dev)
 if [ "$mode" = test ]; then
-  packages+=(admesh prusa-slicer chromium)
+  # check_urdf (liburdfdom-tools) and xmllint (libxml2-utils) check the tips' URDF and xacro files.
+  packages+=(admesh prusa-slicer chromium liburdfdom-tools libxml2-utils)
 fi
 
 install_missing() {
