@@ -10,6 +10,7 @@
 #include "tipforge/io/job.hpp"
 
 #include "tipforge/core/atomic_file.hpp"
+#include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/io/grasps_file.hpp"
 #include "tipforge/io/mesh_io.hpp"
@@ -269,8 +270,8 @@ void parse_solid(const Value& section, Job& job) {
   }
   if (auto v = m.get("resolution")) {
     s.resolution_mm = v->positive("mm");
-    if (s.resolution_mm < 0.02 || s.resolution_mm > 5.0)
-      v->fail("expected a resolution in [0.02, 5] mm, got " + v->describe());
+    if (!resolution_in_range(s.resolution_mm))
+      v->fail("expected a resolution in " + std::string(resolution_range_text) + " mm, got " + v->describe());
   }
   if (auto v = m.get("thin_wall")) s.thin_wall = v->choice({"shift", "fail"});
   if (auto v = m.get("overrides"))

@@ -5,13 +5,13 @@
 
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <system_error>
 
 namespace tipforge::yaml_detail {
@@ -52,10 +52,7 @@ std::string join(const std::vector<std::string>& words) {
 }
 
 std::string num(double value) {
-  std::ostringstream s;
-  s.precision(6);
-  s << value;
-  return s.str();
+  return format_number(value, 6);
 }
 
 namespace {

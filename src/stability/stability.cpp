@@ -4,19 +4,17 @@
 
 #include "stability_internal.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
 namespace tipforge {
 namespace {
 
 std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
+  return format_number(v);
 }
 
 void require(bool ok, const std::string& message) {

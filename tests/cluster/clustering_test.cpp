@@ -26,8 +26,8 @@ TEST(InClassDifference, CountsOrderedPairs) {
   EXPECT_DOUBLE_EQ(mean_in_class_difference(d, {0, 0, 0}), 14.0 / 6.0);
   EXPECT_DOUBLE_EQ(mean_in_class_difference(d, {0, 1, 0}), 8.0 / 2.0);
   EXPECT_DOUBLE_EQ(mean_in_class_difference(d, {0, 1, 2}), 0.0);  // singletons only
-  EXPECT_THROW((void)in_class_difference(d, {0, 0}), InvalidInput);
-  EXPECT_THROW((void)in_class_difference(d, {0, -1, 0}), InvalidInput);
+  EXPECT_THROW_NAMING((void)in_class_difference(d, {0, 0}), InvalidInput, "assignment has 2 entries", "N = 3");
+  EXPECT_THROW_NAMING((void)in_class_difference(d, {0, -1, 0}), InvalidInput, "assignment[1] is -1");
 }
 
 TEST(ClusterAreas, BothSearchesMatchBruteForce) {
@@ -273,10 +273,11 @@ TEST(ClusterAreas, RejectsBadInput) {
   ClusteringOptions off;
   off.validate_input = false;
   EXPECT_NO_THROW((void)cluster_areas(asym, 2, off));
-  EXPECT_THROW((void)cluster_areas(good, 0, off), InvalidInput);  // K is always checked
+  EXPECT_THROW_NAMING((void)cluster_areas(good, 0, off), InvalidInput, "K is 0",
+                      "1 <= K <= N = 5");  // K is always checked
   ClusteringOptions bad_tol;
   bad_tol.tolerance = -1.0;
-  EXPECT_THROW((void)cluster_areas(good, 2, bad_tol), InvalidInput);
+  EXPECT_THROW_NAMING((void)cluster_areas(good, 2, bad_tol), InvalidInput, "tolerance is -1");
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "tipforge/cluster/elbow.hpp"
+#include "expect_error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -60,12 +61,14 @@ TEST(Elbow, EdgeCases) {
 }
 
 TEST(Elbow, RejectsBadInput) {
-  EXPECT_THROW((void)select_elbow_k(std::vector<double>{}), InvalidInput);
-  EXPECT_THROW((void)select_elbow_k({1.0, std::numeric_limits<double>::quiet_NaN(), 0.0}), InvalidInput);
-  EXPECT_THROW((void)select_elbow_k({1.0, std::numeric_limits<double>::infinity(), 0.0}), InvalidInput);
+  EXPECT_THROW_NAMING((void)select_elbow_k(std::vector<double>{}), InvalidInput, "W(K) curve is empty");
+  EXPECT_THROW_NAMING((void)select_elbow_k({1.0, std::numeric_limits<double>::quiet_NaN(), 0.0}), InvalidInput,
+                      "W(2) is nan", "expected a finite value");
+  EXPECT_THROW_NAMING((void)select_elbow_k({1.0, std::numeric_limits<double>::infinity(), 0.0}), InvalidInput,
+                      "W(2) is inf");
   ElbowOptions o;
   o.flat_tolerance = -1.0;
-  EXPECT_THROW((void)select_elbow_k({1.0, 0.5, 0.2}, o), InvalidInput);
+  EXPECT_THROW_NAMING((void)select_elbow_k({1.0, 0.5, 0.2}, o), InvalidInput, "flat_tolerance");
 }
 
 // A sweep with W(K) = w[K−1] and the given proven flags.
@@ -116,7 +119,7 @@ TEST(Elbow, SweepSaysWhenTooFewValuesAreProven) {
   EXPECT_NE(r.reason.find("only K = 1, 2 proven"), std::string::npos) << r.reason;
   ClusteringSweep short_sweep = sweep_of(w, std::vector<bool>(6, true));
   short_sweep.results.pop_back();
-  EXPECT_THROW((void)select_elbow_k(short_sweep), InvalidInput);
+  EXPECT_THROW_NAMING((void)select_elbow_k(short_sweep), InvalidInput, "fewer results than W(K) values");
 }
 
 }  // namespace

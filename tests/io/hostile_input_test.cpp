@@ -3,6 +3,7 @@
 // file and what is wrong, never a crash, a hang or a silently wrong mesh.
 
 #include "tipforge/core/errors.hpp"
+#include "expect_error.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "tipforge/io/point_cloud_io.hpp"
 
@@ -41,14 +42,7 @@ void put(std::string& out, T value) {
 /// Runs `f`, expecting an InvalidInput or IoError whose message holds every needle.
 template <typename E = InvalidInput>
 void expect_error(const std::function<void()>& f, std::initializer_list<std::string> needles) {
-  try {
-    f();
-    ADD_FAILURE() << "no error thrown";
-  } catch (const E& e) {
-    for (const std::string& needle : needles) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what() << "\n  lacks: " << needle;
-    }
-  }
+  EXPECT_TRUE(testing::throws_naming<E>(f, "the expected error type", needles));
 }
 
 /// A float whose first little-endian byte is 0x0a (the byte assimp skipped after end_header).

@@ -2,6 +2,7 @@
 // until the job is hundreds of megabytes, and grasp counts whose contact-area matrix would run for
 // hours. Each job is generated here.
 
+#include "expect_error.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/io/job.hpp"
@@ -20,14 +21,7 @@ namespace fs = std::filesystem;
 
 template <typename E>
 void expect_error(const fs::path& job, std::initializer_list<std::string> needles) {
-  try {
-    (void)load_job(job);
-    ADD_FAILURE() << "no error for " << job;
-  } catch (const E& e) {
-    for (const std::string& needle : needles) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what() << "\n  lacks: " << needle;
-    }
-  }
+  EXPECT_TRUE(testing::throws_naming<E>([&] { (void)load_job(job); }, "the expected error type", needles)) << job;
 }
 
 TEST(HostileJob, FifoOrDeviceAsTheJobFailsAtOnce) {
@@ -35,7 +29,7 @@ TEST(HostileJob, FifoOrDeviceAsTheJobFailsAtOnce) {
   ASSERT_EQ(::mkfifo((dir / "job.yaml").c_str(), 0600), 0);
   expect_error<IoError>(dir / "job.yaml", {"job.yaml", "not a regular file"});  // would block in open()
   expect_error<IoError>("/dev/zero", {"/dev/zero", "not a regular file"});      // would read until bad_alloc
-  EXPECT_THROW((void)read_file(dir / "job.yaml"), IoError);
+  EXPECT_THROW_NAMING((void)read_file(dir / "job.yaml"), IoError, "job.yaml", "not a regular file");
 }
 
 TEST(HostileJob, OversizedJobFileIsRefusedBeforeReading) {

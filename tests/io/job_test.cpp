@@ -251,7 +251,8 @@ TEST(Job, BadValues) {
 TEST(Job, InvalidYamlAndUnreadableFile) {
   expect_invalid("tipforge_job: 1\nobjects:\n  - shape: [box\n", {"not valid YAML"});
   expect_invalid("- just\n- a list\n", {":1:", "tipforge_job"});
-  EXPECT_THROW((void)load_job(testing::fresh_temp_dir() / "absent.yaml"), IoError);
+  EXPECT_THROW_NAMING((void)load_job(testing::fresh_temp_dir() / "absent.yaml"), IoError, "absent.yaml",
+                      "file not found");
 }
 
 TEST(Job, FormatLocation) {

@@ -3,6 +3,7 @@
 // the user's own files stay, and names and paths read from stage files cannot leave the folder.
 
 #include "tipforge/io/output_folder.hpp"
+#include "expect_error.hpp"
 
 #include "test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
@@ -31,8 +32,9 @@ bool contains(const std::vector<std::string>& list, const std::string& item) {
 TEST(OutputFolder, AFileAsTheFolderFailsBeforeAnyWork) {
   const fs::path dir = testing::fresh_temp_dir();
   touch(dir / "taken");
-  EXPECT_THROW(OutputFolder(dir / "taken", OutputScope::whole_run), IoError);
-  EXPECT_THROW(OutputFolder(dir / "taken" / "below", OutputScope::whole_run), IoError);
+  EXPECT_THROW_NAMING(OutputFolder(dir / "taken", OutputScope::whole_run), IoError, "taken", "is not a folder");
+  EXPECT_THROW_NAMING(OutputFolder(dir / "taken" / "below", OutputScope::whole_run), IoError, "taken/below",
+                      "cannot create the output folder");
   const OutputFolder fresh(dir / "new" / "nested", OutputScope::whole_run);
   EXPECT_TRUE(fs::is_directory(dir / "new" / "nested"));
 }
@@ -100,9 +102,12 @@ TEST(OutputFolder, NamesFromStageFilesCannotBecomePaths) {
   EXPECT_NO_THROW(check_file_name_part("III", "design.json: tips[2].name"));
   EXPECT_NO_THROW(check_file_name_part("area_07", "clusters.json: areas[7].id"));
   for (const char* bad : {"", "x/../../../escaped", "..", "a..b", ".hidden", "a/b", "a\\b", "tip I", "\xc3\xa9"}) {
-    EXPECT_THROW(check_file_name_part(bad, "design.json: tips[0].name"), InvalidInput) << bad;
+    EXPECT_THROW_NAMING(check_file_name_part(bad, "design.json: tips[0].name"), InvalidInput,
+                        "design.json: tips[0].name: '" + std::string(bad) + "'")
+        << bad;
   }
-  EXPECT_THROW(check_file_name_part(std::string(65, 'a'), "w"), InvalidInput);
+  EXPECT_THROW_NAMING(check_file_name_part(std::string(65, 'a'), "w"), InvalidInput, "w: '",
+                      "longer than 64 characters");
   try {
     check_file_name_part("flat", "design.json: tips[1].name", {"flat"});
     ADD_FAILURE() << "reserved name accepted";
@@ -117,7 +122,9 @@ TEST(OutputFolder, PathsInsideTheFolderOnly) {
   EXPECT_EQ(path_inside(dir, "areas/area_00.ply", "f"), dir / "areas/area_00.ply");
   EXPECT_EQ(path_inside(dir, "areas/./x/../area_00.ply", "f"), dir / "areas/area_00.ply");
   for (const char* bad : {"../escaped.ply", "areas/../../x.ply", "/etc/passwd", "", "."}) {
-    EXPECT_THROW((void)path_inside(dir, bad, "clusters.json: areas[0].file"), InvalidInput) << bad;
+    EXPECT_THROW_NAMING((void)path_inside(dir, bad, "clusters.json: areas[0].file"), InvalidInput,
+                        "clusters.json: areas[0].file: '" + std::string(bad) + "' leaves the folder")
+        << bad;
   }
 }
 

@@ -173,7 +173,8 @@ TEST(YamlFields, VersionedFileIsReadAndChecked) {
   EXPECT_EQ(parse_scalar(root["name"], top), "g");
   expect_invalid([&] { (void)load_versioned_file(dir / "old.yaml", "tipforge_gripper", "gripper"); },
                  {(dir / "old.yaml").string() + ":1: missing required key 'tipforge_gripper'"});
-  EXPECT_THROW((void)load_versioned_file(dir / "absent.yaml", "tipforge_gripper", "gripper"), IoError);
+  EXPECT_THROW_NAMING((void)load_versioned_file(dir / "absent.yaml", "tipforge_gripper", "gripper"), IoError,
+                      "absent.yaml", "file not found");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The bundled example end to end (paper §VI-A): cluster → fit → solid, and the stage files.
 
+#include "expect_error.hpp"
 #include "test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
@@ -132,7 +133,7 @@ TEST(BaxterExample, DesignJsonRoundTrips) {
     EXPECT_TRUE(std::filesystem::is_regular_file(dir / map["ply"].get<std::string>()));
     EXPECT_TRUE(std::filesystem::is_regular_file(dir / map["flat_png"].get<std::string>()));
   }
-  EXPECT_THROW((void)find_tip(design, "IX"), InvalidInput);
+  EXPECT_THROW_NAMING((void)find_tip(design, "IX"), InvalidInput, "design.json", "no tip named 'IX'");
   EXPECT_NEAR(find_tip(design, "flat").surface.height_at(1.0, 2.0), 0.0, 1e-12);
 }
 
@@ -343,7 +344,7 @@ TEST(StageFiles, DesignReaderAcceptsTheOlderTopLevelProvenance) {
 
 TEST(Pipeline, FitStageRejectsMissingOrBrokenClusters) {
   const auto dir = testing::fresh_temp_dir();
-  EXPECT_THROW((void)run_fit_stage(dir), IoError);
+  EXPECT_THROW_NAMING((void)run_fit_stage(dir), IoError, "clusters.json", "file not found");
   write_text_file_atomically(dir / "clusters.json", "{\"schema\": \"other\"}");
   try {
     (void)run_fit_stage(dir);
@@ -352,7 +353,7 @@ TEST(Pipeline, FitStageRejectsMissingOrBrokenClusters) {
     EXPECT_NE(std::string(e.what()).find("clusters.json"), std::string::npos);
   }
   write_text_file_atomically(dir / "clusters.json", "{not json");
-  EXPECT_THROW((void)run_fit_stage(dir), InvalidInput);
+  EXPECT_THROW_NAMING((void)run_fit_stage(dir), InvalidInput, "clusters.json", "not valid JSON");
 }
 
 TEST(Pipeline, FailedSolidStageKeepsEarlierOutputs) {

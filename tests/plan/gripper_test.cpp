@@ -103,8 +103,9 @@ TEST(Gripper, LoaderErrorsNameFileLineAndKey) {
   const auto line = static_cast<std::size_t>(std::count(good.begin(), good.begin() + key, '\n')) + 1;
   expect_error(typo, ":" + std::to_string(line) + ":");
   const GripperModel model = load_gripper_model(template_file());
-  EXPECT_THROW((void)resolved_slot(model, {5, ""}), InvalidInput);
-  EXPECT_THROW((void)finger_type(model, {0, "medium"}), InvalidInput);
+  EXPECT_THROW_NAMING((void)resolved_slot(model, {5, ""}), InvalidInput, "baxter_electric.yaml",
+                      "slot 5 does not exist");
+  EXPECT_THROW_NAMING((void)finger_type(model, {0, "medium"}), InvalidInput, "no finger type 'medium'");
 }
 
 TEST(Collision, BoxesAgainstAMesh) {
@@ -127,7 +128,7 @@ TEST(Collision, BoxesAgainstAMesh) {
   box.pose = RigidTransform{};
   EXPECT_FALSE(mesh.test(box).intersects);
   box.half_extents_mm = Eigen::Vector3d(0, 1, 1);
-  EXPECT_THROW((void)mesh.test(box), InvalidInput);
+  EXPECT_THROW_NAMING((void)mesh.test(box), InvalidInput, "collision: box", "positive extents");
 }
 
 TEST(Collision, GripperPiecesFollowThePose) {

@@ -2,6 +2,7 @@
 // gives the same text), and a missing or mistyped field is an error naming the file and the field.
 
 #include "tipforge/plan/plan_file.hpp"
+#include "expect_error.hpp"
 #include "plan_test_support.hpp"
 #include "tipforge/core/version.hpp"
 #include "tipforge/geometry/shapes.hpp"
@@ -172,7 +173,7 @@ TEST(PlanFile, MissingOrMistypedFieldsAreNamed) {
   auto schema = good;
   schema["schema"] = "tipforge.plan/2";
   EXPECT_NE(read_error(schema).find("/schema"), std::string::npos) << read_error(schema);
-  EXPECT_THROW((void)read_plan_json(path.parent_path() / "none.json"), IoError);
+  EXPECT_THROW_NAMING((void)read_plan_json(path.parent_path() / "none.json"), IoError, "none.json", "cannot open");
 }
 
 TEST(PlanFile, SummaryReadsBack) {
@@ -204,7 +205,8 @@ TEST(PlanFile, ChoicesRejectUnknownWords) {
     EXPECT_NE(message.find("--placement"), std::string::npos) << message;
     EXPECT_NE(message.find("did you mean 'pressed'"), std::string::npos) << message;
   }
-  EXPECT_THROW((void)from_string<VerifyCommand>("Plan", "command"), InvalidInput);
+  EXPECT_THROW_NAMING((void)from_string<VerifyCommand>("Plan", "command"), InvalidInput, "command",
+                      "did you mean 'plan'");
 }
 
 TEST(TemplateFile, NamesAndPathsResolveAndUnknownNamesListTheChoices) {
@@ -221,8 +223,8 @@ TEST(TemplateFile, NamesAndPathsResolveAndUnknownNamesListTheChoices) {
     EXPECT_NE(message.find("--mount"), std::string::npos) << message;
     EXPECT_NE(message.find("baxter_electric"), std::string::npos) << message;
   }
-  EXPECT_THROW((void)resolve_template_file("missing.yaml", templates, TemplateKind::gripper, "--gripper"),
-               InvalidInput);
+  EXPECT_THROW_NAMING((void)resolve_template_file("missing.yaml", templates, TemplateKind::gripper, "--gripper"),
+                      InvalidInput, "--gripper", "missing.yaml not found");
 }
 
 }  // namespace

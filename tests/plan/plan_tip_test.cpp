@@ -1,6 +1,7 @@
 // PlanTip builders: the printed surface of design.json tips (clamp, the solid stage's pad shift),
 // the flat baseline, tips recovered from STL by ray casting, and γ against the fit's definition.
 
+#include "expect_error.hpp"
 #include "plan_internal.hpp"
 #include "plan_test_support.hpp"
 #include "tipforge/fit/surface_fit.hpp"
@@ -102,10 +103,12 @@ TEST(PlanTip, StlTipRecoversThePrintedSurface) {
 TEST(PlanTip, StlTipErrors) {
   // A box that covers only part of the pad: rays miss.
   const TriangleMesh small = make_box(4, 4, 4);
-  EXPECT_THROW((void)plan_tip_from_stl("x", "small.stl", small, baxter_mount(), PadSize{}, 10.0), InvalidInput);
+  EXPECT_THROW_NAMING((void)plan_tip_from_stl("x", "small.stl", small, baxter_mount(), PadSize{}, 10.0), InvalidInput,
+                      "small.stl", "no pad surface under");
   StlPadReference bad;
   bad.offset_mm = std::nan("");
-  EXPECT_THROW((void)plan_tip_from_stl("x", "x.stl", small, baxter_mount(), PadSize{}, 10.0, bad), InvalidInput);
+  EXPECT_THROW_NAMING((void)plan_tip_from_stl("x", "x.stl", small, baxter_mount(), PadSize{}, 10.0, bad), InvalidInput,
+                      "x.stl", "pad offset is not finite");
 }
 
 TEST(PlanTip, GammaIsTheFitsDifferenceAndNearestNodesAreExact) {

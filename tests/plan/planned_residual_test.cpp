@@ -8,6 +8,7 @@
 // YCB objects; with S = 0 at the contact point (the paper's placement, PadPlacement::contact_point)
 // it planned with 3.0–4.4 mm on the sphere and the YCB objects, its rims 5 mm inside the object.
 
+#include "expect_error.hpp"
 #include "plan_test_support.hpp"
 #include "tipforge/geometry/shapes.hpp"
 
@@ -149,7 +150,7 @@ TEST(PlannedResidual, RejectsABadPressDepth) {
   const PlanTip flat = bundled_tip("flat");
   PlanOptions options = training_range_options();
   options.pad_press_mm = -0.1;
-  EXPECT_THROW((void)plan_grasp(sphere, flat, flat, nullptr, options), InvalidInput);
+  EXPECT_THROW_NAMING((void)plan_grasp(sphere, flat, flat, nullptr, options), InvalidInput, "pad_press_mm", "got -0.1");
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // The hierarchical planner (Algorithm 2) on analytic shapes: antipodal axes on a sphere, a matched
 // cap tip, edge tips on a box, eq. 11 for every reported grasp, thread-count independence.
 
+#include "expect_error.hpp"
 #include "plan_test_support.hpp"
 #include "tipforge/geometry/shapes.hpp"
 
@@ -179,10 +180,12 @@ TEST(Planner, RejectsBadOptions) {
   const PlanTip flat = flat_plan_tip(PadSize{}, 10.0, baxter_mount());
   PlanOptions options = ranged(fast_options(), 10, 60);
   options.levels = 0;
-  EXPECT_THROW((void)plan_grasp(sphere, flat, flat, nullptr, options), InvalidInput);
+  EXPECT_THROW_NAMING((void)plan_grasp(sphere, flat, flat, nullptr, options), InvalidInput, "levels (L)", "got 0");
   options = ranged(fast_options(), 60, 10);
-  EXPECT_THROW((void)plan_grasp(sphere, flat, flat, nullptr, options), InvalidInput);
-  EXPECT_THROW((void)plan_grasp(sphere, flat, flat, nullptr, fast_options()), InvalidInput);  // no range, no gripper
+  EXPECT_THROW_NAMING((void)plan_grasp(sphere, flat, flat, nullptr, options), InvalidInput, "opening range",
+                      "60 … 10 mm");
+  EXPECT_THROW_NAMING((void)plan_grasp(sphere, flat, flat, nullptr, fast_options()), InvalidInput, "min_opening_mm",
+                      "max_opening_mm");  // no range, no gripper
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "tipforge/report/plots.hpp"
+#include "expect_error.hpp"
 
 #include "test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
@@ -36,8 +37,9 @@ TEST(ElbowPlot, WritesSvgAndPng) {
 
 TEST(ElbowPlot, RejectsBadArguments) {
   const auto dir = testing::fresh_temp_dir();
-  EXPECT_THROW(write_elbow_plot(dir / "e.svg", {}, 1), InvalidInput);
-  EXPECT_THROW(write_elbow_plot(dir / "e.svg", {1.0, 0.5}, 3), InvalidInput);
+  EXPECT_THROW_NAMING(write_elbow_plot(dir / "e.svg", {}, 1), InvalidInput, "e.svg", "at least one W(K) value");
+  EXPECT_THROW_NAMING(write_elbow_plot(dir / "e.svg", {1.0, 0.5}, 3), InvalidInput, "e.svg",
+                      "chosen K = 3 is outside 1..2");
   EXPECT_FALSE(std::filesystem::exists(dir / "e.svg"));
 }
 
@@ -52,7 +54,7 @@ TEST(HeatMap, WritesPngWithPoints) {
   write_heat_map_png(dir / "map.png", map);
   EXPECT_EQ(read_file(dir / "map.png").substr(1, 3), "PNG");
   map.residual_mm.pop_back();
-  EXPECT_THROW(write_heat_map_png(dir / "bad.png", map), InvalidInput);
+  EXPECT_THROW_NAMING(write_heat_map_png(dir / "bad.png", map), InvalidInput, "bad.png", "100 points but 99 residuals");
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 

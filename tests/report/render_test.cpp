@@ -1,4 +1,5 @@
 #include "tipforge/report/render.hpp"
+#include "expect_error.hpp"
 
 #include "test_support.hpp"
 #include "tipforge/core/errors.hpp"
@@ -119,10 +120,13 @@ TEST(HeightMap, PointsAndSurfaceMaps) {
 
   HeightMapOptions bad = options;
   bad.z_max_mm = bad.z_min_mm;
-  EXPECT_THROW(write_points_height_map_png(dir / "bad.png", points, bad), InvalidInput);
+  EXPECT_THROW_NAMING(write_points_height_map_png(dir / "bad.png", points, bad), InvalidInput, "bad.png",
+                      "z_min < z_max");
   points.emplace_back(0, std::nan(""), 0);
-  EXPECT_THROW(write_points_height_map_png(dir / "bad.png", points, options), InvalidInput);
-  EXPECT_THROW(write_surface_height_map_png(dir / "bad.png", {}, options), InvalidInput);
+  EXPECT_THROW_NAMING(write_points_height_map_png(dir / "bad.png", points, options), InvalidInput, "bad.png",
+                      "point 2091", "not finite");
+  EXPECT_THROW_NAMING(write_surface_height_map_png(dir / "bad.png", {}, options), InvalidInput, "bad.png",
+                      "needs a height function");
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 
@@ -154,13 +158,15 @@ TEST(MeshViews, PaintersAlgorithmHidesMarkersBehindTheMesh) {
   EXPECT_EQ(p.width, 360);
   EXPECT_EQ(tip_frame_views().size(), 3u);
 
-  EXPECT_THROW(write_mesh_views_png(dir / "bad.png", TriangleMesh{}, three), InvalidInput);
+  EXPECT_THROW_NAMING(write_mesh_views_png(dir / "bad.png", TriangleMesh{}, three), InvalidInput, "bad.png",
+                      "without triangles");
   TriangleMesh broken = mesh;
   broken.faces.push_back({0, 1, 99});
-  EXPECT_THROW(write_mesh_views_png(dir / "bad.png", broken, three), InvalidInput);
+  EXPECT_THROW_NAMING(write_mesh_views_png(dir / "bad.png", broken, three), InvalidInput, "bad.png",
+                      "face 12 indexes missing vertex 99");
   MeshRenderOptions skew = three;
   skew.views = {{"skew", Eigen::Vector3d::UnitX(), Eigen::Vector3d(1, 1, 0).normalized()}};
-  EXPECT_THROW(write_mesh_views_png(dir / "bad.png", mesh, skew), InvalidInput);
+  EXPECT_THROW_NAMING(write_mesh_views_png(dir / "bad.png", mesh, skew), InvalidInput, "bad.png", "view 'skew'");
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 
@@ -178,9 +184,9 @@ TEST(BarChart, BarsAndBadInput) {
   // The first series' colour (dark blue) covers a visible area.
   EXPECT_GT(p.count([](int r, int g, int b) { return r < 60 && g > 80 && g < 110 && b > 150; }), 500u);
   chart.values[0].pop_back();
-  EXPECT_THROW(write_bar_chart_png(dir / "bad.png", chart), InvalidInput);
+  EXPECT_THROW_NAMING(write_bar_chart_png(dir / "bad.png", chart), InvalidInput, "bad.png", "row has the wrong length");
   chart.values[0] = {1.0, -2.0, 0.0};
-  EXPECT_THROW(write_bar_chart_png(dir / "bad.png", chart), InvalidInput);
+  EXPECT_THROW_NAMING(write_bar_chart_png(dir / "bad.png", chart), InvalidInput, "bad.png", "finite and >= 0");
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 

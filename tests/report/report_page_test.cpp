@@ -1,4 +1,5 @@
 #include "tipforge/report/report_page.hpp"
+#include "expect_error.hpp"
 
 #include "html_scan.hpp"
 #include "test_support.hpp"
@@ -215,7 +216,7 @@ TEST(ReportPage, VerificationFromAPlanFile) {
   options.plan_files = {outside};
   EXPECT_NE(slurp(write_report(dir, options).index_html).find("report/plan_0.json#/cost_mm2"), std::string::npos);
   options.plan_files = {outside / "missing.json"};
-  EXPECT_THROW((void)write_report(dir, options), IoError);
+  EXPECT_THROW_NAMING((void)write_report(dir, options), IoError, "missing.json", "no such file");
 }
 
 TEST(ReportPage, MissingStagesAreNotedAndBadFilesNamed) {
@@ -229,7 +230,7 @@ TEST(ReportPage, MissingStagesAreNotedAndBadFilesNamed) {
   const std::string html = slurp(result.index_html);
   ReportOptions bad_templates = report_options();
   bad_templates.templates_dir = dir;  // no report/page.html there
-  EXPECT_THROW((void)write_report(dir, bad_templates), IoError);
+  EXPECT_THROW_NAMING((void)write_report(dir, bad_templates), IoError, "page.html", "cannot open");
   EXPECT_NE(html.find("not fitted yet"), std::string::npos);
   EXPECT_NE(html.find("not built yet"), std::string::npos);
   EXPECT_EQ(result.notes.size(), 3u);
@@ -255,8 +256,8 @@ TEST(ReportPage, MissingStagesAreNotedAndBadFilesNamed) {
   }
   std::filesystem::remove(dir / "solids.json");
   std::filesystem::remove(dir / "clusters.json");
-  EXPECT_THROW((void)write_report(dir, report_options()), IoError);
-  EXPECT_THROW((void)write_report(dir / "nowhere", report_options()), IoError);
+  EXPECT_THROW_NAMING((void)write_report(dir, report_options()), IoError, "clusters.json", "cannot open");
+  EXPECT_THROW_NAMING((void)write_report(dir / "nowhere", report_options()), IoError, "nowhere", "not a folder");
 }
 
 // --- In a real browser -----------------------------------------------------------------------

@@ -98,7 +98,8 @@ TEST(MountTemplate, MissingRequiredKeyAndWrongVersion) {
   EXPECT_NE(missing.find("missing required key 'rail.web_width_mm'"), std::string::npos) << missing;
   const std::string version = load_error(edited("tipforge_mount: 1", "tipforge_mount: 2"));
   EXPECT_NE(version.find("unsupported mount schema version"), std::string::npos) << version;
-  EXPECT_THROW((void)load_mount_template(testing::fresh_temp_dir() / "absent.yaml"), IoError);
+  EXPECT_THROW_NAMING((void)load_mount_template(testing::fresh_temp_dir() / "absent.yaml"), IoError, "absent.yaml",
+                      "file not found");
   EXPECT_NE(load_error(edited("rail:", "rail: [")).find("not valid YAML"), std::string::npos);
 }
 

@@ -1,4 +1,5 @@
 #include "tipforge/solid/solid.hpp"
+#include "expect_error.hpp"
 
 #include "solid_test_support.hpp"
 #include "tipforge/core/errors.hpp"
@@ -120,7 +121,7 @@ TEST(Solid, PadShiftRuleUsesTheLowestPrintGridNode) {
   const double needed = g.front_y + mount.pad.min_height_mm;
   EXPECT_NEAR(solid_pad_shift(dip, mount, 0.2), needed - (9.2 - 6.0), 1e-9);
   EXPECT_LT(solid_pad_shift(dip, mount, 0.4), needed - (9.2 - 6.0) - 0.05);
-  EXPECT_THROW((void)solid_pad_shift(dip, mount, 0.01), InvalidInput);
+  EXPECT_THROW_NAMING((void)solid_pad_shift(dip, mount, 0.01), InvalidInput, "resolution_mm", "got 0.010");
 }
 
 TEST(Solid, VeryDeepGrooveThatWouldExceedTheMaxHeightIsAClearError) {
@@ -188,11 +189,13 @@ TEST(Solid, PressFitAndLooseClearances) {
 
 TEST(Solid, BadInputsAreClearErrors) {
   const MountTemplate mount = baxter_mount();
-  EXPECT_THROW((void)build_fingertip_solid({{}, 15, 20}, mount), InvalidInput);
-  EXPECT_THROW((void)build_fingertip_solid({[](double, double) { return 0.0; }, 0, 20}, mount), InvalidInput);
+  EXPECT_THROW_NAMING((void)build_fingertip_solid({{}, 15, 20}, mount), InvalidInput, "no height function");
+  EXPECT_THROW_NAMING((void)build_fingertip_solid({[](double, double) { return 0.0; }, 0, 20}, mount), InvalidInput,
+                      "positive pad size", "width 0.000 mm");
   SolidOptions zero;
   zero.resolution_mm = 0;
-  EXPECT_THROW((void)build_fingertip_solid({[](double, double) { return 0.0; }, 15, 20}, mount, zero), InvalidInput);
+  EXPECT_THROW_NAMING((void)build_fingertip_solid({[](double, double) { return 0.0; }, 15, 20}, mount, zero),
+                      InvalidInput, "resolution_mm", "got 0.000");
   try {
     (void)build_fingertip_solid(
         {[](double x, double) { return x > 3 ? std::numeric_limits<double>::quiet_NaN() : 0.0; }, 15, 20}, mount);

@@ -2,6 +2,7 @@
 // scaling laws, finger-swap symmetry, perturbed executions' determinism.
 
 #include "tipforge/stability/stability.hpp"
+#include "expect_error.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/geometry/shapes.hpp"
 
@@ -213,8 +214,10 @@ TEST(Stability, PadFromAGridCarriesTheSurfaceNormals) {
     EXPECT_NEAR((n - Eigen::Vector3d(-0.5, 0, 1).normalized()).norm(), 0, 1e-12);
   }
   EXPECT_NEAR((pad.opening + Eigen::Vector3d::UnitZ()).norm(), 0, 1e-12);
-  EXPECT_THROW((void)placed_pad_from_grid(RigidTransform{}, 4, 4, 6, 8, heights), InvalidInput);
-  EXPECT_THROW((void)placed_pad_from_grid(RigidTransform{}, 1, 20, 6, 8, heights), InvalidInput);
+  EXPECT_THROW_NAMING((void)placed_pad_from_grid(RigidTransform{}, 4, 4, 6, 8, heights), InvalidInput,
+                      "expected 16 heights, got 20");
+  EXPECT_THROW_NAMING((void)placed_pad_from_grid(RigidTransform{}, 1, 20, 6, 8, heights), InvalidInput,
+                      "2 × 2 grid nodes");
 }
 
 TEST(Stability, SignedDistanceAndCentreOfMass) {
@@ -247,19 +250,19 @@ TEST(Stability, OptionsAreValidated) {
   const StabilityGrasp g = box_grasp(20);
   StabilityOptions o;
   o.friction = -0.1;
-  EXPECT_THROW((void)grasp_stability(box, g, o), InvalidInput);
+  EXPECT_THROW_NAMING((void)grasp_stability(box, g, o), InvalidInput, "friction", "-0.1");
   o = {};
   o.cone_edges = 6;
-  EXPECT_THROW((void)grasp_stability(box, g, o), InvalidInput);
+  EXPECT_THROW_NAMING((void)grasp_stability(box, g, o), InvalidInput, "cone_edges", "got 6");
   o = {};
   o.grip_force_n = 0;
-  EXPECT_THROW((void)grasp_stability(box, g, o), InvalidInput);
+  EXPECT_THROW_NAMING((void)grasp_stability(box, g, o), InvalidInput, "grip_force_n");
   RobustnessOptions ro;
   ro.samples = -1;
-  EXPECT_THROW((void)grasp_robustness(box, g, {}, ro), InvalidInput);
+  EXPECT_THROW_NAMING((void)grasp_robustness(box, g, {}, ro), InvalidInput, "robustness samples", "got -1");
   StabilityGrasp bad = g;
   bad.pads[1].normals.resize(3);
-  EXPECT_THROW((void)grasp_stability(box, bad, {}), InvalidInput);
+  EXPECT_THROW_NAMING((void)grasp_stability(box, bad, {}), InvalidInput, "finger 2's pad has 3 normals");
 }
 
 TEST(Stability, AFingerTouchingNothingHoldsNothing) {
