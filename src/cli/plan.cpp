@@ -3,6 +3,8 @@
 // (paper §V, Algorithm 2), with the collision check; OUT/plan.json and PLY point clouds.
 // Also the code shared with `tipforge check` (verify_cli.hpp).
 
+#include "tipforge/core/content_hash.hpp"
+#include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/io/job.hpp"
@@ -182,7 +184,8 @@ class ProgressBar {
 }  // namespace
 
 int run_verify(const VerifyCliOptions& options, const std::vector<PlanTip>& tips, const std::vector<VerifyPair>& pairs,
-               const PlanTip& flat, const GripperSetup& gripper, VerifyCommand command, const std::string& design) {
+               const PlanTip& flat, const GripperSetup& gripper, VerifyCommand command, const std::string& design,
+               const std::string& job_hash, const std::vector<InputRecord>& inputs) {
   if (options.objects.empty()) {
     throw InvalidInput("--object: expected at least one object mesh (--object or --objects)");
   }
@@ -213,13 +216,15 @@ int run_verify(const VerifyCliOptions& options, const std::vector<PlanTip>& tips
     verify.robustness = options.robustness;
     verify.robustness.seed = options.plan.seed;
   }
-  if (options.objective == "stability") {
-    if (options.no_stability) throw InvalidInput("--objective stability: needs the pull test (drop --no-stability)");
-    verify.objective = PlanObjective::stability;
+  verify.objective = from_string<PlanObjective>(options.objective, "--objective");
+  if (verify.objective == PlanObjective::stability && options.no_stability) {
+    throw InvalidInput("--objective stability: needs the pull test (drop --no-stability)");
   }
   verify.write_ply = !options.no_ply;
   verify.command = command;
   verify.design = design;
+  verify.job_hash = job_hash;
+  verify.inputs = inputs;
   ProgressBar bar(objects.size() > 1 || pairs.size() > 1);
   verify.progress = [&bar](std::size_t done, std::size_t total, const std::string& what) {
     bar.update(done, total, what);
@@ -292,7 +297,9 @@ int run_plan(const PlanCommandOptions& options, const Context& context) {
   pairs.reserve(wanted.size());
   for (const auto& [a, b] : wanted) pairs.push_back(VerifyPair{tip_index(a), tip_index(b)});
   const PlanTip flat = flat_plan_tip(design.pad, design.depth_mm, mount, tip_options);
-  const int code = run_verify(options.verify, tips, pairs, flat, gripper, VerifyCommand::plan, options.design);
+  const std::vector<InputRecord> inputs{{"design", options.design, file_content_hash(options.design)}};
+  const int code = run_verify(options.verify, tips, pairs, flat, gripper, VerifyCommand::plan, options.design,
+                              design.job_hash, inputs);
   if (options.report) {
     const std::filesystem::path design_dir = std::filesystem::path(options.design).parent_path();
     (void)write_design_report(design_dir.empty() ? "." : design_dir, {options.verify.out}, context);

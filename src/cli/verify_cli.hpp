@@ -54,9 +54,11 @@ void add_verify_options(CLI::App* command, VerifyCliOptions& options);
 [[nodiscard]] GripperSetup gripper_setup(const VerifyCliOptions& options, const Context& context);
 
 /// Plans every pair and the flat baseline on every object, prints the summary (stdout) and the
-/// files written, and returns the exit code (0, or 4 when a pair has no feasible grasp).
+/// files written, and returns the exit code (0, or 4 when a pair has no feasible grasp). `design`,
+/// `job_hash` and `inputs` (the files the tips came from, hashed) are recorded in plan.json.
 [[nodiscard]] int run_verify(const VerifyCliOptions& options, const std::vector<PlanTip>& tips,
                              const std::vector<VerifyPair>& pairs, const PlanTip& flat, const GripperSetup& gripper,
-                             VerifyCommand command, const std::string& design);
+                             VerifyCommand command, const std::string& design, const std::string& job_hash = {},
+                             const std::vector<InputRecord>& inputs = {});
 
 }  // namespace tipforge::cli

@@ -9,6 +9,8 @@
 
 #include "tipforge/io/job.hpp"
 
+#include "tipforge/core/content_hash.hpp"
+
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
@@ -462,17 +464,6 @@ void validate_job(const Job& job) {
   }
 }
 
-std::string fnv1a64_hex(const std::string& bytes) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (const char ch : bytes) {
-    hash ^= static_cast<unsigned char>(ch);
-    hash *= 1099511628211ull;
-  }
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  return text;
-}
-
 }  // namespace
 
 std::string format_location(const SourceLocation& where) {
@@ -484,7 +475,7 @@ Job load_job(const fs::path& path, const std::vector<std::string>& known_shapes)
   Context context{path, fs::absolute(path).parent_path()};
   Job job;
   job.path = fs::absolute(path).lexically_normal();
-  job.hash = fnv1a64_hex(bytes);
+  job.hash = content_hash(bytes);
 
   const std::string file = path.string();
   const YAML::Node root = yaml_detail::load_document(bytes, file);

@@ -222,6 +222,8 @@ json options_json(const PlanFile& file) {
               {"check_collisions", o.check_collisions},
               {"seed", o.seed},
               {"threads", o.threads},
+              {"objective", enum_name(file.objective)},
+              {"objective_candidates", file.objective_candidates},
               {"sampling_mm", file.sampling_mm},
               {"tau_resolution_mm", file.tau_resolution_mm}};
 }
@@ -295,6 +297,12 @@ std::string plan_json_text(const PlanFile& file) {
   doc["tipforge_version"] = file.tipforge_version;
   doc["command"] = enum_name(file.command);
   doc["design"] = file.design;
+  doc["job_hash"] = file.job_hash;
+  json inputs = json::array();
+  for (const InputRecord& input : file.inputs) {
+    inputs.push_back(json{{"role", input.role}, {"path", input.path}, {"hash", input.hash}});
+  }
+  doc["inputs"] = inputs;
   doc["object"] = object_json(file.object);
   doc["gripper"] = gripper_json(file.gripper);
   doc["options"] = options_json(file);

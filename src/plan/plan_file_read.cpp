@@ -250,6 +250,9 @@ PlanOptions read_options(const Node& n, PlanFile& file) {
   o.threads = n["threads"].integer<unsigned>();
   file.sampling_mm = n["sampling_mm"].number();
   file.tau_resolution_mm = n["tau_resolution_mm"].number();
+  file.objective = from_string<PlanObjective>(n["objective"].text(), n["objective"].where());
+  file.objective_candidates = n["objective_candidates"].integer<int>();
+  if (file.objective_candidates < 1) n["objective_candidates"].fail("a whole number >= 1");
   return o;
 }
 
@@ -354,6 +357,11 @@ PlanFile read_plan_json(const std::filesystem::path& path) {
   file.tipforge_version = root["tipforge_version"].text();
   file.command = from_string<VerifyCommand>(root["command"].text(), path.string() + ": /command");
   file.design = root["design"].text();
+  file.job_hash = root["job_hash"].text();
+  const Node inputs = root["inputs"];
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    file.inputs.push_back(InputRecord{inputs[k]["role"].text(), inputs[k]["path"].text(), inputs[k]["hash"].text()});
+  }
   file.object = read_object(root["object"]);
   if (!root["gripper"].is_null()) {
     const Node g = root["gripper"];

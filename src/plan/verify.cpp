@@ -5,6 +5,7 @@
 #include "tipforge/plan/verify.hpp"
 
 #include "tipforge/contact/contact_area.hpp"
+#include "tipforge/core/content_hash.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/core/stopwatch.hpp"
@@ -151,6 +152,7 @@ ObjectVerification verify_object(const VerifyObject& input, const std::filesyste
   if (const std::string warning = unit_size_warning(loaded.mesh, input.scale_to_mm, "--unit"); !warning.empty()) {
     log_warning(input.path.string() + ": " + warning);
   }
+  ov.object_hash = file_content_hash(input.path, max_mesh_file_bytes);
   ov.triangles = loaded.mesh.faces.size();
   const PlanObject object(std::move(loaded.mesh), ov.name, options.object);
   ov.closed = object.closed();
@@ -199,13 +201,21 @@ PlanFile plan_file(const ObjectVerification& ov, const std::vector<PlanTip>& tip
   file.tipforge_version = version();
   file.command = options.command;
   file.design = options.design;
+  file.job_hash = options.job_hash;
+  file.objective = options.objective;
+  file.objective_candidates = options.objective_candidates;
   const VerifyObject& input = ov.object;
+  file.inputs = options.inputs;
+  file.inputs.push_back(InputRecord{"object", input.path.string(), ov.object_hash});
   file.object = PlanFileObject{input.path.string(), ov.name,   input.unit, input.scale_to_mm,
                                ov.triangles,        ov.closed, ov.bbox_mm, ov.cloud_points};
   if (options.gripper) {
     const GripperSetup& g = *options.gripper;
     file.gripper = PlanFileGripper{g.model.name, g.model.path.string(), resolved_slot(g.model, g.configuration),
                                    finger_type(g.model, g.configuration).name};
+    if (!g.model.path.empty()) {
+      file.inputs.push_back(InputRecord{"gripper", g.model.path.string(), file_content_hash(g.model.path)});
+    }
   }
   file.options = options.plan;
   file.sampling_mm = options.object.sampling_mm;

@@ -3,15 +3,18 @@
 
 #include "plan_test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
+#include "tipforge/core/content_hash.hpp"
 #include "tipforge/geometry/shapes.hpp"
 #include "tipforge/io/mesh_io.hpp"
 
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <map>
 #include <sstream>
 
 #ifdef TIPFORGE_EXECUTABLE
@@ -64,6 +67,14 @@ TEST(PlanCli, PlanWritesTheReport) {
   const json plan = read_json(dir / "out" / "plan.json");
   EXPECT_EQ(plan["schema"], "tipforge.plan/1");
   EXPECT_EQ(plan["pair"], "I,II");
+  // Provenance: the design's job hash, and the design, object and gripper files with their hashes.
+  EXPECT_EQ(plan["job_hash"], read_json(design)["job"]["hash"]);
+  std::map<std::string, json> inputs;
+  for (const json& input : plan["inputs"]) inputs[input["role"].get<std::string>()] = input;
+  ASSERT_EQ(inputs.count("design"), 1U);
+  EXPECT_EQ(inputs["design"]["hash"], file_content_hash(design));
+  EXPECT_EQ(inputs["object"]["hash"], file_content_hash(object));
+  EXPECT_EQ(inputs["gripper"]["hash"].get<std::string>().size(), 16U);
   EXPECT_TRUE(plan["feasible"].get<bool>());
   for (const char* key : {"grasp", "cost_mm2", "residual", "contact_fraction", "penetration_mm", "search", "timings",
                           "flat", "collision", "fingers"}) {
@@ -138,6 +149,10 @@ TEST(PlanCli, StabilityFlagsReachThePullTest) {
             read_json(dir / "b" / "plan.json")["stability"]["min_n"].get<double>() - 1e-9);
   EXPECT_GE(read_json(dir / "e" / "plan.json")["flat"]["stability"]["min_n"].get<double>(),
             read_json(dir / "b" / "plan.json")["flat"]["stability"]["min_n"].get<double>() - 1e-9);
+  // plan.json says which objective chose the grasps.
+  EXPECT_EQ(read_json(dir / "e" / "plan.json")["options"]["objective"], "stability");
+  EXPECT_EQ(read_json(dir / "e" / "plan.json")["options"]["objective_candidates"], 16);
+  EXPECT_EQ(read_json(dir / "b" / "plan.json")["options"]["objective"], "residual");
   EXPECT_NE(run(dir, base + " --out f --objective stability --no-stability").exit_code, 0);
   const RunResult bad = run(dir, base + " --out d --friction -1");
   EXPECT_NE(bad.exit_code, 0);

@@ -46,6 +46,10 @@ PlanFile sample_file() {
       "box.obj", "box", "mm", 1.0, box.mesh().faces.size(), box.closed(), bounding_box(box.mesh()), box.cloud().size()};
   file.gripper = PlanFileGripper{"baxter_electric", "baxter_electric.yaml", 2, "narrow"};
   file.options = options;
+  file.objective = PlanObjective::stability;
+  file.objective_candidates = 7;
+  file.job_hash = "0123456789abcdef";
+  file.inputs = {{"design", "design.json", "fedcba9876543210"}, {"object", "box.obj", "00000000000000ff"}};
   file.tips = {plan_file_tip(flat)};
   // The first pair carries a pull test (docs/stability.md), the flat baseline a null one.
   StabilityResult stability;
@@ -85,6 +89,14 @@ TEST(PlanFile, WrittenFileReadsBackToTheSameText) {
   EXPECT_EQ(plan_json_text(read), slurp(path));
 
   EXPECT_EQ(read.command, VerifyCommand::check);
+  // What chose the grasps, and what the plan was made from.
+  EXPECT_EQ(read.objective, PlanObjective::stability);
+  EXPECT_EQ(read.objective_candidates, 7);
+  EXPECT_EQ(read.job_hash, "0123456789abcdef");
+  ASSERT_EQ(read.inputs.size(), 2U);
+  EXPECT_EQ(read.inputs[1].role, "object");
+  EXPECT_EQ(read.inputs[1].path, "box.obj");
+  EXPECT_EQ(read.inputs[0].hash, "fedcba9876543210");
   ASSERT_EQ(read.pairs.size(), 2U);
   const GraspPlan& a = file.pairs.front().plan;
   const GraspPlan& b = read.pairs.front().plan;
@@ -170,6 +182,15 @@ TEST(PlanFile, MissingOrMistypedFieldsAreNamed) {
   auto placement = good;
   placement["options"]["placement"] = "pressd";
   EXPECT_NE(read_error(placement).find("placement"), std::string::npos) << read_error(placement);
+  auto objective = good;
+  objective["options"]["objective"] = "stabilty";
+  EXPECT_NE(read_error(objective).find("/options/objective"), std::string::npos) << read_error(objective);
+  auto candidates = good;
+  candidates["options"]["objective_candidates"] = 0;
+  EXPECT_NE(read_error(candidates).find("objective_candidates"), std::string::npos) << read_error(candidates);
+  auto inputs = good;
+  inputs["inputs"][0].erase("hash");
+  EXPECT_NE(read_error(inputs).find("/inputs/0/hash"), std::string::npos) << read_error(inputs);
   auto schema = good;
   schema["schema"] = "tipforge.plan/2";
   EXPECT_NE(read_error(schema).find("/schema"), std::string::npos) << read_error(schema);

@@ -11,6 +11,7 @@
 /// searched contacts beyond 0.1 µm (rounded), the opening range's closed_opening_mm, and the
 /// options restarts, min/max_opening_mm (Ω1, Ω2 are in each plan's range).
 
+#include "tipforge/core/content_hash.hpp"
 #include "tipforge/core/enum_names.hpp"
 #include "tipforge/plan/plan_tip.hpp"
 #include "tipforge/plan/planner.hpp"
@@ -37,6 +38,17 @@ enum class VerifyCommand {
 /// The spellings of VerifyCommand in plan.json (from_string / enum_name).
 constexpr std::array<EnumName<VerifyCommand>, 2> enum_names(VerifyCommand) {
   return {{{VerifyCommand::plan, "plan"}, {VerifyCommand::check, "check"}}};
+}
+
+/// What picks a pair's grasp among the planner's candidates (plan.json's `options.objective`).
+enum class PlanObjective {
+  residual,   ///< the paper's: the lowest eq. 12 cost (plan_grasp's answer)
+  stability,  ///< beyond the paper: of the best candidates by eq. 12, the one with the highest min_n
+};
+
+/// The spellings of PlanObjective in plan.json and on the command line (from_string / enum_name).
+constexpr std::array<EnumName<PlanObjective>, 2> enum_names(PlanObjective) {
+  return {{{PlanObjective::residual, "residual"}, {PlanObjective::stability, "stability"}}};
 }
 
 /// The object a plan.json is about.
@@ -90,12 +102,19 @@ struct PlanFilePair {
 
 /// The whole content of one plan.json.
 struct PlanFile {
-  std::string tipforge_version;                     ///< the writer's version
-  VerifyCommand command = VerifyCommand::plan;      ///< the command
-  std::string design;                               ///< design.json path (plan) or empty (check)
-  PlanFileObject object;                            ///< the object
-  std::optional<PlanFileGripper> gripper;           ///< null without a gripper
-  PlanOptions options;                              ///< planner options (see the file comment for what is not kept)
+  std::string tipforge_version;                       ///< the writer's version
+  VerifyCommand command = VerifyCommand::plan;        ///< the command
+  std::string design;                                 ///< design.json path (plan) or empty (check)
+  PlanFileObject object;                              ///< the object
+  std::optional<PlanFileGripper> gripper;             ///< null without a gripper
+  PlanOptions options;                                ///< planner options (see the file comment for what is not kept)
+  PlanObjective objective = PlanObjective::residual;  ///< how each pair's grasp was chosen
+  int objective_candidates = 16;                      ///< candidates pull-tested under PlanObjective::stability
+  /// The job's hash as design.json records it (`tipforge plan`); empty for `tipforge check`.
+  std::string job_hash;
+  /// What the plan was made from, with content hashes: design.json (plan) or the tip STLs and
+  /// solids.json (check), the object mesh, the gripper model.
+  std::vector<InputRecord> inputs;
   double sampling_mm = 1.5;                         ///< cloud spacing, mm
   double tau_resolution_mm = 0.5;                   ///< τ spacing of the tips, mm
   std::vector<PlanFileTip> tips;                    ///< the pairs' tips, then the flat tip

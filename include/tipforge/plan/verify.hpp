@@ -33,12 +33,6 @@ struct VerifyPair {
   std::size_t second = 0;  ///< tip on finger 2
 };
 
-/// What picks a pair's grasp among the planner's candidates.
-enum class PlanObjective {
-  residual,   ///< the paper's: the lowest eq. 12 cost (plan_grasp's answer)
-  stability,  ///< beyond the paper: of the best candidates by eq. 12, the one with the highest min_n
-};
-
 /// Options of run_verification().
 struct VerifyOptions {
   PlanOptions plan;                             ///< planner options (shared by every pair and the baseline)
@@ -47,6 +41,10 @@ struct VerifyOptions {
   bool write_ply = true;                        ///< also write the PLY point clouds
   VerifyCommand command = VerifyCommand::plan;  ///< the command, recorded in plan.json
   std::string design;                           ///< design.json path (plan) or empty (check), recorded
+  std::string job_hash;  ///< the job's hash as design.json records it (plan) or empty (check), recorded
+  /// The files the tips came from (design.json, or the tip STLs and solids.json), with their hashes,
+  /// recorded in plan.json's `inputs` before each object's and the gripper's.
+  std::vector<InputRecord> inputs;
   /// The pull test of every feasible plan (docs/stability.md); unset turns it off
   /// (`--no-stability`). Its grip force is the caller's: the CLI takes the gripper model's.
   std::optional<StabilityOptions> stability = StabilityOptions{};
@@ -74,6 +72,7 @@ struct PairVerification {
 struct ObjectVerification {
   VerifyObject object;                  ///< the input
   std::string name;                     ///< file stem
+  std::string object_hash;              ///< content hash of the mesh file (recorded in plan.json's inputs)
   std::size_t triangles = 0;            ///< faces of the mesh
   bool closed = false;                  ///< the mesh is closed
   std::size_t cloud_points = 0;         ///< points of the sampled cloud P
