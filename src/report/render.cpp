@@ -560,12 +560,19 @@ void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh&
   });
 }
 
-void write_bar_chart_png(const std::filesystem::path& path, const BarChart& chart, int width_px, int height_px) {
+namespace {
+
+/// The top of a bar chart's axis: the chart's y_max, else the largest value or line rounded up to
+/// a 1-2-5 step. \throws InvalidInput for mismatched sizes or bad values
+double bar_chart_top(const std::filesystem::path& path, const BarChart& chart, int width_px, int height_px) {
   if (chart.groups.empty() || chart.series.empty() || chart.values.size() != chart.series.size()) {
     throw InvalidInput(path.string() + ": bar chart needs groups and one row of values per series");
   }
   if (width_px < 100 || height_px < 100 || width_px > 8000 || height_px > 8000) {
     throw InvalidInput(path.string() + ": bar chart size must be 100 … 8000 pixels");
+  }
+  if (!std::isfinite(chart.y_max) || chart.y_max < 0) {
+    throw InvalidInput(path.string() + ": bar chart y_max must be finite and >= 0");
   }
   double top = 0;
   for (const std::vector<double>& row : chart.values) {
@@ -576,59 +583,113 @@ void write_bar_chart_png(const std::filesystem::path& path, const BarChart& char
       top = std::max(top, v);
     }
   }
-  top = top > 0 ? nice_length(top) * std::ceil(top / nice_length(top) - 1e-9) : 1.0;
-  static const std::array<Rgb, 4> palette = {{{31, 95, 168}, {190, 190, 190}, {214, 120, 40}, {90, 160, 90}}};
-  render_png(path, width_px, height_px, [&](cairo_t* cr) {
-    const double left = 62, right = 12, title_h = chart.title.empty() ? 10.0 : 30.0, bottom = 58;
-    const double w = width_px - left - right;
-    const double h = height_px - title_h - bottom;
-    const auto py = [&](double v) { return title_h + h * (1 - v / top); };
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    if (!chart.title.empty()) draw_label(cr, left, 8, chart.title, 13, 0.0, 1.0);
-    cairo_set_line_width(cr, 1);
-    for (int i = 0; i <= 4; ++i) {
-      const double v = top * i / 4.0;
-      cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-      cairo_move_to(cr, left, py(v) + 0.5);
-      cairo_line_to(cr, left + w, py(v) + 0.5);
-      cairo_stroke(cr);
-      cairo_set_source_rgb(cr, 0, 0, 0);
-      draw_label(cr, left - 6, py(v), short_number(v, 3), 10, 1.0, 0.5);
+  for (const BarChartLine& line : chart.lines) {
+    if (!std::isfinite(line.value) || line.value < 0) {
+      throw InvalidInput(path.string() + ": bar chart line values must be finite and >= 0");
     }
-    cairo_save(cr);
-    cairo_translate(cr, 14, title_h + h / 2);
-    cairo_rotate(cr, -pi / 2);
-    draw_label(cr, 0, 0, chart.y_label, 11, 0.5, 0.0);
-    cairo_restore(cr);
-    const double group_w = w / static_cast<double>(chart.groups.size());
-    const double bar_w = 0.8 * group_w / static_cast<double>(chart.series.size());
-    for (std::size_t g = 0; g < chart.groups.size(); ++g) {
-      const double gx = left + group_w * static_cast<double>(g) + 0.1 * group_w;
-      for (std::size_t k = 0; k < chart.series.size(); ++k) {
-        const double v = chart.values[k][g];
-        if (std::isnan(v)) continue;
-        set_source(cr, palette[k % palette.size()]);
-        cairo_rectangle(cr, gx + bar_w * static_cast<double>(k), py(v), bar_w - 1, py(0) - py(v));
-        cairo_fill(cr);
-      }
-      cairo_set_source_rgb(cr, 0, 0, 0);
-      draw_label(cr, gx + 0.4 * group_w, title_h + h + 14, chart.groups[g], 10, 0.5, 0.0);
-    }
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_move_to(cr, left, py(0) + 0.5);
-    cairo_line_to(cr, left + w, py(0) + 0.5);
+    top = std::max(top, line.value);
+  }
+  if (chart.y_max > 0) return std::max(chart.y_max, top);
+  return top > 0 ? nice_length(top) * std::ceil(top / nice_length(top) - 1e-9) : 1.0;
+}
+
+/// Where a bar chart's plot sits in the picture, pixels.
+struct BarLayout {
+  double left = 62;
+  double title_h = 10;
+  double w = 0;
+  double h = 0;
+  double top = 1;  ///< value at the top of the axis
+  [[nodiscard]] double y(double v) const { return title_h + h * (1 - v / top); }
+};
+
+void draw_bar_axes(cairo_t* cr, const BarChart& chart, const BarLayout& l) {
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  if (!chart.title.empty()) draw_label(cr, l.left, 8, chart.title, 13, 0.0, 1.0);
+  cairo_set_line_width(cr, 1);
+  for (int i = 0; i <= 4; ++i) {
+    const double v = l.top * i / 4.0;
+    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+    cairo_move_to(cr, l.left, l.y(v) + 0.5);
+    cairo_line_to(cr, l.left + l.w, l.y(v) + 0.5);
     cairo_stroke(cr);
-    double lx = left;
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    draw_label(cr, l.left - 6, l.y(v), short_number(v, 3), 10, 1.0, 0.5);
+  }
+  cairo_save(cr);
+  cairo_translate(cr, 14, l.title_h + l.h / 2);
+  cairo_rotate(cr, -pi / 2);
+  draw_label(cr, 0, 0, chart.y_label, 11, 0.5, 0.0);
+  cairo_restore(cr);
+}
+
+const std::array<Rgb, 4> bar_palette = {{{31, 95, 168}, {190, 190, 190}, {214, 120, 40}, {90, 160, 90}}};
+
+void draw_bars(cairo_t* cr, const BarChart& chart, const BarLayout& l) {
+  const double group_w = l.w / static_cast<double>(chart.groups.size());
+  const double bar_w = 0.8 * group_w / static_cast<double>(chart.series.size());
+  for (std::size_t g = 0; g < chart.groups.size(); ++g) {
+    const double gx = l.left + group_w * static_cast<double>(g) + 0.1 * group_w;
     for (std::size_t k = 0; k < chart.series.size(); ++k) {
-      set_source(cr, palette[k % palette.size()]);
-      cairo_rectangle(cr, lx, height_px - 20, 12, 12);
+      const double v = chart.values[k][g];
+      if (std::isnan(v)) continue;
+      set_source(cr, bar_palette[k % bar_palette.size()]);
+      cairo_rectangle(cr, gx + bar_w * static_cast<double>(k), l.y(v), bar_w - 1, l.y(0) - l.y(v));
       cairo_fill(cr);
-      cairo_set_source_rgb(cr, 0, 0, 0);
-      draw_label(cr, lx + 16, height_px - 14, chart.series[k], 11, 0.0, 0.5);
-      cairo_text_extents_t extents;
-      cairo_text_extents(cr, chart.series[k].c_str(), &extents);
-      lx += 16 + extents.x_advance + 18;
     }
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    draw_label(cr, gx + 0.4 * group_w, l.title_h + l.h + 14, chart.groups[g], 10, 0.5, 0.0);
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_move_to(cr, l.left, l.y(0) + 0.5);
+  cairo_line_to(cr, l.left + l.w, l.y(0) + 0.5);
+  cairo_stroke(cr);
+}
+
+/// The reference lines, dashed and dark red across the plot, labelled at the right end.
+void draw_bar_lines(cairo_t* cr, const BarChart& chart, const BarLayout& l) {
+  const double dash[] = {6.0, 4.0};
+  for (const BarChartLine& line : chart.lines) {
+    cairo_set_source_rgb(cr, 0.7, 0.1, 0.1);
+    cairo_set_line_width(cr, 1);
+    cairo_set_dash(cr, dash, 2, 0);
+    const double y = std::round(l.y(line.value)) + 0.5;  // on a pixel row, so the dash stays crisp
+    cairo_move_to(cr, l.left, y);
+    cairo_line_to(cr, l.left + l.w, y);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    if (!line.label.empty()) draw_label(cr, l.left + l.w - 4, l.y(line.value) - 3, line.label, 10, 1.0, 1.0);
+  }
+  cairo_set_line_width(cr, 1);
+}
+
+void draw_bar_legend(cairo_t* cr, const BarChart& chart, int height_px, const BarLayout& l) {
+  double lx = l.left;
+  for (std::size_t k = 0; k < chart.series.size(); ++k) {
+    set_source(cr, bar_palette[k % bar_palette.size()]);
+    cairo_rectangle(cr, lx, height_px - 20, 12, 12);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    draw_label(cr, lx + 16, height_px - 14, chart.series[k], 11, 0.0, 0.5);
+    cairo_text_extents_t extents;
+    cairo_text_extents(cr, chart.series[k].c_str(), &extents);
+    lx += 16 + extents.x_advance + 18;
+  }
+}
+
+}  // namespace
+
+void write_bar_chart_png(const std::filesystem::path& path, const BarChart& chart, int width_px, int height_px) {
+  BarLayout layout;
+  layout.top = bar_chart_top(path, chart, width_px, height_px);
+  layout.title_h = chart.title.empty() ? 10.0 : 30.0;
+  layout.w = width_px - layout.left - 12;
+  layout.h = height_px - layout.title_h - 58;
+  render_png(path, width_px, height_px, [&](cairo_t* cr) {
+    draw_bar_axes(cr, chart, layout);
+    draw_bars(cr, chart, layout);
+    draw_bar_lines(cr, chart, layout);
+    draw_bar_legend(cr, chart, height_px, layout);
   });
 }
 

@@ -102,5 +102,9 @@ std::string solids_section(Page& page, const JsonFile* solids);
 /// design folder are copied into dir/report/ so data-src can name them relative to the folder.
 [[nodiscard]] std::vector<JsonFile> load_plan_files(Page& page, const std::vector<std::filesystem::path>& plan_files);
 std::string verification_section(Page& page, const std::vector<JsonFile>& plans, const JsonFile* design);
+/// Paper Figs. 13–14 over every plan file: per object and designed pair, stability (min_n) against
+/// the flat baseline's with the pull cap as a line, and the robustness hold fractions; a note when
+/// no plan has a pull test.
+std::string stability_section(Page& page, const std::vector<JsonFile>& plans);
 
 }  // namespace tipforge::report_detail

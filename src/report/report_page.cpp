@@ -299,6 +299,7 @@ std::vector<Section> page_sections(Page& page, const ReportInputs& in, const std
       {"surfaces", "Fingertip surfaces and residuals", surfaces_section(page, in.clusters, design, residuals)});
   sections.push_back({"solids", "Printable solids", solids_section(page, solids)});
   sections.push_back({"verification", "Verification", verification_section(page, plans, design)});
+  sections.push_back({"stability", "Grasp stability", stability_section(page, plans)});
   return sections;
 }
 

@@ -190,5 +190,38 @@ TEST(BarChart, BarsAndBadInput) {
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
 }
 
+TEST(BarChart, ReferenceLineIsDrawnAndRaisesTheAxis) {
+  const auto dir = testing::fresh_temp_dir();
+  BarChart chart;
+  chart.groups = {"a", "b"};
+  chart.series = {"designed", "flat"};
+  chart.values = {{10.0, 20.0}, {5.0, std::nan("")}};
+  const auto dark_red = [](int r, int g, int b) { return r > 140 && r < 200 && g < 60 && b < 60; };
+  write_bar_chart_png(dir / "plain.png", chart, 400, 240);
+  EXPECT_EQ(decode(dir / "plain.png").count(dark_red), 0u);
+  // The cap above every bar: drawn dashed in dark red across the plot, so the axis reaches it.
+  chart.lines = {{30.0, "cap"}};
+  write_bar_chart_png(dir / "line.png", chart, 400, 240);
+  const Picture p = decode(dir / "line.png");
+  EXPECT_GT(p.count(dark_red), 100u);
+  // The tallest bar (20 of 30) no longer reaches the top gridline: fewer blue pixels than without the line.
+  const auto blue = [](int r, int g, int b) { return r < 60 && g > 80 && g < 110 && b > 150; };
+  EXPECT_LT(p.count(blue), decode(dir / "plain.png").count(blue));
+  // A fixed axis top (fractions).
+  BarChart fractions = chart;
+  fractions.lines.clear();
+  fractions.values = {{0.5, 0.25}, {1.0, 0.0}};
+  fractions.y_max = 1;
+  EXPECT_NO_THROW(write_bar_chart_png(dir / "fractions.png", fractions, 400, 240));
+  chart.lines = {{-1.0, "bad"}};
+  EXPECT_THROW(write_bar_chart_png(dir / "bad.png", chart), InvalidInput);
+  chart.lines = {{std::nan(""), "bad"}};
+  EXPECT_THROW(write_bar_chart_png(dir / "bad.png", chart), InvalidInput);
+  chart.lines.clear();
+  chart.y_max = -1;
+  EXPECT_THROW(write_bar_chart_png(dir / "bad.png", chart), InvalidInput);
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.png"));
+}
+
 }  // namespace
 }  // namespace tipforge

@@ -78,8 +78,8 @@ TEST(ReportPage, ExampleDesignEveryNumberFromItsJson) {
   const ReportResult result = write_report(dir, report_options());
   ASSERT_TRUE(std::filesystem::is_regular_file(result.index_html));
   EXPECT_EQ(result.index_html, dir / "report" / "index.html");
-  const std::vector<std::string> expected_sections = {"summary",  "job",    "elbow",       "primitives",
-                                                      "surfaces", "solids", "verification"};
+  const std::vector<std::string> expected_sections = {"summary",  "job",    "elbow",        "primitives",
+                                                      "surfaces", "solids", "verification", "stability"};
   EXPECT_EQ(result.sections, expected_sections);
   const std::string html = slurp(result.index_html);
 
@@ -217,6 +217,85 @@ TEST(ReportPage, VerificationFromAPlanFile) {
   EXPECT_NE(slurp(write_report(dir, options).index_html).find("report/plan_0.json#/cost_mm2"), std::string::npos);
   options.plan_files = {outside / "missing.json"};
   EXPECT_THROW_NAMING((void)write_report(dir, options), IoError, "missing.json", "no such file");
+}
+
+/// The pull test's blocks (docs/stability.md) as `tipforge plan` writes them; arbitrary test values.
+nlohmann::json stability_block(double min_n, double cap) {
+  return {{"model", {{"friction", 0.5}, {"grip_force_n", 20.0}, {"compliance_mm", 1.0}, {"cap_n", cap}}},
+          {"pull_n", {{"+x", min_n}, {"-x", min_n + 1}, {"+y", cap}, {"-y", cap}, {"+z", cap}, {"-z", min_n + 2}}},
+          {"unbounded", nlohmann::json::array()},
+          {"infeasible", nlohmann::json::array()},
+          {"min_n", min_n},
+          {"min_all_n", min_n},
+          {"contacts", {812, 790}}};
+}
+
+nlohmann::json robustness_block(double hold) {
+  return {{"samples", 32},         {"sigma_mm", 1.0},     {"sigma_deg", 3.0},   {"threshold_n", 5.0},
+          {"hold_fraction", hold}, {"mean_min_n", 12.25}, {"p10_min_n", 7.125}, {"min_n", {12.0, 12.5}}};
+}
+
+TEST(ReportPage, StabilityFigureDesignedAgainstFlat) {
+  const auto dir = testing::fresh_temp_dir();
+  design_example(dir);
+  const nlohmann::json clusters = nlohmann::json::parse(slurp(dir / "clusters.json"));
+  // Two objects: on the first the designed pairs hold more than flat, on the second less; the
+  // second pair of the first object has no grasp (null blocks).
+  nlohmann::json first = nlohmann::json::parse(plan_fixture(clusters["grasps"][0]));
+  first["object"]["name"] = "box";
+  first["stability"] = stability_block(21.4375, 30);
+  first["robustness"] = robustness_block(0.9375);
+  first["flat"]["stability"] = stability_block(3.5625, 30);
+  first["flat"]["robustness"] = robustness_block(0.1875);
+  first["other_pairs"][0]["stability"] = nullptr;
+  first["other_pairs"][0]["robustness"] = nullptr;
+  nlohmann::json second = first;
+  second["object"]["name"] = "can";
+  second["stability"] = stability_block(13.625, 30);
+  second["flat"]["stability"] = stability_block(14.4375, 30);
+  second.erase("other_pairs");
+  std::filesystem::create_directories(dir / "box");
+  std::filesystem::create_directories(dir / "can");
+  { std::ofstream(dir / "box" / "plan.json") << first.dump(1); }
+  { std::ofstream(dir / "can" / "plan.json") << second.dump(1); }
+  ReportOptions options = report_options();
+  options.plan_files = {dir / "box" / "plan.json", dir / "can" / "plan.json"};
+  const ReportResult result = write_report(dir, options);
+  const std::string html = slurp(result.index_html);
+  ASSERT_NE(html.find("<section id=\"stability\">"), std::string::npos);
+  const std::string section = html.substr(html.find("<section id=\"stability\">"));
+  for (const char* src :
+       {"box/plan.json#/stability/min_n", "box/plan.json#/flat/stability/min_n", "box/plan.json#/stability/model/cap_n",
+        "box/plan.json#/robustness/hold_fraction", "box/plan.json#/flat/robustness/hold_fraction",
+        "can/plan.json#/flat/stability/min_n", "box/plan.json#/object/name", "box/plan.json#/other_pairs/0/tips/0"}) {
+    EXPECT_NE(section.find(std::string("data-src=\"") + src + "\""), std::string::npos) << src;
+  }
+  // Designed holds more on the box, less on the can.
+  const std::size_t can_row = section.find("can/plan.json#/object/name");
+  EXPECT_NE(section.substr(0, can_row).find("<td>yes</td>"), std::string::npos);
+  EXPECT_NE(section.substr(can_row).find("<td>no</td>"), std::string::npos);
+  // The two pictures: stability bars with the cap line, and the hold fractions.
+  std::size_t pictures = 0;
+  for (const auto& image : result.images) {
+    const std::string name = image.filename().string();
+    pictures += name.rfind("stability_", 0) == 0 || name.rfind("robustness_", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(pictures, 2u);
+  const testing::DataSourceCheck check = testing::check_data_sources(html, dir);
+  for (const std::string& m : check.mismatches) ADD_FAILURE() << m;
+  expect_no_stray_digits(html);
+
+  // Plans without a pull test: the section says so and draws nothing.
+  first.erase("stability");
+  first.erase("robustness");
+  first["flat"].erase("stability");
+  first["flat"].erase("robustness");
+  first["other_pairs"][0].erase("stability");
+  first["other_pairs"][0].erase("robustness");
+  { std::ofstream(dir / "box" / "plan.json") << first.dump(1); }
+  options.plan_files = {dir / "box" / "plan.json"};
+  const std::string without = slurp(write_report(dir, options).index_html);
+  EXPECT_NE(without.find("No pull test"), std::string::npos);
 }
 
 TEST(ReportPage, MissingStagesAreNotedAndBadFilesNamed) {

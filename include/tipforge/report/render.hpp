@@ -108,6 +108,12 @@ struct MeshRenderOptions {
 void write_mesh_views_png(const std::filesystem::path& path, const TriangleMesh& mesh,
                           const MeshRenderOptions& options = {});
 
+/// A horizontal reference line across a bar chart (e.g. the pull test's cap).
+struct BarChartLine {
+  double value = 0;   ///< where, in the chart's unit, ≥ 0
+  std::string label;  ///< text at the line's right end; empty for none
+};
+
 /// A grouped bar chart: one group per label, one bar per series in each group.
 struct BarChart {
   std::string title;                        ///< caption over the chart; empty for none
@@ -115,12 +121,14 @@ struct BarChart {
   std::vector<std::string> groups;          ///< group labels along the x axis
   std::vector<std::string> series;          ///< series names (legend), e.g. designed, flat
   std::vector<std::vector<double>> values;  ///< values[series][group]; NaN: no bar
+  std::vector<BarChartLine> lines;          ///< reference lines, drawn dashed over the bars
+  double y_max = 0;  ///< top of the axis (e.g. 1 for fractions); 0: the largest value or line, rounded up
 };
 
 /// Writes `chart` as a PNG of width × height pixels, bars from 0 (values ≥ 0), atomically.
 /// \pre values has one row per series and one entry per group
-/// \throws InvalidInput for mismatched sizes, a negative or infinite value or a bad size; IoError
-///         when the file cannot be written
+/// \throws InvalidInput for mismatched sizes, a negative or infinite value or line, a negative
+///         y_max or a bad size; IoError when the file cannot be written
 void write_bar_chart_png(const std::filesystem::path& path, const BarChart& chart, int width_px = 640,
                          int height_px = 300);
 
