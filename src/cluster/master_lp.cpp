@@ -2,26 +2,13 @@
 
 #include "master_lp.hpp"
 
+#include "tipforge/lp/glpk_environment.hpp"
+
 #include <glpk.h>
 
 #include <vector>
 
 namespace tipforge::cluster_detail {
-namespace {
-
-/// GLPK keeps one environment per thread, which a thread must free itself: parallel_for's
-/// workers free theirs when they exit, the main thread at program exit.
-void release_glpk_at_thread_exit() {
-  struct Release {
-    Release() = default;
-    Release(const Release&) = delete;
-    Release& operator=(const Release&) = delete;
-    ~Release() { glp_free_env(); }
-  };
-  thread_local const Release release;
-}
-
-}  // namespace
 
 struct MasterLp::Impl {
   glp_prob* lp = nullptr;

@@ -21,6 +21,8 @@
 #include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
 
+#include "tipforge/lp/glpk_environment.hpp"
+
 #include <glpk.h>
 
 #include <algorithm>
@@ -41,18 +43,6 @@ struct ProblemDeleter {
   void operator()(glp_prob* lp) const { glp_delete_prob(lp); }
 };
 using Problem = std::unique_ptr<glp_prob, ProblemDeleter>;
-
-/// GLPK keeps one environment per thread, which a thread must free itself: parallel_for's
-/// workers free theirs when they exit, the main thread at program exit.
-void release_glpk_at_thread_exit() {
-  struct Release {
-    Release() = default;
-    Release(const Release&) = delete;
-    Release& operator=(const Release&) = delete;
-    ~Release() { glp_free_env(); }
-  };
-  thread_local const Release release;
-}
 
 Problem new_problem() {
   release_glpk_at_thread_exit();

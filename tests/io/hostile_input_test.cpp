@@ -2,8 +2,8 @@
 // file is generated here (no committed fixtures), and must give a clear InvalidInput naming the
 // file and what is wrong, never a crash, a hang or a silently wrong mesh.
 
-#include "tipforge/core/errors.hpp"
 #include "expect_error.hpp"
+#include "tipforge/core/errors.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "tipforge/io/point_cloud_io.hpp"
 
