@@ -51,6 +51,10 @@ void add_plan_command(CLI::App& app, Context& context);
 /// `tipforge check --tip A.stl [--tip B.stl] --object MESH --out OUT`: the same for printed tips.
 void add_check_command(CLI::App& app, Context& context);
 
+/// `tipforge mount-check --gripper NAME --finger MESH [--mount NAME] [--tip TIP.stl]`: a tip on the
+/// maker's finger mesh (intersection, clearance, opening range; exit 4 when they collide).
+void add_mount_check_command(CLI::App& app, Context& context);
+
 /// `tipforge report DIR [--plan FILE]...`: the design review page DIR/report/index.html.
 void add_report_command(CLI::App& app, Context& context);
 

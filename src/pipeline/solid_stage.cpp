@@ -106,9 +106,11 @@ SolidStageResult build_and_write_solids(const Design& design, const std::string&
     result.tips.push_back(std::move(out));
   }
   // Only once every solid is valid: a failed tip never leaves a partial set of files.
+  // Files in the maker's link frame (identity for Baxter), so they drop into the description package.
   for (const SolidStageTip& tip : result.tips) {
-    write_stl(tip.stl, tip.solid.mesh);
-    if (!tip.three_mf.empty()) write_3mf(tip.three_mf, tip.solid.mesh);
+    const TriangleMesh in_link = mesh_in_link_frame(mount, tip.solid.mesh);
+    write_stl(tip.stl, in_link);
+    if (!tip.three_mf.empty()) write_3mf(tip.three_mf, in_link);
   }
   write_solids(out_dir / "solids.json", solids_record(result));
   return result;

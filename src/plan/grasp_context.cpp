@@ -61,6 +61,12 @@ OrientedBox placed_box(const std::string& name, const RigidTransform& frame, con
   return box;
 }
 
+OrientedBox placed_box(const std::string& name, const RigidTransform& frame, const GripperBox& box) {
+  OrientedBox placed = placed_box(name, frame, box.centre_mm, 0.5 * box.size_mm);
+  placed.pose.rotation = frame.rotation * box.rotation;
+  return placed;
+}
+
 /// Whether some pad grid point of tip `b` (frame fb → object) lies inside the pad block of tip `a`.
 bool pads_overlap(const PlanTip& a, const RigidTransform& fa, const PlanTip& b, const RigidTransform& fb,
                   double grid_mm) {
@@ -423,12 +429,14 @@ std::vector<OrientedBox> gripper_pieces(const GripperSetup& gripper, const PlanT
       pieces.push_back(plan_detail::placed_box(prefix + "tip " + tip.name + " body", t, tip.body_box_tip.center(),
                                                0.5 * tip.body_box_tip.sizes()));
     }
-    for (const GripperBox& box : fingers.boxes) {
-      pieces.push_back(plan_detail::placed_box(prefix + box.name, t, box.centre_mm, 0.5 * box.size_mm));
+    for (const GripperBox& box : fingers.boxes) pieces.push_back(plan_detail::placed_box(prefix + box.name, t, box));
+    // A four-bar's knuckles turn with the opening (empty for a prismatic gripper).
+    for (const PlacedGripperBox& link : linkage_boxes(gripper.model, finger, finger_travel_mm)) {
+      pieces.push_back(plan_detail::placed_box(prefix + link.name, gripper_pose * link.frame, link.box));
     }
   }
   for (const GripperBox& box : gripper.model.base_boxes) {
-    pieces.push_back(plan_detail::placed_box("base: " + box.name, gripper_pose, box.centre_mm, 0.5 * box.size_mm));
+    pieces.push_back(plan_detail::placed_box("base: " + box.name, gripper_pose, box));
   }
   return pieces;
 }

@@ -187,10 +187,12 @@ PlanTip flat_plan_tip(const PadSize& pad, double depth_mm, const MountTemplate& 
   return tip;
 }
 
-PlanTip plan_tip_from_stl(const std::string& name, const std::string& source, const TriangleMesh& stl,
+PlanTip plan_tip_from_stl(const std::string& name, const std::string& source, const TriangleMesh& stl_as_written,
                           const MountTemplate& mount, const PadSize& pad, double depth_mm,
                           const StlPadReference& reference, const PlanTipOptions& options) {
   check_common(pad, depth_mm, options);
+  // The solid stage writes tips in the maker's link frame (mount.link_frame); plan in T.
+  const TriangleMesh stl = mesh_in_tip_frame(mount, stl_as_written);
   if (!std::isfinite(reference.offset_mm)) throw InvalidInput("check: " + source + ": the pad offset is not finite");
   (void)checked_geometry(mount);
   const AabbTree tree(stl);

@@ -148,6 +148,20 @@ TriangleMesh boolean_tip(const TriangleMesh& body, const TriangleMesh& slot, con
   return from_surface_mesh(tip);
 }
 
+TriangleMesh boolean_block_tip(const TriangleMesh& body, const std::vector<TriangleMesh>& boxes,
+                               const std::vector<TriangleMesh>& holes, const TriangleMesh& pad,
+                               double& body_volume_mm3) {
+  Mesh mount = checked_input(body, "body");
+  for (const TriangleMesh& box : boxes)
+    mount = boolean(mount, checked_input(box, "mount box"), true, "union of the mount's boxes");
+  for (const TriangleMesh& hole : holes)
+    mount = boolean(mount, checked_input(hole, "hole"), false, "body minus a hole");
+  body_volume_mm3 = CGAL::to_double(PMP::volume(mount));
+  Mesh tip = boolean(mount, checked_input(pad, "pad block"), true, "union of pad and body");
+  tip.collect_garbage();
+  return from_surface_mesh(tip);
+}
+
 }  // namespace solid_detail
 
 std::vector<ValidationCheck> validate_solid_mesh(const TriangleMesh& mesh, std::optional<double> expected_volume_mm3,

@@ -341,9 +341,114 @@ solid_detail::SlotProfileInput slot_profile_input(const MountTemplate& mount) {
   return in;
 }
 
+// T in the maker's link frame: a rigid transform (the STL is written through it).
+void check_link_frame(const MountTemplate& mount) {
+  const Eigen::Matrix3d& R = mount.link_frame.rotation;
+  if (!R.allFinite() || !mount.link_frame.translation.allFinite() ||
+      !((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
+      !(std::abs(R.determinant() - 1.0) < 1e-6)) {
+    bad("link_frame",
+        "x_axis, y_axis and z_axis must be orthonormal unit vectors with x × y = z, and origin_mm finite");
+  }
+  const Eigen::Matrix3d& M = mount.fit.mesh_to_tip.rotation;
+  if (!M.allFinite() || !mount.fit.mesh_to_tip.translation.allFinite() ||
+      !((M.transpose() * M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
+      !(std::abs(M.determinant() - 1.0) < 1e-6)) {
+    bad("fit.mesh_x_axis", "the fit's mesh axes must be orthonormal unit vectors with x × y = z");
+  }
+  if (!(std::isfinite(mount.fit.clearance_mm) && mount.fit.clearance_mm >= 0)) {
+    bad("fit.clearance_mm", "expected a clearance ≥ 0 (mm), got " + num(mount.fit.clearance_mm));
+  }
+  const Eigen::AlignedBox3d& r = mount.fit.replaced;
+  if (!r.isEmpty() && !(r.min().allFinite() && r.max().allFinite()))
+    bad("fit.replaced_min_mm", "expected finite corners");
+  if (r.isEmpty() && (r.min().allFinite() && r.max().allFinite()) && (r.min().array() > r.max().array()).any() &&
+      r.min().x() < 1e300) {
+    bad("fit.replaced_min_mm", "expected replaced_min_mm ≤ replaced_max_mm on every axis");
+  }
+}
+
+// Pad heights and walls of a block mount (it has no rail or slot).
+void check_block_lengths(const MountTemplate& mount) {
+  const BlockSpec& b = mount.block;
+  const PadSpec& p = mount.pad;
+  if (!(b.base_centre_mm.allFinite() && b.base_size_mm.allFinite() && b.base_size_mm.minCoeff() > 0)) {
+    bad("block.base_size_mm", "expected a finite base centre and three positive sizes (mm)");
+  }
+  if (!(mount.slot.min_wall_mm > 0 && std::isfinite(mount.slot.min_wall_mm))) {
+    bad("slot.min_wall_mm", "expected a positive wall (mm)");
+  }
+  if (!(p.min_height_mm > 0 && p.max_height_mm > p.min_height_mm && std::isfinite(p.max_height_mm))) {
+    bad("pad.max_height_mm", "expected 0 < pad.min_height_mm < pad.max_height_mm, got " + num(p.min_height_mm) +
+                                 " and " + num(p.max_height_mm));
+  }
+  for (const MountBox& box : b.boxes) {
+    const Eigen::Matrix3d& R = box.rotation;
+    if (!box.centre_mm.allFinite() || !box.size_mm.allFinite() || !(box.size_mm.minCoeff() > 0) ||
+        !((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6)) {
+      bad("block.boxes", "box '" + box.name + "' needs a finite centre, three positive sizes and a rotation");
+    }
+  }
+}
+
+// Every hole is a real cylinder; a hole reaching under the pad leaves min_wall below the front face.
+void check_block_holes(const MountTemplate& mount, const MountGeometry& g) {
+  for (const MountHole& h : mount.block.holes) {
+    const std::string key = "block.holes: '" + h.name + "'";
+    if (!(h.start_mm.allFinite() && h.axis.allFinite() && std::abs(h.axis.norm() - 1.0) < 1e-6 && h.diameter_mm > 0 &&
+          h.depth_mm > 0 && std::isfinite(h.diameter_mm) && std::isfinite(h.depth_mm))) {
+      bad(key, "expected a finite start, a unit axis, and a positive diameter and depth (mm)");
+    }
+    const bool counterbore = h.counterbore_diameter_mm > 0 || h.counterbore_depth_mm > 0;
+    if (counterbore && !(h.counterbore_diameter_mm > h.diameter_mm && h.counterbore_depth_mm > 0 &&
+                         h.counterbore_depth_mm < h.depth_mm)) {
+      bad(key, "expected counterbore_diameter_mm > diameter_mm and 0 < counterbore_depth_mm < depth_mm, got " +
+                   num(h.counterbore_diameter_mm) + " and " + num(h.counterbore_depth_mm));
+    }
+    const double r = 0.5 * std::max(h.diameter_mm, h.counterbore_diameter_mm);
+    const Eigen::Vector3d end = h.start_mm + h.depth_mm * h.axis;
+    const double spread = r * std::sqrt(std::max(0.0, 1.0 - h.axis.y() * h.axis.y()));
+    const double top = std::max(h.start_mm.y(), end.y()) + spread;
+    const bool under_pad =
+        std::max(h.start_mm.x(), end.x()) + r > g.min_x && std::min(h.start_mm.x(), end.x()) - r < g.max_x &&
+        std::max(h.start_mm.z(), end.z()) + r > g.bottom_z && std::min(h.start_mm.z(), end.z()) - r < g.top_z;
+    if (under_pad && top > g.slot_roof_y + 1e-9) {
+      bad(key, "reaches y = " + num(top) + " mm under the pad, less than slot.min_wall_mm = " +
+                   num(mount.slot.min_wall_mm) + " mm below the base's front face (y = " + num(g.front_y) + " mm)");
+    }
+  }
+}
+
+// A block mount: the base box is the body the pad sits on; boxes and holes are meshed by the solid.
+MountGeometry block_geometry(const MountTemplate& mount) {
+  check_block_lengths(mount);
+  const Eigen::Vector3d lo = mount.block.base_centre_mm - 0.5 * mount.block.base_size_mm;
+  const Eigen::Vector3d hi = mount.block.base_centre_mm + 0.5 * mount.block.base_size_mm;
+  MountGeometry g;
+  g.kind = MountKind::block;
+  g.min_x = lo.x(), g.max_x = hi.x();
+  g.back_y = lo.y(), g.front_y = hi.y();
+  g.bottom_z = lo.z(), g.top_z = hi.z();
+  g.slot_top_z = g.top_z;
+  // No slot: the "roof" is the deepest a hole may reach under the pad, and the pad block's floor
+  // stays above it (solid.cpp), so the base keeps min_wall under the pad everywhere.
+  g.slot_roof_y = g.front_y - mount.slot.min_wall_mm;
+  g.chamber_floor_y = g.back_y;
+  if (!(g.slot_roof_y > g.back_y)) {
+    bad("block.base_size_mm", "expected a base thicker (along y) than slot.min_wall_mm = " +
+                                  num(mount.slot.min_wall_mm) + " mm, got " + num(g.front_y - g.back_y));
+  }
+  check_block_holes(mount, g);
+  check_fingertip_frame(mount, g);
+  g.volume_mm3 = mount.block.base_size_mm.prod();
+  return g;
+}
+
 }  // namespace
 
 MountGeometry mount_geometry(const MountTemplate& mount) {
+  check_link_frame(mount);
+  if (mount.kind == MountKind::block) return block_geometry(mount);
   check_template_lengths(mount);
   MountGeometry g = body_levels(mount);
   check_body_fits_slot(mount, g);

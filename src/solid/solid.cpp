@@ -316,6 +316,7 @@ TipParts tip_parts(const Samples& g, const PadPlacement& place, const MountGeome
   parts.body = solid_detail::make_grid_box({solid_detail::box_levels(geometry.min_x, geometry.max_x, xs),
                                             solid_detail::box_levels(geometry.back_y, geometry.front_y, ys),
                                             solid_detail::box_levels(geometry.bottom_z, geometry.top_z, zs)});
+  if (geometry.kind == MountKind::block) return parts;  // no slot: boxes and holes come from the template
   std::vector<Eigen::Vector2d> slot_profile = geometry.slot_profile;
   const double slot_back = geometry.back_y - 1.0;
   for (auto& p : slot_profile) {
@@ -333,6 +334,10 @@ void add_design_checks(const MountTemplate& mount, const MountGeometry& geometry
   double slot_min_x = std::numeric_limits<double>::infinity(), slot_max_x = -slot_min_x;
   for (const auto& p : geometry.slot_profile)
     slot_min_x = std::min(slot_min_x, p.x()), slot_max_x = std::max(slot_max_x, p.x());
+  const bool block = geometry.kind == MountKind::block;
+  if (block) {  // no slot: the holes must leave min_wall under the whole base
+    slot_min_x = geometry.min_x, slot_max_x = geometry.max_x;
+  }
   std::size_t in_band = 0;
   double top = -std::numeric_limits<double>::infinity();
   double min_above_roof = std::numeric_limits<double>::infinity();
@@ -341,15 +346,16 @@ void add_design_checks(const MountTemplate& mount, const MountGeometry& geometry
     // Vertices on the body's lower end face (where a flush pad's end wall merges with it) are
     // on the outside, not in the wall.
     const bool over_slot = v.x() > slot_min_x + 1e-6 && v.x() < slot_max_x - 1e-6 && v.z() > geometry.bottom_z + 1e-6 &&
-                           v.z() <= geometry.slot_top_z;
+                           v.z() <= geometry.slot_top_z - (block ? 1e-6 : 0.0);
     if (over_slot && v.y() > band_low) min_above_roof = std::min(min_above_roof, v.y() - geometry.slot_roof_y);
     if (over_slot && v.y() > band_low && v.y() < band_high) ++in_band;
   }
   result.min_wall_over_slot_mm = min_above_roof;
-  result.validation.push_back({"wall_over_slot", in_band == 0,
-                               "thinnest material over the slot " + num(min_above_roof) + " mm (limit " +
-                                   num(mount.slot.min_wall_mm) + " mm), " + std::to_string(in_band) +
-                                   " vertices in the band"});
+  result.validation.push_back(
+      {block ? "wall_under_pad" : "wall_over_slot", in_band == 0,
+       std::string(block ? "thinnest material over the holes " : "thinnest material over the slot ") +
+           num(min_above_roof) + " mm (limit " + num(mount.slot.min_wall_mm) + " mm), " + std::to_string(in_band) +
+           " vertices in the band"});
   result.validation.push_back({"max_pad_height", top - geometry.front_y <= mount.pad.max_height_mm + 1e-6,
                                "highest point " + num(top - geometry.front_y) +
                                    " mm above the body's front face (limit " + num(mount.pad.max_height_mm) + " mm)"});
@@ -391,7 +397,13 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
 
   SolidResult result;
   Stopwatch phase;
-  result.mesh = solid_detail::boolean_tip(parts.body, parts.slot, parts.pad);
+  // A block mount's body volume is measured on its own mesh (boxes and holes have no closed form here).
+  double body_volume = geometry.volume_mm3;
+  result.mesh =
+      geometry.kind == MountKind::block
+          ? solid_detail::boolean_block_tip(parts.body, solid_detail::block_box_meshes(mount),
+                                            solid_detail::block_hole_meshes(mount, 1.0), parts.pad, body_volume)
+          : solid_detail::boolean_tip(parts.body, parts.slot, parts.pad);
   log_debug("solid: booleans on " + std::to_string(parts.pad.faces.size()) + " pad triangles took " +
             num(phase.seconds()) + " s");
   result.triangles = result.mesh.faces.size();
@@ -402,7 +414,7 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
   result.grid_y = g.ny;
   result.max_pad_height_mm = place.highest;
   const double origin_y = mount.fingertip_to_tip.translation.y();
-  result.expected_volume_mm3 = geometry.volume_mm3 + integrate(surface, origin_y + place.shift - place.floor_y) -
+  result.expected_volume_mm3 = body_volume + integrate(surface, origin_y + place.shift - place.floor_y) -
                                (geometry.front_y - place.floor_y) * overlap_area;
 
   phase.restart();

@@ -3,6 +3,7 @@
 // tipforge types: CGAL stays inside cgal_solid.cpp.
 
 #include "tipforge/core/mesh.hpp"
+#include "tipforge/solid/mount.hpp"
 
 #include <Eigen/Core>
 
@@ -50,5 +51,23 @@ struct SlotProfileInput {
 /// (body − slot) ∪ pad with CGAL corefinement on Surface_mesh (cgal_solid.cpp).
 /// \throws SolverError when an operation fails (self-intersecting input, non-manifold output)
 [[nodiscard]] TriangleMesh boolean_tip(const TriangleMesh& body, const TriangleMesh& slot, const TriangleMesh& pad);
+
+/// Closed outward-oriented box of extents `size` about `centre`, its axes the columns of `rotation`.
+[[nodiscard]] TriangleMesh oriented_box_mesh(const Eigen::Vector3d& centre, const Eigen::Vector3d& size,
+                                             const Eigen::Matrix3d& rotation);
+
+/// The extra boxes of a block mount (MountTemplate::block.boxes) as closed meshes in T.
+[[nodiscard]] std::vector<TriangleMesh> block_box_meshes(const MountTemplate& mount);
+
+/// The holes of a block mount as closed stepped cylinders in T (24-gons circumscribing the
+/// circles), each starting `overshoot_mm` before its entry point.
+[[nodiscard]] std::vector<TriangleMesh> block_hole_meshes(const MountTemplate& mount, double overshoot_mm);
+
+/// ((body ∪ boxes…) − holes…) ∪ pad with CGAL corefinement, and the volume of the body part
+/// before the pad is added (cgal_solid.cpp).
+/// \throws SolverError as boolean_tip
+[[nodiscard]] TriangleMesh boolean_block_tip(const TriangleMesh& body, const std::vector<TriangleMesh>& boxes,
+                                             const std::vector<TriangleMesh>& holes, const TriangleMesh& pad,
+                                             double& body_volume_mm3);
 
 }  // namespace tipforge::solid_detail

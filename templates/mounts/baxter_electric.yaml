@@ -24,6 +24,18 @@ rail:
   back_limit_y_mm: -0.20     # tip of the gussets on the finger's other flange (finger y -17.45)
   end_z_mm: -2.10            # the finger ends at 72.90 mm in its frame
 
+# The maker's finger mesh for `tipforge mount-check`: standard_narrow.STL in the right finger's
+# frame, which has T's axes with T at (0, -17.25, 75) mm (standard_narrow.xacro, finger_tip joint,
+# reflect = -1); the tip slides onto it, so the whole finger is checked. Stated clearance: the slot's
+# 0.2 mm less the rail's measured tolerance (the flange's edges and the ridge are within 0.1 mm of
+# the template's envelope, docs/mounts.md).
+fit:
+  mesh_origin_mm: [0, 17.25, -75]
+  mesh_x_axis: [1, 0, 0]
+  mesh_y_axis: [0, 1, 0]
+  mesh_z_axis: [0, 0, 1]
+  clearance_mm: 0.15
+
 slot:
   clearance_mm: 0.2          # signed, per side; negative = press fit (soft prints)
   neck_depth_mm: 2.6         # lip thickness behind the flange, as the stock tip

@@ -104,7 +104,8 @@ struct StlPadReference {
   bool at_pad_centre = false;
 };
 
-/// A tip from a printed solid in the mount's tip frame T (mm): the pad surface is recovered as a
+/// A tip from a printed solid as the solid stage writes it, in the mount's link frame L (mm; L = T
+/// unless the mount gives a link_frame), moved into T first: the pad surface is recovered as a
 /// height field by casting rays along −Z^F onto the STL from above the pad (AabbTree first hit) at
 /// every τ node (nodes on the pad's border are moved 1 µm inward so rays never graze a side wall),
 /// H(x, y) = z of the hit in the template's F; S = H − reference, clamped to ±h/2. The body box is

@@ -9,10 +9,14 @@
 /// finger toward its end). The rail is described as measured on the finger; the slot is derived
 /// from it by offsetting it by the signed print clearance.
 
+#include "tipforge/core/enum_names.hpp"
+#include "tipforge/core/mesh.hpp"
 #include "tipforge/core/rigid_transform.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
+#include <array>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -61,17 +65,75 @@ struct PadSpec {
   double min_height_mm = 0.1;   ///< every pad point stays at least this far above the body's front face, > 0
 };
 
+/// How the tip attaches to the gripper (docs/mounts.md).
+enum class MountKind {
+  t_slot,  ///< the tip slides onto the finger's rail (Baxter): body box minus the T-slot of `rail`/`slot`
+  block,   ///< the tip is a block of boxes screwed on (Franka finger, 2F-85 pad): `block`
+};
+
+/// The spellings of MountKind.
+constexpr std::array<EnumName<MountKind>, 2> enum_names(MountKind) {
+  return {{{MountKind::t_slot, "t_slot"}, {MountKind::block, "block"}}};
+}
+
+/// A box of a block mount's body, in T (mm), turned about its centre by `rotation`.
+struct MountBox {
+  std::string name;                                        ///< e.g. "screw mount"
+  Eigen::Vector3d centre_mm = Eigen::Vector3d::Zero();     ///< centre in T, mm
+  Eigen::Vector3d size_mm = Eigen::Vector3d::Ones();       ///< extents along the box's axes, mm, > 0
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< the box's axes in T (URDF rpy in the template)
+};
+
+/// A screw hole cut into a block mount: a cylinder from `start_mm` along `axis`, with an optional
+/// counterbore (a wider cylinder) at its start.
+struct MountHole {
+  std::string name;                                    ///< e.g. "screw 1"
+  Eigen::Vector3d start_mm = Eigen::Vector3d::Zero();  ///< centre of the hole's entry, in T, mm
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitY();     ///< unit direction into the material
+  double diameter_mm = 3.4;                            ///< hole diameter, mm, > 0
+  double depth_mm = 5;                                 ///< hole depth from start along axis, mm, > 0
+  double counterbore_diameter_mm = 0;                  ///< 0 = none; else > diameter_mm
+  double counterbore_depth_mm = 0;                     ///< counterbore depth, mm, < depth_mm (0 = none)
+};
+
+/// The body of a block mount: the base box the pad sits on (axis-aligned in T, its +y face the
+/// body's front face), further boxes unioned with it, and holes cut out of the union.
+struct BlockSpec {
+  Eigen::Vector3d base_centre_mm = Eigen::Vector3d::Zero();  ///< centre of the base box in T, mm
+  Eigen::Vector3d base_size_mm = Eigen::Vector3d::Ones();    ///< its extents along x, y, z of T, mm, > 0
+  std::vector<MountBox> boxes;                               ///< further parts, unioned with the base
+  std::vector<MountHole> holes;                              ///< screw holes, cut from the union
+};
+
+/// How the tip sits on the maker's finger mesh, for `tipforge mount-check` (docs/mounts.md, "Fit").
+struct MountFit {
+  /// The maker's finger mesh frame M in T (p_T = rotation·p_M + translation): the frame of the
+  /// mesh in the maker's description package, placed as the xacro places it. Default: L, the
+  /// link frame (the inverse of link_frame).
+  RigidTransform mesh_to_tip;
+  /// Parts of the maker's mesh the tip replaces (e.g. the stock pad), in T: triangles with a vertex
+  /// strictly inside are left out of the check. Empty = none.
+  Eigen::AlignedBox3d replaced;
+  double clearance_mm = 0;  ///< least distance the tip keeps to what stays of the maker's mesh, mm (≥ 0)
+};
+
 /// A gripper mount: everything the solid stage needs besides the pad surface.
 struct MountTemplate {
-  int version = 1;             ///< `tipforge_mount` schema version
-  std::filesystem::path path;  ///< the file it was read from (empty when built in code)
-  std::string name;            ///< short name, e.g. "baxter_electric"
-  std::string description;     ///< free text
-  std::string tip_frame;       ///< name of the maker's tip frame T, free text
-  RailSpec rail;               ///< the finger's rail, measured
-  SlotSpec slot;               ///< slot parameters
-  BodySpec body;               ///< tip body
-  PadSpec pad;                 ///< pad size and height limits
+  int version = 1;                     ///< `tipforge_mount` schema version
+  std::filesystem::path path;          ///< the file it was read from (empty when built in code)
+  std::string name;                    ///< short name, e.g. "baxter_electric"
+  std::string description;             ///< free text
+  std::string tip_frame;               ///< name of the maker's tip frame T, free text
+  MountKind kind = MountKind::t_slot;  ///< how the tip attaches
+  BlockSpec block;                     ///< the body of a block mount (kind block only)
+  /// T in the maker's link frame L, the frame the STL is written in (p_L = rotation·p_T +
+  /// translation); identity when T is the maker's frame (Baxter).
+  RigidTransform link_frame;
+  MountFit fit;   ///< the fit on the maker's finger mesh (mount-check)
+  RailSpec rail;  ///< the finger's rail, measured (kind t_slot only)
+  SlotSpec slot;  ///< slot parameters
+  BodySpec body;  ///< tip body
+  PadSpec pad;    ///< pad size and height limits
   /// Fingertip frame F in T: p_T = rotation · p_F + translation. Its origin is the contact point of
   /// a flat tip (S = 0); its Z axis (the pad normal) must be T's +y, the body's front normal.
   RigidTransform fingertip_to_tip;
@@ -97,8 +159,16 @@ void apply_mount_overrides(MountTemplate& mount, const std::map<std::string, std
 /// \throws InvalidInput naming the template file and the offending key
 void validate_mount_template(const MountTemplate& mount);
 
+/// A solid in T moved into the maker's link frame (MountTemplate::link_frame): what the solid stage
+/// writes, so the STL drops into the maker's description package.
+[[nodiscard]] TriangleMesh mesh_in_link_frame(const MountTemplate& mount, TriangleMesh mesh_in_tip);
+
+/// The inverse of mesh_in_link_frame: a tip STL as written, back in T.
+[[nodiscard]] TriangleMesh mesh_in_tip_frame(const MountTemplate& mount, TriangleMesh mesh_in_link);
+
 /// The tip body and its slot derived from a template, in T (mm).
 struct MountGeometry {
+  MountKind kind = MountKind::t_slot;  ///< the template's kind; a block has no slot (slot_profile empty)
   /// The slot's cross-section in the x-y plane of T, counter-clockwise seen from +z: the rail's
   /// envelope (web, gussets, flange, ridge) offset by the clearance, cut at the back face. The
   /// slot runs through the body from its bottom (open lower end) up to `slot_top_z`.
