@@ -3,9 +3,9 @@
 // opening range), a tip that collides is found, and the planner with the Franka hand and the
 // Robotiq 2F-85 finds collision-free grasps within eq. 11 on the YCB objects.
 
+#include "tipforge/plan/mount_check.hpp"
 #include "plan_test_support.hpp"
 #include "tipforge/io/mesh_io.hpp"
-#include "tipforge/plan/mount_check.hpp"
 
 #include <gtest/gtest.h>
 
@@ -107,9 +107,9 @@ TEST_P(GripperOnYcb, FlatTipsPlanWithinTheGrippersRangeWithoutCollisions) {
     // pads' lateral misalignment (the 2F-85's pad centre is 0.8 mm off the link's mid-plane).
     const RigidTransform f1 = tip_frame_in_gripper(setup.model, {}, 1, plan.finger_travel_mm) * flat.fingertip_to_tip;
     const Eigen::Vector3d c1 = plan.gripper_pose.apply(f1.translation);
-    EXPECT_LT((c1 - (plan.grasp.c1 + plan.fingers[0].pad_offset_mm * (plan.grasp.c2 - plan.grasp.c1).normalized()))
-                  .norm(),
-              0.5 * std::abs(plan.range.misalignment_mm) + 1e-6)
+    EXPECT_LT(
+        (c1 - (plan.grasp.c1 + plan.fingers[0].pad_offset_mm * (plan.grasp.c2 - plan.grasp.c1).normalized())).norm(),
+        0.5 * std::abs(plan.range.misalignment_mm) + 1e-6)
         << object_name;
   }
   // Each gripper's stock-size flat pads hold every YCB object the Baxter ones do (all fit inside

@@ -38,8 +38,12 @@ TEST(BlockMount, BothTemplatesValidateAndGiveValidSolids) {
     EXPECT_NEAR(g.front_y, mount.block.base_centre_mm.y() + 0.5 * mount.block.base_size_mm.y(), 1e-12);
     // T in the link frame is a rotation about z (a quarter or half turn) with the origin kept.
     EXPECT_NEAR(mount.link_frame.rotation.col(2).z(), 1.0, 1e-12);
-    EXPECT_NEAR((mount.fit.mesh_to_tip.rotation * mount.link_frame.rotation - Eigen::Matrix3d::Identity()).norm(), 0,
-                1e-12);
+    // Without fit.mesh_* keys the maker's mesh is read in the link frame (the 2F-85); the Franka
+    // template gives its own (assimp turns finger.dae from Z up to Y up).
+    if (name == "robotiq_2f85") {
+      EXPECT_NEAR((mount.fit.mesh_to_tip.rotation * mount.link_frame.rotation - Eigen::Matrix3d::Identity()).norm(), 0,
+                  1e-12);
+    }
     const double h = 0.5 * (mount.pad.max_height_mm - 1.0);
     for (const PadSurface& surface :
          {flat(mount), PadSurface{[h](double x, double) { return std::min(h, 0.3 * std::abs(x)); }, mount.pad.width_mm,
@@ -140,7 +144,7 @@ TEST(BlockMount, PadsSitWhereTheStockPadsGrasp) {
   for (Eigen::Vector3d& v : finger_in_link.vertices) v = franka.link_frame.apply(franka.fit.mesh_to_tip.apply(v));
   EXPECT_NEAR(bounding_box(finger_in_link).min().y(), franka_pad.y(), 0.1);
   EXPECT_NEAR(bounding_box(finger_in_link).max().y(), 26.35, 0.01);  // the finger body's back
-  EXPECT_NEAR(franka_pad.z(), 0.5 * (36.09 + 53.9), 0.5);  // the rubber tip's z range in finger.dae
+  EXPECT_NEAR(franka_pad.z(), 0.5 * (36.09 + 53.9), 0.5);            // the rubber tip's z range in finger.dae
 }
 
 }  // namespace

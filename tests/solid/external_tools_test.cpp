@@ -83,5 +83,41 @@ TEST(ExternalTools, PrusaSlicerSeesOneManifoldPartAndSlicesIt) {
   EXPECT_GT(fs::file_size(gcode), 10000u);
 }
 
+// The block mounts' tips as the solid stage writes them (in the maker's link frame): admesh finds
+// nothing to repair and PrusaSlicer sees one manifold part, for a flat and a curved pad each.
+TEST(ExternalTools, GripperMountTipsPassAdmeshAndPrusaSlicer) {
+  const bool admesh = have("admesh"), prusa = have("prusa-slicer");
+  if (!admesh && !prusa) GTEST_SKIP() << "neither admesh nor prusa-slicer installed: STL checks skipped";
+  const fs::path dir = testing::fresh_temp_dir();
+  for (const std::string mount_name : {"franka_hand", "robotiq_2f85"}) {
+    const MountTemplate mount =
+        load_mount_template(testing::source_dir() / "templates/mounts" / (mount_name + ".yaml"));
+    const double w = mount.pad.width_mm, l = mount.pad.length_mm;
+    for (const auto& [name, surface] :
+         {std::pair<std::string, PadSurface>{"flat", {[](double, double) { return 0.0; }, w, l}},
+          std::pair<std::string, PadSurface>{"groove", {[](double x, double) { return 0.25 * std::abs(x); }, w, l}}}) {
+      SCOPED_TRACE(mount_name + " " + name);
+      const SolidResult r = build_fingertip_solid(surface, mount);
+      ASSERT_TRUE(r.valid);
+      const fs::path stl = dir / (mount_name + "_" + name + ".stl");
+      write_stl(stl, mesh_in_link_frame(mount, r.mesh));
+      std::string out;
+      if (admesh) {
+        ASSERT_EQ(run("admesh '" + stl.string() + "'", dir / (mount_name + name + ".admesh.txt"), out), 0) << out;
+        EXPECT_EQ(field(out, "Total disconnected facets"), 0) << out;
+        EXPECT_EQ(field(out, "Backwards edges"), 0) << out;
+        EXPECT_EQ(field(out, "Number of parts"), 1) << out;
+        EXPECT_EQ(field(out, "Degenerate facets"), 0) << out;
+      }
+      if (prusa) {
+        ASSERT_EQ(run("prusa-slicer --info '" + stl.string() + "'", dir / (mount_name + name + ".info.txt"), out), 0)
+            << out;
+        EXPECT_NE(out.find("manifold = yes"), std::string::npos) << out;
+        EXPECT_NE(out.find("number_of_parts =  1"), std::string::npos) << out;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tipforge
