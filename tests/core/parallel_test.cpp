@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace tipforge {
@@ -59,14 +62,24 @@ TEST(ParallelFor, RethrowsTheSmallestFailingIndexLikeASerialLoop) {
 }
 
 TEST(ParallelFor, StopsHandingOutIndicesAfterAFailure) {
+  // Index 0 fails; every other index waits until it has failed and then takes 1 ms, so a loop that
+  // kept handing out indices would run about 2,000 of them, while one that stops runs a few
+  // (whatever the machine's load: no index can finish before the failure).
+  constexpr std::size_t n = 2000;
   std::atomic<std::size_t> ran{0};
-  EXPECT_THROW(parallel_for(100000, 2,
+  std::atomic<bool> failed{false};
+  EXPECT_THROW(parallel_for(n, 2,
                             [&](std::size_t i) {
                               ++ran;
-                              if (i == 0) throw std::runtime_error("stop");
+                              if (i == 0) {
+                                failed = true;
+                                throw std::runtime_error("stop");
+                              }
+                              while (!failed) std::this_thread::yield();
+                              std::this_thread::sleep_for(std::chrono::milliseconds(1));
                             }),
                std::runtime_error);
-  EXPECT_LT(ran.load(), 100000U);
+  EXPECT_LT(ran.load(), n / 2);
 }
 
 TEST(ResolveThreadCount, ZeroMeansHardwareAndAtLeastOne) {
