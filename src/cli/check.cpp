@@ -4,10 +4,12 @@
 // against the flat-tip baseline on the same mount.
 
 #include "tipforge/core/atomic_file.hpp"
+#include "tipforge/core/content_hash.hpp"
 #include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/io/mesh_io.hpp"
+#include "tipforge/stage_files/provenance.hpp"
 #include "tipforge/stage_files/solids_file.hpp"
 #include "verify_cli.hpp"
 
@@ -37,14 +39,19 @@ std::optional<double> recorded_shift(const std::filesystem::path& stl) {
   std::error_code ec;
   const std::filesystem::path file = stl.parent_path() / "solids.json";
   if (!std::filesystem::is_regular_file(file, ec)) return std::nullopt;
+  std::optional<SolidsFile> solids;
   try {
-    const SolidsFile solids = load_solids(file);
-    if (const SolidsFileTip* tip = find_solid_by_stl(solids, stl.filename().string())) return tip->pad_shift_mm;
+    solids = load_solids(file);
   } catch (const InvalidInput& e) {
     log_warning(file.string() + ": not a readable solids.json (" + e.what() + "); pad shift of " + stl.string() +
                 " not taken from it");
+    return std::nullopt;
   }
-  return std::nullopt;
+  const SolidsFileTip* tip = find_solid_by_stl(*solids, stl.filename().string());
+  if (tip == nullptr) return std::nullopt;
+  // Another run's STL under the same name would get this run's shift: refuse (give --pad-offset).
+  check_file_hash(stl, tip->stl_hash, file.string() + ": the stl_hash of " + tip->stl);
+  return tip->pad_shift_mm;
 }
 
 /// The words --pad-offset takes besides a number.
@@ -138,7 +145,16 @@ int run_check(const CheckCommandOptions& options, const Context& context) {
   }
   std::vector<VerifyPair> pairs{VerifyPair{0, tips.size() > 1 ? 1U : 0U}};
   const PlanTip flat = flat_plan_tip(pad, options.depth, mount, tip_options);
-  return run_verify(options.verify, tips, pairs, flat, gripper, VerifyCommand::check, "");
+  std::vector<InputRecord> inputs;
+  for (const std::string& tip : options.tips) inputs.push_back({"tip", tip, file_content_hash(tip)});
+  std::error_code ec;
+  for (const std::string& tip : options.tips) {
+    const std::filesystem::path solids = std::filesystem::path(tip).parent_path() / "solids.json";
+    if (std::filesystem::is_regular_file(solids, ec) && find_input(inputs, "solids") == nullptr) {
+      inputs.push_back({"solids", solids.string(), file_content_hash(solids)});
+    }
+  }
+  return run_verify(options.verify, tips, pairs, flat, gripper, VerifyCommand::check, "", "", inputs);
 }
 
 }  // namespace

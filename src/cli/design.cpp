@@ -2,9 +2,12 @@
 // tipforge solid DIR (the last stage alone, from DIR/design.json).
 
 #include "commands.hpp"
+#include "tipforge/core/log.hpp"
 #include "tipforge/io/job.hpp"
 #include "tipforge/io/output_folder.hpp"
 #include "tipforge/pipeline/design_stage.hpp"
+#include "tipforge/stage_files/design_file.hpp"
+#include "tipforge/stage_files/provenance.hpp"
 
 #include <iostream>
 #include <memory>
@@ -44,15 +47,30 @@ int run_design_command(const DesignCommandOptions& options, const Context& conte
 int run_solid_command(const SolidCommandOptions& options, const Context& context) {
   const std::filesystem::path design_path = std::filesystem::path(options.dir) / "design.json";
   std::filesystem::path job_path = options.job;
-  if (job_path.empty()) {
-    const Design design = load_design(design_path);
-    if (!design.job_path.empty() && std::filesystem::is_regular_file(design.job_path)) job_path = design.job_path;
+  const Design design = load_design(design_path);
+  if (job_path.empty() && !design.job_path.empty() && std::filesystem::is_regular_file(design.job_path)) {
+    job_path = design.job_path;
   }
   SolidStageOptions stage;
   stage.templates_dir = context.templates_dir();
-  if (!job_path.empty()) stage = solid_stage_options_from_job(load_job(job_path), stage.templates_dir);
+  if (!job_path.empty()) {
+    const Job job = load_job(job_path);
+    // The job design.json names has changed since: its solid section may not be this design's.
+    // An explicit --job is the user's choice.
+    if (options.job.empty()) {
+      check_same_job(job_path.string(), job.hash, design_path.string(), design.job_hash);
+    } else if (job.hash != design.job_hash) {
+      log_warning("--job " + job_path.string() + " is not the job " + design_path.string() + " was made from (hash " +
+                  job.hash + " vs " + design.job_hash + "): using its solid section");
+    }
+    stage = solid_stage_options_from_job(job, stage.templates_dir);
+  }
   if (options.resolution) stage.solid.resolution_mm = *options.resolution;
   if (!options.mount.empty()) stage.mount = options.mount;
+  // Checked before the folder is claimed (and its solids cleared), so a refused folder keeps them.
+  const std::filesystem::path clusters = std::filesystem::path(options.dir) / "clusters.json";
+  if (std::filesystem::is_regular_file(clusters))
+    check_input_hash(design_path.string(), design.inputs, "clusters", clusters);
   const OutputFolder out(options.dir, OutputScope::from_solid);
   const SolidStageResult result = run_solid_stage(design_path, options.dir, stage);
   std::cout << format_solid_summary(result);

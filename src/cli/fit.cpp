@@ -29,8 +29,10 @@ int run_fit(const FitCommandOptions& options) {
   stage.fit.parameterisation =
       options.parameterisation == "paper" ? SurfaceParameterisation::paper : SurfaceParameterisation::height_field;
   stage.fit.resolution_mm = options.resolution_mm;
+  // Inputs first: a refused folder (e.g. an area PLY of another run) keeps its earlier outputs.
+  const FitStageInput input = load_fit_stage_input(options.dir);
   const OutputFolder out(options.dir, OutputScope::from_fit);
-  const FitStageResult result = run_fit_stage(options.dir, stage);
+  const FitStageResult result = run_fit_stage(input, options.dir, stage);
   std::cout << format_fit_summary(result);
   std::cout << "wrote " << result.design.path.string() << '\n';
   return 0;

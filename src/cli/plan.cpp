@@ -10,8 +10,9 @@
 #include "tipforge/io/job.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "tipforge/io/template_file.hpp"
-#include "tipforge/stage_files/design_file.hpp"
 #include "tipforge/pipeline/design_stage.hpp"
+#include "tipforge/stage_files/design_file.hpp"
+#include "tipforge/stage_files/provenance.hpp"
 #include "verify_cli.hpp"
 
 #include <unistd.h>
@@ -267,6 +268,8 @@ int run_plan(const PlanCommandOptions& options, const Context& context) {
   std::error_code ec;
   if (!design.job_path.empty() && std::filesystem::is_regular_file(design.job_path, ec)) {
     const Job job = load_job(design.job_path);
+    // The tips were printed with the solid section of the job the design was made from.
+    check_same_job(design.job_path, job.hash, options.design, design.job_hash);
     const SolidStageOptions solid = solid_stage_options_from_job(job, context.templates_dir());
     mount_name = solid.mount;
     overrides = solid.mount_overrides;

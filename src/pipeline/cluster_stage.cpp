@@ -1,6 +1,7 @@
 #include "tipforge/pipeline/cluster_stage.hpp"
 
 #include "tipforge/contact/difference.hpp"
+#include "tipforge/core/content_hash.hpp"
 #include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
@@ -65,18 +66,23 @@ void choose_primitives(const Job& job, ClusterStageResult& result) {
 }
 
 // The clusters.json record of a finished stage.
-ClustersFile clusters_record(const Job& job, const ClusterStageResult& result, double time_s) {
+ClustersFile clusters_record(const Job& job, const ClusterStageResult& result, const std::filesystem::path& out_dir,
+                             double time_s) {
   ClustersFile file;
   file.tipforge_version = version();
   file.job_path = job.path.string();
   file.job_hash = job.hash;
   file.seed = job.seed;
+  file.inputs.push_back({"job", job.path.string(), job.hash});
+  for (const ObjectSpec& object : job.objects) {
+    if (!object.mesh.empty()) file.inputs.push_back({"object", object.mesh.string(), file_content_hash(object.mesh)});
+  }
   file.fingertip = {job.fingertip.width_mm, job.fingertip.length_mm, job.fingertip.depth_mm, job.fingertip.sampling_mm};
   const auto& areas = result.contacts.areas;
   for (std::size_t i = 0; i < areas.size(); ++i) {
     const ContactArea& a = areas[i];
-    file.areas.push_back(
-        {area_id(i), i, a.object, a.grasp_index, a.finger, a.label, a.size(), result.area_files[i], a.frame});
+    file.areas.push_back({area_id(i), i, a.object, a.grasp_index, a.finger, a.label, a.size(), result.area_files[i],
+                          file_content_hash(out_dir / result.area_files[i]), a.frame});
   }
   for (const ObjectGrasps& og : result.contacts.objects) {
     for (std::size_t g = 0; g < og.grasps.size(); ++g) file.grasps.push_back({og.object, g, og.grasps[g]});
@@ -110,8 +116,9 @@ void write_cluster_outputs(const Job& job, const std::filesystem::path& out_dir,
   }
   const int k_max = std::min(job.cluster.k_max, static_cast<int>(areas.size()));
   write_elbow_plot(out_dir / "elbow.svg", result.sweep.w, std::min(result.k, k_max));
-  result.file = clusters_record(job, result, clock.seconds());
-  write_clusters(out_dir / "clusters.json", result.file);
+  result.file = clusters_record(job, result, out_dir, clock.seconds());
+  result.file.path = out_dir / "clusters.json";
+  write_clusters(result.file.path, result.file);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 #include "tipforge/core/atomic_file.hpp"
+#include "tipforge/core/content_hash.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/core/version.hpp"
@@ -10,6 +11,7 @@
 #include "tipforge/io/output_folder.hpp"
 #include "tipforge/io/point_cloud_io.hpp"
 #include "tipforge/report/plots.hpp"
+#include "tipforge/stage_files/provenance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -240,11 +242,15 @@ FitStageInput load_fit_stage_input(const std::filesystem::path& dir) {
   FitStageInput input;
   const std::filesystem::path path = dir / "clusters.json";
   input.clusters = load_clusters(path);
+  input.clusters_hash = file_content_hash(path);
   for (std::size_t i = 0; i < input.clusters.areas.size(); ++i) {
     const ClustersArea& area = input.clusters.areas[i];
     const std::string where = path.string() + ": areas[" + std::to_string(i) + "]";
     check_file_name_part(area.id, where + ".id");  // it names residual files
-    input.area_points.push_back(load_point_cloud(path_inside(dir, area.file, where + ".file")).points);
+    const std::filesystem::path file = path_inside(dir, area.file, where + ".file");
+    // An area PLY of another run beside this clusters.json: refuse rather than fit a mixed set.
+    check_file_hash(file, area.hash, where + ".hash");
+    input.area_points.push_back(load_point_cloud(file).points);
   }
   return input;
 }
@@ -252,6 +258,7 @@ FitStageInput load_fit_stage_input(const std::filesystem::path& dir) {
 FitStageInput fit_stage_input(const ClusterStageResult& cluster) {
   FitStageInput input;
   input.clusters = cluster.file;
+  if (!cluster.file.path.empty()) input.clusters_hash = file_content_hash(cluster.file.path);
   for (const ContactArea& area : cluster.contacts.areas) {
     AreaPoints points;
     points.reserve(area.points.size());
@@ -267,6 +274,7 @@ FitStageResult run_fit_stage(const FitStageInput& input, const std::filesystem::
   const std::vector<Primitive> primitives = primitives_by_size(input.clusters);
   FitStageResult result;
   result.design = design_header(input.clusters, out_dir, options.fit);
+  result.design.inputs.push_back({"clusters", "clusters.json", input.clusters_hash});
   for (const ClustersArea& area : input.clusters.areas) result.area_ids.push_back(area.id);
   result.area_tip.assign(input.clusters.areas.size(), -1);
   for (std::size_t t = 0; t < primitives.size(); ++t) fit_tip(t, primitives[t], input, options.fit, result);

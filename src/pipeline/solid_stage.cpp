@@ -1,5 +1,6 @@
 #include "tipforge/pipeline/solid_stage.hpp"
 
+#include "tipforge/core/content_hash.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/core/version.hpp"
@@ -7,6 +8,7 @@
 #include "tipforge/io/output_folder.hpp"
 #include "tipforge/io/template_file.hpp"
 #include "tipforge/solid/mount.hpp"
+#include "tipforge/stage_files/provenance.hpp"
 #include "tipforge/stage_files/solids_file.hpp"
 
 #include <algorithm>
@@ -52,13 +54,21 @@ SolidResult build_tip(const DesignedTip& tip, const Design& design, const MountT
 
 // DIR/solids.json: what was built and how it validated, so the design review report
 // (docs/report.md) shows these numbers from a file instead of recomputing them.
-SolidsFile solids_record(const SolidStageResult& result) {
+SolidsFile solids_record(const SolidStageResult& result, const Design& design) {
   SolidsFile file;
   file.tipforge_version = version();
   file.mount = result.mount_file.string();
+  file.job_hash = design.job_hash;
+  std::error_code ec;
+  if (!design.path.empty() && std::filesystem::is_regular_file(design.path, ec)) {
+    file.inputs.push_back({"design", "design.json", file_content_hash(design.path)});
+  }
+  file.inputs.push_back({"mount", result.mount_file.string(), file_content_hash(result.mount_file)});
   for (const SolidStageTip& tip : result.tips) {
     file.tips.push_back(solids_file_tip(tip.name, tip.solid, tip.stl.filename().string(),
                                         tip.three_mf.empty() ? "" : tip.three_mf.filename().string()));
+    file.tips.back().stl_hash = file_content_hash(tip.stl);
+    if (!tip.three_mf.empty()) file.tips.back().three_mf_hash = file_content_hash(tip.three_mf);
   }
   return file;
 }
@@ -112,7 +122,7 @@ SolidStageResult build_and_write_solids(const Design& design, const std::string&
     write_stl(tip.stl, in_link);
     if (!tip.three_mf.empty()) write_3mf(tip.three_mf, in_link);
   }
-  write_solids(out_dir / "solids.json", solids_record(result));
+  write_solids(out_dir / "solids.json", solids_record(result, design));
   return result;
 }
 
@@ -125,7 +135,13 @@ SolidStageResult run_solid_stage(const Design& design, const std::filesystem::pa
 
 SolidStageResult run_solid_stage(const std::filesystem::path& design_path, const std::filesystem::path& out_dir,
                                  const SolidStageOptions& options) {
-  return build_and_write_solids(load_design(design_path), design_path.string(), out_dir, options);
+  const Design design = load_design(design_path);
+  // A design.json made from another clusters.json than the one beside it: a mixed folder.
+  const std::filesystem::path clusters = design_path.parent_path() / "clusters.json";
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(clusters, ec))
+    check_input_hash(design_path.string(), design.inputs, "clusters", clusters);
+  return build_and_write_solids(design, design_path.string(), out_dir, options);
 }
 
 }  // namespace tipforge

@@ -11,6 +11,10 @@
 #include "tipforge/io/point_cloud_io.hpp"
 #include "tipforge/report/plots.hpp"
 #include "tipforge/report/render.hpp"
+#include "tipforge/stage_files/clusters_file.hpp"
+#include "tipforge/stage_files/design_file.hpp"
+#include "tipforge/stage_files/provenance.hpp"
+#include "tipforge/stage_files/solids_file.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -269,15 +273,81 @@ struct ReportInputs {
   std::optional<JsonFile> solids;
 };
 
+/// solids.json read with its reader, from the same job and design as the folder's, and its STL
+/// files the ones it wrote.
+void check_solids(const std::filesystem::path& dir, const std::optional<Design>& design, const ClustersFile& clusters) {
+  const SolidsFile solids = load_solids(dir / "solids.json");
+  if (design) {
+    check_same_job("design.json", design->job_hash, "solids.json", solids.job_hash);
+    check_input_hash((dir / "solids.json").string(), solids.inputs, "design", dir / "design.json");
+  } else {
+    check_same_job("clusters.json", clusters.job_hash, "solids.json", solids.job_hash);
+  }
+  std::error_code ec;
+  for (std::size_t t = 0; t < solids.tips.size(); ++t) {
+    const std::filesystem::path stl = dir / solids.tips[t].stl;
+    if (!std::filesystem::is_regular_file(stl, ec)) continue;  // the page notes a missing STL
+    check_file_hash(stl, solids.tips[t].stl_hash, "solids.json: tips[" + std::to_string(t) + "].stl_hash");
+  }
+}
+
+/// The stage files read with the stages' own readers, so the page shows nothing fit, solid or plan
+/// would refuse (unknown schema, K = 0, assignments out of range, no tips, …), and checked to come
+/// from one run: the same job, design.json made from this clusters.json, solids.json from this
+/// design.json, the area PLYs and STLs the ones their stage wrote (docs/file-formats.md,
+/// "Provenance").
+void check_report_inputs(const std::filesystem::path& dir, bool has_design, bool has_solids) {
+  const ClustersFile clusters = load_clusters(dir / "clusters.json");
+  std::error_code ec;
+  for (std::size_t i = 0; i < clusters.areas.size(); ++i) {
+    const std::filesystem::path ply = dir / clusters.areas[i].file;
+    if (!std::filesystem::is_regular_file(ply, ec)) continue;  // the page notes a missing area
+    check_file_hash(ply, clusters.areas[i].hash, "clusters.json: areas[" + std::to_string(i) + "].hash");
+  }
+  std::optional<Design> design;
+  if (has_design) {
+    design = load_design(dir / "design.json");
+    check_same_job("clusters.json", clusters.job_hash, "design.json", design->job_hash);
+    check_input_hash((dir / "design.json").string(), design->inputs, "clusters", dir / "clusters.json");
+  }
+  if (has_solids) check_solids(dir, design, clusters);
+}
+
 ReportInputs load_report_inputs(const std::filesystem::path& dir) {
   std::error_code ec;
+  const bool has_design = std::filesystem::is_regular_file(dir / "design.json", ec);
+  const bool has_solids = std::filesystem::is_regular_file(dir / "solids.json", ec);
   ReportInputs in{load_json_file(dir, "clusters.json"), std::nullopt, std::nullopt, std::nullopt};
-  if (std::filesystem::is_regular_file(dir / "design.json", ec)) in.design = load_json_file(dir, "design.json");
+  check_report_inputs(dir, has_design, has_solids);
+  if (has_design) in.design = load_json_file(dir, "design.json");
   if (std::filesystem::is_regular_file(dir / "residuals" / "residuals.json", ec)) {
     in.residuals = load_json_file(dir, "residuals/residuals.json");
   }
-  if (std::filesystem::is_regular_file(dir / "solids.json", ec)) in.solids = load_json_file(dir, "solids.json");
+  if (has_solids) in.solids = load_json_file(dir, "solids.json");
   return in;
+}
+
+/// A `tipforge plan` file must be of the folder's job and design.json (a `tipforge check` file
+/// names STL tips, not a design, and is shown as it is).
+void check_plan_provenance(const std::filesystem::path& dir, const ReportInputs& in, const JsonFile& plan) {
+  const Ptr root{};
+  if (!in.design || !plan.has(root / "command") || !plan.at(root / "command").is_string() ||
+      plan.string(root / "command") != "plan") {
+    return;
+  }
+  const std::string name = (plan.origin.empty() ? plan.path : plan.origin).string();
+  const std::string job = plan.has(root / "job_hash") && plan.at(root / "job_hash").is_string()
+                              ? plan.string(root / "job_hash")
+                              : std::string();
+  check_same_job("design.json", in.design->string(root / "job" / "hash"), name, job);
+  std::vector<InputRecord> inputs;
+  if (plan.has(root / "inputs") && plan.at(root / "inputs").is_array()) {
+    for (std::size_t i = 0; i < plan.size(root / "inputs"); ++i) {
+      const Ptr p = root / "inputs" / i;
+      inputs.push_back({plan.string(p / "role"), plan.string(p / "path"), plan.string(p / "hash")});
+    }
+  }
+  check_input_hash(name, inputs, "design", dir / "design.json");
 }
 
 struct Section {
@@ -351,6 +421,7 @@ ReportResult write_report(const std::filesystem::path& dir, const ReportOptions&
 
   const ReportInputs inputs = load_report_inputs(dir);
   const std::vector<JsonFile> plans = load_plan_files(page, options.plan_files);
+  for (const JsonFile& plan : plans) check_plan_provenance(dir, inputs, plan);
   const std::vector<Section> sections = page_sections(page, inputs, plans);
   const std::string html = fill_page_template(page, templates, inputs.clusters, sections);
 

@@ -49,9 +49,11 @@ E read_choice(const JsonNode& node) {
 }
 
 nlohmann::json area_json(const ClustersArea& a) {
-  return {{"id", a.id},         {"index", a.index},   {"object", a.object},
-          {"grasp", a.grasp},   {"finger", a.finger}, {"label", a.label},
-          {"points", a.points}, {"file", a.file},     {"frame", json_matrix(a.frame.matrix())}};
+  return {{"id", a.id},         {"index", a.index},
+          {"object", a.object}, {"grasp", a.grasp},
+          {"finger", a.finger}, {"label", a.label},
+          {"points", a.points}, {"file", a.file},
+          {"hash", a.hash},     {"frame", json_matrix(a.frame.matrix())}};
 }
 
 RigidTransform read_frame(const JsonNode& node) {
@@ -77,6 +79,7 @@ ClustersArea read_area(const JsonNode& node) {
   a.label = node["label"].get<std::string>("a string");
   a.points = node["points"].get<std::size_t>("a point count");
   a.file = node["file"].get<std::string>("a file name");
+  a.hash = read_hash(node["hash"]);
   a.frame = read_frame(node["frame"]);
   return a;
 }
@@ -160,6 +163,7 @@ ClustersFile load_clusters(const std::filesystem::path& path) {
     clusters.job_hash = job.get_or<std::string>("hash", "", "a string");
     clusters.seed = job.get_or<std::uint64_t>("seed", 1, "a whole number");
   }
+  clusters.inputs = read_inputs(doc["inputs"]);
   const JsonNode fingertip = doc["fingertip"];
   clusters.fingertip.width_mm = fingertip["width_mm"].get<double>("a number (mm)");
   clusters.fingertip.length_mm = fingertip["length_mm"].get<double>("a number (mm)");
@@ -191,6 +195,7 @@ void write_clusters(const std::filesystem::path& path, const ClustersFile& clust
   doc["schema"] = clusters_schema;
   doc["tipforge_version"] = clusters.tipforge_version;
   doc["job"] = {{"path", clusters.job_path}, {"hash", clusters.job_hash}, {"seed", clusters.seed}};
+  doc["inputs"] = inputs_json(clusters.inputs);
   doc["fingertip"] = {{"width_mm", clusters.fingertip.width_mm},
                       {"length_mm", clusters.fingertip.length_mm},
                       {"depth_mm", clusters.fingertip.depth_mm},

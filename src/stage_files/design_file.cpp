@@ -170,6 +170,7 @@ Design load_design(const std::filesystem::path& path) {
   design.job_path = job.get_or<std::string>("path", "", "a string");
   design.job_hash = job.get_or("hash", doc.get_or<std::string>("job_hash", "", "a string"), "a string");
   design.seed = job.get_or("seed", doc.get_or<std::uint64_t>("seed", 1, "a whole number"), "a whole number");
+  design.inputs = read_inputs(doc["inputs"]);
   const JsonNode pad = doc["pad"];
   design.pad.width_mm = pad["w"].get<double>("a number (mm)");
   design.pad.length_mm = pad["l"].get<double>("a number (mm)");
@@ -188,6 +189,7 @@ void write_design(const std::filesystem::path& path, const Design& design) {
   doc["schema"] = design_schema;
   doc["tipforge_version"] = design.tipforge_version;
   doc["job"] = {{"path", design.job_path}, {"hash", design.job_hash}, {"seed", design.seed}};
+  doc["inputs"] = inputs_json(design.inputs);
   doc["pad"] = pad_json(design);
   doc["fit"] = {{"parameterisation", to_string(design.fit.parameterisation)},
                 {"resolution_mm", design.fit.resolution_mm},

@@ -13,6 +13,8 @@ nlohmann::json tip_json(const SolidsFileTip& tip) {
   return {{"name", tip.name},
           {"stl", tip.stl},
           {"three_mf", tip.three_mf},
+          {"stl_hash", tip.stl_hash},
+          {"three_mf_hash", tip.three_mf_hash},
           {"volume_mm3", tip.volume_mm3},
           {"expected_volume_mm3", tip.expected_volume_mm3},
           {"triangles", tip.triangles},
@@ -30,6 +32,8 @@ SolidsFileTip read_tip(const JsonNode& node) {
   tip.name = node["name"].get<std::string>("a string");
   tip.stl = node["stl"].get<std::string>("a file name");
   tip.three_mf = node.get_or<std::string>("three_mf", "", "a file name");
+  tip.stl_hash = read_hash(node["stl_hash"]);
+  if (!tip.three_mf.empty()) tip.three_mf_hash = read_hash(node["three_mf_hash"]);
   tip.volume_mm3 = node["volume_mm3"].get<double>("a number (mm³)");
   tip.expected_volume_mm3 = node["expected_volume_mm3"].get<double>("a number (mm³)");
   tip.triangles = node["triangles"].get<std::size_t>("a triangle count");
@@ -80,6 +84,8 @@ SolidsFile load_solids(const std::filesystem::path& path) {
   solids.path = path;
   solids.tipforge_version = doc.get_or<std::string>("tipforge_version", "", "a string");
   solids.mount = doc.get_or<std::string>("mount", "", "a file name");
+  solids.job_hash = doc["job_hash"].get<std::string>("a string (the job's hash)");
+  solids.inputs = read_inputs(doc["inputs"]);
   solids.frame = doc.get_or<std::string>("frame", solids.frame, "a string");
   const JsonNode tips = doc["tips"];
   for (std::size_t t = 0; t < tips.size(); ++t) solids.tips.push_back(read_tip(tips[t]));
@@ -92,6 +98,8 @@ void write_solids(const std::filesystem::path& path, const SolidsFile& solids) {
   const nlohmann::json doc = {{"schema", solids_schema},
                               {"tipforge_version", solids.tipforge_version},
                               {"mount", solids.mount},
+                              {"job_hash", solids.job_hash},
+                              {"inputs", inputs_json(solids.inputs)},
                               {"frame", solids.frame},
                               {"tips", tips}};
   write_stage_file(path, doc);

@@ -2,6 +2,7 @@
 // Private to the pipeline: Eigen ↔ JSON conversions and typed reading of the stage files with
 // errors that name the file and the field.
 
+#include "tipforge/core/content_hash.hpp"
 #include "tipforge/core/errors.hpp"
 
 #include <Eigen/Core>
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace tipforge {
 
@@ -104,5 +106,14 @@ void write_stage_file(const std::filesystem::path& path, const nlohmann::json& d
 
 /// A 3-vector [x, y, z] of numbers. \throws InvalidInput otherwise
 Eigen::Vector3d read_vector3(const JsonNode& node);
+
+/// `inputs` as [{role, path, hash}].
+nlohmann::json inputs_json(const std::vector<InputRecord>& inputs);
+
+/// The list written by inputs_json. \throws InvalidInput naming the field when it is not one
+std::vector<InputRecord> read_inputs(const JsonNode& node);
+
+/// A content hash: 16 lower-case hex digits (content_hash). \throws InvalidInput otherwise
+std::string read_hash(const JsonNode& node);
 
 }  // namespace tipforge

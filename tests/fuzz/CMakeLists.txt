@@ -1,11 +1,16 @@
 # Fuzz targets of the readers that take hostile input (issue 17): tipforge's own mesh readers
-# (PLY, OFF, OBJ, STL) and the job loader; seeds in corpus/<target>/.
+# (PLY, OFF, OBJ, STL), the job loader and the stage-file readers (clusters.json, design.json,
+# solids.json, plan.json); seeds in corpus/<target>/.
 # - Ordinary builds: fuzz_<t>_replay runs each target on its corpus and on deterministic variants
 #   of it (replay_main.cpp), as a CTest test.
 # - -DTIPFORGE_BUILD_FUZZERS=ON with clang: libFuzzer binaries fuzz_<t> (ASan + UBSan), and a CTest
 #   test fuzz_<t>_run fuzzing each for TIPFORGE_FUZZ_SECONDS. See docs/contributing.md, "Fuzzing".
 set(TIPFORGE_FUZZ_SECONDS 5 CACHE STRING "Seconds each fuzz_<t>_run test fuzzes")
-set(fuzz_targets ply off obj stl job)
+set(fuzz_targets ply off obj stl job clusters design solids plan)
+set(fuzz_libs_clusters tipforge::stage_files)
+set(fuzz_libs_design tipforge::stage_files)
+set(fuzz_libs_solids tipforge::stage_files)
+set(fuzz_libs_plan tipforge::plan)
 foreach(t ${fuzz_targets})
   set(source ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${t}.cpp)
   if(TIPFORGE_BUILD_FUZZERS)
@@ -23,5 +28,5 @@ foreach(t ${fuzz_targets})
     add_test(NAME ${exe} COMMAND ${exe} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t})
   endif()
   target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/src/io)
-  target_link_libraries(${exe} PRIVATE tipforge::io tipforge_warnings)
+  target_link_libraries(${exe} PRIVATE tipforge::io ${fuzz_libs_${t}} tipforge_warnings)
 endforeach()

@@ -34,7 +34,10 @@ json flat_patch() {
 json design_with(const std::vector<std::string>& names, double h = 10.0) {
   json tips = json::array();
   for (const std::string& name : names) tips.push_back({{"name", name}, {"control_points", flat_patch()}});
-  return {{"schema", "tipforge.design/1"}, {"pad", {{"w", 15.0}, {"l", 20.0}, {"h", h}}}, {"tips", tips}};
+  return {{"schema", "tipforge.design/1"},
+          {"inputs", json::array()},
+          {"pad", {{"w", 15.0}, {"l", 20.0}, {"h", h}}},
+          {"tips", tips}};
 }
 
 void expect_solid_refused(const json& design, const std::string& needle) {
@@ -68,6 +71,7 @@ TEST(HostileStageFiles, FitRefusesAreaFilesAndIdsThatLeaveTheFolder) {
     ClustersArea area;
     area.id = id;
     area.file = file;
+    area.hash = "0000000000000000";
     c.areas.push_back(area);
     c.difference = Eigen::MatrixXd::Zero(1, 1);
     c.w = {0.0};

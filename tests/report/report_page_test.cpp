@@ -326,12 +326,15 @@ TEST(ReportPage, MissingStagesAreNotedAndBadFilesNamed) {
     EXPECT_NE(std::string(e.what()).find("solids.json"), std::string::npos) << e.what();
   }
   // A missing field: the message names the file and the JSON pointer.
-  { std::ofstream(dir / "solids.json") << R"({"schema": "tipforge.solids/1", "tips": [{"name": "I"}]})"; }
+  {
+    std::ofstream(dir / "solids.json") << R"({"schema": "tipforge.solids/1", "job_hash": "", "inputs": [],
+                                             "tips": [{"name": "I"}]})";
+  }
   try {
     (void)write_report(dir, report_options());
     ADD_FAILURE() << "expected InvalidInput";
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("solids.json: /tips/0/stl"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("solids.json: tips[0].stl"), std::string::npos) << e.what();
   }
   std::filesystem::remove(dir / "solids.json");
   std::filesystem::remove(dir / "clusters.json");

@@ -35,6 +35,7 @@ struct FitStageResult {
 struct FitStageInput {
   ClustersFile clusters;                ///< the clustering
   std::vector<AreaPoints> area_points;  ///< points of clusters.areas[i] in its frame F, mm
+  std::string clusters_hash;            ///< content hash of clusters.json (design.json's "clusters" input)
 };
 
 /// Reads DIR/clusters.json and the area PLY files it names.

@@ -7,6 +7,7 @@
 #include "tipforge/cluster/clustering.hpp"
 #include "tipforge/cluster/elbow.hpp"
 #include "tipforge/contact/grasp.hpp"
+#include "tipforge/core/content_hash.hpp"
 #include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/rigid_transform.hpp"
 #include "tipforge/stage_files/choices.hpp"
@@ -49,6 +50,7 @@ struct ClustersArea {
   std::string label;       ///< the grasp's label
   std::size_t points = 0;  ///< number of points in the PLY file
   std::string file;        ///< PLY of the points in F, relative to the folder ("areas/area_00.ply")
+  std::string hash;        ///< content hash of that PLY as written (content_hash); the fit stage checks it
   RigidTransform frame;    ///< F → object frame, mm
 };
 
@@ -69,10 +71,12 @@ struct ClustersFingertip {
 
 /// A whole clusters.json.
 struct ClustersFile {
-  std::filesystem::path path;            ///< the file read, or empty
-  std::string tipforge_version;          ///< version that wrote it
-  std::string job_path;                  ///< the job it came from
-  std::string job_hash;                  ///< hash of that job file
+  std::filesystem::path path;    ///< the file read, or empty
+  std::string tipforge_version;  ///< version that wrote it
+  std::string job_path;          ///< the job it came from
+  std::string job_hash;          ///< hash of that job file
+  /// The files the areas were made from: the job ("job") and each object's mesh ("object"), hashed.
+  std::vector<InputRecord> inputs;
   std::uint64_t seed = 1;                ///< job seed
   ClustersFingertip fingertip;           ///< pad and sampling
   std::vector<ClustersArea> areas;       ///< the contact areas, in job order

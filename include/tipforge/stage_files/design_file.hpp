@@ -4,6 +4,7 @@
 /// report stages. The one reader and the one writer of the file; the fields are documented in
 /// docs/file-formats.md.
 
+#include "tipforge/core/content_hash.hpp"
 #include "tipforge/fit/bezier_patch.hpp"
 #include "tipforge/fit/surface_fit.hpp"
 
@@ -59,6 +60,9 @@ struct Design {
   std::string tipforge_version;  ///< version that wrote it
   std::string job_path;          ///< the job it came from
   std::string job_hash;          ///< hash of that job file
+  /// What the design was made from: clusters.json ("clusters"), hashed; the fit stage writes it,
+  /// the solid and plan stages and the report check it against the folder's clusters.json.
+  std::vector<InputRecord> inputs;
   std::uint64_t seed = 1;        ///< job seed
   PadSize pad;                   ///< pad w × l, mm
   double depth_mm = 10;          ///< contact cuboid depth h, mm

@@ -4,6 +4,7 @@
 /// validated, read by the report and `tipforge check`. The one reader and the one writer of the
 /// file; the fields are documented in docs/file-formats.md.
 
+#include "tipforge/core/content_hash.hpp"
 #include "tipforge/solid/solid.hpp"
 
 #include <cstddef>
@@ -21,6 +22,8 @@ struct SolidsFileTip {
   std::string name;                         ///< I, II, … or flat
   std::string stl;                          ///< STL file name, relative to the folder
   std::string three_mf;                     ///< 3MF file name, or empty when none was written
+  std::string stl_hash;                     ///< content hash of the STL as written
+  std::string three_mf_hash;                ///< content hash of the 3MF as written, empty when none
   double volume_mm3 = 0;                    ///< volume of the mesh
   double expected_volume_mm3 = 0;           ///< independent estimate (SolidResult)
   std::size_t triangles = 0;                ///< face count
@@ -36,9 +39,12 @@ struct SolidsFileTip {
 
 /// A whole solids.json.
 struct SolidsFile {
-  std::filesystem::path path;                            ///< the file read, or empty
-  std::string tipforge_version;                          ///< version that wrote it
-  std::string mount;                                     ///< the mount template file used
+  std::filesystem::path path;    ///< the file read, or empty
+  std::string tipforge_version;  ///< version that wrote it
+  std::string mount;             ///< the mount template file used
+  std::string job_hash;          ///< the job's hash, as design.json records it
+  /// What the solids were made from: design.json ("design") and the mount template ("mount"), hashed.
+  std::vector<InputRecord> inputs;
   std::string frame = "mount template tip frame T, mm";  ///< frame and unit of the STL files
   std::vector<SolidsFileTip> tips;                       ///< designed tips in design order, then flat
 };
