@@ -259,7 +259,7 @@ void parse_fit(const Value& section, Job& job) {
 }
 
 void parse_solid(const Value& section, Job& job) {
-  const Map m = section.map({"mount", "resolution", "thin_wall", "overrides"});
+  const Map m = section.map({"mount", "resolution", "thin_wall", "overrides", "density"});
   SolidSpec& s = job.solid;
   s.where = section.where();
   if (auto v = m.get("mount")) {
@@ -276,6 +276,12 @@ void parse_solid(const Value& section, Job& job) {
       v->fail("expected a resolution in " + std::string(resolution_range_text) + " mm, got " + v->describe());
   }
   if (auto v = m.get("thin_wall")) s.thin_wall = v->choice({"shift", "fail"});
+  if (auto v = m.get("density")) {
+    s.density_kg_m3 = v->positive("kg/m^3");
+    if (s.density_kg_m3 < 100 || s.density_kg_m3 > 25000) {
+      v->fail("expected a density in [100, 25000] kg/m^3 (TPU 95A: 1210), got " + v->describe());
+    }
+  }
   if (auto v = m.get("overrides"))
     s.mount_overrides = v->scalar_pairs("a mapping of mount parameters (docs/mounts.md) to values");
 }

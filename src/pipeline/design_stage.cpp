@@ -31,6 +31,7 @@ SolidStageOptions solid_stage_options_from_job(const Job& job, const std::filesy
   for (const auto& [key, value] : job.solid.mount_overrides) options.mount_overrides[key] = value;
   options.solid.resolution_mm = job.solid.resolution_mm;
   options.solid.thin_wall = from_string<ThinWallPolicy>(job.solid.thin_wall, job.path.string() + ": solid.thin_wall");
+  options.urdf.density_kg_m3 = job.solid.density_kg_m3;
   return options;
 }
 
@@ -108,6 +109,9 @@ std::string format_solid_summary(const SolidStageResult& result) {
                   tip.solid.triangles, tip.solid.valid ? "yes" : "NO", tip.solid.pad_shift_mm,
                   tip.stl.string().c_str());
     out << line;
+  }
+  if (!result.tips.empty() && !result.tips.front().urdf.empty()) {
+    out << "URDF and xacro of each tip in " << result.tips.front().urdf.parent_path().string() << " (docs/ros.md)\n";
   }
   return out.str();
 }

@@ -117,10 +117,17 @@ SolidStageResult build_and_write_solids(const Design& design, const std::string&
   }
   // Only once every solid is valid: a failed tip never leaves a partial set of files.
   // Files in the maker's link frame (identity for Baxter), so they drop into the description package.
-  for (const SolidStageTip& tip : result.tips) {
+  for (SolidStageTip& tip : result.tips) {
     const TriangleMesh in_link = mesh_in_link_frame(mount, tip.solid.mesh);
     write_stl(tip.stl, in_link);
     if (!tip.three_mf.empty()) write_3mf(tip.three_mf, in_link);
+    if (options.write_urdf) {
+      const UrdfFiles urdf =
+          write_tip_urdf(out_dir / "urdf", tip.name, tip.stl.filename().string(), in_link, mount.name, options.urdf);
+      tip.urdf = urdf.urdf;
+      tip.xacro = urdf.xacro;
+      tip.mass = urdf.mass;
+    }
   }
   write_solids(out_dir / "solids.json", solids_record(result, design));
   return result;

@@ -235,6 +235,30 @@ TEST(BaxterExample, PrusaSlicerSeesOneManifoldPartPerTipAndSlicesOne) {
   EXPECT_GT(std::filesystem::file_size(gcode), 10000u);
 }
 
+TEST(BaxterExample, EveryTipHasAUrdfThatCheckUrdfAcceptsAndAXacroMacro) {
+  std::filesystem::path dir;
+  const DesignStageResult& run = example_run(&dir);
+  for (const SolidStageTip& tip : run.solid.tips) {
+    ASSERT_EQ(tip.urdf, dir / "urdf" / ("tip_" + tip.name + ".urdf")) << tip.name;
+    ASSERT_TRUE(std::filesystem::is_regular_file(tip.urdf)) << tip.name;
+    ASSERT_TRUE(std::filesystem::is_regular_file(tip.xacro)) << tip.name;
+    // Mass from the solid's own volume at TPU 95A's density.
+    EXPECT_NEAR(tip.mass.mass_kg, tip.solid.volume_mm3 * 1e-9 * 1210.0, 1e-6 * tip.mass.mass_kg) << tip.name;
+    const std::string urdf = read_file(tip.urdf);
+    EXPECT_NE(urdf.find("electric_gripper/fingers/tip_" + tip.name + ".stl"), std::string::npos) << tip.name;
+    EXPECT_NE(read_file(tip.xacro).find("finger_tip_xacro"), std::string::npos) << tip.name;
+  }
+  if (!have_tool("xmllint")) GTEST_SKIP() << "xmllint (libxml2-utils) not installed: XML check skipped";
+  if (!have_tool("check_urdf")) GTEST_SKIP() << "check_urdf (liburdfdom-tools) not installed: URDF check skipped";
+  for (const SolidStageTip& tip : run.solid.tips) {
+    std::string out;
+    EXPECT_EQ(run_tool("xmllint --noout '" + tip.xacro.string() + "'", dir / "xmllint.txt", out), 0) << out;
+    ASSERT_EQ(run_tool("check_urdf '" + tip.urdf.string() + "'", dir / ("check_urdf_" + tip.name + ".txt"), out), 0)
+        << out;
+    EXPECT_NE(out.find("child(1):  right_gripper_r_finger_tip"), std::string::npos) << out;
+  }
+}
+
 // An empty folder beside the shared example run (a fresh temporary folder would remove the run
 // when this test is the one that owns it).
 std::filesystem::path scratch_beside(const std::filesystem::path& example_dir, const std::string& name) {

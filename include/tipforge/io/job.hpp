@@ -98,6 +98,7 @@ struct SolidSpec {
       "baxter_electric";            ///< template name under templates/mounts/ or a .yaml path (relative to the job)
   double resolution_mm = 0.2;       ///< print resolution of the pad surface
   std::string thin_wall = "shift";  ///< "shift" the surface outward or "fail" when the wall over the slot is too thin
+  double density_kg_m3 = 1210.0;    ///< density of the printed material for the URDF's mass and inertia (TPU 95A)
   std::vector<std::pair<std::string, std::string>> mount_overrides;  ///< `overrides`: dotted key → YAML value text
   SourceLocation where;                                              ///< location of the section
 };

@@ -5,6 +5,7 @@
 /// DIR/tip_<name>.stl (binary) and DIR/tip_<name>.3mf in the mount's tip frame (Rethink's tip
 /// frame for the Baxter template), mm, plus DIR/solids.json (volumes, triangles, validation checks).
 
+#include "tipforge/ros/urdf.hpp"
 #include "tipforge/solid/solid.hpp"
 #include "tipforge/stage_files/design_file.hpp"
 
@@ -25,6 +26,9 @@ struct SolidStageOptions {
   std::map<std::string, std::string> mount_overrides;
   SolidOptions solid;     ///< resolution (default 0.2 mm), thin-wall policy, validation
   bool write_3mf = true;  ///< also write tip_<name>.3mf
+  /// Also write urdf/tip_<name>.urdf and .xacro (docs/ros.md).
+  bool write_urdf = true;
+  UrdfOptions urdf;  ///< density (default TPU 95A, 1210 kg/m³) and mesh folder of the URDF files
 };
 
 /// One written tip.
@@ -33,6 +37,9 @@ struct SolidStageTip {
   SolidResult solid;               ///< mesh in the tip frame, validation, volume
   std::filesystem::path stl;       ///< written STL
   std::filesystem::path three_mf;  ///< written 3MF (empty when not written)
+  std::filesystem::path urdf;      ///< written urdf/tip_<name>.urdf (empty when not written)
+  std::filesystem::path xacro;     ///< written urdf/tip_<name>.xacro (empty when not written)
+  MassProperties mass;             ///< what the URDF's inertial block says (when written)
 };
 
 /// Result of the solid stage.
@@ -42,9 +49,9 @@ struct SolidStageResult {
 };
 
 /// Builds, validates and writes every tip of `design` and the flat baseline into `out_dir`
-/// (tip_<name>.stl, .3mf and solids.json). All solids are built and validated before the first
-/// file is written, so a failure leaves earlier outputs as they were.
-/// \throws InvalidInput / IoError for a bad mount template; InvalidInput or SolverError from
+/// (tip_<name>.stl, .3mf, solids.json, and urdf/tip_<name>.urdf and .xacro, docs/ros.md). All solids are built and
+/// validated before the first file is written, so a failure leaves earlier outputs as they were. \throws InvalidInput /
+/// IoError for a bad mount template; InvalidInput or SolverError from
 ///         build_fingertip_solid (the message names the tip); IoError when a file cannot be written
 [[nodiscard]] SolidStageResult run_solid_stage(const Design& design, const std::filesystem::path& out_dir,
                                                const SolidStageOptions& options);
