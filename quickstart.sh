@@ -17,7 +17,8 @@ packages=(build-essential cmake pkg-config ccache git
   libcairo2-dev fonts-dejavu-core libzip-dev libtbb-dev libglpk-dev libgtest-dev libgmock-dev libbenchmark-dev)
 if [ "$mode" = test ]; then
   # check_urdf (liburdfdom-tools) and xmllint (libxml2-utils) check the tips' URDF and xacro files.
-  packages+=(admesh prusa-slicer chromium liburdfdom-tools libxml2-utils)
+  # parallel: the GNU parallel scale-out script's test (docs/scale-out.md).
+  packages+=(admesh prusa-slicer chromium liburdfdom-tools libxml2-utils parallel)
 fi
 
 install_missing() {

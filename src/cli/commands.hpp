@@ -55,6 +55,9 @@ void add_check_command(CLI::App& app, Context& context);
 /// maker's finger mesh (intersection, clearance, opening range; exit 4 when they collide).
 void add_mount_check_command(CLI::App& app, Context& context);
 
+/// `tipforge merge SHARD_DIR... --out DIR`: the shards of a `plan --shard I/N` batch in one summary.
+void add_merge_command(CLI::App& app, Context& context);
+
 /// `tipforge report DIR [--plan FILE]...`: the design review page DIR/report/index.html.
 void add_report_command(CLI::App& app, Context& context);
 

@@ -96,6 +96,7 @@ int run(int argc, char** argv) {
   add_plan_command(app, context);
   add_check_command(app, context);
   add_mount_check_command(app, context);
+  add_merge_command(app, context);
   add_report_command(app, context);
 
   try {

@@ -22,6 +22,8 @@
 #include <iostream>
 #include <memory>
 #include <system_error>
+#include <tuple>
+#include <utility>
 
 namespace tipforge::cli {
 
@@ -130,7 +132,28 @@ void add_verify_options(CLI::App* command, VerifyCliOptions& o) {
                     "Place each tip with S = 0 at the contact point, as the paper (no pad offset)");
   command->add_flag("--no-collisions", o.no_collisions, "Skip the collision check");
   command->add_flag("--no-ply", o.no_ply, "Do not write the PLY point clouds");
+  command
+      ->add_option("--shard", o.shard,
+                   "Plan only every N-th object starting at I (0 <= I < N); merge the shards with 'tipforge merge' "
+                   "(docs/scale-out.md)")
+      ->type_name("I/N");
   add_stability_options(command, o);
+}
+
+std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) {
+  const std::size_t slash = text.find('/');
+  const auto whole = [](const std::string& part, std::size_t& value) {
+    if (part.empty() || part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos) return false;
+    value = std::stoul(part);
+    return true;
+  };
+  std::size_t index = 0;
+  std::size_t count = 0;
+  if (slash == std::string::npos || !whole(text.substr(0, slash), index) || !whole(text.substr(slash + 1), count) ||
+      count < 1 || index >= count) {
+    throw InvalidInput("--shard: expected I/N with whole numbers 0 <= I < N (e.g. 0/4 ... 3/4), got '" + text + "'");
+  }
+  return {index, count};
 }
 
 std::filesystem::path resolve_template(const std::string& name, TemplateKind kind, const std::string& flag,
@@ -222,6 +245,7 @@ int run_verify(const VerifyCliOptions& options, const std::vector<PlanTip>& tips
     throw InvalidInput("--objective stability: needs the pull test (drop --no-stability)");
   }
   verify.write_ply = !options.no_ply;
+  if (!options.shard.empty()) std::tie(verify.shard_index, verify.shard_count) = parse_shard(options.shard);
   verify.command = command;
   verify.design = design;
   verify.job_hash = job_hash;

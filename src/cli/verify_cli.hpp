@@ -12,6 +12,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tipforge::cli {
@@ -40,6 +41,7 @@ struct VerifyCliOptions {
   RobustnessOptions robustness;        ///< --perturb N (samples; 0 turns robustness off)
   bool no_stability = false;           ///< --no-stability
   std::string objective = "residual";  ///< --objective residual | stability
+  std::string shard;                   ///< --shard I/N (empty: every object)
 };
 
 /// Registers the shared flags on a subcommand.
@@ -52,6 +54,10 @@ void add_verify_options(CLI::App* command, VerifyCliOptions& options);
 
 /// The gripper setup of the flags.
 [[nodiscard]] GripperSetup gripper_setup(const VerifyCliOptions& options, const Context& context);
+
+/// "I/N" of --shard as (I, N).
+/// \throws InvalidInput naming --shard unless I and N are whole numbers with 0 ≤ I < N
+[[nodiscard]] std::pair<std::size_t, std::size_t> parse_shard(const std::string& text);
 
 /// Plans every pair and the flat baseline on every object, prints the summary (stdout) and the
 /// files written, and returns the exit code (0, or 4 when a pair has no feasible grasp). `design`,

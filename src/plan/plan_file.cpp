@@ -328,10 +328,12 @@ void write_plan_json(const std::filesystem::path& path, const PlanFile& file) {
   write_text_file_atomically(path, plan_json_text(file));
 }
 
-void write_plan_summary_json(const std::filesystem::path& path, const std::vector<PlanSummaryRow>& rows) {
+void write_plan_summary_json(const std::filesystem::path& path, const std::vector<PlanSummaryRow>& rows,
+                             const std::optional<PlanShard>& shard) {
   json results = json::array();
   for (const PlanSummaryRow& r : rows) {
     results.push_back(json{{"object", r.object},
+                           {"object_index", r.object_index ? json(*r.object_index) : json(nullptr)},
                            {"pair", r.pair},
                            {"feasible", r.feasible},
                            {"reason", r.reason},
@@ -342,7 +344,10 @@ void write_plan_summary_json(const std::filesystem::path& path, const std::vecto
                            {"flat_stability_n", r.flat_stability_n ? json(*r.flat_stability_n) : json(nullptr)},
                            {"plan", r.plan}});
   }
-  write_text_file_atomically(path, json{{"schema", summary_schema}, {"results", results}}.dump(2) + "\n");
+  json doc{{"schema", summary_schema}};
+  if (shard) doc["shard"] = json{{"index", shard->index}, {"count", shard->count}, {"objects", shard->objects}};
+  doc["results"] = results;
+  write_text_file_atomically(path, doc.dump(2) + "\n");
 }
 
 }  // namespace tipforge

@@ -384,9 +384,29 @@ PlanFile read_plan_json(const std::filesystem::path& path) {
 }
 
 std::vector<PlanSummaryRow> read_plan_summary_json(const std::filesystem::path& path) {
+  return read_plan_summary(path).rows;
+}
+
+PlanSummary read_plan_summary(const std::filesystem::path& path) {
   const json doc = parse_file(path, "tipforge.plan-summary/1");
-  const Node results = Node(doc, path.string(), "")["results"];
-  std::vector<PlanSummaryRow> rows;
+  const Node top(doc, path.string(), "");
+  PlanSummary summary;
+  if (top.has("shard")) {
+    const Node s = top["shard"];
+    const auto count_of = [](const Node& n, long long min) {
+      const auto value = n.integer<long long>();
+      if (value < min) n.fail("a whole number >= " + std::to_string(min));
+      return static_cast<std::size_t>(value);
+    };
+    PlanShard shard;
+    shard.index = count_of(s["index"], 0);
+    shard.count = count_of(s["count"], 1);
+    shard.objects = count_of(s["objects"], 0);
+    if (shard.index >= shard.count) s["index"].fail("an index below the count " + std::to_string(shard.count));
+    summary.shard = shard;
+  }
+  const Node results = top["results"];
+  std::vector<PlanSummaryRow>& rows = summary.rows;
   for (std::size_t k = 0; k < results.size(); ++k) {
     const Node r = results[k];
     PlanSummaryRow row;
@@ -402,9 +422,14 @@ std::vector<PlanSummaryRow> read_plan_summary_json(const std::filesystem::path& 
       row.flat_stability_n = r["flat_stability_n"].number();
     }
     row.plan = r["plan"].text();
+    if (r.has("object_index") && !r["object_index"].is_null()) {
+      const auto index = r["object_index"].integer<long long>();
+      if (index < 0) r["object_index"].fail("a whole number >= 0");
+      row.object_index = static_cast<std::size_t>(index);
+    }
     rows.push_back(row);
   }
-  return rows;
+  return summary;
 }
 
 }  // namespace tipforge

@@ -245,11 +245,27 @@ PlanFile plan_file(const ObjectVerification& ov, const std::vector<PlanTip>& tip
   return file;
 }
 
-/// The summary rows of an object, its plan.json named `plan` relative to summary.json.
-void add_summary_rows(const ObjectVerification& ov, const std::string& plan, std::vector<PlanSummaryRow>& rows) {
+/// The folder of each object of a batch: its stem, numbered when stems repeat, over the whole batch
+/// (so a shard names an object's folder as the unsharded run does).
+std::vector<std::string> object_folders(const std::vector<VerifyObject>& objects) {
+  std::map<std::string, int> stems;
+  std::vector<std::string> folders;
+  for (const VerifyObject& input : objects) {
+    const std::string stem = input.path.stem().string();
+    const int seen = stems[stem]++;
+    folders.push_back(safe_name(stem) + (seen > 0 ? "_" + std::to_string(seen + 1) : std::string()));
+  }
+  return folders;
+}
+
+/// The summary rows of an object (at `index` in the batch), its plan.json named `plan` relative to
+/// summary.json.
+void add_summary_rows(const ObjectVerification& ov, std::size_t index, const std::string& plan,
+                      std::vector<PlanSummaryRow>& rows) {
   for (const PairVerification& pv : ov.pairs) {
     PlanSummaryRow row;
     row.object = ov.name;
+    row.object_index = index;
     row.pair = pv.tips[0] + "," + pv.tips[1];
     row.feasible = pv.designed.feasible;
     row.reason = pv.designed.reason;
@@ -269,29 +285,32 @@ VerificationResult run_verification(const std::vector<VerifyObject>& objects, co
                                     const std::vector<VerifyPair>& pairs, const PlanTip& flat,
                                     const VerifyOptions& options, const std::filesystem::path& out_dir) {
   check_inputs(objects, tips, pairs);
-  Progress progress(options, objects.size() * (pairs.size() + 1));
+  if (options.shard_count < 1 || options.shard_index >= options.shard_count) {
+    throw InvalidInput("verify: shard " + std::to_string(options.shard_index) + "/" +
+                       std::to_string(options.shard_count) + ": expected an index 0 ... count - 1 and a count >= 1");
+  }
+  const bool sharded = options.shard_count > 1;
+  const bool batch = objects.size() > 1 || sharded;
+  const std::vector<std::string> folders = object_folders(objects);
+  std::vector<std::size_t> mine;
+  for (std::size_t k = options.shard_index; k < objects.size(); k += options.shard_count) mine.push_back(k);
+  Progress progress(options, mine.size() * (pairs.size() + 1));
   VerificationResult result;
-  std::map<std::string, int> stems;
   std::vector<PlanSummaryRow> rows;
-  const bool batch = objects.size() > 1;
-  for (const VerifyObject& input : objects) {
-    // A batch gets one folder per object, numbered when stems repeat.
-    std::filesystem::path dir = out_dir;
-    if (batch) {
-      const std::string stem = input.path.stem().string();
-      const int seen = stems[stem]++;
-      dir = out_dir / (safe_name(stem) + (seen > 0 ? "_" + std::to_string(seen + 1) : std::string()));
-    }
-    ObjectVerification ov = verify_object(input, dir, tips, pairs, flat, options, progress);
+  for (const std::size_t k : mine) {
+    const std::filesystem::path dir = batch ? out_dir / folders[k] : out_dir;
+    ObjectVerification ov = verify_object(objects[k], dir, tips, pairs, flat, options, progress);
     ov.json = dir / "plan.json";
     write_plan_json(ov.json, plan_file(ov, tips, pairs, flat, options));
-    add_summary_rows(ov, (batch ? dir.filename() / "plan.json" : "plan.json").string(), rows);
+    add_summary_rows(ov, k, (batch ? std::filesystem::path(folders[k]) / "plan.json" : "plan.json").string(), rows);
     result.objects.push_back(std::move(ov));
   }
   progress.finish();
   if (batch) {
     result.summary = out_dir / "summary.json";
-    write_plan_summary_json(result.summary, rows);
+    std::optional<PlanShard> shard;
+    if (sharded) shard = PlanShard{options.shard_index, options.shard_count, objects.size()};
+    write_plan_summary_json(result.summary, rows, shard);
   }
   return result;
 }

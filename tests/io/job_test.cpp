@@ -278,15 +278,17 @@ TEST(JobFitSolidSections, ParsedWithDefaultsAndOverrides) {
   EXPECT_EQ(defaults.fit.parameterisation, "height_field");
   EXPECT_DOUBLE_EQ(defaults.solid.resolution_mm, 0.2);
   EXPECT_EQ(defaults.solid.mount, "baxter_electric");
+  EXPECT_DOUBLE_EQ(defaults.solid.density_kg_m3, 1210.0);
 
   const Job job = load_job(write_job_text(dir,
                                           "tipforge_job: 1\nobjects:\n  - shape: box\n"
                                           "fit:\n  parameterisation: paper\n  resolution: 0.5\n"
-                                          "solid:\n  resolution: 0.3\n  thin_wall: fail\n"
+                                          "solid:\n  resolution: 0.3\n  thin_wall: fail\n  density: 1100\n"
                                           "  overrides:\n    slot.clearance: -0.1\n"));
   EXPECT_EQ(job.fit.parameterisation, "paper");
   EXPECT_DOUBLE_EQ(job.fit.resolution_mm, 0.5);
   EXPECT_EQ(job.solid.thin_wall, "fail");
+  EXPECT_DOUBLE_EQ(job.solid.density_kg_m3, 1100.0);
   ASSERT_EQ(job.solid.mount_overrides.size(), 1u);
   EXPECT_EQ(job.solid.mount_overrides[0].first, "slot.clearance");
   EXPECT_EQ(job.solid.mount_overrides[0].second, "-0.1");
@@ -303,6 +305,7 @@ TEST(JobFitSolidSections, BadValuesNameTheKey) {
   expect_error("solid:\n  resolution: 0.001\n", "solid.resolution");
   expect_error("solid:\n  mount: missing.yaml\n", "solid.mount");
   expect_error("solid:\n  overrides: 3\n", "solid.overrides");
+  expect_error("solid:\n  density: 1.2\n", "solid.density");
 }
 
 }  // namespace

@@ -200,6 +200,126 @@ TEST(PlanCli, BatchWritesOneFolderPerObjectAndASummary) {
   EXPECT_NE(r.out.find("box"), std::string::npos);
 }
 
+/// `json` without its timing fields (wall times differ between any two runs) and the thread count
+/// (results do not depend on it).
+json without_timings(json j) {
+  if (j.is_object()) {
+    j.erase("timings");
+    j.erase("threads");
+    for (auto& [key, value] : j.items()) value = without_timings(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) value = without_timings(value);
+  }
+  return j;
+}
+
+/// A batch of five objects, two with the same file stem (their folders are numbered): the
+/// objects of the sharding tests and of docs/scale-out.md's scripts.
+std::vector<std::string> shard_batch(const fs::path& dir) {
+  fs::create_directories(dir / "more");
+  write_stl(dir / "cylinder.stl", make_cylinder(16, 90, 48, 4.0));
+  write_stl(dir / "box.stl", make_box(30, 40, 60, 4.0));
+  write_stl(dir / "ball.stl", make_sphere(20, 24, 4.0));
+  write_stl(dir / "more" / "cylinder.stl", make_cylinder(12, 70, 48, 4.0));
+  write_stl(dir / "slab.stl", make_box(25, 50, 20, 4.0));
+  return {"cylinder.stl", "box.stl", "ball.stl", "more/cylinder.stl", "slab.stl"};
+}
+
+/// The rows of a summary.json with their plan.json read in (timings left out), object by object.
+json results_with_plans(const fs::path& summary) {
+  json out = json::array();
+  for (json row : read_json(summary)["results"]) {
+    row["plan_json"] = without_timings(read_json(summary.parent_path() / row["plan"].get<std::string>()));
+    row.erase("plan");
+    out.push_back(row);
+  }
+  return out;
+}
+
+TEST(PlanCli, ShardedBatchMergesIntoWhatOneRunGives) {
+  const fs::path dir = testing::fresh_temp_dir();
+  std::string objects;
+  for (const std::string& o : shard_batch(dir)) objects += " '" + o + "'";
+  const std::string base = "plan --design '" + (bundled_design().dir / "design.json").string() + "' --objects" +
+                           objects + " --pair I,II --no-ply --perturb 2" + kFast;
+  const RunResult whole = run(dir, base + " --out whole");
+  ASSERT_TRUE(whole.exit_code == 0 || whole.exit_code == 4) << whole.err;
+  for (const int n : {2, 3}) {
+    std::string shards;
+    for (int i = 0; i < n; ++i) {
+      const std::string out = "s" + std::to_string(n) + "_" + std::to_string(i);
+      const RunResult r = run(dir, base + " --shard " + std::to_string(i) + "/" + std::to_string(n) + " --out " + out);
+      ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.err;
+      EXPECT_EQ(read_json(dir / out / "summary.json")["shard"]["count"], n);
+      shards += " " + out;
+    }
+    const RunResult merged = run(dir, "merge" + shards + " --out m" + std::to_string(n));
+    EXPECT_EQ(merged.exit_code, whole.exit_code) << merged.err;
+    EXPECT_NE(merged.out.find("merged " + std::to_string(n) + " shards, 5 objects"), std::string::npos) << merged.out;
+    // Same rows in the same order, the same plans (the numbered folder included), whatever N.
+    const fs::path summary = dir / ("m" + std::to_string(n)) / "summary.json";
+    EXPECT_EQ(results_with_plans(summary), results_with_plans(dir / "whole" / "summary.json")) << n << " shards";
+  }
+  EXPECT_TRUE(fs::is_regular_file(dir / "s2_1" / "cylinder_2" / "plan.json"));  // more/cylinder.stl, object 3
+}
+
+TEST(PlanCli, GnuParallelScriptOfScaleOutDocsGivesTheUnshardedResult) {
+  // examples/scale-out/plan_parallel.sh (docs/scale-out.md): 2 shards of 1 thread with GNU parallel.
+  if (std::system("command -v parallel > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "GNU parallel not installed (Debian: parallel): scale-out script test skipped";
+  }
+  const fs::path dir = testing::fresh_temp_dir();
+  std::string list;
+  for (const std::string& o : shard_batch(dir)) list += o + "\n";
+  write_text_file_atomically(dir / "objects.txt", list);
+  const std::string design = (bundled_design().dir / "design.json").string();
+  const std::string flags = " --pair I,II --no-ply --perturb 2 --iterations 6 --centres 2";
+  const RunResult whole =
+      run(dir, "plan --design '" + design + "' --objects $(cat objects.txt) --threads 2 --out whole" + flags);
+  ASSERT_TRUE(whole.exit_code == 0 || whole.exit_code == 4) << whole.err;
+  const std::string script = (testing::source_dir() / "examples" / "scale-out" / "plan_parallel.sh").string();
+  const std::string command = "cd '" + dir.string() + "' && TIPFORGE='" + std::string(TIPFORGE_EXECUTABLE) + "' '" +
+                              script + "' 2 par '" + design + "' objects.txt" + flags + " > par.txt 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_EQ(status, 0) << read_file(dir / "par.txt");
+  EXPECT_TRUE(fs::is_regular_file(dir / "par" / "shard-0" / "summary.json"));
+  EXPECT_TRUE(fs::is_regular_file(dir / "par" / "shard-1" / "summary.json"));
+  EXPECT_EQ(results_with_plans(dir / "par" / "merged" / "summary.json"),
+            results_with_plans(dir / "whole" / "summary.json"));
+}
+
+TEST(PlanCli, MergeRefusesIncompleteOrMixedShards) {
+  const fs::path dir = testing::fresh_temp_dir();
+  const std::vector<std::string> objects = shard_batch(dir);
+  const std::string base = "plan --design '" + (bundled_design().dir / "design.json").string() + "' --objects '" +
+                           objects[0] + "' '" + objects[1] + "' '" + objects[2] +
+                           "' --pair I,I --no-ply --no-stability" + kFast;
+  ASSERT_LE(run(dir, base + " --shard 0/2 --out a").exit_code, 4);
+  ASSERT_LE(run(dir, base + " --shard 1/2 --out b").exit_code, 4);
+  RunResult r = run(dir, "merge a --out m");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("shard(s) 1 of 2 are missing"), std::string::npos) << r.err;
+  r = run(dir, "merge a a b --out m");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("given twice"), std::string::npos) << r.err;
+  r = run(dir, "merge a nowhere --out m");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("nowhere: no summary.json"), std::string::npos) << r.err;
+  r = run(dir, base + " --shard 2/2 --out c");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--shard: expected I/N"), std::string::npos) << r.err;
+  r = run(dir, base + " --shard 1/x --out c");
+  EXPECT_EQ(r.exit_code, 2);
+  // A shard from another batch (3 objects vs 1) is refused.
+  ASSERT_LE(run(dir, "plan --design '" + (bundled_design().dir / "design.json").string() + "' --object '" + objects[0] +
+                         "' --pair I,I --no-ply --no-stability --shard 0/2 --out d" + kFast)
+                .exit_code,
+            4);
+  r = run(dir, "merge d b --out m");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("expected the shards of one batch"), std::string::npos) << r.err;
+}
+
 TEST(PlanCli, BadInputIsExitCodeTwo) {
   const fs::path dir = testing::fresh_temp_dir();
   const fs::path object = cylinder_stl(dir);

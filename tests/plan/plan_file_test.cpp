@@ -199,10 +199,15 @@ TEST(PlanFile, MissingOrMistypedFieldsAreNamed) {
 
 TEST(PlanFile, SummaryReadsBack) {
   const std::vector<PlanSummaryRow> rows{
-      {"box", "I,II", true, "", 1.25, false, std::nullopt, "box/plan.json", 12.5, std::nullopt},
-      {"can", "I,II", false, "too large", std::nullopt, true, 0.5, "can/plan.json", std::nullopt, 7.25}};
+      {"box", "I,II", true, "", 1.25, false, std::nullopt, "box/plan.json", 12.5, std::nullopt, 0},
+      {"can", "I,II", false, "too large", std::nullopt, true, 0.5, "can/plan.json", std::nullopt, 7.25, 4}};
   const std::filesystem::path path = testing::fresh_temp_dir() / "summary.json";
-  write_plan_summary_json(path, rows);
+  write_plan_summary_json(path, rows, PlanShard{0, 4, 7});
+  const PlanSummary summary = read_plan_summary(path);
+  ASSERT_TRUE(summary.shard.has_value());
+  EXPECT_EQ(summary.shard->count, 4U);
+  EXPECT_EQ(summary.shard->objects, 7U);
+  EXPECT_EQ(summary.rows[1].object_index, 4U);
   const std::vector<PlanSummaryRow> read = read_plan_summary_json(path);
   ASSERT_EQ(read.size(), 2U);
   EXPECT_EQ(read[0].cost_mm2, 1.25);
@@ -213,6 +218,13 @@ TEST(PlanFile, SummaryReadsBack) {
   EXPECT_FALSE(read[0].flat_stability_n.has_value());
   EXPECT_EQ(read[1].flat_stability_n, 7.25);
   EXPECT_EQ(read[1].plan, "can/plan.json");
+  // Without a shard block (one run) there is none; a bad one names the field.
+  write_plan_summary_json(path, rows);
+  EXPECT_FALSE(read_plan_summary(path).shard.has_value());
+  nlohmann::json doc = nlohmann::json::parse(slurp(path));
+  doc["shard"] = {{"index", 3}, {"count", 2}, {"objects", 7}};
+  std::ofstream(path) << doc.dump();
+  EXPECT_THROW_NAMING((void)read_plan_summary(path), InvalidInput, "summary.json", "/shard/index");
 }
 
 TEST(PlanFile, ChoicesRejectUnknownWords) {

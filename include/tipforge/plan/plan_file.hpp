@@ -154,14 +154,36 @@ struct PlanSummaryRow {
   std::string plan;                        ///< the plan.json, relative to summary.json
   std::optional<double> stability_n;       ///< the pair's stability (min_n, N) when computed
   std::optional<double> flat_stability_n;  ///< the flat baseline's
+  /// Position of the object in the whole batch (--objects), 0-based; unset in files written before
+  /// sharding existed. merge_plan_shards orders by it.
+  std::optional<std::size_t> object_index;
+};
+
+/// Which part of a batch a summary.json holds (`tipforge plan --shard I/N`): the objects whose
+/// position k in the whole batch has k mod count = index.
+struct PlanShard {
+  std::size_t index = 0;    ///< I, 0 … count − 1
+  std::size_t count = 1;    ///< N ≥ 1
+  std::size_t objects = 0;  ///< objects in the whole batch (all shards)
+};
+
+/// A whole summary.json.
+struct PlanSummary {
+  std::vector<PlanSummaryRow> rows;  ///< one per object and pair
+  std::optional<PlanShard> shard;    ///< set when the file is one shard of a batch
 };
 
 /// Writes OUT/summary.json (`tipforge.plan-summary/1`) atomically.
 /// \throws IoError when the file cannot be written
-void write_plan_summary_json(const std::filesystem::path& path, const std::vector<PlanSummaryRow>& rows);
+void write_plan_summary_json(const std::filesystem::path& path, const std::vector<PlanSummaryRow>& rows,
+                             const std::optional<PlanShard>& shard = std::nullopt);
 
 /// Reads a summary.json written by write_plan_summary_json.
 /// \throws IoError, InvalidInput as read_plan_json
 [[nodiscard]] std::vector<PlanSummaryRow> read_plan_summary_json(const std::filesystem::path& path);
+
+/// read_plan_summary_json with the file's shard block.
+/// \throws IoError, InvalidInput as read_plan_json (also for a shard block with index ≥ count)
+[[nodiscard]] PlanSummary read_plan_summary(const std::filesystem::path& path);
 
 }  // namespace tipforge

@@ -54,6 +54,11 @@ struct VerifyOptions {
   /// eq. 12 get the pull test, and the one with the highest min_n is planned (ties: the lower cost).
   PlanObjective objective = PlanObjective::residual;
   int objective_candidates = 16;  ///< see objective, ≥ 1
+  /// Plan only the objects at positions k with k mod shard_count = shard_index (`--shard I/N`);
+  /// folder names and summary rows are those of the whole batch, so shards merge into what one
+  /// run gives (merge_plan_shards). shard_count = 1: every object.
+  std::size_t shard_index = 0;
+  std::size_t shard_count = 1;  ///< see shard_index, ≥ 1
   /// Called before each object and pair (done, total, what), e.g. for a progress bar; may be empty.
   std::function<void(std::size_t, std::size_t, const std::string&)> progress;
 };
@@ -93,9 +98,12 @@ struct VerificationResult {
 /// Plans every pair and the flat baseline on every object and writes the reports: for one object
 /// OUT/plan.json, OUT/plan_<A>_<B>.ply per pair and OUT/plan_flat.ply; for several objects the same
 /// in OUT/<object stem>/ (numbered when stems repeat) and OUT/summary.json. All files atomically.
+/// With options.shard_count > 1 only the shard's objects are planned, always in the batch layout,
+/// and summary.json records the shard.
 /// An infeasible grasp is a result (feasible: false with the reason), not an error.
-/// \throws InvalidInput when there is no object, no pair, a pair indexes a missing tip, or a mesh
-///         cannot be read (the message names the file); IoError when a file cannot be written
+/// \throws InvalidInput when there is no object, no pair, a pair indexes a missing tip, the shard
+///         index is not below the count, or a mesh cannot be read (the message names the file);
+///         IoError when a file cannot be written
 [[nodiscard]] VerificationResult run_verification(const std::vector<VerifyObject>& objects,
                                                   const std::vector<PlanTip>& tips,
                                                   const std::vector<VerifyPair>& pairs, const PlanTip& flat,
