@@ -35,30 +35,6 @@ bool valid_tip_name(const std::string& name) {
   });
 }
 
-/// Escapes text for an XML attribute or comment.
-std::string xml_text(const std::string& text) {
-  std::string out;
-  for (const char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
-
 std::string inertia_element(const Eigen::Matrix3d& i) {
   return "<inertia ixx=\"" + num(i(0, 0)) + "\" ixy=\"" + num(i(0, 1)) + "\" ixz=\"" + num(i(0, 2)) + "\" iyy=\"" +
          num(i(1, 1)) + "\" iyz=\"" + num(i(1, 2)) + "\" izz=\"" + num(i(2, 2)) + "\"/>";
@@ -77,7 +53,7 @@ std::string tip_link(const std::string& link, const TipGeometry& g, const std::s
   s << indent << "<link name=\"" << link << "\">\n"
     << indent << "  <visual>\n"
     << indent << "    <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n"
-    << indent << "    <geometry><mesh filename=\"" << xml_text(g.mesh_uri)
+    << indent << "    <geometry><mesh filename=\"" << escape_markup(g.mesh_uri)
     << "\" scale=\"0.001 0.001 0.001\"/></geometry>\n"
     << indent << "  </visual>\n"
     << indent << "  <collision>\n"
@@ -159,7 +135,8 @@ std::string baxter_xacro(const std::string& name, const TipGeometry& g, double d
     << "    <link name=\"${parent_link}_tip\">\n"
     << "      <visual>\n"
     << "        <origin rpy=\"0 0 ${pi*(g_reflect+1)/2}\" xyz=\"0 0 0\"/>\n"
-    << "        <geometry><mesh filename=\"" << xml_text(g.mesh_uri) << "\" scale=\"0.001 0.001 0.001\"/></geometry>\n"
+    << "        <geometry><mesh filename=\"" << escape_markup(g.mesh_uri)
+    << "\" scale=\"0.001 0.001 0.001\"/></geometry>\n"
     << "      </visual>\n"
     << "      <collision>\n"
     << "        <origin rpy=\"0 0 ${pi*(g_reflect+1)/2}\" xyz=\"" << reflected(c.x()) << " " << reflected(c.y()) << " "
@@ -187,7 +164,7 @@ std::string generic_urdf(const std::string& name, const std::string& mount, cons
   std::ostringstream s;
   s << "<?xml version=\"1.0\"?>\n"
     << header_comment(name, g, density) << "<!-- The tip on a finger link whose frame is the tip frame of mount '"
-    << xml_text(mount) << "'. -->\n"
+    << escape_markup(mount) << "'. -->\n"
     << "<robot name=\"tipforge_tip_" << name << "\">\n"
     << "  <link name=\"finger\"/>\n"
     << "  <!-- tipforge tip snippet: begin -->\n"

@@ -28,5 +28,11 @@ TEST(FormatNumber, NonFiniteValues) {
   EXPECT_EQ(format_number(std::numeric_limits<double>::quiet_NaN()), "nan");
 }
 
+TEST(EscapeMarkup, TheFiveSpecialCharactersAndNothingElse) {
+  EXPECT_EQ(escape_markup("a<b & \"c\" > 'd'"), "a&lt;b &amp; &quot;c&quot; &gt; &#39;d&#39;");
+  EXPECT_EQ(escape_markup("tip_I.stl \xc3\xa9 #/x~y"), "tip_I.stl \xc3\xa9 #/x~y");
+  EXPECT_EQ(escape_markup(""), "");
+}
+
 }  // namespace
 }  // namespace tipforge
