@@ -35,6 +35,16 @@ bool valid_tip_name(const std::string& name) {
   });
 }
 
+/// The end of both xacro macros: the fixed joint from the macro's parent link to the tip.
+constexpr const char* xacro_macro_end =
+    "    <joint name=\"${parent_link}_tip_joint\" type=\"fixed\">\n"
+    "      <xacro:insert_block name=\"joint_origin\"/>\n"
+    "      <parent link=\"${parent_link}\"/>\n"
+    "      <child link=\"${parent_link}_tip\"/>\n"
+    "    </joint>\n"
+    "  </xacro:macro>\n"
+    "</robot>\n";
+
 std::string inertia_element(const Eigen::Matrix3d& i) {
   return "<inertia ixx=\"" + num(i(0, 0)) + "\" ixy=\"" + num(i(0, 1)) + "\" ixz=\"" + num(i(0, 2)) + "\" iyy=\"" +
          num(i(1, 1)) + "\" iyz=\"" + num(i(1, 2)) + "\" izz=\"" + num(i(2, 2)) + "\"/>";
@@ -150,13 +160,7 @@ std::string baxter_xacro(const std::string& name, const TipGeometry& g, double d
     << "        " << inertia_element(g.mass.inertia_kg_m2) << "\n"
     << "      </inertial>\n"
     << "    </link>\n"
-    << "    <joint name=\"${parent_link}_tip_joint\" type=\"fixed\">\n"
-    << "      <xacro:insert_block name=\"joint_origin\"/>\n"
-    << "      <parent link=\"${parent_link}\"/>\n"
-    << "      <child link=\"${parent_link}_tip\"/>\n"
-    << "    </joint>\n"
-    << "  </xacro:macro>\n"
-    << "</robot>\n";
+    << xacro_macro_end;
   return s.str();
 }
 
@@ -184,13 +188,7 @@ std::string generic_xacro(const std::string& name, const TipGeometry& g, double 
     << header_comment(name, g, density) << "<robot xmlns:xacro=\"http://www.ros.org/wiki/xacro\" name=\"tip_" << name
     << "\">\n"
     << "  <xacro:macro name=\"tipforge_tip_" << name << "\" params=\"parent_link *joint_origin\">\n"
-    << tip_link("${parent_link}_tip", g, "    ") << "    <joint name=\"${parent_link}_tip_joint\" type=\"fixed\">\n"
-    << "      <xacro:insert_block name=\"joint_origin\"/>\n"
-    << "      <parent link=\"${parent_link}\"/>\n"
-    << "      <child link=\"${parent_link}_tip\"/>\n"
-    << "    </joint>\n"
-    << "  </xacro:macro>\n"
-    << "</robot>\n";
+    << tip_link("${parent_link}_tip", g, "    ") << xacro_macro_end;
   return s.str();
 }
 

@@ -5,6 +5,7 @@
 #include "tipforge/ros/urdf.hpp"
 
 #include "expect_error.hpp"
+#include "external_tool.hpp"
 #include "test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/errors.hpp"
@@ -21,15 +22,8 @@ namespace tipforge {
 namespace {
 namespace fs = std::filesystem;
 
-bool have(const std::string& tool) {
-  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
-}
-
-int run(const std::string& command, const fs::path& log, std::string& output) {
-  const int status = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
-  output = fs::exists(log) ? read_file(log) : std::string();
-  return status;
-}
+using testing::have;
+using testing::run;
 
 /// A box shaped like a Baxter tip body in its tip frame T: 15 x 13 x 36 mm, pad toward +y.
 TriangleMesh tip_like_box() {

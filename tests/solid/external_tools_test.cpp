@@ -2,6 +2,7 @@
 // (manifold, one part, slices to G-code). Each test skips with a message when its tool is absent.
 // Kept to a few runs: prusa-slicer takes seconds per call.
 
+#include "external_tool.hpp"
 #include "solid_test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/io/mesh_io.hpp"
@@ -17,16 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool have(const std::string& tool) {
-  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
-}
-
-/// Runs `command` with stdout and stderr to `log`; returns the exit status and fills `output`.
-int run(const std::string& command, const fs::path& log, std::string& output) {
-  const int status = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
-  output = fs::exists(log) ? read_file(log) : std::string();
-  return status;
-}
+using testing::have;
+using testing::run;
 
 /// The integer after `label` and a colon in admesh's report ("Number of parts       :     1").
 long field(const std::string& text, const std::string& label, int column = 0) {
