@@ -214,7 +214,8 @@ nlohmann::json write_member_maps(const std::filesystem::path& residual_dir, cons
           {"points_x_y_designed_flat_mm", xyr}};
 }
 
-// DIR/residuals/: the maps of every member and residuals.json (schema tipforge.residuals/1).
+// DIR/residuals/: the maps of every member and residuals.json (schema tipforge.residuals/1), made
+// from the design.json already written.
 void write_residual_maps(const std::filesystem::path& out_dir, const FitStageInput& input,
                          const std::vector<Primitive>& primitives, const FitStageResult& result) {
   const std::filesystem::path residual_dir = out_dir / "residuals";
@@ -226,7 +227,13 @@ void write_residual_maps(const std::filesystem::path& out_dir, const FitStageInp
                                        input.area_points[primitives[t].areas[m]]));
     }
   }
+  // Provenance: the maps belong to this design.json (written just before), so the report can
+  // refuse maps of another fit left in the folder.
+  const nlohmann::json inputs =
+      nlohmann::json::array({{{"role", "design"}, {"path", "design.json"}, {"hash", file_content_hash(design.path)}}});
   const nlohmann::json doc = {{"schema", "tipforge.residuals/1"},
+                              {"job", {{"hash", design.job_hash}}},
+                              {"inputs", inputs},
                               {"scale_mm", design.residual_scale_mm},
                               {"scale",
                                "symmetric, blue -scale .. white 0 .. red +scale, saturated beyond (scale = the "
@@ -280,8 +287,8 @@ FitStageResult run_fit_stage(const FitStageInput& input, const std::filesystem::
   for (std::size_t t = 0; t < primitives.size(); ++t) fit_tip(t, primitives[t], input, options.fit, result);
   rms_against_every_tip(input, primitives, result);
   result.design.residual_scale_mm = residual_colour_scale(result.fits);
-  if (options.write_residual_maps) write_residual_maps(out_dir, input, primitives, result);
   write_design(result.design.path, result.design);
+  if (options.write_residual_maps) write_residual_maps(out_dir, input, primitives, result);
   return result;
 }
 

@@ -290,6 +290,35 @@ void check_report_inputs(const std::filesystem::path& dir, bool has_design, bool
   if (has_solids) check_solids(dir, design, clusters);
 }
 
+/// The `inputs[]` a stage file records (empty when it has none; the checks then name the missing
+/// role).
+std::vector<InputRecord> recorded_inputs(const JsonFile& file) {
+  const Ptr root{};
+  std::vector<InputRecord> inputs;
+  if (!file.has(root / "inputs") || !file.at(root / "inputs").is_array()) return inputs;
+  for (std::size_t i = 0; i < file.size(root / "inputs"); ++i) {
+    const Ptr p = root / "inputs" / i;
+    inputs.push_back({file.string(p / "role"), file.string(p / "path"), file.string(p / "hash")});
+  }
+  return inputs;
+}
+
+/// residuals.json of the folder's design.json: its schema, its job and the design it was made from.
+void check_residuals(const std::filesystem::path& dir, const JsonFile& design, const JsonFile& residuals) {
+  const Ptr root{};
+  const std::string name = residuals.path.string();
+  if (!residuals.has(root / "schema") || !residuals.at(root / "schema").is_string() ||
+      residuals.string(root / "schema") != "tipforge.residuals/1") {
+    throw InvalidInput(
+        name + ": schema: expected \"tipforge.residuals/1\"" +
+        (residuals.has(root / "schema") ? ", got " + residuals.at(root / "schema").dump() : ", missing"));
+  }
+  const std::string job =
+      residuals.has(root / "job" / "hash") ? residuals.string(root / "job" / "hash") : std::string();
+  check_same_job("design.json", design.string(root / "job" / "hash"), name, job);
+  check_input_hash(name, recorded_inputs(residuals), "design", dir / "design.json");
+}
+
 ReportInputs load_report_inputs(const std::filesystem::path& dir) {
   std::error_code ec;
   const bool has_design = std::filesystem::is_regular_file(dir / "design.json", ec);
@@ -299,32 +328,45 @@ ReportInputs load_report_inputs(const std::filesystem::path& dir) {
   if (has_design) in.design = load_json_file(dir, "design.json");
   if (std::filesystem::is_regular_file(dir / "residuals" / "residuals.json", ec)) {
     in.residuals = load_json_file(dir, "residuals/residuals.json");
+    if (in.design) check_residuals(dir, *in.design, *in.residuals);
   }
   if (has_solids) in.solids = load_json_file(dir, "solids.json");
   return in;
 }
 
-/// A `tipforge plan` file must be of the folder's job and design.json (a `tipforge check` file
-/// names STL tips, not a design, and is shown as it is).
-void check_plan_provenance(const std::filesystem::path& dir, const ReportInputs& in, const JsonFile& plan) {
-  const Ptr root{};
-  if (!in.design || !plan.has(root / "command") || !plan.at(root / "command").is_string() ||
-      plan.string(root / "command") != "plan") {
-    return;
+/// A `tipforge check` file names the tip STLs it checked (and the solids.json beside them): each
+/// one that is a file of this folder (by file name) must be the folder's file as it was checked.
+/// A check of tips that are not the folder's (a scan of a print, say) is shown as it is, with a
+/// note.
+void check_check_provenance(Page& page, const std::filesystem::path& dir, const JsonFile& plan,
+                            const std::string& name) {
+  const std::vector<InputRecord> inputs = recorded_inputs(plan);
+  std::size_t tips_here = 0;
+  std::error_code ec;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (inputs[i].role != "tip" && inputs[i].role != "solids") continue;
+    const std::filesystem::path here = dir / std::filesystem::path(inputs[i].path).filename();
+    if (!std::filesystem::is_regular_file(here, ec)) continue;
+    check_file_hash(here, inputs[i].hash, name + ": inputs[" + std::to_string(i) + "].hash (" + inputs[i].path + ")");
+    if (inputs[i].role == "tip") ++tips_here;
   }
+  if (tips_here == 0) page.notes.push_back(name + ": a check of tips that are not files of this folder");
+}
+
+/// A `tipforge plan` file must be of the folder's job and design.json; a `tipforge check` file
+/// must have checked the folder's tip files as they are now (check_check_provenance).
+void check_plan_provenance(Page& page, const std::filesystem::path& dir, const ReportInputs& in, const JsonFile& plan) {
+  const Ptr root{};
   const std::string name = (plan.origin.empty() ? plan.path : plan.origin).string();
+  const std::string command =
+      plan.has(root / "command") && plan.at(root / "command").is_string() ? plan.string(root / "command") : "";
+  if (command == "check") check_check_provenance(page, dir, plan, name);
+  if (!in.design || command != "plan") return;
   const std::string job = plan.has(root / "job_hash") && plan.at(root / "job_hash").is_string()
                               ? plan.string(root / "job_hash")
                               : std::string();
   check_same_job("design.json", in.design->string(root / "job" / "hash"), name, job);
-  std::vector<InputRecord> inputs;
-  if (plan.has(root / "inputs") && plan.at(root / "inputs").is_array()) {
-    for (std::size_t i = 0; i < plan.size(root / "inputs"); ++i) {
-      const Ptr p = root / "inputs" / i;
-      inputs.push_back({plan.string(p / "role"), plan.string(p / "path"), plan.string(p / "hash")});
-    }
-  }
-  check_input_hash(name, inputs, "design", dir / "design.json");
+  check_input_hash(name, recorded_inputs(plan), "design", dir / "design.json");
 }
 
 struct Section {
@@ -398,7 +440,7 @@ ReportResult write_report(const std::filesystem::path& dir, const ReportOptions&
 
   const ReportInputs inputs = load_report_inputs(dir);
   const std::vector<JsonFile> plans = load_plan_files(page, options.plan_files);
-  for (const JsonFile& plan : plans) check_plan_provenance(dir, inputs, plan);
+  for (const JsonFile& plan : plans) check_plan_provenance(page, dir, inputs, plan);
   const std::vector<Section> sections = page_sections(page, inputs, plans);
   const std::string html = fill_page_template(page, templates, inputs.clusters, sections);
 

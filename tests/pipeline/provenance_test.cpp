@@ -87,6 +87,13 @@ void expect_report_refused(const fs::path& dir, std::initializer_list<std::strin
   EXPECT_FALSE(fs::exists(dir / "report" / "index.html")) << "a page was written for a refused folder";
 }
 
+/// The folder's `file` with `change` applied to its JSON.
+void change_json(const fs::path& dir, const std::string& file, const std::function<void(json&)>& change) {
+  json doc = json::parse(slurp(dir / file));
+  change(doc);
+  write_text_file_atomically(dir / file, doc.dump(2) + "\n");
+}
+
 void StageFilesRecordTheJobAndTheirInputsHashes(const Runs& runs) {
   const fs::path& dir = runs.first;
   const json clusters = json::parse(slurp(dir / "clusters.json"));
@@ -105,6 +112,10 @@ void StageFilesRecordTheJobAndTheirInputsHashes(const Runs& runs) {
   EXPECT_EQ(solids["tips"][0]["stl_hash"], file_content_hash(dir / solids["tips"][0]["stl"].get<std::string>()));
   EXPECT_EQ(solids["tips"][0]["three_mf_hash"],
             file_content_hash(dir / solids["tips"][0]["three_mf"].get<std::string>()));
+  const json residuals = json::parse(slurp(dir / "residuals" / "residuals.json"));
+  EXPECT_EQ(residuals["job"]["hash"], clusters["job"]["hash"]);
+  EXPECT_EQ(residuals["inputs"][0]["role"], "design");
+  EXPECT_EQ(residuals["inputs"][0]["hash"], file_content_hash(dir / "design.json"));
   // The unmixed folder reports.
   const fs::path copy = runs.copy_of_first("clean");
   EXPECT_NO_THROW((void)write_report(copy, report_options()));
@@ -127,6 +138,52 @@ void ReportRefusesATipOrAreaOfAnotherRun(const Runs& runs) {
   fs::copy_file(runs.second / "areas" / "area_05.ply", area / "areas" / "area_05.ply",
                 fs::copy_options::overwrite_existing);
   expect_report_refused(area, {"area_05.ply", "areas[5].hash"});
+}
+
+void ReportRefusesResidualMapsOfAnotherFit(const Runs& runs) {
+  const fs::path other_job = runs.copy_of_first("residuals_job");
+  fs::copy_file(runs.second / "residuals" / "residuals.json", other_job / "residuals" / "residuals.json",
+                fs::copy_options::overwrite_existing);
+  expect_report_refused(other_job, {"residuals.json", "different jobs"});
+  // Same job, maps of another fit (a refit whose residuals were not rewritten).
+  const fs::path refit = runs.copy_of_first("residuals_refit");
+  change_json(refit, "residuals/residuals.json", [](json& d) { d["inputs"][0]["hash"] = "0123456789abcdef"; });
+  expect_report_refused(refit, {"residuals.json", "design", "0123456789abcdef"});
+}
+
+/// A plan.json as `tipforge check` writes its provenance for the tip STL files `tips`.
+json check_plan_of(const std::vector<fs::path>& tips) {
+  json inputs = json::array();
+  for (const fs::path& tip : tips)
+    inputs.push_back({{"role", "tip"}, {"path", tip.string()}, {"hash", file_content_hash(tip)}});
+  return json{{"schema", "tipforge.plan/1"},
+              {"command", "check"},
+              {"inputs", inputs},
+              {"tips", {"tip_I.stl", "tip_II.stl"}},
+              {"feasible", false},
+              {"reason", "test"},
+              {"flat", {{"tips", {"flat", "flat"}}, {"feasible", false}, {"reason", "test"}}}};
+}
+
+void ReportRefusesACheckOfAnotherRunsTips(const Runs& runs) {
+  const fs::path dir = runs.copy_of_first("check");
+  write_text_file_atomically(dir / "plan.json", check_plan_of({dir / "tip_I.stl", dir / "tip_II.stl"}).dump());
+  EXPECT_NO_THROW((void)write_report(dir, report_options()));
+  // The second run's tips, checked under the same names: not the folder's tips.
+  write_text_file_atomically(dir / "plan.json",
+                             check_plan_of({runs.second / "tip_I.stl", runs.second / "tip_II.stl"}).dump());
+  expect_report_refused(dir, {"plan.json", "tip_I.stl", "inputs[0].hash"});
+  // Tips that are not files of this folder at all (a scanned print, say) are shown, with a note.
+  const fs::path scans = runs.base / "scans";
+  fs::create_directories(scans);
+  fs::copy_file(runs.second / "tip_I.stl", scans / "scan_I.stl");
+  fs::copy_file(runs.second / "tip_II.stl", scans / "scan_II.stl");
+  write_text_file_atomically(dir / "plan.json", check_plan_of({scans / "scan_I.stl", scans / "scan_II.stl"}).dump());
+  fs::remove_all(dir / "report");
+  const ReportResult shown = write_report(dir, report_options());
+  bool noted = false;
+  for (const std::string& n : shown.notes) noted = noted || n.find("not files of this folder") != std::string::npos;
+  EXPECT_TRUE(noted);
 }
 
 void SameJobButAnotherClusteringIsRefused(const Runs& runs) {
@@ -175,13 +232,6 @@ void ReportRefusesAPlanOfAnotherDesign(const Runs& runs) {
   expect_report_refused(dir, {"plan.json", "design", "0123456789abcdef"});
 }
 
-/// The folder's `file` with `change` applied to its JSON.
-void change_json(const fs::path& dir, const std::string& file, const std::function<void(json&)>& change) {
-  json doc = json::parse(slurp(dir / file));
-  change(doc);
-  write_text_file_atomically(dir / file, doc.dump(2) + "\n");
-}
-
 void ReportIsAsStrictAsTheStages(const Runs& runs) {
   // Each of the cases: fit, solid and plan refuse them, so the report does too.
   const struct {
@@ -209,6 +259,10 @@ void ReportIsAsStrictAsTheStages(const Runs& runs) {
        "design.json",
        [](json& d) { d["schema"] = "tipforge.design/2"; },
        {"design.json", "schema"}},
+      {"residuals_unknown_schema",
+       "residuals/residuals.json",
+       [](json& d) { d["schema"] = "tipforge.residuals/7"; },
+       {"residuals.json", "schema", "tipforge.residuals/7"}},
       {"solids_no_schema", "solids.json", [](json& d) { d.erase("schema"); }, {"solids.json", "schema"}},
       {"solids_bad_hash",
        "solids.json",
@@ -237,6 +291,8 @@ TEST(Provenance, MixedFoldersAreRefused) {
   SameJobButAnotherClusteringIsRefused(runs);
   FitRefusesAnAreaOfAnotherRun(runs);
   ReportRefusesAPlanOfAnotherDesign(runs);
+  ReportRefusesResidualMapsOfAnotherFit(runs);
+  ReportRefusesACheckOfAnotherRunsTips(runs);
 }
 
 }  // namespace
