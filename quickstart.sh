@@ -18,7 +18,8 @@ packages=(build-essential cmake pkg-config ccache git
 if [ "$mode" = test ]; then
   # check_urdf (liburdfdom-tools) and xmllint (libxml2-utils) check the tips' URDF and xacro files.
   # parallel: the GNU parallel scale-out script's test (docs/scale-out.md).
-  packages+=(admesh prusa-slicer chromium liburdfdom-tools libxml2-utils parallel)
+  # slurm-wlm and munge: the Slurm job-array script's test starts a single-node Slurm itself (root only).
+  packages+=(admesh prusa-slicer chromium liburdfdom-tools libxml2-utils parallel slurm-wlm munge)
 fi
 
 install_missing() {

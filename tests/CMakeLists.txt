@@ -5,7 +5,7 @@ target_compile_definitions(tipforge_test_support INTERFACE
   TIPFORGE_BINARY_DIR="${PROJECT_BINARY_DIR}"
   TIPFORGE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
-foreach(module core io geometry contact cluster fit solid ros stability plan report pipeline cli fuzz)
+foreach(module core io geometry contact cluster fit solid ros print stability plan report pipeline cli fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

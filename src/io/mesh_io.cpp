@@ -3,6 +3,7 @@
 // the other formats in assimp_reader.cpp, 3MF in three_mf.cpp.
 
 #include "tipforge/io/mesh_io.hpp"
+#include "tipforge/io/three_mf.hpp"
 
 #include "mesh_io_internal.hpp"
 #include "tipforge/core/atomic_file.hpp"
@@ -492,6 +493,15 @@ void write_3mf(const fs::path& path, const TriangleMesh& mesh) {
   io_detail::check_mesh_for_writing(path, mesh, "3MF", true);
   const std::string package = io_detail::build_3mf_package(path, mesh);
   write_buffer(path, package);
+}
+
+void write_3mf_objects(const fs::path& path, const std::vector<std::pair<std::string, TriangleMesh>>& objects) {
+  if (objects.empty()) throw InvalidInput(prefix(path) + "no object to write as 3MF");
+  for (const auto& [name, mesh] : objects) {
+    if (name.empty()) throw InvalidInput(prefix(path) + "a 3MF object needs a name");
+    io_detail::check_mesh_for_writing(path, mesh, ("3MF object '" + name + "'").c_str(), true);
+  }
+  write_buffer(path, io_detail::build_3mf_package(path, objects));
 }
 
 void write_ply(const fs::path& path, const TriangleMesh& mesh, const std::vector<Rgb>& vertex_colors,

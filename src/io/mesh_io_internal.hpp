@@ -104,6 +104,10 @@ void check_before_assimp(const std::filesystem::path& path, std::string_view hea
 /// \throws IoError when libzip fails
 [[nodiscard]] std::string build_3mf_package(const std::filesystem::path& path, const TriangleMesh& mesh);
 
+/// The same with one named object (and build item) per entry, in order.
+[[nodiscard]] std::string build_3mf_package(const std::filesystem::path& path,
+                                            const std::vector<std::pair<std::string, TriangleMesh>>& objects);
+
 /// Checks that the mesh has a face, every face indexes an existing vertex (three distinct ones when
 /// `distinct_corners`), and every coordinate is finite and fits a float; `what` names the format.
 /// \throws InvalidInput naming `path` otherwise

@@ -24,8 +24,9 @@ namespace fs = std::filesystem;
 /// Whether a top-level entry is an output `scope` replaces.
 bool replaced_by(OutputScope scope, const std::string& name, bool is_dir) {
   static const std::regex tip_solid(R"(tip_[A-Za-z0-9_.-]+\.(stl|3mf))");
-  const bool solid_outputs =
-      name == "solids.json" || name == "report" || (name == "urdf" && is_dir) || std::regex_match(name, tip_solid);
+  static const std::regex plate(R"(plate\.(3mf|json|gcode|slicer\.log))");
+  const bool solid_outputs = name == "solids.json" || name == "report" || (name == "urdf" && is_dir) ||
+                             std::regex_match(name, tip_solid) || std::regex_match(name, plate);
   if (scope == OutputScope::from_solid) return solid_outputs && (name != "report" || is_dir);
   const bool fit_outputs = solid_outputs || name == "design.json" || (name == "residuals" && is_dir);
   if (scope == OutputScope::from_fit) return fit_outputs && (name != "report" || is_dir);

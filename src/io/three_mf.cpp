@@ -4,6 +4,7 @@
 #include "mesh_io_internal.hpp"
 
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 #include "tipforge/core/version.hpp"
 
 #include <zip.h>
@@ -15,6 +16,8 @@
 #include <ctime>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace tipforge::io_detail {
 namespace {
@@ -46,19 +49,12 @@ void append_number(std::string& out, double value) {
   out.append(text.data(), text.size());
 }
 
-std::string model_xml(const TriangleMesh& mesh) {
-  std::string xml;
-  xml.reserve(64 * mesh.vertices.size() + 48 * mesh.faces.size() + 1024);
+/// One <object> with its mesh (vertices and triangles).
+void append_object(std::string& xml, int id, const std::string& name, const TriangleMesh& mesh) {
+  xml += "  <object id=\"" + std::to_string(id) + "\" type=\"model\"";
+  if (!name.empty()) xml += " name=\"" + escape_markup(name) + "\"";
   xml +=
-      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      "<model unit=\"millimeter\" xml:lang=\"en-US\" "
-      "xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\">\n"
-      " <metadata name=\"Application\">tipforge ";
-  xml += version();
-  xml +=
-      "</metadata>\n"
-      " <resources>\n"
-      "  <object id=\"1\" type=\"model\">\n"
+      ">\n"
       "   <mesh>\n"
       "    <vertices>\n";
   for (const Eigen::Vector3d& v : mesh.vertices) {
@@ -78,12 +74,28 @@ std::string model_xml(const TriangleMesh& mesh) {
   xml +=
       "    </triangles>\n"
       "   </mesh>\n"
-      "  </object>\n"
-      " </resources>\n"
-      " <build>\n"
-      "  <item objectid=\"1\"/>\n"
-      " </build>\n"
-      "</model>\n";
+      "  </object>\n";
+}
+
+/// The model of `objects` (name, mesh in mm): one object and one build item each.
+std::string model_xml(const std::vector<std::pair<std::string, const TriangleMesh*>>& objects) {
+  std::size_t size = 1024;
+  for (const auto& object : objects) size += 64 * object.second->vertices.size() + 48 * object.second->faces.size();
+  std::string xml;
+  xml.reserve(size);
+  xml +=
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<model unit=\"millimeter\" xml:lang=\"en-US\" "
+      "xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\">\n"
+      " <metadata name=\"Application\">tipforge ";
+  xml += version();
+  xml += "</metadata>\n <resources>\n";
+  for (std::size_t k = 0; k < objects.size(); ++k) {
+    append_object(xml, static_cast<int>(k + 1), objects[k].first, *objects[k].second);
+  }
+  xml += " </resources>\n <build>\n";
+  for (std::size_t k = 0; k < objects.size(); ++k) xml += "  <item objectid=\"" + std::to_string(k + 1) + "\"/>\n";
+  xml += " </build>\n</model>\n";
   return xml;
 }
 
@@ -138,7 +150,17 @@ constexpr time_t entry_time = 946728000;
 }  // namespace
 
 std::string build_3mf_package(const std::filesystem::path& path, const TriangleMesh& mesh) {
-  const std::string model = model_xml(canonical_order(mesh));
+  return build_3mf_package(path, std::vector<std::pair<std::string, TriangleMesh>>{{"", mesh}});
+}
+
+std::string build_3mf_package(const std::filesystem::path& path,
+                              const std::vector<std::pair<std::string, TriangleMesh>>& objects) {
+  std::vector<TriangleMesh> ordered;
+  ordered.reserve(objects.size());
+  for (const auto& object : objects) ordered.push_back(canonical_order(object.second));
+  std::vector<std::pair<std::string, const TriangleMesh*>> named;
+  for (std::size_t k = 0; k < objects.size(); ++k) named.emplace_back(objects[k].first, &ordered[k]);
+  const std::string model = model_xml(named);
   zip_error_t error;
   zip_error_init(&error);
   std::unique_ptr<zip_source_t, SourceDeleter> buffer(zip_source_buffer_create(nullptr, 0, 0, &error));

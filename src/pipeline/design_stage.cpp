@@ -1,6 +1,7 @@
 #include "tipforge/pipeline/design_stage.hpp"
 
 #include "tipforge/core/enum_names.hpp"
+#include "tipforge/core/format.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/core/stopwatch.hpp"
 #include "tipforge/stage_files/choices.hpp"
@@ -39,8 +40,10 @@ DesignStageResult run_design(const Job& job, const std::filesystem::path& out_di
   const Stopwatch clock;
   DesignStageResult result;
   // Mount problems are input errors: find them before minutes of work.
-  const SolidStageOptions solid_options = solid_stage_options_from_job(job, options.templates_dir);
+  SolidStageOptions solid_options = solid_stage_options_from_job(job, options.templates_dir);
+  solid_options.print = options.print;
   (void)resolve_mount_template(solid_options.mount, solid_options.templates_dir);
+  if (solid_options.print.gcode) (void)resolve_print_profile(solid_options.print, solid_options.templates_dir);
   result.cluster = run_cluster_stage(job, out_dir, options.cluster);
   log_info("fitting " + std::to_string(result.cluster.k) + " fingertip surfaces");
   result.fit = run_fit_stage(fit_stage_input(result.cluster), out_dir, fit_stage_options_from_job(job));
@@ -63,6 +66,28 @@ const SolidStageTip* find_solid(const SolidStageResult& solid, const std::string
   for (const auto& tip : solid.tips)
     if (tip.name == name) return &tip;
   return nullptr;
+}
+
+/// The lines after the solids table: the print plate (and its G-code) and the URDF folder.
+std::string solid_outputs_summary(const SolidStageResult& result) {
+  std::ostringstream out;
+  if (result.plate) {
+    const PlateStageResult& p = *result.plate;
+    out << "print plate " << p.plate.file.string() << ": " << p.plate.parts.size() << " parts, "
+        << (p.plate.orientation == PrintOrientation::pad_up ? "pad up" : "on the side") << "\n";
+    if (p.gcode) {
+      out << "G-code " << p.gcode->file.string() << ": print time " << format_number(p.gcode->print_time_s / 60, 4)
+          << " min, filament " << format_number(p.gcode->filament_mm / 1000, 4) << " m";
+      if (p.gcode->filament_g) out << " (" << format_number(*p.gcode->filament_g, 4) << " g)";
+      out << "\n";
+    } else if (!p.gcode_message.empty()) {
+      out << p.gcode_message << "\n";
+    }
+  }
+  if (!result.tips.empty() && !result.tips.front().urdf.empty()) {
+    out << "URDF and xacro of each tip in " << result.tips.front().urdf.parent_path().string() << " (docs/ros.md)\n";
+  }
+  return out.str();
 }
 
 }  // namespace
@@ -95,6 +120,7 @@ std::string format_design_summary(const DesignStageResult& result) {
   std::snprintf(line, sizeof line, "K = %d (%s), %zu contact areas, %.1f s\n", result.cluster.k,
                 to_string(result.cluster.k_source), result.cluster.contacts.areas.size(), result.time_s);
   out << line;
+  out << solid_outputs_summary(result.solid);
   return out.str();
 }
 
@@ -110,9 +136,7 @@ std::string format_solid_summary(const SolidStageResult& result) {
                   tip.stl.string().c_str());
     out << line;
   }
-  if (!result.tips.empty() && !result.tips.front().urdf.empty()) {
-    out << "URDF and xacro of each tip in " << result.tips.front().urdf.parent_path().string() << " (docs/ros.md)\n";
-  }
+  out << solid_outputs_summary(result);
   return out.str();
 }
 

@@ -1,5 +1,6 @@
 #include "tipforge/pipeline/solid_stage.hpp"
 
+#include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/content_hash.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
@@ -10,6 +11,8 @@
 #include "tipforge/solid/mount.hpp"
 #include "tipforge/stage_files/provenance.hpp"
 #include "tipforge/stage_files/solids_file.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <set>
@@ -99,9 +102,70 @@ void check_tips_for_solids(const std::string& file, const Design& design) {
   }
 }
 
+std::string orientation_name(PrintOrientation orientation) {
+  return orientation == PrintOrientation::pad_up ? "pad_up" : "on_side";
+}
+
+/// DIR/plate.json: the parts, where they lie, their unsupported area, and the slicer's figures.
+void write_plate_json(const PlateStageResult& r, const std::filesystem::path& path) {
+  nlohmann::ordered_json parts = nlohmann::ordered_json::array();
+  for (const PlatePart& part : r.plate.parts) {
+    parts.push_back({{"name", part.name},
+                     {"min_mm", {part.box.min().x(), part.box.min().y(), part.box.min().z()}},
+                     {"max_mm", {part.box.max().x(), part.box.max().y(), part.box.max().z()}},
+                     {"overhang_area_mm2", part.overhang_area_mm2}});
+  }
+  nlohmann::ordered_json doc{{"schema", "tipforge.plate/1"},
+                             {"tipforge_version", version()},
+                             {"file", r.plate.file.filename().string()},
+                             {"unit", "millimeter"},
+                             {"orientation", orientation_name(r.plate.orientation)},
+                             {"footprint_mm", {r.plate.footprint_mm.x(), r.plate.footprint_mm.y()}},
+                             {"parts", parts}};
+  if (r.gcode) {
+    doc["gcode"] = {{"file", r.gcode->file.filename().string()},
+                    {"print_time_s", r.gcode->print_time_s},
+                    {"filament_mm", r.gcode->filament_mm},
+                    {"filament_g", r.gcode->filament_g ? nlohmann::ordered_json(*r.gcode->filament_g) : nullptr},
+                    {"slice_s", r.gcode->slice_seconds}};
+  } else {
+    doc["gcode"] = nullptr;
+    doc["gcode_message"] = r.gcode_message;
+  }
+  write_text_file_atomically(path, doc.dump(2) + "\n");
+}
+
+/// plate.3mf (and plate.gcode when asked and prusa-slicer is there) of the written tips.
+PlateStageResult write_print_plate(const SolidStageResult& solids, const std::filesystem::path& out_dir,
+                                   const SolidStageOptions& options) {
+  std::vector<PlateTip> tips;
+  for (const SolidStageTip& tip : solids.tips) tips.push_back(PlateTip{tip.name, tip.solid.mesh});
+  PlateStageResult r;
+  r.plate = write_plate(tips, out_dir / "plate.3mf", options.print.layout);
+  if (options.print.gcode) {
+    const std::filesystem::path profile = resolve_print_profile(options.print, options.templates_dir);
+    const std::filesystem::path slicer = find_prusa_slicer();
+    if (slicer.empty()) {
+      r.gcode_message =
+          "prusa-slicer is not installed (Debian: apt-get install prusa-slicer), so plate.3mf was not "
+          "sliced; slice it with the profile " +
+          profile.string();
+      log_warning(r.gcode_message);
+    } else {
+      log_info("slicing plate.3mf with " + slicer.string());
+      r.gcode = slice_plate(slicer, r.plate.file, profile, out_dir / "plate.gcode");
+    }
+  }
+  r.json = out_dir / "plate.json";
+  write_plate_json(r, r.json);
+  return r;
+}
+
 SolidStageResult build_and_write_solids(const Design& design, const std::string& where,
                                         const std::filesystem::path& out_dir, const SolidStageOptions& options) {
   check_tips_for_solids(where, design);
+  if (options.print.gcode)
+    (void)resolve_print_profile(options.print, options.templates_dir);  // before the solids are built
   SolidStageResult result;
   result.mount_file = resolve_mount_template(options.mount, options.templates_dir);
   const MountTemplate mount = load_mount_template(result.mount_file, options.mount_overrides);
@@ -130,10 +194,22 @@ SolidStageResult build_and_write_solids(const Design& design, const std::string&
     }
   }
   write_solids(out_dir / "solids.json", solids_record(result, design));
+  if (options.print.plate || options.print.gcode) result.plate = write_print_plate(result, out_dir, options);
   return result;
 }
 
 }  // namespace
+
+std::filesystem::path resolve_print_profile(const PlateStageOptions& options,
+                                            const std::filesystem::path& templates_dir) {
+  const std::filesystem::path profile =
+      options.profile.empty() ? templates_dir / "print" / "tpu95a_prusaslicer.ini" : options.profile;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(profile, ec)) {
+    throw InvalidInput("print profile " + profile.string() + " not found (expected a PrusaSlicer .ini)");
+  }
+  return profile;
+}
 
 SolidStageResult run_solid_stage(const Design& design, const std::filesystem::path& out_dir,
                                  const SolidStageOptions& options) {

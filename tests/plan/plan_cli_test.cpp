@@ -288,6 +288,32 @@ TEST(PlanCli, GnuParallelScriptOfScaleOutDocsGivesTheUnshardedResult) {
             results_with_plans(dir / "whole" / "summary.json"));
 }
 
+TEST(PlanCli, SlurmJobArrayScriptOnASingleNodeSlurm) {
+  // examples/scale-out/plan_slurm.sh (docs/scale-out.md) on a single-node Slurm that
+  // slurm_single_node.sh starts in the test's folder (munged, slurmctld, slurmd) and stops again.
+  const fs::path dir = testing::fresh_temp_dir();
+  std::string list;
+  for (const std::string& o : shard_batch(dir)) list += (dir / o).string() + "\n";  // the jobs run elsewhere
+  write_text_file_atomically(dir / "objects.txt", list);
+  const std::string design = (bundled_design().dir / "design.json").string();
+  const std::string flags = " --pair I,II --no-ply --perturb 2 --iterations 6 --centres 2";
+  const std::string runner = (testing::source_dir() / "tests" / "plan" / "slurm_single_node.sh").string();
+  const std::string script = (testing::source_dir() / "examples" / "scale-out" / "plan_slurm.sh").string();
+  const std::string command = "TIPFORGE='" + std::string(TIPFORGE_EXECUTABLE) + "' '" + runner + "' '" +
+                              (dir / "slurm").string() + "' '" + script + "' 2 out '" + design + "' '" +
+                              (dir / "objects.txt").string() + "'" + flags + " > '" + (dir / "slurm.txt").string() +
+                              "' 2>&1";
+  fs::create_directories(dir / "slurm");
+  const int status = std::system(command.c_str());
+  const std::string log = read_file(dir / "slurm.txt");
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 77) GTEST_SKIP() << log;
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << log;
+  const RunResult whole = run(dir, "plan --design '" + design + "' --objects $(cat objects.txt) --out whole" + flags);
+  ASSERT_TRUE(whole.exit_code == 0 || whole.exit_code == 4) << whole.err;
+  EXPECT_EQ(results_with_plans(dir / "slurm" / "out" / "merged" / "summary.json"),
+            results_with_plans(dir / "whole" / "summary.json"));
+}
+
 TEST(PlanCli, MergeRefusesIncompleteOrMixedShards) {
   const fs::path dir = testing::fresh_temp_dir();
   const std::vector<std::string> objects = shard_batch(dir);

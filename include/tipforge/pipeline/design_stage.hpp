@@ -24,6 +24,7 @@ namespace tipforge {
 struct DesignStageOptions {
   ClusterStageOptions cluster;          ///< threads of the difference matrix
   std::filesystem::path templates_dir;  ///< templates/ folder (find_templates_dir)
+  PlateStageOptions print;              ///< `--plate`, `--gcode` (docs/printing.md)
 };
 
 /// Everything the main job computed.

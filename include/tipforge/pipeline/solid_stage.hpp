@@ -5,16 +5,35 @@
 /// DIR/tip_<name>.stl (binary) and DIR/tip_<name>.3mf in the mount's tip frame (Rethink's tip
 /// frame for the Baxter template), mm, plus DIR/solids.json (volumes, triangles, validation checks).
 
+#include "tipforge/print/plate.hpp"
 #include "tipforge/ros/urdf.hpp"
 #include "tipforge/solid/solid.hpp"
 #include "tipforge/stage_files/design_file.hpp"
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace tipforge {
+
+/// The print plate of the solid stage (docs/printing.md): `--plate`, `--gcode`.
+struct PlateStageOptions {
+  bool plate = false;   ///< write DIR/plate.3mf and DIR/plate.json: every tip (designed and flat) twice
+  bool gcode = false;   ///< also slice the plate into DIR/plate.gcode with prusa-slicer (implies plate)
+  PlateOptions layout;  ///< orientation (default pad up), copies, gap, bed
+  /// PrusaSlicer profile; empty = <templates_dir>/print/tpu95a_prusaslicer.ini (TPU 95A).
+  std::filesystem::path profile;
+};
+
+/// What the print plate step wrote.
+struct PlateStageResult {
+  PlateResult plate;                ///< the plate (file, parts, footprint)
+  std::filesystem::path json;       ///< DIR/plate.json
+  std::optional<GcodeStats> gcode;  ///< the sliced plate, when prusa-slicer ran
+  std::string gcode_message;        ///< why there is no G-code (e.g. prusa-slicer not installed); empty otherwise
+};
 
 /// Options of run_solid_stage(); a job's `solid` section fills them.
 struct SolidStageOptions {
@@ -28,7 +47,8 @@ struct SolidStageOptions {
   bool write_3mf = true;  ///< also write tip_<name>.3mf
   /// Also write urdf/tip_<name>.urdf and .xacro (docs/ros.md).
   bool write_urdf = true;
-  UrdfOptions urdf;  ///< density (default TPU 95A, 1210 kg/m³) and mesh folder of the URDF files
+  UrdfOptions urdf;         ///< density (default TPU 95A, 1210 kg/m³) and mesh folder of the URDF files
+  PlateStageOptions print;  ///< the print plate (off by default)
 };
 
 /// One written tip.
@@ -44,8 +64,9 @@ struct SolidStageTip {
 
 /// Result of the solid stage.
 struct SolidStageResult {
-  std::vector<SolidStageTip> tips;   ///< designed tips in design order, then flat
-  std::filesystem::path mount_file;  ///< the template used
+  std::vector<SolidStageTip> tips;        ///< designed tips in design order, then flat
+  std::filesystem::path mount_file;       ///< the template used
+  std::optional<PlateStageResult> plate;  ///< the print plate, when asked for
 };
 
 /// Builds, validates and writes every tip of `design` and the flat baseline into `out_dir`
@@ -60,6 +81,12 @@ struct SolidStageResult {
 /// \throws InvalidInput / IoError for a bad design.json, and as the overload above
 [[nodiscard]] SolidStageResult run_solid_stage(const std::filesystem::path& design_path,
                                                const std::filesystem::path& out_dir, const SolidStageOptions& options);
+
+/// The PrusaSlicer profile `--gcode` slices with: options.profile, or
+/// <templates_dir>/print/tpu95a_prusaslicer.ini when that is empty (docs/printing.md).
+/// \throws InvalidInput naming the file when it does not exist
+[[nodiscard]] std::filesystem::path resolve_print_profile(const PlateStageOptions& options,
+                                                          const std::filesystem::path& templates_dir);
 
 /// Resolves a mount name or path to the template file.
 /// \throws InvalidInput when no such template exists (listing the available names)
