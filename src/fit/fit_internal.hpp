@@ -26,13 +26,19 @@ void validate_finite_members(const std::vector<AreaPoints>& members);
 /// members that are the larger set of γ (τ matched into them) are built once.
 class PrimitiveMatcher {
  public:
-  /// \pre members outlive the matcher and pass validate_finite_members()
-  PrimitiveMatcher(const std::vector<AreaPoints>& members, const PadSize& pad, double resolution_mm);
+  /// \pre members (and `support`, when not null) outlive the matcher and members pass
+  ///      validate_finite_members(). With a support only the τ samples on it are matched.
+  PrimitiveMatcher(const std::vector<AreaPoints>& members, const PadSize& pad, double resolution_mm,
+                   const PadSupport* support = nullptr);
   /// Matches (γ's nearest neighbours) and exact objective of eq. 10 for `surface`.
   [[nodiscard]] PrimitiveMatches match(const BezierPatch& surface) const;
 
  private:
+  /// τ of `surface`, restricted to the support when there is one.
+  [[nodiscard]] SurfaceSamples samples(const BezierPatch& surface) const;
+
   const std::vector<AreaPoints>* members_;
+  const PadSupport* support_;
   double resolution_mm_;
   std::size_t sample_count_;
   std::vector<std::unique_ptr<KdTree>> member_trees_;  // null where the area is the smaller set

@@ -106,9 +106,10 @@ void validate_members(const std::vector<AreaPoints>& members, const PadSize& pad
   }
 }
 
-PrimitiveMatcher::PrimitiveMatcher(const std::vector<AreaPoints>& members, const PadSize& pad, double resolution_mm)
-    : members_(&members), resolution_mm_(resolution_mm) {
-  sample_count_ = discretise_surface(BezierPatch(pad), resolution_mm).points.size();
+PrimitiveMatcher::PrimitiveMatcher(const std::vector<AreaPoints>& members, const PadSize& pad, double resolution_mm,
+                                   const PadSupport* support)
+    : members_(&members), support_(support), resolution_mm_(resolution_mm) {
+  sample_count_ = samples(BezierPatch(pad)).points.size();
   member_trees_.resize(members.size());
   for (std::size_t i = 0; i < members.size(); ++i) {
     // γ(τ, C): τ is the first argument, so it is "the smaller set" also when the sizes are equal.
@@ -116,8 +117,23 @@ PrimitiveMatcher::PrimitiveMatcher(const std::vector<AreaPoints>& members, const
   }
 }
 
+SurfaceSamples PrimitiveMatcher::samples(const BezierPatch& surface) const {
+  SurfaceSamples tau = discretise_surface(surface, resolution_mm_);
+  if (support_ == nullptr) return tau;
+  SurfaceSamples kept;
+  kept.count_u = tau.count_u;
+  kept.count_v = tau.count_v;
+  for (std::size_t k = 0; k < tau.points.size(); ++k) {
+    if (!support_->contains(tau.points[k].x(), tau.points[k].y())) continue;
+    kept.points.push_back(tau.points[k]);
+    kept.parameters.push_back(tau.parameters[k]);
+  }
+  // A support always holds the nodes around its members' points; keep τ whole if it does not.
+  return kept.points.empty() ? tau : kept;
+}
+
 PrimitiveMatches PrimitiveMatcher::match(const BezierPatch& surface) const {
-  const SurfaceSamples tau = discretise_surface(surface, resolution_mm_);
+  const SurfaceSamples tau = samples(surface);
   const std::vector<AreaPoints>& members = *members_;
   PrimitiveMatches out;
   out.sample_parameters = tau.parameters;

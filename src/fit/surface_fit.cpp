@@ -317,8 +317,12 @@ FitResult fit_primitive_surface(const std::vector<AreaPoints>& members, const Pa
     return m.objective + smoothness.evaluate(surface.control_points(), parameterisation, nullptr);
   };
 
+  SupportOptions support_options = options.support;
+  support_options.resolution_mm = options.resolution_mm;
+  result.support = compute_pad_support(members, pad, support_options);
   const BezierPatch start = least_squares_height_field(members, pad, options);
-  const fit_detail::PrimitiveMatcher matcher(members, pad, options.resolution_mm);
+  const fit_detail::PrimitiveMatcher matcher(members, pad, options.resolution_mm,
+                                             options.fit_on_support ? &result.support : nullptr);
   std::unique_ptr<fit_detail::PaperConstraints> constraints;
   if (paper) constraints = std::make_unique<fit_detail::PaperConstraints>(pad, options);
 

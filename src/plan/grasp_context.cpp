@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace tipforge {
 namespace plan_detail {
@@ -332,23 +334,29 @@ double pad_penetration(const GraspContext& ctx, const PlanTip& tip, const Planne
   return penetration;
 }
 
-/// Contact fraction: pad grid nodes within the contact tolerance of the surface / all nodes.
-double contact_fraction(const GraspContext& ctx, const PlanTip& tip, const RigidTransform& frame, double offset) {
+/// Contact fraction (pad grid nodes within the contact tolerance of the surface / all nodes) and
+/// the designed contact fraction (of those nodes, the share on the tip's support).
+std::pair<double, double> contact_fractions(const GraspContext& ctx, const PlanTip& tip, const RigidTransform& frame,
+                                            double offset) {
   const double hx = 0.5 * tip.pad.width_mm;
   const double hy = 0.5 * tip.pad.length_mm;
   const double g = ctx.options->contact_grid_mm;
   const int nx = std::max(2, static_cast<int>(std::ceil(tip.pad.width_mm / g - 1e-9)) + 1);
   const int ny = std::max(2, static_cast<int>(std::ceil(tip.pad.length_mm / g - 1e-9)) + 1);
   std::size_t near = 0;
+  std::size_t designed = 0;
   for (int j = 0; j < ny; ++j) {
     const double y = -hy + tip.pad.length_mm * j / (ny - 1);
     for (int i = 0; i < nx; ++i) {
       const double x = -hx + tip.pad.width_mm * i / (nx - 1);
       const Eigen::Vector3d q = frame.apply(Eigen::Vector3d(x, y, tip.height_at(x, y) + offset));
-      if (ctx.object->tree->closest_point(q).distance <= ctx.options->contact_tolerance_mm) ++near;
+      if (ctx.object->tree->closest_point(q).distance > ctx.options->contact_tolerance_mm) continue;
+      ++near;
+      if (tip.on_support(x, y)) ++designed;
     }
   }
-  return static_cast<double>(near) / static_cast<double>(nx * ny);
+  const double share = near > 0 ? static_cast<double>(designed) / static_cast<double>(near) : 0.0;
+  return {static_cast<double>(near) / static_cast<double>(nx * ny), share};
 }
 
 /// Per-finger metrics of a grasp: `tip` on finger `finger` (1 at c1, 2 at c2).
@@ -367,7 +375,7 @@ PlannedFinger finger_metrics(const GraspContext& ctx, const PlanTip& tip, int fi
   out.pad_offset_mm = offset;
   area_residuals(tip, area.points, offset, out);
   out.penetration_mm = pad_penetration(ctx, tip, out, offset);
-  out.contact_fraction = contact_fraction(ctx, tip, out.frame, offset);
+  std::tie(out.contact_fraction, out.designed_contact_fraction) = contact_fractions(ctx, tip, out.frame, offset);
   return out;
 }
 
@@ -387,6 +395,7 @@ GraspPlan evaluate(const GraspContext& ctx, const Grasp& grasp) {
   plan.grasp.n1 = plan.fingers[0].normal;
   plan.grasp.n2 = plan.fingers[1].normal;
   plan.antipodal = (plan.grasp.n1 + plan.grasp.n2).norm();
+  plan.antipodal_tolerance = ctx.options->antipodal_tolerance;
   plan.cost_mm2 = plan.fingers[0].gamma_mm2 + plan.fingers[1].gamma_mm2;
   if (ctx.gripper != nullptr) {
     const auto [pose, travel] =

@@ -139,6 +139,7 @@ json finger_json(const PlannedFinger& f) {
               {"residual_max_mm", f.residual_max_mm},
               {"shape_rms_mm", f.shape_rms_mm},
               {"contact_fraction", f.contact_fraction},
+              {"designed_contact_fraction", f.designed_contact_fraction},
               {"penetration_mm", f.penetration_mm},
               {"fingertip_frame", pose_json(f.frame)}};
 }
@@ -149,6 +150,7 @@ void finger_summaries(const GraspPlan& plan, json& block) {
   json residual;
   json gamma;
   json fraction;
+  json designed;
   json penetration;
   json points;
   json fingers = json::array();
@@ -162,14 +164,17 @@ void finger_summaries(const GraspPlan& plan, json& block) {
                          {"pad_offset_mm", f.pad_offset_mm}};
     gamma[key] = f.gamma_mm2;
     fraction[key] = f.contact_fraction;
+    designed[key] = f.designed_contact_fraction;
     penetration[key] = f.penetration_mm;
     points[key] = f.area_points;
   }
   fraction["mean"] = 0.5 * (plan.fingers[0].contact_fraction + plan.fingers[1].contact_fraction);
+  designed["mean"] = 0.5 * (plan.fingers[0].designed_contact_fraction + plan.fingers[1].designed_contact_fraction);
   penetration["max"] = std::max(plan.fingers[0].penetration_mm, plan.fingers[1].penetration_mm);
   block["residual"] = residual;
   block["gamma_mm2"] = gamma;
   block["contact_fraction"] = fraction;
+  block["designed_contact_fraction"] = designed;
   block["penetration_mm"] = penetration;
   block["area_points"] = points;
   block["fingers"] = fingers;
@@ -186,6 +191,7 @@ json block_json(const GraspPlan& plan) {
   block["feasible"] = plan.feasible;
   block["reason"] = plan.reason;
   block["opening_range_mm"] = json::array({plan.range.min_mm, plan.range.max_mm});
+  block["epsilon"] = json{{"value", plan.antipodal_tolerance}, {"source", plan.antipodal_tolerance_source}};
   if (has_grasp(plan)) {
     block["grasp"] = grasp_json(plan);
     block["cost_mm2"] = plan.cost_mm2;

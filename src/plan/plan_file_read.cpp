@@ -173,6 +173,8 @@ PlannedFinger read_finger(const Node& n) {
   f.residual_max_mm = n["residual_max_mm"].number();
   f.shape_rms_mm = n["shape_rms_mm"].number();
   f.contact_fraction = n["contact_fraction"].number();
+  // Written since issue 13; older files count every contact as designed.
+  f.designed_contact_fraction = n.has("designed_contact_fraction") ? n["designed_contact_fraction"].number() : 1.0;
   f.penetration_mm = n["penetration_mm"].number();
   f.frame = n["fingertip_frame"].pose();
   return f;
@@ -216,6 +218,10 @@ GraspPlan read_block(const Node& block) {
   if (range.size() != 2) range.fail("[Ω1, Ω2]");
   plan.range.min_mm = range[0].number();
   plan.range.max_mm = range[1].number();
+  if (block.has("epsilon")) {  // written since issue 13
+    plan.antipodal_tolerance = block["epsilon"]["value"].number();
+    plan.antipodal_tolerance_source = block["epsilon"]["source"].text();
+  }
   if (!block["grasp"].is_null()) read_grasp(block, plan);
   const Node collision = block["collision"];
   plan.collision.checked = collision["checked"].boolean();

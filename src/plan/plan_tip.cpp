@@ -144,8 +144,9 @@ MountGeometry checked_geometry(const MountTemplate& mount) {
 
 }  // namespace
 
-PlanTip plan_tip_from_patch(const std::string& name, const BezierPatch& patch, double depth_mm,
-                            const MountTemplate& mount, const PlanTipOptions& options) {
+PlanTip plan_tip_from_printed_pad(const std::string& name, const PrintedPad& pad, double depth_mm,
+                                  const MountTemplate& mount, const PlanTipOptions& options) {
+  const BezierPatch& patch = pad.surface;
   check_common(patch.pad(), depth_mm, options);
   const MountGeometry geometry = checked_geometry(mount);
   PlanTip tip;
@@ -155,29 +156,30 @@ PlanTip plan_tip_from_patch(const std::string& name, const BezierPatch& patch, d
   tip.depth_mm = depth_mm;
   tip.resolution_mm = options.resolution_mm;
   set_grid(tip);
-  const double half = depth_mm / 2;
-  if (patch.has_uniform_xy()) {
-    // Exactly τ(ρ) of the fit (discretise_surface), clamped as printed.
-    const SurfaceSamples samples = discretise_surface(patch, options.resolution_mm);
-    for (std::size_t k = 0; k < samples.points.size(); ++k) {
-      tip.heights[k] = std::clamp(samples.points[k].z(), -half, half);
-    }
-  } else {
-    for (int j = 0; j < tip.count_y; ++j) {
-      for (int i = 0; i < tip.count_x; ++i) {
-        tip.heights[grid_index(i, j, tip.count_x)] =
-            std::clamp(patch.height_at(node_x(tip, i), node_y(tip, j)), -half, half);
-      }
+  for (int j = 0; j < tip.count_y; ++j) {
+    for (int i = 0; i < tip.count_x; ++i) {
+      tip.heights[grid_index(i, j, tip.count_x)] = pad.height_at(node_x(tip, i), node_y(tip, j));
     }
   }
   // The solid stage's own rule, on the surface it prints.
-  const PadSurface printed{
-      [&patch, half](double x, double y) { return std::clamp(patch.height_at(x, y), -half, half); }, tip.pad.width_mm,
-      tip.pad.length_mm};
+  const PadSurface printed{[&pad](double x, double y) { return pad.height_at(x, y); }, tip.pad.width_mm,
+                           tip.pad.length_mm};
   tip.pad_shift_mm = solid_pad_shift(printed, mount, options.print_resolution_mm);
   tip.body_box_tip = Eigen::AlignedBox3d(Eigen::Vector3d(geometry.min_x, geometry.back_y, geometry.bottom_z),
                                          Eigen::Vector3d(geometry.max_x, geometry.front_y, geometry.top_z));
+  tip.support = std::make_shared<const PadSupport>(pad.support);
   finish(tip, mount, geometry.front_y);
+  return tip;
+}
+
+PlanTip plan_tip_from_patch(const std::string& name, const BezierPatch& patch, double depth_mm,
+                            const MountTemplate& mount, const PlanTipOptions& options) {
+  check_common(patch.pad(), depth_mm, options);
+  // The slab clamp is the printed pad of a whole-pad support with the range ±h/2.
+  const PrintedPad slab =
+      make_printed_pad(patch, PadSupport(patch.pad(), options.resolution_mm, -depth_mm / 2, depth_mm / 2));
+  PlanTip tip = plan_tip_from_printed_pad(name, slab, depth_mm, mount, options);
+  tip.support = nullptr;
   return tip;
 }
 

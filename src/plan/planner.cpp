@@ -27,6 +27,7 @@ GraspPlan answer(const GraspContext& ctx, const GraspSearch& search) {
     GraspPlan plan;
     plan.tips = {ctx.tip1->name, ctx.tip2->name};
     plan.range = ctx.range;
+    plan.antipodal_tolerance = ctx.options->antipodal_tolerance;
     plan.feasible = false;
     plan.reason = plan_detail::explain_no_candidate(ctx, search.totals());
     return plan;

@@ -7,6 +7,7 @@
 #include "tipforge/contact/contact_area.hpp"
 #include "tipforge/core/content_hash.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/core/stopwatch.hpp"
 #include "tipforge/core/version.hpp"
@@ -137,6 +138,39 @@ std::pair<GraspPlan, PlanStability> plan_pair(const PlanObject& object, const St
   return {std::move(chosen), s};
 }
 
+/// ε of eq. 11 for the pair (a, b) and why (docs/verification.md, "Antipodal tolerance"): the given
+/// one, or at least the paper's default and the largest |n1 + n2| of the tips' training grasps.
+std::pair<double, std::string> pair_epsilon(const PlanTip& a, const PlanTip& b, const VerifyOptions& options) {
+  const double given = options.plan.antipodal_tolerance;
+  if (!options.epsilon_from_training) return {given, "given (--epsilon)"};
+  const PlanTip& wider = b.training_antipodal > a.training_antipodal ? b : a;
+  if (wider.training_antipodal <= given) {
+    std::string why = "the default " + format_number(given, 3);
+    if (wider.training_antipodal > 0) {
+      why += " (the training grasps of tips " + a.name + ", " + b.name +
+             " reach |n1 + n2| = " + format_number(wider.training_antipodal, 3) + ")";
+    } else {
+      why += " (no training grasps known for tips " + a.name + ", " + b.name + ")";
+    }
+    return {given, why};
+  }
+  return {wider.training_antipodal,
+          "the training grasps of tip " + wider.name + ": |n1 + n2| = " + format_number(wider.training_antipodal, 3) +
+              " at " + wider.training_antipodal_source + " (above the default " + format_number(given, 3) + ")"};
+}
+
+/// plan_pair with the pair's ε, recorded in the plan.
+std::pair<GraspPlan, PlanStability> plan_pair_at_epsilon(const PlanObject& object, const StabilityObject* solid,
+                                                         const PlanTip& a, const PlanTip& b,
+                                                         const GripperSetup* gripper, const VerifyOptions& options) {
+  const auto [epsilon, why] = pair_epsilon(a, b, options);
+  VerifyOptions at = options;
+  at.plan.antipodal_tolerance = epsilon;
+  auto result = plan_pair(object, solid, a, b, gripper, at);
+  result.first.antipodal_tolerance_source = why;
+  return result;
+}
+
 /// Plans the flat baseline and every pair on one object (read from `input`), writing the PLY files
 /// into `dir` when asked.
 ObjectVerification verify_object(const VerifyObject& input, const std::filesystem::path& dir,
@@ -168,7 +202,7 @@ ObjectVerification verify_object(const VerifyObject& input, const std::filesyste
     if (!solid->warning().empty()) log_warning(input.path.string() + ": " + solid->warning());
   }
   const StabilityObject* tested = solid ? &*solid : nullptr;
-  const auto [flat_plan, flat_stability] = plan_pair(object, tested, flat, flat, gripper, options);
+  const auto [flat_plan, flat_stability] = plan_pair_at_epsilon(object, tested, flat, flat, gripper, options);
   progress.advance();
   for (const VerifyPair& p : pairs) {
     const PlanTip& a = tips[p.first];
@@ -176,7 +210,7 @@ ObjectVerification verify_object(const VerifyObject& input, const std::filesyste
     progress.report(ov.name + ": pair " + a.name + "," + b.name);
     PairVerification pv;
     pv.tips = {a.name, b.name};
-    std::tie(pv.designed, pv.stability) = plan_pair(object, tested, a, b, gripper, options);
+    std::tie(pv.designed, pv.stability) = plan_pair_at_epsilon(object, tested, a, b, gripper, options);
     pv.flat = flat_plan;
     pv.flat_stability = flat_stability;
     if (options.write_ply) {

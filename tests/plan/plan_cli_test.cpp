@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iomanip>
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
@@ -378,7 +379,7 @@ TEST(PlanCli, CheckOnOurOwnStlsReproducesPlan) {
                              "' --pair I,II --out planned --no-ply" + kFast);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ostringstream offsets;
-  offsets << "0," << shift_ii;
+  offsets << std::setprecision(17) << "0," << shift_ii;  // solids.json's shift to the bit
   r = run(dir, "check --tip '" + (b.dir / "tip_I.stl").string() + "' --tip '" + (b.dir / "tip_II.stl").string() +
                    "' --pad-offset " + offsets.str() + " --object '" + object.string() + "' --out checked --no-ply" +
                    kFast);

@@ -142,5 +142,44 @@ TEST(PlanTip, GammaIsTheFitsDifferenceAndNearestNodesAreExact) {
   EXPECT_NEAR(plan_detail::gamma(coarse, area), surface_difference(patch, area, 2.5), 1e-9);
 }
 
+TEST(PlanTip, PrintedPadTipFollowsThePrintedSurfaceAndCountsContactsOnItsSupport) {
+  // A flat surface whose support is the half x < 0 of the pad, measured at z = 0.
+  const PadSize pad;
+  std::vector<std::uint8_t> mask;
+  const PadSupport whole(pad, 0.25, 0, 0);
+  for (int j = 0; j < whole.count_y(); ++j) {
+    for (int i = 0; i < whole.count_x(); ++i) mask.push_back(whole.node_x(i) <= 0 ? 1 : 0);
+  }
+  const PadSupport half(pad, 0.25, mask, 0, 0);
+  const PrintedPad printed = make_printed_pad(BezierPatch(pad), half);
+  const PlanTip tip = plan_tip_from_printed_pad("half", printed, 10.0, baxter_mount(), PlanTipOptions{0.5, 0.2});
+  ASSERT_TRUE(tip.support);
+  EXPECT_TRUE(tip.on_support(-3, 0));
+  EXPECT_FALSE(tip.on_support(3, 0));
+  for (const Eigen::Vector3d& q : tip.samples()) EXPECT_DOUBLE_EQ(q.z(), printed.height_at(q.x(), q.y()));
+  // Both pads flat on the faces of a 60 mm box: every pad node touches, half of them on the support.
+  const PlanObject box(make_box(60, 60, 60), "box");
+  const Grasp grasp{{0, 0, -30}, {0, 0, 30}, {0, 0, -1}, {0, 0, 1}, {1, 0, 0}, "faces", false};
+  PlanOptions options;
+  options.min_opening_mm = 10;
+  options.max_opening_mm = 100;
+  const PlanTip flat = flat_plan_tip(pad, 10.0, baxter_mount());
+  const GraspPlan plan = evaluate_grasp(box, tip, flat, grasp, nullptr, options);
+  EXPECT_GT(plan.fingers[0].contact_fraction, 0.95);
+  EXPECT_NEAR(plan.fingers[0].designed_contact_fraction, 0.5, 0.05);
+  EXPECT_DOUBLE_EQ(plan.fingers[1].designed_contact_fraction, 1.0);  // no support: all designed
+  EXPECT_DOUBLE_EQ(plan.antipodal_tolerance, options.antipodal_tolerance);
+}
+
+TEST(PlanTip, PatchTipIsThePrintedPadOfTheSlabClamp) {
+  const BezierPatch patch = saddle();
+  const PlanTip from_patch = plan_tip_from_patch("s", patch, 4.0, baxter_mount());
+  const PlanTip slab = plan_tip_from_printed_pad("s", make_printed_pad(patch, PadSupport(patch.pad(), 0.5, -2.0, 2.0)),
+                                                 4.0, baxter_mount());
+  EXPECT_EQ(from_patch.heights, slab.heights);
+  EXPECT_EQ(from_patch.pad_shift_mm, slab.pad_shift_mm);
+  EXPECT_FALSE(from_patch.support);
+}
+
 }  // namespace
 }  // namespace tipforge

@@ -12,6 +12,7 @@
 /// "Surface fit".
 
 #include "tipforge/fit/bezier_patch.hpp"
+#include "tipforge/fit/pad_support.hpp"
 #include "tipforge/fit/residual.hpp"
 
 #include <Eigen/Core>
@@ -72,6 +73,14 @@ struct FitOptions {
   /// (mm) from where the matches were made. Halved after a round that does not lower F; the
   /// loop stops when it would fall below resolution_mm / 2.
   double paper_step_mm = 0.5;
+  /// The primitive's support on the pad (fit/pad_support.hpp), computed at resolution_mm (its own
+  /// resolution_mm is not used): coverage radius and dilation.
+  SupportOptions support;
+  /// Match only the τ samples on the support in eq. 10 (beyond the paper, issue 13): the surface
+  /// over pad regions no member touched then offers no nearest neighbours to the data, so it cannot
+  /// lower γ with steep walls there; the smoothness term alone shapes it. false: the whole τ (the
+  /// paper's eq. 10).
+  bool fit_on_support = true;
   /// Paper mode: also pin x of the u = 0, 1 control rows and y of the v = 0, 1 rows to the pad's
   /// edges (straight boundary, x-y image = the whole pad). Off by default: eq. 8 as printed fixes
   /// only the four corners.
@@ -113,6 +122,7 @@ struct FitResult {
   std::vector<double> member_objectives;  ///< γ(τ(ρ*), C_i) of each member, mm²
   std::vector<ResidualStats> residuals;   ///< per member: r_p = p_z − S(x_p, y_p)
   FlatTipEvaluation flat;                 ///< the flat-tip baseline on the same members
+  PadSupport support{PadSize{}, 0.25, 0, 0};  ///< the members' support (FitOptions::support), always computed
   std::string
       nlopt_status;  ///< NLopt's result of the last inner solve, e.g. "MAXEVAL_REACHED"; empty when no round ran
   std::vector<std::string> round_statuses;  ///< NLopt's result of every inner solve

@@ -7,11 +7,14 @@
 ///
 /// Conventions (docs/verification.md, "Tips"): F's origin is the contact point, Z^F the pad normal toward the object,
 /// Y^F the finger direction t; pad material lies at z ≤ S(x, y) over x ∈ [−w/2, w/2],
-/// y ∈ [−l/2, l/2]. The printed surface is clamp(S, −h/2, h/2) (the solid stage prints that).
+/// y ∈ [−l/2, l/2]. The surface is the printed pad of the tip (tipforge/fit/pad_support.hpp, the
+/// solid stage prints that): S within the members' height range on the support, falling off to the
+/// deepest measured level off it; a tip without a support is S clamped to ±h/2.
 
 #include "tipforge/core/mesh.hpp"
 #include "tipforge/core/rigid_transform.hpp"
 #include "tipforge/fit/bezier_patch.hpp"
+#include "tipforge/fit/pad_support.hpp"
 #include "tipforge/solid/mount.hpp"
 #include "tipforge/solid/solid.hpp"
 
@@ -51,6 +54,17 @@ struct PlanTip {
   /// between this and S count as pad penetration; deeper ones are body collisions. mm, < 0.
   double body_front_z_mm = -1;
   std::shared_ptr<const TipSurfaceIndex> index;  ///< τ search structure, built with the tip
+  /// Where the tip's members touched the pad (fit/pad_support.hpp); null: the whole pad counts as
+  /// designed (the flat baseline, a tip read from an STL, a design without a stored support).
+  std::shared_ptr<const PadSupport> support;
+  /// The largest |n1 + n2| over the training grasps of the tip's members (design.json's
+  /// training_antipodal), 0 when unknown: the planner's default ε of a pair is at least this.
+  double training_antipodal = 0;
+  /// The member area and grasp that set training_antipodal, for plan.json (empty when unknown).
+  std::string training_antipodal_source;
+
+  /// Whether (x, y) lies on the support (always, without one).
+  [[nodiscard]] bool on_support(double x, double y) const { return !support || support->contains(x, y); }
 
   /// S(x, y), mm: bilinear interpolation of the grid (exact at the nodes); outside the pad the
   /// border values extend.
@@ -76,14 +90,20 @@ struct PlanTipOptions {
   double print_resolution_mm = SolidOptions{}.resolution_mm;
 };
 
-/// A tip from a fitted surface (design.json): S = clamp(patch.height_at(x, y), −h/2, h/2) exactly as
-/// the solid stage prints it, on `mount`. The pad shift is the solid stage's (solid_pad_shift of
-/// tipforge/solid/solid.hpp, ThinWallPolicy::shift):
-/// the lowest S on the print grid must stay pad.min_height_mm above the body's front face, else the
-/// whole surface moves out along +Z^F by the missing amount (docs/mounts.md, step 2); F's origin
-/// (the contact reference) moves with it, so S itself is unchanged. The body box is the mount's body.
-/// \pre depth_mm > 0; mount valid
-/// \throws InvalidInput for a non-positive depth or resolution, or a mount that does not validate
+/// A tip from a printed pad (design.json's surface and support): S = pad.height_at(x, y) exactly as
+/// the solid stage prints it, on `mount`, with pad.support as the tip's support. The pad shift is the solid stage's
+/// (solid_pad_shift of tipforge/solid/solid.hpp, ThinWallPolicy::shift): the lowest S on the print grid must stay
+/// pad.min_height_mm above the body's front face, else the whole surface moves out along +Z^F by the missing amount
+/// (docs/mounts.md, step 2); F's origin (the contact reference) moves with it, so S itself is unchanged. The body box
+/// is the mount's body. \pre depth_mm > 0; mount valid \throws InvalidInput for a non-positive depth or resolution, or
+/// a mount that does not validate
+[[nodiscard]] PlanTip plan_tip_from_printed_pad(const std::string& name, const PrintedPad& pad, double depth_mm,
+                                                const MountTemplate& mount, const PlanTipOptions& options = {});
+
+/// A tip from a fitted surface without a support: plan_tip_from_printed_pad of the slab clamp,
+/// S = clamp(patch.height_at(x, y), −h/2, h/2) over the whole pad (how designs without a stored
+/// support are printed), with no support recorded (every contact counts as designed).
+/// \throws InvalidInput as plan_tip_from_printed_pad
 [[nodiscard]] PlanTip plan_tip_from_patch(const std::string& name, const BezierPatch& patch, double depth_mm,
                                           const MountTemplate& mount, const PlanTipOptions& options = {});
 

@@ -178,6 +178,10 @@ struct PlannedFinger {
   /// own measure (design.json's rms_mm), whatever the placement, mm.
   double shape_rms_mm = 0;
   double contact_fraction = 0;  ///< pad grid nodes within δ of the object surface / all nodes
+  /// Of the pad grid nodes within δ of the object surface, the share on the tip's support
+  /// (PlanTip::support): contacts where the tip was designed; 1 for a tip without a support, 0 when
+  /// no node touches.
+  double designed_contact_fraction = 0;
   /// Largest penetration of the pad into the object: max over cloud points in the pad footprint,
   /// between the body's front face and S (both moved by δ_i), of S(x, y) + δ_i − z; 0 when none
   /// (what the soft pad absorbs), mm.
@@ -268,10 +272,15 @@ struct GraspPlan {
   double cost_mm2 = 0;              ///< eq. 12 for tips[0] at c1 and tips[1] at c2, mm²
   bool swapped = false;             ///< the finger swap won: tips[0] went to the line's far intersection
   double antipodal = 0;             ///< |n1 + n2|
-  double alpha_rad = 0;             ///< α of the line
-  double beta_rad = 0;              ///< β
-  double theta_rad = 0;             ///< θ of t
-  int centre_index = 0;             ///< index of its grasp centre in diagnostics.grasp_centres
+  /// ε of eq. 11 the plan was searched with (PlanOptions::antipodal_tolerance).
+  double antipodal_tolerance = 0;
+  /// Why that ε (set by the caller, e.g. run_verification: "--epsilon", or the tips' training
+  /// grasps); empty when not said.
+  std::string antipodal_tolerance_source;
+  double alpha_rad = 0;                                    ///< α of the line
+  double beta_rad = 0;                                     ///< β
+  double theta_rad = 0;                                    ///< θ of t
+  int centre_index = 0;                                    ///< index of its grasp centre in diagnostics.grasp_centres
   Eigen::Vector3d grasp_centre = Eigen::Vector3d::Zero();  ///< that centre g_c, mm
   int level = 0;                                           ///< level that found it
   std::array<PlannedFinger, 2> fingers;                    ///< per finger

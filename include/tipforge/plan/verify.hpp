@@ -35,7 +35,12 @@ struct VerifyPair {
 
 /// Options of run_verification().
 struct VerifyOptions {
-  PlanOptions plan;                             ///< planner options (shared by every pair and the baseline)
+  PlanOptions plan;  ///< planner options (shared by every pair and the baseline)
+  /// ε of eq. 11 per pair: at least plan.antipodal_tolerance (the paper's 0.35 by default) and the
+  /// largest |n1 + n2| of the pair's training grasps (PlanTip::training_antipodal), so a tip
+  /// designed from off-normal contacts is planned where it was trained (true); or exactly
+  /// plan.antipodal_tolerance for every pair (false: `--epsilon`). plan.json says which and why.
+  bool epsilon_from_training = true;
   PlanObjectOptions object;                     ///< cloud sampling of each object
   std::optional<GripperSetup> gripper;          ///< gripper model and configuration (collisions, Ω1 … Ω2)
   bool write_ply = true;                        ///< also write the PLY point clouds

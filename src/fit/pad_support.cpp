@@ -1,0 +1,305 @@
+// The support of a contact primitive on the pad and the printed pad built from it (issue 13).
+
+#include "tipforge/fit/pad_support.hpp"
+
+#include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+namespace tipforge {
+namespace {
+
+std::string num(double v) {
+  return format_number(v, 5);
+}
+
+std::size_t index_of(int i, int j, int nx) {
+  return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+}
+
+/// Nodes per axis of a grid of `resolution` over `extent` (the τ grid of discretise_surface).
+int node_count(double extent, double resolution) {
+  return std::max(1, static_cast<int>(std::ceil(extent / resolution - 1e-9))) + 1;
+}
+
+void check_grid(const PadSize& pad, double resolution_mm) {
+  if (!(std::isfinite(pad.width_mm) && pad.width_mm > 0 && std::isfinite(pad.length_mm) && pad.length_mm > 0)) {
+    throw InvalidInput("support: expected a positive pad size, got " + num(pad.width_mm) + " × " + num(pad.length_mm) +
+                       " mm");
+  }
+  if (!(std::isfinite(resolution_mm) && resolution_mm > 0)) {
+    throw InvalidInput("support: resolution_mm expected > 0, got " + num(resolution_mm));
+  }
+  const double nodes = static_cast<double>(node_count(pad.width_mm, resolution_mm)) *
+                       static_cast<double>(node_count(pad.length_mm, resolution_mm));
+  if (nodes > 4e6) {
+    throw InvalidInput("support: resolution_mm = " + num(resolution_mm) + " gives " + num(nodes) +
+                       " nodes over the pad (expected at most 4e6; use a coarser resolution)");
+  }
+}
+
+double smooth_weight(double distance, double falloff) {
+  const double t = std::min(distance / falloff, 1.0);
+  return 1.0 - t * t * (3.0 - 2.0 * t);
+}
+
+}  // namespace
+
+PadSupport::PadSupport(const PadSize& pad, double resolution_mm, double low_mm, double high_mm)
+    : pad_(pad), resolution_mm_(resolution_mm), low_mm_(low_mm), high_mm_(high_mm) {
+  check_grid(pad, resolution_mm);
+  if (!(std::isfinite(low_mm) && std::isfinite(high_mm) && low_mm <= high_mm)) {
+    throw InvalidInput("support: expected a finite height range low_mm <= high_mm, got " + num(low_mm) + " … " +
+                       num(high_mm));
+  }
+  count_x_ = node_count(pad.width_mm, resolution_mm);
+  count_y_ = node_count(pad.length_mm, resolution_mm);
+  mask_.assign(index_of(0, count_y_, count_x_), 1);
+  distance_.assign(mask_.size(), 0.0);
+}
+
+PadSupport::PadSupport(const PadSize& pad, double resolution_mm, std::vector<std::uint8_t> mask, double low_mm,
+                       double high_mm)
+    : PadSupport(pad, resolution_mm, low_mm, high_mm) {
+  if (mask.size() != mask_.size()) {
+    throw InvalidInput("support: expected a mask of " + std::to_string(count_x_) + " × " + std::to_string(count_y_) +
+                       " nodes for the " + num(pad.width_mm) + " × " + num(pad.length_mm) + " mm pad at " +
+                       num(resolution_mm) + " mm, got " + std::to_string(mask.size()));
+  }
+  for (std::uint8_t& m : mask) m = m != 0 ? 1 : 0;
+  mask_ = std::move(mask);
+  compute_distances();
+}
+
+double PadSupport::node_x(int i) const {
+  return i == count_x_ - 1 ? 0.5 * pad_.width_mm : -0.5 * pad_.width_mm + pad_.width_mm * i / (count_x_ - 1);
+}
+
+double PadSupport::node_y(int j) const {
+  return j == count_y_ - 1 ? 0.5 * pad_.length_mm : -0.5 * pad_.length_mm + pad_.length_mm * j / (count_y_ - 1);
+}
+
+bool PadSupport::supported(int i, int j) const {
+  return mask_[index_of(i, j, count_x_)] != 0;
+}
+
+double PadSupport::fraction() const {
+  const auto n = std::count(mask_.begin(), mask_.end(), std::uint8_t{1});
+  return static_cast<double>(n) / static_cast<double>(mask_.size());
+}
+
+void PadSupport::compute_distances() {
+  // The nearest supported node of an unsupported node has an unsupported 4-neighbour (a step from it
+  // toward the query along the longer axis gets closer), so only such boundary nodes are candidates.
+  std::vector<Eigen::Vector2d> boundary;
+  for (int j = 0; j < count_y_; ++j) {
+    for (int i = 0; i < count_x_; ++i) {
+      if (!supported(i, j)) continue;
+      const bool edge = (i > 0 && !supported(i - 1, j)) || (i + 1 < count_x_ && !supported(i + 1, j)) ||
+                        (j > 0 && !supported(i, j - 1)) || (j + 1 < count_y_ && !supported(i, j + 1));
+      if (edge) boundary.emplace_back(node_x(i), node_y(j));
+    }
+  }
+  distance_.assign(mask_.size(), std::numeric_limits<double>::infinity());
+  for (int j = 0; j < count_y_; ++j) {
+    for (int i = 0; i < count_x_; ++i) {
+      const std::size_t k = index_of(i, j, count_x_);
+      if (mask_[k]) {
+        distance_[k] = 0.0;
+        continue;
+      }
+      const Eigen::Vector2d q(node_x(i), node_y(j));
+      double best = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector2d& b : boundary) best = std::min(best, (b - q).squaredNorm());
+      distance_[k] = std::sqrt(best);
+    }
+  }
+}
+
+double PadSupport::distance_mm(double x, double y) const {
+  const double fx = std::clamp((x + 0.5 * pad_.width_mm) / pad_.width_mm, 0.0, 1.0) * (count_x_ - 1);
+  const double fy = std::clamp((y + 0.5 * pad_.length_mm) / pad_.length_mm, 0.0, 1.0) * (count_y_ - 1);
+  const int i = std::min(static_cast<int>(fx), count_x_ - 2);
+  const int j = std::min(static_cast<int>(fy), count_y_ - 2);
+  const double a = fx - i;
+  const double b = fy - j;
+  const double d00 = distance_[index_of(i, j, count_x_)];
+  const double d10 = distance_[index_of(i + 1, j, count_x_)];
+  const double d01 = distance_[index_of(i, j + 1, count_x_)];
+  const double d11 = distance_[index_of(i + 1, j + 1, count_x_)];
+  if (d00 == 0 && d10 == 0 && d01 == 0 && d11 == 0) return 0.0;
+  if (!std::isfinite(d00 + d10 + d01 + d11)) return std::numeric_limits<double>::infinity();
+  return (1 - a) * (1 - b) * d00 + a * (1 - b) * d10 + (1 - a) * b * d01 + a * b * d11;
+}
+
+std::vector<std::string> PadSupport::rows() const {
+  std::vector<std::string> out;
+  out.reserve(static_cast<std::size_t>(count_y_));
+  for (int j = 0; j < count_y_; ++j) {
+    std::string row(static_cast<std::size_t>(count_x_), '0');
+    for (int i = 0; i < count_x_; ++i) {
+      if (supported(i, j)) row[static_cast<std::size_t>(i)] = '1';
+    }
+    out.push_back(std::move(row));
+  }
+  return out;
+}
+
+PadSupport PadSupport::from_rows(const PadSize& pad, double resolution_mm, const std::vector<std::string>& rows,
+                                 double low_mm, double high_mm, const std::string& where) {
+  const PadSupport whole(pad, resolution_mm, low_mm, high_mm);
+  if (rows.size() != static_cast<std::size_t>(whole.count_y())) {
+    throw InvalidInput(where + ": expected " + std::to_string(whole.count_y()) + " rows (the " + num(pad.length_mm) +
+                       " mm pad length at " + num(resolution_mm) + " mm), got " + std::to_string(rows.size()));
+  }
+  std::vector<std::uint8_t> mask;
+  mask.reserve(whole.mask().size());
+  for (std::size_t j = 0; j < rows.size(); ++j) {
+    if (rows[j].size() != static_cast<std::size_t>(whole.count_x())) {
+      throw InvalidInput(where + "[" + std::to_string(j) + "]: expected " + std::to_string(whole.count_x()) +
+                         " characters, got " + std::to_string(rows[j].size()));
+    }
+    for (const char c : rows[j]) {
+      if (c != '0' && c != '1') {
+        throw InvalidInput(where + "[" + std::to_string(j) + "]: expected only '0' and '1', got '" + std::string(1, c) +
+                           "'");
+      }
+      mask.push_back(c == '1' ? 1 : 0);
+    }
+  }
+  return PadSupport(pad, resolution_mm, std::move(mask), low_mm, high_mm);
+}
+
+PadSupport compute_pad_support(const std::vector<std::vector<Eigen::Vector3d>>& members, const PadSize& pad,
+                               const SupportOptions& options) {
+  if (!(std::isfinite(options.coverage_radius_mm) && options.coverage_radius_mm > 0)) {
+    throw InvalidInput("support: coverage_radius_mm expected > 0, got " + num(options.coverage_radius_mm));
+  }
+  if (!(std::isfinite(options.dilation_mm) && options.dilation_mm >= 0)) {
+    throw InvalidInput("support: dilation_mm expected >= 0, got " + num(options.dilation_mm));
+  }
+  const PadSupport grid(pad, options.resolution_mm, 0, 0);
+  const int nx = grid.count_x();
+  const int ny = grid.count_y();
+  const double dx = pad.width_mm / (nx - 1);
+  const double dy = pad.length_mm / (ny - 1);
+  // A disc of coverage + dilation around every point: the dilation of the covered set by a disc
+  // equals covering with the summed radius.
+  const double radius = options.coverage_radius_mm + options.dilation_mm;
+  const double r2 = radius * radius;
+  std::vector<std::uint8_t> mask(grid.mask().size(), 0);
+  double low = std::numeric_limits<double>::infinity();
+  double high = -low;
+  for (const auto& area : members) {
+    for (const Eigen::Vector3d& p : area) {
+      if (!p.allFinite()) throw InvalidInput("support: a member point is not finite");
+      if (std::abs(p.x()) > 0.5 * pad.width_mm || std::abs(p.y()) > 0.5 * pad.length_mm) continue;
+      low = std::min(low, p.z());
+      high = std::max(high, p.z());
+      const int i0 = std::max(0, static_cast<int>(std::floor((p.x() - radius + 0.5 * pad.width_mm) / dx)));
+      const int i1 = std::min(nx - 1, static_cast<int>(std::ceil((p.x() + radius + 0.5 * pad.width_mm) / dx)));
+      const int j0 = std::max(0, static_cast<int>(std::floor((p.y() - radius + 0.5 * pad.length_mm) / dy)));
+      const int j1 = std::min(ny - 1, static_cast<int>(std::ceil((p.y() + radius + 0.5 * pad.length_mm) / dy)));
+      for (int j = j0; j <= j1; ++j) {
+        const double ey = grid.node_y(j) - p.y();
+        for (int i = i0; i <= i1; ++i) {
+          const double ex = grid.node_x(i) - p.x();
+          if (ex * ex + ey * ey <= r2) mask[index_of(i, j, nx)] = 1;
+        }
+      }
+    }
+  }
+  if (!(low <= high)) throw InvalidInput("support: no member point lies on the pad");
+  return PadSupport(pad, options.resolution_mm, std::move(mask), low, high);
+}
+
+double PrintedPad::height_at(double x, double y) const {
+  const double low = support.low_mm();
+  const double s = std::clamp(surface.height_at(x, y), low, support.high_mm());
+  const double d = support.distance_mm(x, y);
+  if (d == 0.0) return s;
+  return low + smooth_weight(d, falloff_mm) * (s - low);
+}
+
+std::function<double(double, double)> PrintedPad::height_function() const {
+  auto shared = std::make_shared<const PrintedPad>(*this);
+  return [shared](double x, double y) { return shared->height_at(x, y); };
+}
+
+PrintedPad make_printed_pad(const BezierPatch& surface, const PadSupport& support, const PrintedPadOptions& options) {
+  if (!(std::isfinite(options.falloff_mm) && options.falloff_mm > 0)) {
+    throw InvalidInput("printed pad: falloff_mm expected > 0, got " + num(options.falloff_mm));
+  }
+  const PadSize& a = surface.pad();
+  const PadSize& b = support.pad();
+  if (std::abs(a.width_mm - b.width_mm) > 1e-9 || std::abs(a.length_mm - b.length_mm) > 1e-9) {
+    throw InvalidInput("printed pad: the support's pad " + num(b.width_mm) + " × " + num(b.length_mm) +
+                       " mm is not the surface's " + num(a.width_mm) + " × " + num(a.length_mm) + " mm");
+  }
+  PrintedPad pad;
+  pad.surface = surface;
+  pad.support = support;
+  pad.falloff_mm = options.falloff_mm;
+  return pad;
+}
+
+PrintedPadFigures printed_pad_figures(const std::function<double(double, double)>& printed, const BezierPatch& surface,
+                                      const PadSupport& support, double resolution_mm) {
+  const PadSupport grid(support.pad(), resolution_mm, 0, 0);
+  const int nx = grid.count_x();
+  const int ny = grid.count_y();
+  std::vector<double> p(grid.mask().size());
+  std::vector<double> s(grid.mask().size());
+  std::vector<std::uint8_t> on(grid.mask().size());
+  PrintedPadFigures f;
+  f.lowest_supported_fitted_mm = std::numeric_limits<double>::infinity();
+  f.highest_supported_fitted_mm = -std::numeric_limits<double>::infinity();
+  std::size_t supported = 0, clamped = 0;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t k = index_of(i, j, nx);
+      p[k] = printed(grid.node_x(i), grid.node_y(j));
+      s[k] = surface.height_at(grid.node_x(i), grid.node_y(j));
+      on[k] = support.contains(grid.node_x(i), grid.node_y(j)) ? 1 : 0;
+      if (!on[k]) continue;
+      ++supported;
+      if (std::abs(p[k] - s[k]) > 1e-6) ++clamped;
+      f.lowest_supported_fitted_mm = std::min(f.lowest_supported_fitted_mm, s[k]);
+      f.highest_supported_fitted_mm = std::max(f.highest_supported_fitted_mm, s[k]);
+      f.max_deviation_on_support_mm = std::max(f.max_deviation_on_support_mm, std::abs(p[k] - s[k]));
+    }
+  }
+  f.printed_low_mm = *std::min_element(p.begin(), p.end());
+  f.printed_high_mm = *std::max_element(p.begin(), p.end());
+  f.fitted_low_mm = *std::min_element(s.begin(), s.end());
+  f.fitted_high_mm = *std::max_element(s.begin(), s.end());
+  const double low = support.low_mm();
+  std::size_t plateau = 0, recess = 0;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t k = index_of(i, j, nx);
+      const double v = p[k];
+      const auto same = [&](int ii, int jj) {
+        return ii < 0 || jj < 0 || ii >= nx || jj >= ny || std::abs(p[index_of(ii, jj, nx)] - v) <= 1e-9;
+      };
+      const bool level = same(i - 1, j) && same(i + 1, j) && same(i, j - 1) && same(i, j + 1);
+      if (!on[k] && std::abs(v - low) <= 1e-6) {
+        ++recess;
+      } else if (level && v > low + 1e-6 && std::abs(v - s[k]) > 1e-6) {
+        ++plateau;
+      }
+    }
+  }
+  const double n = static_cast<double>(p.size());
+  f.support_fraction = static_cast<double>(supported) / n;
+  f.clamped_on_support_fraction = supported > 0 ? static_cast<double>(clamped) / static_cast<double>(supported) : 0;
+  f.plateau_fraction = static_cast<double>(plateau) / n;
+  f.recess_fraction = static_cast<double>(recess) / n;
+  return f;
+}
+
+}  // namespace tipforge

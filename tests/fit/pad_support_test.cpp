@@ -1,0 +1,192 @@
+// The support of a primitive on the pad and the printed pad rule (issue 13).
+
+#include "tipforge/fit/pad_support.hpp"
+#include "expect_error.hpp"
+#include "fit_test_support.hpp"
+#include "tipforge/core/errors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace tipforge {
+namespace {
+
+using fit_testing::test_pad;
+
+constexpr double pi = 3.14159265358979323846;
+
+/// Points on a square lattice of `spacing` inside the disc of `radius` around (cx, cy), at
+/// z = height(x, y) (0 without one).
+std::vector<Eigen::Vector3d> disc_points(double cx, double cy, double radius, double spacing,
+                                         const BezierPatch* height = nullptr) {
+  std::vector<Eigen::Vector3d> out;
+  for (double y = cy - radius; y <= cy + radius; y += spacing) {
+    for (double x = cx - radius; x <= cx + radius; x += spacing) {
+      if ((x - cx) * (x - cx) + (y - cy) * (y - cy) > radius * radius) continue;
+      out.emplace_back(x, y, height ? height->height_at(x, y) : 0.0);
+    }
+  }
+  return out;
+}
+
+/// A bowl that leaves the ±5 mm slab at the pad's corners: S = 0.06·(x² + y²) − 1.
+BezierPatch bowl() {
+  // Bicubic control heights of a quadratic: exact on the uniform grid.
+  Eigen::Matrix4d z;
+  const double w = test_pad.width_mm, l = test_pad.length_mm;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      // x² on [−w/2, w/2] in Bernstein form: coefficients (w²/4, −w²/12, −w²/12, w²/4).
+      const double cx = (i == 0 || i == 3) ? w * w / 4 : -w * w / 12;
+      const double cy = (j == 0 || j == 3) ? l * l / 4 : -l * l / 12;
+      z(i, j) = 0.06 * (cx + cy) - 1.0;
+    }
+  }
+  return BezierPatch::from_heights(test_pad, z);
+}
+
+TEST(PadSupport, DiscOfPointsCoversTheDiscPlusCoverageAndDilation) {
+  const auto points = disc_points(1.0, -2.0, 3.0, 0.5);
+  SupportOptions options;
+  options.coverage_radius_mm = 0.5;
+  options.dilation_mm = 0.5;
+  const PadSupport support = compute_pad_support({points}, test_pad, options);
+  const double expected = pi * 4.0 * 4.0 / (test_pad.width_mm * test_pad.length_mm);
+  // The lattice's outline reaches 2.9–3 mm, so the covered disc is 3.9–4 mm.
+  EXPECT_NEAR(support.fraction(), expected, 0.15 * expected);
+  EXPECT_TRUE(support.contains(1.0, -2.0));
+  EXPECT_TRUE(support.contains(1.0 + 3.4, -2.0));
+  EXPECT_FALSE(support.contains(1.0 + 4.5, -2.0));
+  // Distances grow with the distance to the disc of radius ≈ 4 mm.
+  EXPECT_NEAR(support.distance_mm(1.0 + 6.0, -2.0), 2.0, 0.3);
+  EXPECT_NEAR(support.distance_mm(1.0, -2.0 + 7.0), 3.0, 0.3);
+  EXPECT_EQ(support.distance_mm(1.0, -2.0), 0.0);
+}
+
+TEST(PadSupport, SparseSamplesLeaveNoHoles) {
+  // Points 0.5 mm apart (the job's default sampling) cover every node between them.
+  const auto points = disc_points(0.0, 0.0, 5.0, 0.5);
+  SupportOptions options;
+  options.dilation_mm = 0;
+  const PadSupport support = compute_pad_support({points}, test_pad, options);
+  for (int j = 0; j < support.count_y(); ++j) {
+    for (int i = 0; i < support.count_x(); ++i) {
+      const double r = std::hypot(support.node_x(i), support.node_y(j));
+      if (r < 4.9) {
+        EXPECT_TRUE(support.supported(i, j)) << "hole at r = " << r;
+      }
+      if (r > 5.6) {
+        EXPECT_FALSE(support.supported(i, j)) << "covered at r = " << r;
+      }
+    }
+  }
+}
+
+TEST(PadSupport, RowsRoundTripAndBadRowsAreNamed) {
+  const PadSupport support = compute_pad_support({disc_points(-3.0, 4.0, 2.0, 0.5)}, test_pad);
+  const std::vector<std::string> rows = support.rows();
+  const PadSupport back = PadSupport::from_rows(test_pad, 0.25, rows, support.low_mm(), support.high_mm(),
+                                                "design.json: tips[0].support.rows");
+  EXPECT_EQ(back.mask(), support.mask());
+  EXPECT_DOUBLE_EQ(back.distance_mm(3.0, -5.0), support.distance_mm(3.0, -5.0));
+  std::vector<std::string> short_row = rows;
+  short_row[3].pop_back();
+  EXPECT_THROW_NAMING((void)PadSupport::from_rows(test_pad, 0.25, short_row, 0, 1, "support.rows"), InvalidInput,
+                      "support.rows[3]", "characters");
+  std::vector<std::string> bad_char = rows;
+  bad_char[0][0] = 'x';
+  EXPECT_THROW_NAMING((void)PadSupport::from_rows(test_pad, 0.25, bad_char, 0, 1, "support.rows"), InvalidInput,
+                      "support.rows[0]", "'0' and '1'");
+  EXPECT_THROW_NAMING(
+      (void)PadSupport::from_rows(test_pad, 0.25, std::vector<std::string>(rows.begin(), rows.end() - 1), 0, 1, "rows"),
+      InvalidInput, "rows", "rows");
+}
+
+TEST(PadSupport, BadOptionsAreNamed) {
+  SupportOptions options;
+  options.coverage_radius_mm = 0;
+  EXPECT_THROW_NAMING((void)compute_pad_support({disc_points(0, 0, 1, 0.5)}, test_pad, options), InvalidInput,
+                      "coverage_radius_mm");
+  options = {};
+  options.dilation_mm = -1;
+  EXPECT_THROW_NAMING((void)compute_pad_support({disc_points(0, 0, 1, 0.5)}, test_pad, options), InvalidInput,
+                      "dilation_mm");
+  options = {};
+  options.resolution_mm = 0;
+  EXPECT_THROW_NAMING((void)compute_pad_support({disc_points(0, 0, 1, 0.5)}, test_pad, options), InvalidInput,
+                      "resolution_mm");
+  EXPECT_THROW_NAMING((void)make_printed_pad(bowl(), PadSupport(test_pad, 0.25, -5, 5), PrintedPadOptions{0.0}),
+                      InvalidInput, "falloff_mm");
+  EXPECT_THROW_NAMING((void)PadSupport(test_pad, 0.25, 1, -1), InvalidInput, "low_mm <= high_mm");
+  EXPECT_THROW_NAMING((void)make_printed_pad(bowl(), PadSupport(PadSize{15, 21}, 0.25, -5, 5)), InvalidInput, "pad");
+  const std::vector<Eigen::Vector3d> off_pad = {{20, 0, 0}, {0, 30, 0}};
+  EXPECT_THROW_NAMING((void)compute_pad_support({off_pad}, test_pad), InvalidInput, "no member point");
+}
+
+TEST(PrintedPad, FollowsTheFitWithinTheMeasuredRangeAndFallsToItsDeepestLevel) {
+  const BezierPatch surface = bowl();
+  // The members measured the bowl itself over a disc around (2, 1), up to ≈ 1.2 mm high.
+  const auto points = disc_points(2.0, 1.0, 3.0, 0.5, &surface);
+  const PadSupport support = compute_pad_support({points}, test_pad);
+  const PrintedPad printed = make_printed_pad(surface, support);
+  EXPECT_NEAR(support.low_mm(), -1.0, 1e-9);  // the bowl's bottom (0, 0) is a lattice point
+  EXPECT_NEAR(support.high_mm(), 0.06 * ((2 + 2.5) * (2 + 2.5) + (1 + 1.5) * (1 + 1.5)) - 1.0, 0.3);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> ux(-7.5, 7.5), uy(-10, 10);
+  std::size_t equal = 0, on_support = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const double x = ux(rng), y = uy(rng);
+    const double p = printed.height_at(x, y);
+    EXPECT_GE(p, support.low_mm() - 1e-12);
+    EXPECT_LE(p, support.high_mm() + 1e-12);
+    if (support.contains(x, y)) {
+      ++on_support;
+      EXPECT_EQ(p, std::clamp(surface.height_at(x, y), support.low_mm(), support.high_mm()));
+      if (p == surface.height_at(x, y)) ++equal;
+    } else if (support.distance_mm(x, y) >= printed.falloff_mm) {
+      EXPECT_DOUBLE_EQ(p, support.low_mm());
+    }
+  }
+  // The dilated rim lies up to 1 mm beyond the measured disc, where the bowl rises past H.
+  EXPECT_GT(static_cast<double>(equal), 0.6 * static_cast<double>(on_support));
+  // Every member point is at least as close to P as to S.
+  for (const Eigen::Vector3d& q : points) {
+    EXPECT_LE(std::abs(q.z() - printed.height_at(q.x(), q.y())), std::abs(q.z() - surface.height_at(q.x(), q.y())));
+  }
+  // Continuous: neighbouring samples 0.05 mm apart never jump by more than the slope allows.
+  double worst = 0;
+  for (double y = -10; y <= 10; y += 0.05) {
+    for (double x = -7.5; x + 0.05 <= 7.5; x += 0.05) {
+      worst = std::max(worst, std::abs(printed.height_at(x + 0.05, y) - printed.height_at(x, y)));
+    }
+  }
+  EXPECT_LT(worst, 0.06);
+}
+
+TEST(PrintedPadFigures, TheSlabClampLeavesAPlateauTheRuleDoesNot) {
+  const BezierPatch surface = bowl();  // reaches 0.06·(7.5² + 10²) − 1 = 8.4 mm at the corners
+  // The members measured the bowl up to 5 mm (the slab) around the centre.
+  std::vector<Eigen::Vector3d> points;
+  for (const Eigen::Vector3d& q : disc_points(0.0, 0.0, 9.5, 0.5, &surface)) {
+    if (q.z() <= 5.0) points.push_back(q);
+  }
+  const PadSupport support = compute_pad_support({points}, test_pad);
+  const auto clamp = [&](double x, double y) { return std::clamp(surface.height_at(x, y), -5.0, 5.0); };
+  const PrintedPadFigures before = printed_pad_figures(clamp, surface, support, 0.2);
+  EXPECT_GT(before.plateau_fraction, 0.05);  // the corners above 5 mm: 10 % of the pad
+  EXPECT_DOUBLE_EQ(before.printed_high_mm, 5.0);
+  const PrintedPad printed = make_printed_pad(surface, support);
+  const PrintedPadFigures after = printed_pad_figures(printed.height_function(), surface, support, 0.2);
+  EXPECT_LT(after.plateau_fraction, 0.01);
+  EXPECT_GT(after.recess_fraction, 0.0);  // the corners beyond the fall-off
+  EXPECT_LT(after.clamped_on_support_fraction, 0.05);
+  EXPECT_LE(after.printed_high_mm, support.high_mm() + 1e-12);
+  EXPECT_GE(after.printed_low_mm, support.low_mm() - 1e-12);
+  EXPECT_NEAR(support.low_mm(), -1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace tipforge
