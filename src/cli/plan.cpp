@@ -6,6 +6,7 @@
 #include "tipforge/core/content_hash.hpp"
 #include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/io/job.hpp"
 #include "tipforge/io/mesh_io.hpp"
@@ -51,7 +52,7 @@ void add_gripper_options(CLI::App* command, VerifyCliOptions& o) {
 }
 
 /// The planner's flags, bound to PlanOptions: the help shows the struct's defaults.
-void add_planner_options(CLI::App* command, PlanOptions& plan) {
+void add_planner_options(CLI::App* command, PlanOptions& plan, std::optional<double>& epsilon) {
   command->add_option("--levels", plan.levels, "Hierarchy levels L")->check(CLI::Range(1, 10))->capture_default_str();
   command->add_option("--iterations", plan.iterations, "Samples per range and level, iter")
       ->check(CLI::Range(2, 200))
@@ -59,9 +60,12 @@ void add_planner_options(CLI::App* command, PlanOptions& plan) {
   command->add_option("--kappa", plan.kappa, "Range reduction per level")
       ->check(CLI::Range(1.0, 100.0))
       ->capture_default_str();
-  command->add_option("--epsilon", plan.antipodal_tolerance, "Antipodal tolerance of eq. 11, |n1 + n2| <= epsilon")
-      ->check(CLI::Range(0.0, 2.0))
-      ->capture_default_str();
+  command
+      ->add_option("--epsilon", epsilon,
+                   "Antipodal tolerance of eq. 11, |n1 + n2| <= epsilon, for every pair (default: each pair's "
+                   "largest |n1 + n2| over its tips' training grasps, at least " +
+                       format_number(plan.antipodal_tolerance, 3) + ")")
+      ->check(CLI::Range(0.0, 2.0));
   command->add_option("--centres", plan.centre_count, "Grasp centres around the centroid")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
@@ -121,7 +125,7 @@ void add_verify_options(CLI::App* command, VerifyCliOptions& o) {
       ->capture_default_str();
   command->add_option("--out", o.out, "Output folder (plan.json, PLY point clouds)")->required()->type_name("DIR");
   add_gripper_options(command, o);
-  add_planner_options(command, o.plan);
+  add_planner_options(command, o.plan, o.epsilon);
   command->add_option("--sampling", o.object.sampling_mm, "Spacing of the sampled object cloud, mm")
       ->check(CLI::Range(0.05, 50.0))
       ->capture_default_str();
@@ -218,6 +222,10 @@ int run_verify(const VerifyCliOptions& options, const std::vector<PlanTip>& tips
   for (const std::string& path : options.objects) objects.push_back(VerifyObject{path, scale, options.unit});
   VerifyOptions verify;
   verify.plan = options.plan;
+  if (options.epsilon) {
+    verify.plan.antipodal_tolerance = *options.epsilon;
+    verify.epsilon_from_training = false;
+  }
   verify.plan.check_collisions = !options.no_collisions;
   if (options.contact_point) verify.plan.placement = PadPlacement::contact_point;
   verify.object = options.object;
@@ -316,8 +324,11 @@ int run_plan(const PlanCommandOptions& options, const Context& context) {
     const auto found = std::find(names.begin(), names.end(), name);
     if (found != names.end()) return static_cast<std::size_t>(found - names.begin());
     const DesignedTip tip = find_tip(design, name);
-    tips.push_back(plan_tip_from_patch(tip.name, tip.surface, design.depth_mm, mount, tip_options));
+    tips.push_back(plan_tip_from_printed_pad(tip.name, printed_pad(tip, design), design.depth_mm, mount, tip_options));
+    if (!tip.support) tips.back().support = nullptr;  // a design without a support: all contacts designed
     tips.back().source = options.design + " tip " + tip.name;
+    tips.back().training_antipodal = tip.training_antipodal;
+    tips.back().training_antipodal_source = tip.training_antipodal_area;
     names.push_back(name);
     return tips.size() - 1;
   };

@@ -27,9 +27,12 @@ struct VerifyCliOptions {
   int slot = 0;                             ///< --slot (0 = the model's default)
   std::string fingers;                      ///< --fingers (empty = the model's default)
   std::string mount;                        ///< --mount name or .yaml (default: the job's, else the gripper's)
-  /// --levels, --iterations, --kappa, --epsilon, --centres, --seed, --threads, --min-opening,
-  /// --max-opening, --pad-press (--contact-point and --no-collisions are applied by run_verify)
+  /// --levels, --iterations, --kappa, --centres, --seed, --threads, --min-opening, --max-opening,
+  /// --pad-press (--contact-point and --no-collisions are applied by run_verify)
   PlanOptions plan;
+  /// --epsilon: ε of eq. 11 for every pair; unset: each pair's from its tips' training grasps, at
+  /// least plan.antipodal_tolerance (VerifyOptions::epsilon_from_training).
+  std::optional<double> epsilon;
   PlanObjectOptions object;    ///< --sampling (seed and threads: those of `plan`)
   PlanTipOptions tip;          ///< --resolution
   bool contact_point = false;  ///< --contact-point (the paper's placement, δ = 0)

@@ -218,11 +218,10 @@ PadSupport compute_pad_support(const std::vector<std::vector<Eigen::Vector3d>>& 
 }
 
 double PrintedPad::height_at(double x, double y) const {
-  const double low = support.low_mm();
-  const double s = std::clamp(surface.height_at(x, y), low, support.high_mm());
+  const double s = std::clamp(surface.height_at(x, y), support.low_mm(), support.high_mm());
   const double d = support.distance_mm(x, y);
   if (d == 0.0) return s;
-  return low + smooth_weight(d, falloff_mm) * (s - low);
+  return floor_mm + smooth_weight(d, falloff_mm) * (s - floor_mm);
 }
 
 std::function<double(double, double)> PrintedPad::height_function() const {
@@ -244,6 +243,15 @@ PrintedPad make_printed_pad(const BezierPatch& surface, const PadSupport& suppor
   pad.surface = surface;
   pad.support = support;
   pad.falloff_mm = options.falloff_mm;
+  pad.floor_mm = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < support.count_y(); ++j) {
+    for (int i = 0; i < support.count_x(); ++i) {
+      if (!support.supported(i, j)) continue;
+      const double s = surface.height_at(support.node_x(i), support.node_y(j));
+      pad.floor_mm = std::min(pad.floor_mm, std::clamp(s, support.low_mm(), support.high_mm()));
+    }
+  }
+  if (!std::isfinite(pad.floor_mm)) pad.floor_mm = support.low_mm();
   return pad;
 }
 
@@ -258,6 +266,7 @@ PrintedPadFigures printed_pad_figures(const std::function<double(double, double)
   PrintedPadFigures f;
   f.lowest_supported_fitted_mm = std::numeric_limits<double>::infinity();
   f.highest_supported_fitted_mm = -std::numeric_limits<double>::infinity();
+  f.lowest_supported_printed_mm = std::numeric_limits<double>::infinity();
   std::size_t supported = 0, clamped = 0;
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
@@ -269,6 +278,7 @@ PrintedPadFigures printed_pad_figures(const std::function<double(double, double)
       ++supported;
       if (std::abs(p[k] - s[k]) > 1e-6) ++clamped;
       f.lowest_supported_fitted_mm = std::min(f.lowest_supported_fitted_mm, s[k]);
+      f.lowest_supported_printed_mm = std::min(f.lowest_supported_printed_mm, p[k]);
       f.highest_supported_fitted_mm = std::max(f.highest_supported_fitted_mm, s[k]);
       f.max_deviation_on_support_mm = std::max(f.max_deviation_on_support_mm, std::abs(p[k] - s[k]));
     }
@@ -277,7 +287,8 @@ PrintedPadFigures printed_pad_figures(const std::function<double(double, double)
   f.printed_high_mm = *std::max_element(p.begin(), p.end());
   f.fitted_low_mm = *std::min_element(s.begin(), s.end());
   f.fitted_high_mm = *std::max_element(s.begin(), s.end());
-  const double low = support.low_mm();
+  // The level below which printing adds nothing no member asked for: the deepest supported point.
+  const double low = supported > 0 ? f.lowest_supported_printed_mm : support.low_mm();
   std::size_t plateau = 0, recess = 0;
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
@@ -287,9 +298,11 @@ PrintedPadFigures printed_pad_figures(const std::function<double(double, double)
         return ii < 0 || jj < 0 || ii >= nx || jj >= ny || std::abs(p[index_of(ii, jj, nx)] - v) <= 1e-9;
       };
       const bool level = same(i - 1, j) && same(i + 1, j) && same(i, j - 1) && same(i, j + 1);
-      if (!on[k] && std::abs(v - low) <= 1e-6) {
+      // 0.01 mm: the lowest supported point on this grid and on the support's own grid differ by the
+      // surface's curvature between nodes (up to 2 µm measured on the bundled example).
+      if (!on[k] && v <= low + 0.01) {
         ++recess;
-      } else if (level && v > low + 1e-6 && std::abs(v - s[k]) > 1e-6) {
+      } else if (level && v > low + 0.01 && std::abs(v - s[k]) > 1e-6) {
         ++plateau;
       }
     }

@@ -12,6 +12,7 @@
 #include "tipforge/io/point_cloud_io.hpp"
 #include "tipforge/report/plots.hpp"
 #include "tipforge/stage_files/provenance.hpp"
+#include "tipforge/solid/solid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +20,8 @@
 #include <map>
 #include <numeric>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 namespace tipforge {
 namespace {
@@ -121,9 +124,47 @@ MemberResidual member_residual(const std::string& area, const FitResult& fit, st
   return r;
 }
 
+/// The planner's contact normal of a training contact: the mean outward normal of the area's points
+/// within this distance of the contact (PlanOptions::normal_radius_mm's default), mm.
+constexpr double training_normal_radius_mm = 3.0;
+
+/// The contact normal of area `a` in its object's frame (zero when it has no normal near the contact).
+Eigen::Vector3d training_normal(const FitStageInput& input, std::size_t a) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  const auto& points = input.area_points[a];
+  const auto& normals = a < input.area_normals.size() ? input.area_normals[a] : std::vector<Eigen::Vector3d>{};
+  for (std::size_t k = 0; k < points.size() && k < normals.size(); ++k) {
+    if (points[k].norm() <= training_normal_radius_mm) sum += normals[k];
+  }
+  if (!(sum.norm() > 1e-12)) return Eigen::Vector3d::Zero();
+  return input.clusters.areas[a].frame.rotation * sum.normalized();
+}
+
+/// The largest |n1 + n2| over the grasps of a primitive's members, and the member that sets it.
+std::pair<double, std::string> training_antipodal(const FitStageInput& input, const Primitive& primitive) {
+  const auto& areas = input.clusters.areas;
+  double best = 0;
+  std::string where;
+  for (const std::size_t a : primitive.areas) {
+    for (std::size_t b = 0; b < areas.size(); ++b) {
+      if (b == a || areas[b].object != areas[a].object || areas[b].grasp != areas[a].grasp) continue;
+      const Eigen::Vector3d na = training_normal(input, a);
+      const Eigen::Vector3d nb = training_normal(input, b);
+      if (na.isZero() || nb.isZero()) continue;
+      const double value = (na + nb).norm();
+      if (value > best) {
+        best = value;
+        where = areas[a].id + " (" + areas[a].object + " grasp " + std::to_string(areas[a].grasp) + ")";
+      }
+    }
+  }
+  return {best, where};
+}
+
 // Fits tip number `t` (0-based) to its primitive's members (eq. 10) and records it in `result`.
-void fit_tip(std::size_t t, const Primitive& primitive, const FitStageInput& input, const FitOptions& options,
+void fit_tip(std::size_t t, const Primitive& primitive, const FitStageInput& input, const FitStageOptions& stage,
              FitStageResult& result) {
+  const FitOptions& options = stage.fit;
   const ClustersFile& clusters = input.clusters;
   std::vector<AreaPoints> member_points;
   DesignedTip tip;
@@ -142,6 +183,11 @@ void fit_tip(std::size_t t, const Primitive& primitive, const FitStageInput& inp
   tip.objective_start = fit.objective_start;
   tip.flat_objective = fit.flat.objective;
   tip.solver = {fit.nlopt_status, fit.inner_evaluations, fit.outer_rounds, fit.stop_reason};
+  tip.support = fit.support;
+  tip.falloff_mm = stage.printed_pad.falloff_mm;
+  const PrintedPad printed = make_printed_pad(tip.surface, fit.support, stage.printed_pad);
+  tip.printed = printed_pad_figures(printed.height_function(), tip.surface, fit.support, SolidOptions{}.resolution_mm);
+  std::tie(tip.training_antipodal, tip.training_antipodal_area) = training_antipodal(input, primitive);
   for (std::size_t m = 0; m < primitive.areas.size(); ++m) {
     tip.residual.push_back(member_residual(clusters.areas[primitive.areas[m]].id, fit, m));
   }
@@ -257,7 +303,9 @@ FitStageInput load_fit_stage_input(const std::filesystem::path& dir) {
     const std::filesystem::path file = path_inside(dir, area.file, where + ".file");
     // An area PLY of another run beside this clusters.json: refuse rather than fit a mixed set.
     check_file_hash(file, area.hash, where + ".hash");
-    input.area_points.push_back(load_point_cloud(file).points);
+    PointCloud cloud = load_point_cloud(file);
+    input.area_points.push_back(std::move(cloud.points));
+    input.area_normals.push_back(std::move(cloud.normals));
   }
   return input;
 }
@@ -272,6 +320,11 @@ FitStageInput fit_stage_input(const ClusterStageResult& cluster) {
     for (const Eigen::Vector3d& p : area.points)
       points.emplace_back(as_stored(p.x()), as_stored(p.y()), as_stored(p.z()));
     input.area_points.push_back(std::move(points));
+    std::vector<Eigen::Vector3d> normals;
+    normals.reserve(area.normals.size());
+    for (const Eigen::Vector3d& n : area.normals)
+      normals.emplace_back(as_stored(n.x()), as_stored(n.y()), as_stored(n.z()));
+    input.area_normals.push_back(std::move(normals));
   }
   return input;
 }
@@ -284,7 +337,7 @@ FitStageResult run_fit_stage(const FitStageInput& input, const std::filesystem::
   result.design.inputs.push_back({"clusters", "clusters.json", input.clusters_hash});
   for (const ClustersArea& area : input.clusters.areas) result.area_ids.push_back(area.id);
   result.area_tip.assign(input.clusters.areas.size(), -1);
-  for (std::size_t t = 0; t < primitives.size(); ++t) fit_tip(t, primitives[t], input, options.fit, result);
+  for (std::size_t t = 0; t < primitives.size(); ++t) fit_tip(t, primitives[t], input, options, result);
   rms_against_every_tip(input, primitives, result);
   result.design.residual_scale_mm = residual_colour_scale(result.fits);
   write_design(result.design.path, result.design);

@@ -21,17 +21,12 @@
 namespace tipforge {
 namespace {
 
-// The printed pad of `tip`: the contact areas only saw the object within |z| <= h/2 of the pad;
-// where the fitted surface leaves that slab (it is unconstrained over pad regions no area covered)
-// the object was never observed, so the printed pad stops at the slab instead of following the
-// extrapolation.
-PadSurface printed_pad(const DesignedTip& tip, const Design& design) {
+// The printed pad of `tip` (stage_files' printed_pad): the fitted surface within the members' height
+// range on their support, falling off to the deepest measured level elsewhere (docs/design-notes.md,
+// "Support and printed pad"); a design without a stored support is printed with the slab clamp.
+PadSurface printed_surface(const DesignedTip& tip, const Design& design) {
   PadSurface surface;
-  const BezierPatch patch = tip.surface;
-  const double half_depth = design.depth_mm / 2.0;
-  surface.height = [patch, half_depth](double x, double y) {
-    return std::clamp(patch.height_at(x, y), -half_depth, half_depth);
-  };
+  surface.height = printed_pad(tip, design).height_function();
   surface.width_mm = design.pad.width_mm;
   surface.length_mm = design.pad.length_mm;
   return surface;
@@ -42,7 +37,7 @@ SolidResult build_tip(const DesignedTip& tip, const Design& design, const MountT
   log_info("building solid of tip " + tip.name);
   SolidResult solid;
   try {
-    solid = build_fingertip_solid(printed_pad(tip, design), mount, options);
+    solid = build_fingertip_solid(printed_surface(tip, design), mount, options);
   } catch (const SolverError& e) {
     throw SolverError("tip " + tip.name + ": " + e.what());
   } catch (const InvalidInput& e) {
@@ -69,7 +64,7 @@ SolidsFile solids_record(const SolidStageResult& result, const Design& design) {
   file.inputs.push_back({"mount", result.mount_file.string(), file_content_hash(result.mount_file)});
   for (const SolidStageTip& tip : result.tips) {
     file.tips.push_back(solids_file_tip(tip.name, tip.solid, tip.stl.filename().string(),
-                                        tip.three_mf.empty() ? "" : tip.three_mf.filename().string()));
+                                        tip.three_mf.empty() ? "" : tip.three_mf.filename().string(), tip.relief_mm));
     file.tips.back().stl_hash = file_content_hash(tip.stl);
     if (!tip.three_mf.empty()) file.tips.back().three_mf_hash = file_content_hash(tip.three_mf);
   }
@@ -175,6 +170,7 @@ SolidStageResult build_and_write_solids(const Design& design, const std::string&
     SolidStageTip out;
     out.name = tip.name;
     out.solid = build_tip(tip, design, mount, options.solid);
+    if (tip.support) out.relief_mm = tip.support->high_mm() - tip.support->low_mm();
     out.stl = out_dir / ("tip_" + tip.name + ".stl");
     if (options.write_3mf) out.three_mf = out_dir / ("tip_" + tip.name + ".3mf");
     result.tips.push_back(std::move(out));

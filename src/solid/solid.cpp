@@ -351,6 +351,7 @@ void add_design_checks(const MountTemplate& mount, const MountGeometry& geometry
     if (over_slot && v.y() > band_low && v.y() < band_high) ++in_band;
   }
   result.min_wall_over_slot_mm = min_above_roof;
+  result.thickness_mm = top - geometry.back_y;
   result.validation.push_back(
       {block ? "wall_under_pad" : "wall_over_slot", in_band == 0,
        std::string(block ? "thinnest material over the holes " : "thinnest material over the slot ") +

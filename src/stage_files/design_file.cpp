@@ -64,24 +64,85 @@ nlohmann::json residual_json(const MemberResidual& r, const std::string& label, 
   return out;
 }
 
+nlohmann::json support_json(const DesignedTip& tip) {
+  const PadSupport& s = *tip.support;
+  return {{"resolution_mm", s.resolution_mm()},
+          {"count", {s.count_x(), s.count_y()}},
+          {"low_mm", s.low_mm()},
+          {"high_mm", s.high_mm()},
+          {"falloff_mm", tip.falloff_mm},
+          {"fraction", s.fraction()},
+          {"rows", s.rows()}};
+}
+
+nlohmann::json printed_json(const PrintedPadFigures& f) {
+  return {{"support_fraction", f.support_fraction},
+          {"plateau_fraction", f.plateau_fraction},
+          {"recess_fraction", f.recess_fraction},
+          {"clamped_on_support_fraction", f.clamped_on_support_fraction},
+          {"max_deviation_on_support_mm", f.max_deviation_on_support_mm},
+          {"lowest_supported_fitted_mm", f.lowest_supported_fitted_mm},
+          {"highest_supported_fitted_mm", f.highest_supported_fitted_mm},
+          {"printed_low_mm", f.printed_low_mm},
+          {"printed_high_mm", f.printed_high_mm},
+          {"fitted_low_mm", f.fitted_low_mm},
+          {"fitted_high_mm", f.fitted_high_mm}};
+}
+
 nlohmann::json tip_json(const DesignedTip& tip, const Design& design) {
   nlohmann::json residuals = nlohmann::json::array();
   for (std::size_t m = 0; m < tip.residual.size(); ++m) {
     residuals.push_back(residual_json(tip.residual[m], m < tip.labels.size() ? tip.labels[m] : "", design));
   }
-  return {{"name", tip.name},
-          {"primitive", tip.primitive},
-          {"pad", pad_json(design)},
-          {"control_points", control_points_json(tip.surface)},
-          {"members", tip.members},
-          {"labels", tip.labels},
-          {"objective", {{"start", tip.objective_start}, {"final", tip.objective}, {"flat", tip.flat_objective}}},
-          {"nlopt",
-           {{"status", tip.solver.status},
-            {"inner_evaluations", tip.solver.inner_evaluations},
-            {"outer_rounds", tip.solver.outer_rounds},
-            {"stop_reason", tip.solver.stop_reason}}},
-          {"residual", residuals}};
+  nlohmann::json out = {
+      {"name", tip.name},
+      {"primitive", tip.primitive},
+      {"pad", pad_json(design)},
+      {"control_points", control_points_json(tip.surface)},
+      {"members", tip.members},
+      {"labels", tip.labels},
+      {"objective", {{"start", tip.objective_start}, {"final", tip.objective}, {"flat", tip.flat_objective}}},
+      {"nlopt",
+       {{"status", tip.solver.status},
+        {"inner_evaluations", tip.solver.inner_evaluations},
+        {"outer_rounds", tip.solver.outer_rounds},
+        {"stop_reason", tip.solver.stop_reason}}},
+      {"residual", residuals},
+      {"training_antipodal", {{"max", tip.training_antipodal}, {"area", tip.training_antipodal_area}}}};
+  if (tip.support) {
+    out["support"] = support_json(tip);
+    out["printed_pad"] = printed_json(tip.printed);
+  }
+  return out;
+}
+
+void read_support(const JsonNode& node, const Design& design, DesignedTip& tip) {
+  const double resolution = node["resolution_mm"].get<double>("a number (mm)");
+  const double low = node["low_mm"].get<double>("a number (mm)");
+  const double high = node["high_mm"].get<double>("a number (mm)");
+  tip.falloff_mm = node.get_or("falloff_mm", tip.falloff_mm, "a number (mm)");
+  const std::vector<std::string> rows = node["rows"].get<std::vector<std::string>>("a list of '0'/'1' strings");
+  try {
+    tip.support = PadSupport::from_rows(design.pad, resolution, rows, low, high, "rows");
+  } catch (const InvalidInput& e) {
+    node.fail(e.what());  // "file: tips[t].support: rows[j]: …"
+  }
+}
+
+PrintedPadFigures read_printed(const JsonNode& node) {
+  PrintedPadFigures f;
+  f.support_fraction = node.get_or("support_fraction", 0.0, "a number");
+  f.plateau_fraction = node.get_or("plateau_fraction", 0.0, "a number");
+  f.recess_fraction = node.get_or("recess_fraction", 0.0, "a number");
+  f.clamped_on_support_fraction = node.get_or("clamped_on_support_fraction", 0.0, "a number");
+  f.max_deviation_on_support_mm = node.get_or("max_deviation_on_support_mm", 0.0, "a number (mm)");
+  f.lowest_supported_fitted_mm = node.get_or("lowest_supported_fitted_mm", 0.0, "a number (mm)");
+  f.highest_supported_fitted_mm = node.get_or("highest_supported_fitted_mm", 0.0, "a number (mm)");
+  f.printed_low_mm = node.get_or("printed_low_mm", 0.0, "a number (mm)");
+  f.printed_high_mm = node.get_or("printed_high_mm", 0.0, "a number (mm)");
+  f.fitted_low_mm = node.get_or("fitted_low_mm", 0.0, "a number (mm)");
+  f.fitted_high_mm = node.get_or("fitted_high_mm", 0.0, "a number (mm)");
+  return f;
 }
 
 MemberResidual read_residual(const JsonNode& r) {
@@ -123,6 +184,14 @@ DesignedTip read_tip(const JsonNode& node, const Design& design, std::size_t ind
   if (node.has("residual")) {
     const JsonNode residual = node["residual"];
     for (std::size_t r = 0; r < residual.size(); ++r) tip.residual.push_back(read_residual(residual[r]));
+  }
+  // Written since issue 13: the support, the printed pad's figures and the training antipodality.
+  if (node.has("support")) read_support(node["support"], design, tip);
+  if (node.has("printed_pad")) tip.printed = read_printed(node["printed_pad"]);
+  if (node.has("training_antipodal")) {
+    const JsonNode a = node["training_antipodal"];
+    tip.training_antipodal = a.get_or("max", 0.0, "a number");
+    tip.training_antipodal_area = a.get_or<std::string>("area", "", "a string");
   }
   return tip;
 }
@@ -201,6 +270,12 @@ void write_design(const std::filesystem::path& path, const Design& design) {
   for (const DesignedTip& tip : design.tips) doc["tips"].push_back(tip_json(tip, design));
   doc["flat"] = {{"name", "flat"}, {"control_points", control_points_json(BezierPatch(design.pad))}};
   write_stage_file(path, doc);
+}
+
+PrintedPad printed_pad(const DesignedTip& tip, const Design& design) {
+  if (tip.support) return make_printed_pad(tip.surface, *tip.support, PrintedPadOptions{tip.falloff_mm});
+  const double half = design.depth_mm / 2;
+  return make_printed_pad(tip.surface, PadSupport(design.pad, design.fit.resolution_mm, -half, half));
 }
 
 DesignedTip find_tip(const Design& design, const std::string& name) {

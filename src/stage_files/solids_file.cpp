@@ -24,6 +24,8 @@ nlohmann::json tip_json(const SolidsFileTip& tip) {
           {"min_wall_over_slot_mm", tip.min_wall_over_slot_mm},
           {"max_pad_height_mm", tip.max_pad_height_mm},
           {"floor_y_mm", tip.floor_y_mm},
+          {"thickness_mm", tip.thickness_mm},
+          {"relief_mm", tip.relief_mm},
           {"grid", {tip.grid_x, tip.grid_y}}};
 }
 
@@ -48,6 +50,8 @@ SolidsFileTip read_tip(const JsonNode& node) {
   tip.min_wall_over_slot_mm = node["min_wall_over_slot_mm"].get<double>("a number (mm)");
   tip.max_pad_height_mm = node["max_pad_height_mm"].get<double>("a number (mm)");
   tip.floor_y_mm = node["floor_y_mm"].get<double>("a number (mm)");
+  tip.thickness_mm = node.get_or("thickness_mm", 0.0, "a number (mm)");  // since issue 13
+  tip.relief_mm = node.get_or("relief_mm", 0.0, "a number (mm)");
   const auto grid = node["grid"].get<std::vector<std::size_t>>("[cells along x, cells along y]");
   if (grid.size() != 2) node["grid"].fail("expected [cells along x, cells along y]");
   tip.grid_x = grid[0];
@@ -58,7 +62,7 @@ SolidsFileTip read_tip(const JsonNode& node) {
 }  // namespace
 
 SolidsFileTip solids_file_tip(const std::string& name, const SolidResult& solid, const std::string& stl,
-                              const std::string& three_mf) {
+                              const std::string& three_mf, double relief_mm) {
   SolidsFileTip tip;
   tip.name = name;
   tip.stl = stl;
@@ -72,6 +76,8 @@ SolidsFileTip solids_file_tip(const std::string& name, const SolidResult& solid,
   tip.min_wall_over_slot_mm = solid.min_wall_over_slot_mm;
   tip.max_pad_height_mm = solid.max_pad_height_mm;
   tip.floor_y_mm = solid.floor_y_mm;
+  tip.thickness_mm = solid.thickness_mm;
+  tip.relief_mm = relief_mm;
   tip.grid_x = solid.grid_x;
   tip.grid_y = solid.grid_y;
   return tip;

@@ -133,6 +133,7 @@ TEST(PrintedPad, FollowsTheFitWithinTheMeasuredRangeAndFallsToItsDeepestLevel) {
   const PadSupport support = compute_pad_support({points}, test_pad);
   const PrintedPad printed = make_printed_pad(surface, support);
   EXPECT_NEAR(support.low_mm(), -1.0, 1e-9);  // the bowl's bottom (0, 0) is a lattice point
+  EXPECT_NEAR(printed.floor_mm, -1.0, 1e-9);   // and a node of the support
   EXPECT_NEAR(support.high_mm(), 0.06 * ((2 + 2.5) * (2 + 2.5) + (1 + 1.5) * (1 + 1.5)) - 1.0, 0.3);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> ux(-7.5, 7.5), uy(-10, 10);
@@ -147,7 +148,7 @@ TEST(PrintedPad, FollowsTheFitWithinTheMeasuredRangeAndFallsToItsDeepestLevel) {
       EXPECT_EQ(p, std::clamp(surface.height_at(x, y), support.low_mm(), support.high_mm()));
       if (p == surface.height_at(x, y)) ++equal;
     } else if (support.distance_mm(x, y) >= printed.falloff_mm) {
-      EXPECT_DOUBLE_EQ(p, support.low_mm());
+      EXPECT_DOUBLE_EQ(p, printed.floor_mm);
     }
   }
   // The dilated rim lies up to 1 mm beyond the measured disc, where the bowl rises past H.
@@ -184,8 +185,24 @@ TEST(PrintedPadFigures, TheSlabClampLeavesAPlateauTheRuleDoesNot) {
   EXPECT_GT(after.recess_fraction, 0.0);  // the corners beyond the fall-off
   EXPECT_LT(after.clamped_on_support_fraction, 0.05);
   EXPECT_LE(after.printed_high_mm, support.high_mm() + 1e-12);
-  EXPECT_GE(after.printed_low_mm, support.low_mm() - 1e-12);
+  EXPECT_GE(after.printed_low_mm, printed.floor_mm - 1e-12);
   EXPECT_NEAR(support.low_mm(), -1.0, 1e-9);
+}
+
+TEST(PrintedPad, NeverDipsBelowTheDeepestSupportedPoint) {
+  // Members measured down to z = −3 mm, but the fit over their support goes no lower than −1 mm
+  // (its bottom): the unsupported pad falls off to −1 mm, not to −3 mm, so it adds no dip.
+  const BezierPatch surface = bowl();
+  std::vector<Eigen::Vector3d> points = disc_points(0.0, 0.0, 2.0, 0.5, &surface);
+  points.emplace_back(0.5, 0.5, -3.0);
+  const PadSupport support = compute_pad_support({points}, test_pad);
+  ASSERT_DOUBLE_EQ(support.low_mm(), -3.0);
+  const PrintedPad printed = make_printed_pad(surface, support);
+  EXPECT_NEAR(printed.floor_mm, -1.0, 1e-9);
+  const PrintedPadFigures f = printed_pad_figures(printed.height_function(), surface, support, 0.2);
+  EXPECT_GE(f.printed_low_mm, -1.0 - 1e-9);
+  EXPECT_GT(f.recess_fraction, 0.5);
+  EXPECT_LT(f.plateau_fraction, 0.005);  // only where the dilated rim rises past the measured range
 }
 
 }  // namespace

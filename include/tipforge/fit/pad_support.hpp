@@ -11,10 +11,11 @@
 ///
 /// The printed pad P follows the fitted surface S within the members' height range on the support,
 /// and off the support falls off smoothly (C¹ in the x-y distance d to the support, over
-/// PrintedPadOptions::falloff_mm) to the deepest measured level L:
-///   P = L + w(d)·(clamp(S, L, H) − L),   w(d) = 1 − 3t² + 2t³, t = min(d / falloff, 1),
-/// so P = clamp(S, L, H) on the support (d = 0) and P = L beyond the fall-off. P never rises above
-/// the highest point a member measured and never dips below the deepest one, so no unsupported dip
+/// PrintedPadOptions::falloff_mm) to the deepest printed point of the support F:
+///   P = F + w(d)·(clamp(S, L, H) − F),   w(d) = 1 − 3t² + 2t³, t = min(d / falloff, 1),
+/// with F = the lowest clamp(S, L, H) over the support's nodes (≥ L), so P = clamp(S, L, H) on the
+/// support (d = 0) and P = F beyond the fall-off. P never rises above the highest point a member
+/// measured and never dips below the deepest supported point of the pad, so no unsupported dip
 /// pushes the tip outward and no unsupported rise makes it thicker. Where S stays in [L, H] (it
 /// does wherever it follows the data) P = S; where S leaves [L, H] it extrapolates beyond every
 /// measured point, and the clamp moves P toward every member point there, so a member's residual
@@ -120,6 +121,9 @@ struct PrintedPad {
   BezierPatch surface{PadSize{}};              ///< the fitted S
   PadSupport support{PadSize{}, 0.25, -5, 5};  ///< where S is data, and the members' height range
   double falloff_mm = 2.0;                     ///< fall-off width
+  /// F: the lowest clamp(S, L, H) over the support's nodes (L when no node is supported), the
+  /// level the pad falls off to.
+  double floor_mm = 0;
   /// P(x, y), mm (x, y in the pad; outside it the border values extend).
   [[nodiscard]] double height_at(double x, double y) const;
   /// P as a function object (shares this pad's data).
@@ -137,16 +141,17 @@ struct PrintedPad {
 struct PrintedPadFigures {
   double support_fraction = 0;  ///< share of the grid nodes on the support
   /// Share of the nodes where the printed surface leaves S (by more than 1e-6 mm) to stand flat
-  /// (all four neighbours within 1e-9 mm) above the members' deepest point L: a raised plateau
+  /// (all four neighbours within 1e-9 mm) above its lowest supported height: a raised plateau
   /// that no contact asked for (the slab clamp's +h/2 plateau, or the rule's clamp at H).
   double plateau_fraction = 0;
-  /// Share of the nodes off the support where the printed surface lies at L (the recess the rule
-  /// leaves where no member touched).
+  /// Share of the nodes off the support where the printed surface lies at its lowest supported
+  /// height (the recess the rule leaves where no member touched).
   double recess_fraction = 0;
   /// Share of the supported nodes where the printed surface differs from S by more than 1e-6 mm.
   double clamped_on_support_fraction = 0;
   double max_deviation_on_support_mm = 0;  ///< largest |printed − S| over the supported nodes
   double lowest_supported_fitted_mm = 0;   ///< lowest S over the supported nodes
+  double lowest_supported_printed_mm = 0;  ///< lowest printed height over the supported nodes
   double highest_supported_fitted_mm = 0;  ///< highest S over the supported nodes
   double printed_low_mm = 0;               ///< lowest printed height (any node)
   double printed_high_mm = 0;              ///< highest printed height (any node)

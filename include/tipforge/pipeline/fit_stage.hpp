@@ -18,6 +18,7 @@ namespace tipforge {
 /// Options of run_fit_stage(); a job's `fit` section fills `fit`.
 struct FitStageOptions {
   FitOptions fit;                   ///< surface fit options (defaults of FitOptions)
+  PrintedPadOptions printed_pad;    ///< the printed pad's fall-off off the support, stored in design.json
   bool write_residual_maps = true;  ///< write DIR/residuals/ (JSON, PLY, PNG)
 };
 
@@ -36,6 +37,9 @@ struct FitStageInput {
   ClustersFile clusters;                ///< the clustering
   std::vector<AreaPoints> area_points;  ///< points of clusters.areas[i] in its frame F, mm
   std::string clusters_hash;            ///< content hash of clusters.json (design.json's "clusters" input)
+  /// Their unit outward object normals in F (the training antipodality of each tip); may be empty
+  /// for an area, which then gives no antipodality.
+  std::vector<std::vector<Eigen::Vector3d>> area_normals;
 };
 
 /// Reads DIR/clusters.json and the area PLY files it names.

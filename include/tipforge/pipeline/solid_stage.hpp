@@ -53,8 +53,11 @@ struct SolidStageOptions {
 
 /// One written tip.
 struct SolidStageTip {
-  std::string name;                ///< I, II, … or flat
-  SolidResult solid;               ///< mesh in the tip frame, validation, volume
+  std::string name;   ///< I, II, … or flat
+  SolidResult solid;  ///< mesh in the tip frame, validation, volume
+  /// The height range its members measured (support high − low), mm: the relief its pad needs;
+  /// 0 for the flat tip and for tips without a stored support.
+  double relief_mm = 0;
   std::filesystem::path stl;       ///< written STL
   std::filesystem::path three_mf;  ///< written 3MF (empty when not written)
   std::filesystem::path urdf;      ///< written urdf/tip_<name>.urdf (empty when not written)

@@ -66,9 +66,11 @@ struct SolidResult {
   RigidTransform fingertip_to_tip;
   double min_wall_over_slot_mm = 0;  ///< thinnest material between the slot's roof and the pad surface
   double max_pad_height_mm = 0;      ///< highest pad point above the body's front face
-  double floor_y_mm = 0;             ///< y in T of the pad block's flat floor (inside the body)
-  std::size_t grid_x = 0;            ///< pad grid cells along X^F
-  std::size_t grid_y = 0;            ///< pad grid cells along Y^F
+  double thickness_mm =
+      0;                  ///< from the body's back face to the highest point of the solid (the pad's top), along y of T
+  double floor_y_mm = 0;  ///< y in T of the pad block's flat floor (inside the body)
+  std::size_t grid_x = 0;  ///< pad grid cells along X^F
+  std::size_t grid_y = 0;  ///< pad grid cells along Y^F
 };
 
 /// Builds the fingertip solid of `surface` on `mount`.

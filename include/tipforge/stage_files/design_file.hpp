@@ -6,10 +6,12 @@
 
 #include "tipforge/core/content_hash.hpp"
 #include "tipforge/fit/bezier_patch.hpp"
+#include "tipforge/fit/pad_support.hpp"
 #include "tipforge/fit/surface_fit.hpp"
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +54,18 @@ struct DesignedTip {
   double objective_start = 0;            ///< eq. 10 at the least-squares start, mm²
   double flat_objective = 0;             ///< eq. 10 for the flat tip, mm²
   FitSolverReport solver;                ///< how the fit ended
+  /// Where the members touched the pad, and their height range (fit/pad_support.hpp); unset in a
+  /// design.json written before issue 13, whose tips are printed with the slab clamp.
+  std::optional<PadSupport> support;
+  double falloff_mm = PrintedPadOptions{}.falloff_mm;  ///< the printed pad's fall-off off the support, mm
+  /// The printed pad against the fitted surface on the print grid (docs/design-notes.md, "Support
+  /// and printed pad"); zeros when read from a file without them.
+  PrintedPadFigures printed;
+  /// The largest |n1 + n2| over the training grasps of the members (each contact normal the mean
+  /// object normal within 3 mm of the contact, as the planner takes it), 0 when unknown: the
+  /// planner's default ε for a pair with this tip is at least this (docs/verification.md).
+  double training_antipodal = 0;
+  std::string training_antipodal_area;  ///< the member area whose grasp sets training_antipodal
 };
 
 /// A whole design.json.
@@ -88,6 +102,11 @@ void write_design(const std::filesystem::path& path, const Design& design);
 /// The tip named `name` ("I", "II", …, or "flat" for the flat baseline S ≡ 0 on the design's pad).
 /// \throws InvalidInput naming the design file and listing the tip names when there is none
 [[nodiscard]] DesignedTip find_tip(const Design& design, const std::string& name);
+
+/// The printed pad of `tip`: the support rule (fit/pad_support.hpp) with its stored support and
+/// fall-off; without a stored support the slab clamp, S clamped to ±h/2 over the whole pad.
+/// \throws InvalidInput as make_printed_pad (a support of another pad size)
+[[nodiscard]] PrintedPad printed_pad(const DesignedTip& tip, const Design& design);
 
 /// Roman numeral of a 1-based index (1 → "I", 4 → "IV"). \pre index ≥ 1
 [[nodiscard]] std::string roman_numeral(int index);

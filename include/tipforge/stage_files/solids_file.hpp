@@ -33,8 +33,12 @@ struct SolidsFileTip {
   double min_wall_over_slot_mm = 0;         ///< thinnest material over the slot
   double max_pad_height_mm = 0;             ///< highest pad point above the body's front face
   double floor_y_mm = 0;                    ///< y in T of the pad block's floor
-  std::size_t grid_x = 0;                   ///< pad grid cells along X^F
-  std::size_t grid_y = 0;                   ///< pad grid cells along Y^F
+  double thickness_mm = 0;                  ///< the body's back face to the pad's top (0 in files before issue 13)
+  /// The height range the tip's members measured (design.json's support high − low), mm: the relief
+  /// the pad needs; 0 for the flat tip and designs without a support.
+  double relief_mm = 0;
+  std::size_t grid_x = 0;  ///< pad grid cells along X^F
+  std::size_t grid_y = 0;  ///< pad grid cells along Y^F
 };
 
 /// A whole solids.json.
@@ -51,7 +55,7 @@ struct SolidsFile {
 
 /// The record of one solid written as `stl` (and `three_mf`, empty when not written).
 [[nodiscard]] SolidsFileTip solids_file_tip(const std::string& name, const SolidResult& solid, const std::string& stl,
-                                            const std::string& three_mf);
+                                            const std::string& three_mf, double relief_mm = 0);
 
 /// Reads solids.json.
 /// \throws IoError when the file cannot be read; InvalidInput naming the file and field when it is
