@@ -122,7 +122,12 @@ inline const BundledDesign& bundled_design() {
 inline PlanTip bundled_tip(const std::string& name) {
   const BundledDesign& b = bundled_design();
   if (name == "flat") return flat_plan_tip(b.design.pad, b.design.depth_mm, baxter_mount());
-  return plan_tip_from_patch(name, find_tip(b.design, name).surface, b.design.depth_mm, baxter_mount());
+  // As `tipforge plan` builds it: the printed pad with its support and training antipodality.
+  const DesignedTip tip = find_tip(b.design, name);
+  PlanTip out = plan_tip_from_printed_pad(name, printed_pad(tip, b.design), b.design.depth_mm, baxter_mount());
+  out.training_antipodal = tip.training_antipodal;
+  out.training_antipodal_source = tip.training_antipodal_area;
+  return out;
 }
 
 }  // namespace tipforge::plan_testing

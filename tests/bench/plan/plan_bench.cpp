@@ -56,7 +56,8 @@ const Setup& setup() {
 PlanTip tip(const std::string& name) {
   const Setup& s = setup();
   if (name == "flat") return flat_plan_tip(s.design.pad, s.design.depth_mm, s.mount);
-  return plan_tip_from_patch(name, find_tip(s.design, name).surface, s.design.depth_mm, s.mount);
+  const DesignedTip tip = find_tip(s.design, name);
+  return plan_tip_from_printed_pad(name, printed_pad(tip, s.design), s.design.depth_mm, s.mount);
 }
 
 /// Each triangle split into four at its edge midpoints (shared midpoints, so the mesh stays closed).
