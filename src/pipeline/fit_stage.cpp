@@ -70,7 +70,11 @@ void write_residual_map(const std::filesystem::path& dir, const std::string& ste
 // A coordinate as the area PLY files store it (float). Scalar casts on purpose: Eigen's vectorised
 // cast<float>().cast<double>() was seen to keep x and y unrounded.
 double as_stored(double v) {
-  return static_cast<double>(static_cast<float>(v));
+  // Through a volatile float: the plain double → float → double cast was seen to be dropped for x
+  // and y once this function's loops were vectorised (the in-memory fit then differed from the
+  // fit read back from the PLY files).
+  const volatile float stored = static_cast<float>(v);
+  return static_cast<double>(stored);
 }
 
 /// One contact primitive: its class index and the indices of its member areas.

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -87,13 +88,17 @@ TEST(PlanTip, StlTipRecoversThePrintedSurface) {
     const PlanTip read = plan_tip_from_stl(printed.name, printed.stl.string(), stl, baxter_mount(), b.design.pad,
                                            b.design.depth_mm, reference);
     ASSERT_EQ(read.sample_count(), planned.sample_count());
-    double worst = 0;
-    for (std::size_t k = 0; k < read.heights.size(); ++k) {
-      worst = std::max(worst, std::abs(read.heights[k] - planned.heights[k]));
-    }
-    // Within the print resolution: the STL is the surface triangulated on a 0.2 mm grid (float); the
-    // largest errors are where the clamp at ±h/2 bends the surface inside a print cell.
-    EXPECT_LT(worst, 0.1) << printed.name;
+    std::vector<double> error;
+    for (std::size_t k = 0; k < read.heights.size(); ++k)
+      error.push_back(std::abs(read.heights[k] - planned.heights[k]));
+    std::sort(error.begin(), error.end());
+    // Within the print resolution: the STL is the printed pad triangulated on a 0.2 mm grid (float).
+    // The largest errors are at the pad's kinks inside a print cell (where the clamp to the
+    // members' height range meets a steep rim: slope ≈ 3 over half a 0.2 mm cell); half the nodes
+    // agree to 0.02 mm, 99 % to 0.15 mm (measured 0.09–0.10 mm).
+    EXPECT_LT(error.back(), 0.35) << printed.name;
+    EXPECT_LT(error[error.size() * 99 / 100], 0.15) << printed.name;
+    EXPECT_LT(error[error.size() / 2], 0.02) << printed.name;
     EXPECT_NEAR(read.pad_shift_mm, planned.pad_shift_mm, 1e-12);
     EXPECT_NEAR((read.body_box_tip.min() - planned.body_box_tip.min()).norm(), 0.0, 1e-3) << printed.name;
     EXPECT_NEAR((read.body_box_tip.max() - planned.body_box_tip.max()).norm(), 0.0, 1e-3) << printed.name;
