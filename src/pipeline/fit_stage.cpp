@@ -11,12 +11,13 @@
 #include "tipforge/io/output_folder.hpp"
 #include "tipforge/io/point_cloud_io.hpp"
 #include "tipforge/report/plots.hpp"
-#include "tipforge/stage_files/provenance.hpp"
 #include "tipforge/solid/solid.hpp"
+#include "tipforge/stage_files/provenance.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -67,14 +68,20 @@ void write_residual_map(const std::filesystem::path& dir, const std::string& ste
   write_point_cloud_ply(dir / (stem + ".ply"), cloud, colors, {title, comment});
 }
 
-// A coordinate as the area PLY files store it (float). Scalar casts on purpose: Eigen's vectorised
-// cast<float>().cast<double>() was seen to keep x and y unrounded.
+// A coordinate as the area PLY files store it: rounded to the nearest float (ties to even), for
+// the values the writer accepts (finite, |v| ≤ FLT_MAX; checked against the cast on 2e7 random
+// doubles and 1e6 ties). Rounded by arithmetic, not by a double → float → double
+// cast: GCC 12.2 at -O2/-O3 vectorises two such casts of neighbouring values (x and y here, and in
+// Eigen's cast<float>().cast<double>()) into a plain copy, so x and y stayed unrounded and the
+// in-memory fit differed from the fit read back from the PLY files (reproduced with a 10-line
+// program; correct with -fno-tree-slp-vectorize).
 double as_stored(double v) {
-  // Through a volatile float: the plain double → float → double cast was seen to be dropped for x
-  // and y once this function's loops were vectorised (the in-memory fit then differed from the
-  // fit read back from the PLY files).
-  const volatile float stored = static_cast<float>(v);
-  return static_cast<double>(stored);
+  if (v == 0.0 || !std::isfinite(v)) return v;
+  int exponent = 0;
+  (void)std::frexp(v, &exponent);  // |v| = m·2^exponent, m in [0.5, 1)
+  // A float keeps 24 significant bits; below FLT_MIN its step is the fixed 2^-149.
+  const int step = std::max(exponent - std::numeric_limits<float>::digits, -149);
+  return std::ldexp(std::nearbyint(std::ldexp(v, -step)), step);
 }
 
 /// One contact primitive: its class index and the indices of its member areas.
