@@ -293,29 +293,15 @@ GraspContext make_context(const PlanObject& object, const PlanTip& tip1, const P
 
 namespace {
 
-/// γ and the residuals r_p = p_z − δ − S(x_p, y_p) of a tip placed at pad offset δ on its area.
+/// γ and the residuals (placed_residuals) of a tip placed at pad offset δ on its area.
 void area_residuals(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double offset, PlannedFinger& out) {
   if (area.empty()) return;
   out.gamma_mm2 = gamma(tip, area, offset);
-  double sum = 0;
-  double worst = 0;
-  for (const Eigen::Vector3d& p : area) {
-    const double r = p.z() - offset - tip.height_at(p.x(), p.y());
-    sum += r * r;
-    worst = std::max(worst, std::abs(r));
-  }
-  const auto n = static_cast<double>(area.size());
-  out.residual_rms_mm = std::sqrt(sum / n);
-  double mean = 0;
-  for (const Eigen::Vector3d& p : area) mean += p.z() - tip.height_at(p.x(), p.y());
-  mean /= n;
-  double spread = 0;
-  for (const Eigen::Vector3d& p : area) {
-    const double r = p.z() - tip.height_at(p.x(), p.y()) - mean;
-    spread += r * r;
-  }
-  out.shape_rms_mm = std::sqrt(spread / n);
-  out.residual_max_mm = worst;
+  const PlacedResiduals r = placed_residuals(tip, area, offset);
+  out.supported_area_points = r.supported_points;
+  out.residual_rms_mm = r.rms_mm;
+  out.residual_max_mm = r.max_mm;
+  out.shape_rms_mm = r.shape_rms_mm;
 }
 
 /// Penetration: object points in the footprint between the body's front face and S (both moved by δ).

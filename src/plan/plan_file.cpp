@@ -133,6 +133,7 @@ json finger_json(const PlannedFinger& f) {
               {"contact", vec(f.contact)},
               {"normal", vec(f.normal)},
               {"area_points", f.area_points},
+              {"supported_area_points", f.supported_area_points},
               {"pad_offset_mm", f.pad_offset_mm},
               {"gamma_mm2", f.gamma_mm2},
               {"residual_rms_mm", f.residual_rms_mm},

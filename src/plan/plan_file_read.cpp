@@ -167,6 +167,9 @@ PlannedFinger read_finger(const Node& n) {
   f.contact = n["contact"].vector3();
   f.normal = n["normal"].vector3();
   f.area_points = n["area_points"].integer<std::size_t>();
+  // Written since issue 13; older files took the residuals over every point.
+  f.supported_area_points =
+      n.has("supported_area_points") ? n["supported_area_points"].integer<std::size_t>() : f.area_points;
   f.pad_offset_mm = n["pad_offset_mm"].number();
   f.gamma_mm2 = n["gamma_mm2"].number();
   f.residual_rms_mm = n["residual_rms_mm"].number();

@@ -55,10 +55,28 @@ struct BoundedGamma {
 };
 
 /// The pad offset δ of a tip on a contact area (mm along Z^F), see PadPlacement: with r_p =
-/// p_z − S(x_p, y_p), min(min r + press_mm, mean r) or 0. The pad then sits at z ≤ S(x, y) + δ in
+/// p_z − S(x_p, y_p), min(min r + press_mm, mean r) or 0, the minimum over every point (any part
+/// of the pad may touch first), the mean over the points on the tip's support (over all when none
+/// is on it: see placed_residuals). The pad then sits at z ≤ S(x, y) + δ in
 /// the contact frame. δ lies in pad_offset_bounds(tip). 0 for an empty area.
 [[nodiscard]] double pad_offset(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, PadPlacement placement,
                                 double press_mm);
+
+/// The residuals r_p = p_z − δ − S(x_p, y_p) of a tip placed at pad offset δ on an area.
+struct PlacedResiduals {
+  /// Area points on the tip's support (PlanTip::on_support): the residuals are taken over these,
+  /// where the tip's members were fitted (so they compare with the training residuals); over all
+  /// points when none is on it.
+  std::size_t supported_points = 0;
+  double rms_mm = 0;        ///< RMS of r_p, mm
+  double max_mm = 0;        ///< max |r_p|, mm
+  double shape_rms_mm = 0;  ///< RMS of r_p − mean(r): as at the least-squares offset, mm
+};
+
+/// placed_residuals over `area` (points in F, mm) with the tip at offset δ = `offset` (mm).
+/// All zero for an empty area.
+[[nodiscard]] PlacedResiduals placed_residuals(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area,
+                                               double offset);
 
 /// The range of δ: within the contact cuboid's half depth ±h/2 (the pad stays within h/2 of the
 /// contact along Z^F, so c_i stays inside the cuboid its area was taken from), and within the

@@ -356,16 +356,55 @@ std::pair<double, double> pad_offset_bounds(const PlanTip& tip) {
 double pad_offset(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, PadPlacement placement,
                   double press_mm) {
   if (area.empty() || placement == PadPlacement::contact_point) return 0.0;
+  // The mean over the points on the support only: off it the pad falls away from the object, and
+  // those points' large r would press the designed part into the object. The lowest r is over
+  // every point, since any part of the pad can touch first.
   double sum = 0;
+  double supported_sum = 0;
+  std::size_t supported = 0;
   double lowest = std::numeric_limits<double>::infinity();
   for (const Eigen::Vector3d& p : area) {
     const double r = p.z() - tip.height_at(p.x(), p.y());
     sum += r;
     lowest = std::min(lowest, r);
+    if (tip.on_support(p.x(), p.y())) {
+      supported_sum += r;
+      ++supported;
+    }
   }
-  const double offset = std::min(lowest + press_mm, sum / static_cast<double>(area.size()));
+  const double mean =
+      supported > 0 ? supported_sum / static_cast<double>(supported) : sum / static_cast<double>(area.size());
+  const double offset = std::min(lowest + press_mm, mean);
   const auto [lo, hi] = pad_offset_bounds(tip);
   return std::clamp(offset, lo, hi);
+}
+
+PlacedResiduals placed_residuals(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double offset) {
+  PlacedResiduals out;
+  std::vector<double> under;  // p_z − S(x_p, y_p) of the counted points
+  under.reserve(area.size());
+  for (const Eigen::Vector3d& p : area) {
+    if (tip.on_support(p.x(), p.y())) under.push_back(p.z() - tip.height_at(p.x(), p.y()));
+  }
+  out.supported_points = under.size();
+  if (under.empty()) {
+    for (const Eigen::Vector3d& p : area) under.push_back(p.z() - tip.height_at(p.x(), p.y()));
+  }
+  if (under.empty()) return out;
+  const auto n = static_cast<double>(under.size());
+  double sum = 0;
+  double mean = 0;
+  for (const double u : under) {
+    sum += (u - offset) * (u - offset);
+    out.max_mm = std::max(out.max_mm, std::abs(u - offset));
+    mean += u;
+  }
+  mean /= n;
+  double spread = 0;
+  for (const double u : under) spread += (u - mean) * (u - mean);
+  out.rms_mm = std::sqrt(sum / n);
+  out.shape_rms_mm = std::sqrt(spread / n);
+  return out;
 }
 
 namespace {

@@ -106,6 +106,8 @@ TEST(PlanFile, WrittenFileReadsBackToTheSameText) {
   EXPECT_EQ(b.centre_index, a.centre_index);
   EXPECT_TRUE(b.gripper_pose.matrix().isApprox(a.gripper_pose.matrix(), 1e-12));
   EXPECT_EQ(b.fingers[1].residual_rms_mm, a.fingers[1].residual_rms_mm);
+  EXPECT_EQ(b.fingers[1].supported_area_points, a.fingers[1].supported_area_points);
+  EXPECT_EQ(b.fingers[1].supported_area_points, b.fingers[1].area_points);  // the flat tip has no support
   EXPECT_EQ(b.diagnostics.levels.size(), a.diagnostics.levels.size());
   EXPECT_EQ(b.diagnostics.levels.front().lines.size(), a.diagnostics.levels.front().lines.size());
   EXPECT_EQ(read.pairs.front().ply, "a.ply");

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace tipforge {
@@ -174,6 +175,39 @@ TEST(PlanTip, PrintedPadTipFollowsThePrintedSurfaceAndCountsContactsOnItsSupport
   EXPECT_NEAR(plan.fingers[0].designed_contact_fraction, 0.5, 0.05);
   EXPECT_DOUBLE_EQ(plan.fingers[1].designed_contact_fraction, 1.0);  // no support: all designed
   EXPECT_DOUBLE_EQ(plan.antipodal_tolerance, options.antipodal_tolerance);
+}
+
+TEST(PlanTip, OffsetAndResidualsAreTakenOnTheSupport) {
+  // A saddle measured only over |x| ≤ 3, |y| ≤ 4 mm; the object follows S + 0.7 over the whole pad,
+  // so off the support (where the printed pad falls away from S) the object stands clear of the pad.
+  const BezierPatch patch = saddle();
+  std::vector<Eigen::Vector3d> member;
+  std::vector<Eigen::Vector3d> area;
+  for (double y = -9.75; y <= 9.75; y += 0.5) {
+    for (double x = -7.25; x <= 7.25; x += 0.5) {
+      area.emplace_back(x, y, patch.height_at(x, y) + 0.7);
+      if (std::abs(x) <= 3 && std::abs(y) <= 4) member.emplace_back(x, y, patch.height_at(x, y));
+    }
+  }
+  const PlanTip tip = plan_tip_from_printed_pad("saddle", make_printed_pad(patch, compute_pad_support({member}, {})),
+                                                10.0, baxter_mount(), PlanTipOptions{0.25, 0.2});
+  const plan_detail::PlacedResiduals on = plan_detail::placed_residuals(tip, area, 0.7);
+  EXPECT_GE(on.supported_points, member.size());
+  EXPECT_LT(on.supported_points, area.size() / 2);
+  // On the support the printed pad is S (up to the tip grid's bilinear interpolation).
+  EXPECT_LT(on.rms_mm, 0.01);
+  EXPECT_LT(on.shape_rms_mm, 0.01);
+  const double placed =
+      plan_detail::pad_offset(tip, area, PadPlacement::pressed, std::numeric_limits<double>::infinity());
+  EXPECT_NEAR(placed, 0.7, 0.01);
+  // Over every point the object stands well clear of the pad on average: counting those points
+  // would move δ toward the object and spoil both residuals.
+  double mean = 0;
+  for (const Eigen::Vector3d& p : area) mean += p.z() - tip.height_at(p.x(), p.y());
+  EXPECT_GT(mean / static_cast<double>(area.size()), 0.7 + 0.3);
+  // The slab clamp has no support: every point counts.
+  const PlanTip whole = plan_tip_from_patch("saddle", patch, 10.0, baxter_mount(), PlanTipOptions{0.25, 0.2});
+  EXPECT_EQ(plan_detail::placed_residuals(whole, area, 0.7).supported_points, area.size());
 }
 
 TEST(PlanTip, PatchTipIsThePrintedPadOfTheSlabClamp) {

@@ -171,10 +171,15 @@ struct PlannedFinger {
   /// S + δ_i in `frame`, mm (> 0: the pad reaches past c_i into the object, < 0: it stays behind).
   double pad_offset_mm = 0;
   std::size_t area_points = 0;  ///< |C_i|
-  double gamma_mm2 = 0;         ///< γ(τ(tip), C_i), mm²
-  double residual_rms_mm = 0;   ///< RMS of r_p = p_z − δ_i − S(x_p, y_p) over C_i
-  double residual_max_mm = 0;   ///< max |r_p|
-  /// RMS of r_p − mean(r) over C_i: the residual with the pad at its least-squares offset, the fit's
+  /// Of them, the points over the tip's support (PlanTip::support; all of them for a tip without
+  /// one): the residuals are taken over these (over all |C_i| when there are none).
+  std::size_t supported_area_points = 0;
+  double gamma_mm2 = 0;  ///< γ(τ(tip), C_i), mm²
+  /// RMS of r_p = p_z − δ_i − S(x_p, y_p) over the supported points of C_i (see
+  /// supported_area_points), mm
+  double residual_rms_mm = 0;
+  double residual_max_mm = 0;  ///< max |r_p| over the same points, mm
+  /// RMS of r_p − mean(r) over the same points: the residual with the pad at its least-squares offset, the fit's
   /// own measure (design.json's rms_mm), whatever the placement, mm.
   double shape_rms_mm = 0;
   double contact_fraction = 0;  ///< pad grid nodes within δ of the object surface / all nodes
