@@ -11,6 +11,7 @@
 #include "tipforge/stage_files/design_file.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <system_error>
 
@@ -341,19 +342,39 @@ std::string member_list(Page& page, const JsonFile& design, const Ptr& tip) {
   return members;
 }
 
-// The surface's height map and its objective values, as the solid stage prints it: the pad stops
-// at the contact slab where the fit extrapolates.
+// The printed pad's height map (what the solid stage prints: fit/pad_support.hpp), the fitted S on
+// its support (grey where no member touched), the support's figures and the objective values.
 std::string surface_panel(Page& page, const JsonFile& design, const Ptr& tip, const std::string& name,
-                          const BezierPatch& patch, double h, HeightMapOptions options) {
-  const std::filesystem::path surface_file = page.img_dir / ("surface_" + safe_name(name) + ".png");
-  options.title = "S(x, y) of tip " + name;
+                          const PrintedPad& pad, HeightMapOptions options) {
+  const std::filesystem::path printed_file = page.img_dir / ("surface_" + safe_name(name) + ".png");
+  const std::filesystem::path support_file = page.img_dir / ("support_" + safe_name(name) + ".png");
+  options.title = "printed pad of tip " + name;
   write_surface_height_map_png(
-      surface_file, [&patch, h](double x, double y) { return std::clamp(patch.height_at(x, y), -h / 2, h / 2); },
+      printed_file, [&pad](double x, double y) { return pad.height_at(x, y); }, options, 1.0);
+  options.title = "S(x, y) on the support of tip " + name;
+  write_surface_height_map_png(
+      support_file,
+      [&pad](double x, double y) {
+        return pad.support.contains(x, y) ? pad.surface.height_at(x, y) : std::numeric_limits<double>::quiet_NaN();
+      },
       options, 1.0);
   std::string html = "<div class=\"gallery\">" +
-                     page.image(surface_file, "surface of tip " + name,
-                                "Height map of S over the pad, from the control points in <code>design.json</code>.");
+                     page.image(printed_file, "printed pad of tip " + name,
+                                "Height map of the printed pad: S where the members touched, falling off to the "
+                                "deepest supported level elsewhere.") +
+                     page.image(support_file, "fitted surface on the support of tip " + name,
+                                "S on the support (where the members have points), from the control points and the "
+                                "support in <code>design.json</code>; grey: no member touched.");
   html += "<div><dl class=\"kv\">";
+  if (design.has(tip / "support")) {
+    html +=
+        "<dt>share of the pad on the support</dt><dd>" + page.fixed(design, tip / "support" / "fraction", 3) + "</dd>";
+    html += "<dt>members' height range, mm</dt><dd>" + page.fixed(design, tip / "support" / "low_mm", 2) + " … " +
+            page.fixed(design, tip / "support" / "high_mm", 2) + "</dd>";
+    html += "<dt>fall-off, mm</dt><dd>" + page.general(design, tip / "support" / "falloff_mm", 3) + "</dd>";
+    html += "<dt>unsupported plateau (share of the pad)</dt><dd>" +
+            page.fixed(design, tip / "printed_pad" / "plateau_fraction", 3) + "</dd>";
+  }
   html += "<dt>objective " + ref("(eq. 10)") + " at the start</dt><dd>" +
           page.general(design, tip / "objective" / "start", 5) + "</dd>";
   html += "<dt>objective, final</dt><dd>" + page.general(design, tip / "objective" / "final", 5) + "</dd>";
@@ -457,7 +478,7 @@ std::string tip_card(Page& page, const SurfaceContext& c, std::size_t t) {
   const std::string& name = c.tip_names[t];
   std::string html = "<div class=\"card\">\n<h3>Tip " + page.text(c.design, tip / "name") + "</h3>\n";
   html += "<p>Members: " + member_list(page, c.design, tip) + ".</p>\n";
-  html += surface_panel(page, c.design, tip, name, c.fitted.tips[t].surface, c.fitted.depth_mm, c.surface_options);
+  html += surface_panel(page, c.design, tip, name, printed_pad(c.fitted.tips[t], c.fitted), c.surface_options);
   html += residual_table(page, c.design, tip, c.tip_names);
   if (c.residuals == nullptr) {
     html += note("No <code>residuals/residuals.json</code>: no residual maps.");
@@ -503,9 +524,12 @@ std::string surfaces_section(Page& page, const JsonFile& clusters, const JsonFil
   c.heat_options.pixels_per_mm = page.options.pixels_per_mm;
 
   std::string html = "<p>Each fitted pad surface S(x, y) " + ref("(eq. 6–10)") +
-                     " as a height map over the pad (same colours as the contact areas, iso-height lines every "
-                     "millimetre; the printed pad is clamped to the contact slab " +
-                     math("|z| ≤ h/2") + "), then its residual maps " + ref("(Fig. 7)") +
+                     " as the solid stage prints it, a height map over the pad (same colours as the contact areas, "
+                     "iso-height lines every millimetre): on the support, where the members have points, S within "
+                     "the members' height range; off it a smooth fall-off to the deepest supported level, so the "
+                     "pad adds nothing no contact asked for (docs/design-notes.md). Beside it S on the support "
+                     "alone, then its residual maps " +
+                     ref("(Fig. 7)") +
                      ": for every member contact area, the residual z − S(x, y) of each point against the designed "
                      "tip and against the flat tip " +
                      math("S = 0") + ", on one shared colour scale of ± " +

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -70,6 +71,49 @@ void expect_no_stray_digits(const std::string& html) {
   const std::size_t digit = rest.find_first_of("0123456789");
   EXPECT_EQ(digit, std::string::npos) << "digit outside a data-src element: ..."
                                       << rest.substr(digit > 60 ? digit - 60 : 0, 120) << "...";
+}
+
+/// Pixels of a PNG that are exactly the colour `rgb` (0xRRGGBB).
+std::size_t count_colour(const std::filesystem::path& png, std::uint32_t rgb) {
+  cairo_surface_t* image = cairo_image_surface_create_from_png(png.string().c_str());
+  EXPECT_EQ(cairo_surface_status(image), CAIRO_STATUS_SUCCESS) << png;
+  std::size_t n = 0;
+  if (cairo_surface_status(image) == CAIRO_STATUS_SUCCESS) {
+    const unsigned char* data = cairo_image_surface_get_data(image);
+    const int stride = cairo_image_surface_get_stride(image);
+    for (int y = 0; y < cairo_image_surface_get_height(image); ++y) {
+      const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+      for (int x = 0; x < cairo_image_surface_get_width(image); ++x) n += (row[x] & 0xffffffu) == rgb ? 1 : 0;
+    }
+  }
+  cairo_surface_destroy(image);
+  return n;
+}
+
+TEST(ReportPage, SurfaceMapsShowThePrintedPadAndItsSupport) {
+  const auto dir = testing::fresh_temp_dir();
+  design_example(dir);
+  const ReportOptions options = report_options();
+  (void)write_report(dir, options);
+  const nlohmann::json design = nlohmann::json::parse(slurp(dir / "design.json"));
+  // The pad's pixels (15 × 20 mm at the page's scale); grey (160, 160, 160) where S is not drawn.
+  const double pad_pixels = std::round(15 * options.pixels_per_mm) * std::round(20 * options.pixels_per_mm);
+  const std::uint32_t grey = 0xa0a0a0u;
+  for (const nlohmann::json& tip : design["tips"]) {
+    const std::string name = tip["name"].get<std::string>();
+    const auto printed = dir / "report" / "img" / ("surface_" + name + ".png");
+    const auto support = dir / "report" / "img" / ("support_" + name + ".png");
+    ASSERT_TRUE(std::filesystem::is_regular_file(support)) << support;
+    // The printed pad is defined everywhere (the labels' anti-aliasing gives a pixel or two of that
+    // grey in both pictures); S is drawn only on the support.
+    const std::size_t outside_pad = count_colour(printed, grey);
+    EXPECT_LT(outside_pad, 20u) << name;
+    const double unsupported = static_cast<double>(count_colour(support, grey) - outside_pad) / pad_pixels;
+    EXPECT_NEAR(unsupported, 1.0 - tip["support"]["fraction"].get<double>(), 0.05) << name;
+  }
+  const std::string html = slurp(dir / "report" / "index.html");
+  EXPECT_NE(html.find("data-src=\"design.json#/tips/0/support/fraction\""), std::string::npos);
+  EXPECT_NE(html.find("data-src=\"design.json#/tips/2/printed_pad/plateau_fraction\""), std::string::npos);
 }
 
 TEST(ReportPage, ExampleDesignEveryNumberFromItsJson) {
