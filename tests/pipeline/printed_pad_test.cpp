@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 namespace tipforge {
 namespace {
@@ -92,6 +93,9 @@ TEST(PrintedPad, MembersFitThePrintedTipAsWellAsTheFittedSurface) {
         print += std::pow(p.z() - printed.height_at(p.x(), p.y()), 2);
       }
       EXPECT_LE(std::sqrt(print), 1.1 * std::sqrt(fitted)) << tip.name;
+      std::cout << "[ info ] tip " << tip.name
+                << ": member RMS printed / fitted = " << std::sqrt(print / static_cast<double>(area.size())) << " / "
+                << std::sqrt(fitted / static_cast<double>(area.size())) << " mm\n";
     }
   }
 }
