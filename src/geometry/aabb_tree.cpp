@@ -83,6 +83,8 @@ struct AabbTree::Impl {
   /// Mesh face index of each triangle; empty when no face was left out (then triangle k is face k).
   /// Normals are recomputed from the triangles on demand: memory is time here (page faults).
   std::vector<std::size_t> face_of;
+  /// Triangle index of each mesh face (npos for a degenerate face); empty when face_of is.
+  std::vector<std::size_t> triangle_of;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double scale = 1.0;  ///< bounding-box diagonal, mm (≥ 1 mm)
   Tree tree;
@@ -113,6 +115,10 @@ struct AabbTree::Impl {
       triangles.push_back(t);
       if (skipped) face_of.push_back(f);
     }
+    if (skipped) {
+      triangle_of.assign(mesh.faces.size(), npos);
+      for (std::size_t k = 0; k < face_of.size(); ++k) triangle_of[face_of[k]] = k;
+    }
     if (triangles.empty()) {
       throw InvalidInput("AabbTree: every face of the mesh is degenerate (expected a triangle of positive area)");
     }
@@ -142,6 +148,14 @@ struct AabbTree::Impl {
 
   /// Mesh face index of triangle k.
   [[nodiscard]] std::size_t face(std::size_t k) const { return face_of.empty() ? k : face_of[k]; }
+
+  /// Triangle index of mesh face f, or npos (a degenerate face, or no such face).
+  [[nodiscard]] std::size_t triangle(std::size_t f) const {
+    if (triangle_of.empty()) return f < triangles.size() ? f : npos;
+    return f < triangle_of.size() ? triangle_of[f] : npos;
+  }
+
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
 
   /// Unit outward normal of triangle k (same arithmetic as face_normal() on the mesh).
   [[nodiscard]] Eigen::Vector3d unit_normal(std::size_t k) const {
@@ -249,6 +263,65 @@ struct AabbTree::Impl {
     std::optional<LineHit> best_;
     double t_max_ = std::numeric_limits<double>::infinity();
   };
+
+  /// CGAL traversal traits for the closest point, visiting the nearer child box first and pruning
+  /// boxes farther than the best point so far (plain double box distances). Each triangle's point
+  /// is CGAL's own projection, kept by CGAL's rule (unless farther than the best), so the distance
+  /// found is the one CGAL's closest_point() finds; only which of several equally close triangles
+  /// is reported can differ. CGAL's own traversal visits children in a fixed order from a k-d tree
+  /// hint (a nearest vertex), which on meshes of large triangles is far from the answer.
+  class Closest {
+   public:
+    using Priority = double;
+
+    Closest(const Impl& impl, const Point& query) : impl_(impl), query_(query), q_(to_eigen(query)) {}
+
+    /// Starts from triangle k's own projection (a hint: e.g. the answer for a nearby query).
+    void start_from(std::size_t k) { consider(k); }
+
+    [[nodiscard]] bool go_further() const { return true; }
+    void intersection(const Point&, const Primitive& primitive) { consider(impl_.index_of(primitive)); }
+    [[nodiscard]] bool do_intersect(const Point&, const Node& node) const {
+      return box_distance2(node.bbox()) <= best_d2_;
+    }
+    [[nodiscard]] std::pair<bool, Priority> do_intersect_with_priority(const Point&, const Node& node) const {
+      const double d2 = box_distance2(node.bbox());
+      return {d2 <= best_d2_, -d2};
+    }
+    [[nodiscard]] bool found() const { return best_k_ != npos; }
+    [[nodiscard]] std::size_t best_triangle() const { return best_k_; }
+    [[nodiscard]] const Point& best_point() const { return best_; }
+
+   private:
+    [[nodiscard]] double box_distance2(const CGAL::Bbox_3& box) const {
+      double d2 = 0;
+      for (int axis = 0; axis < 3; ++axis) {
+        const double below = box.min(axis) - q_[axis];
+        const double above = q_[axis] - box.max(axis);
+        const double d = std::max({below, above, 0.0});
+        d2 += d * d;
+      }
+      return d2;
+    }
+    void consider(std::size_t k) {
+      const Kernel kernel;
+      const Point p = kernel.construct_projected_point_3_object()(impl_.triangles[k], query_);
+      if (best_k_ != npos) {
+        if (kernel.compare_distance_3_object()(query_, p, best_) == CGAL::LARGER) return;
+        if (kernel.equal_3_object()(p, best_)) return;
+      }
+      best_ = p;
+      best_k_ = k;
+      best_d2_ = CGAL::squared_distance(query_, p);
+    }
+
+    const Impl& impl_;
+    Point query_;
+    Eigen::Vector3d q_;
+    Point best_;
+    std::size_t best_k_ = npos;
+    double best_d2_ = std::numeric_limits<double>::infinity();
+  };
 };
 
 namespace {
@@ -312,6 +385,22 @@ ClosestPoint AabbTree::closest_point(const Eigen::Vector3d& query) const {
   const auto k = static_cast<std::size_t>(std::distance(impl.triangles.cbegin(), found.second));
   ClosestPoint result;
   result.point = to_eigen(found.first);
+  result.normal = impl.unit_normal(k);
+  result.face = impl.face(k);
+  result.distance = (query - result.point).norm();
+  return result;
+}
+
+ClosestPoint AabbTree::closest_point(const Eigen::Vector3d& query, std::size_t hint_face) const {
+  if (!query.allFinite()) throw InvalidInput("AabbTree::closest_point: query point is not finite");
+  const Impl& impl = *impl_;
+  Impl::Closest search(impl, to_cgal(query));
+  const std::size_t hint = impl.triangle(hint_face);
+  if (hint != Impl::npos) search.start_from(hint);
+  impl.tree.traversal_with_priority(to_cgal(query), search);
+  const std::size_t k = search.best_triangle();
+  ClosestPoint result;
+  result.point = to_eigen(search.best_point());
   result.normal = impl.unit_normal(k);
   result.face = impl.face(k);
   result.distance = (query - result.point).norm();

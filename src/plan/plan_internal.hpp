@@ -12,28 +12,29 @@
 namespace tipforge {
 
 /// Exact 3-D nearest-neighbour search over a tip's τ grid (a height field on a regular x-y grid).
-/// Nodes are grouped in blocks of block × block with their height range; a query starts at the
-/// x-y nearest node and its 3 × 3 neighbours, then visits the blocks within the current best
-/// distance in x-y whose lower bound (x-y distance to the block, z distance to its height range)
-/// does not exceed the best, scanning their nodes. Ties go to the lowest node index, as KdTree.
+/// Each row's nodes are grouped in runs of `block` with their height range; a query visits the
+/// rows outward from the x-y nearest node and in each row the runs outward from it, skipping a run
+/// whose lower bound (x-y distance to the run, z distance to its height range) exceeds the best
+/// so far and stopping where the x-y distance alone does. Ties go to the lowest node index, as KdTree.
 struct TipSurfaceIndex {
-  static constexpr int block = 4;  ///< block side, nodes
+  static constexpr int block = 4;  ///< run length, nodes
 
-  int nx = 0;                     ///< nodes along x
-  int ny = 0;                     ///< nodes along y
-  double x0 = 0;                  ///< x of node column 0, mm
-  double y0 = 0;                  ///< y of node row 0, mm
-  double dx = 1;                  ///< node spacing along x, mm
-  double dy = 1;                  ///< node spacing along y, mm
-  std::vector<double> xs;         ///< x of each column
-  std::vector<double> ys;         ///< y of each row
-  std::vector<double> z;          ///< height of node (i, j) at j·nx + i
-  int bnx = 0;                    ///< blocks along x
-  int bny = 0;                    ///< blocks along y
-  std::vector<double> block_min;  ///< lowest height per block, index bj·bnx + bi
-  std::vector<double> block_max;  ///< highest height per block
-  bool flat = false;              ///< all heights equal
-  double flat_z = 0;              ///< that height
+  int nx = 0;                   ///< nodes along x
+  int ny = 0;                   ///< nodes along y
+  double x0 = 0;                ///< x of node column 0, mm
+  double y0 = 0;                ///< y of node row 0, mm
+  double dx = 1;                ///< node spacing along x, mm
+  double dy = 1;                ///< node spacing along y, mm
+  std::vector<double> xs;       ///< x of each column
+  std::vector<double> ys;       ///< y of each row
+  std::vector<double> z;        ///< height of node (i, j) at j·nx + i
+  int runs_x = 0;               ///< runs per row
+  std::vector<double> run_min;  ///< lowest height per run, index j·runs_x + run
+  std::vector<double> run_max;  ///< highest height per run
+  bool flat = false;            ///< all heights equal
+  double flat_z = 0;            ///< that height
+  double min_z = 0;             ///< lowest height, mm (PlanTip::min_height, kept: the search asks per candidate)
+  double max_z = 0;             ///< highest height, mm
 
   /// Builds the index over a tip's grid.
   explicit TipSurfaceIndex(const PlanTip& tip);

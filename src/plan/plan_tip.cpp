@@ -266,71 +266,78 @@ TipSurfaceIndex::TipSurfaceIndex(const PlanTip& tip) : nx(tip.count_x), ny(tip.c
   ys.resize(static_cast<std::size_t>(ny));
   for (int i = 0; i < nx; ++i) xs[static_cast<std::size_t>(i)] = node_x(tip, i);
   for (int j = 0; j < ny; ++j) ys[static_cast<std::size_t>(j)] = node_y(tip, j);
-  bnx = (nx + block - 1) / block;
-  bny = (ny + block - 1) / block;
-  block_min.assign(grid_index(0, bny, bnx), std::numeric_limits<double>::infinity());
-  block_max.assign(grid_index(0, bny, bnx), -std::numeric_limits<double>::infinity());
+  runs_x = (nx + block - 1) / block;
+  run_min.assign(grid_index(0, ny, runs_x), std::numeric_limits<double>::infinity());
+  run_max.assign(grid_index(0, ny, runs_x), -std::numeric_limits<double>::infinity());
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
       const double h = z[grid_index(i, j, nx)];
-      const auto b = grid_index(i / block, j / block, bnx);
-      block_min[b] = std::min(block_min[b], h);
-      block_max[b] = std::max(block_max[b], h);
+      const auto b = grid_index(i / block, j, runs_x);
+      run_min[b] = std::min(run_min[b], h);
+      run_max[b] = std::max(run_max[b], h);
     }
   }
   const double lo = *std::min_element(z.begin(), z.end());
   const double hi = *std::max_element(z.begin(), z.end());
   flat = lo == hi;
   flat_z = lo;
+  min_z = lo;
+  max_z = hi;
 }
 
 std::size_t TipSurfaceIndex::nearest_index(double px, double py, double pz) const {
+  // Rows outward from the x-y nearest node; in each row, runs of `block` nodes outward from it.
+  // A run is skipped when its lower bound (x-y distance to its nearest node plus the z distance to
+  // its height range) exceeds the best so far, and the scan of a row (of the rows) stops once the
+  // x-y distance alone does: adding ez² never lowers the sum, so only the disc of nodes that can be
+  // nearer is searched. The margin keeps every node that could tie (ties go to the lowest index,
+  // whatever the visiting order).
   const int i0 = std::clamp(static_cast<int>(std::lround((px - x0) / dx)), 0, nx - 1);
   const int j0 = std::clamp(static_cast<int>(std::lround((py - y0) / dy)), 0, ny - 1);
+  constexpr double margin = 1.0 + 1e-12;
   double best = std::numeric_limits<double>::infinity();
   std::size_t best_index = 0;
-  const auto visit = [&](int i, int j) {
-    const std::size_t k = grid_index(i, j, nx);
-    const double ex = xs[static_cast<std::size_t>(i)] - px;
-    const double ey = ys[static_cast<std::size_t>(j)] - py;
-    const double ez = z[k] - pz;
-    const double d = ex * ex + ey * ey + ez * ez;
-    if (d < best || (d == best && k < best_index)) {
-      best = d;
-      best_index = k;
-    }
-  };
-  for (int j = std::max(0, j0 - 1); j <= std::min(ny - 1, j0 + 1); ++j) {
-    for (int i = std::max(0, i0 - 1); i <= std::min(nx - 1, i0 + 1); ++i) visit(i, j);
-  }
-  const double r = std::sqrt(best);
-  // Node range that can hold a closer node (one node of slack for rounding).
-  const int ilo = std::clamp(static_cast<int>(std::floor((px - r - x0) / dx)) - 1, 0, nx - 1);
-  const int ihi = std::clamp(static_cast<int>(std::ceil((px + r - x0) / dx)) + 1, 0, nx - 1);
-  const int jlo = std::clamp(static_cast<int>(std::floor((py - r - y0) / dy)) - 1, 0, ny - 1);
-  const int jhi = std::clamp(static_cast<int>(std::ceil((py + r - y0) / dy)) + 1, 0, ny - 1);
-  // If the 3 × 3 start already covers the whole range, it is exact.
-  if (ilo >= i0 - 1 && ihi <= i0 + 1 && jlo >= j0 - 1 && jhi <= j0 + 1) return best_index;
-  for (int bj = jlo / block; bj <= jhi / block; ++bj) {
-    const int nj0 = std::max(jlo, bj * block);
-    const int nj1 = std::min(jhi, bj * block + block - 1);
-    const double gy = py < ys[static_cast<std::size_t>(nj0)]   ? ys[static_cast<std::size_t>(nj0)] - py
-                      : py > ys[static_cast<std::size_t>(nj1)] ? py - ys[static_cast<std::size_t>(nj1)]
-                                                               : 0.0;
-    if (gy * gy > best) continue;
-    for (int bi = ilo / block; bi <= ihi / block; ++bi) {
-      const int ni0 = std::max(ilo, bi * block);
-      const int ni1 = std::min(ihi, bi * block + block - 1);
-      const double gx = px < xs[static_cast<std::size_t>(ni0)]   ? xs[static_cast<std::size_t>(ni0)] - px
-                        : px > xs[static_cast<std::size_t>(ni1)] ? px - xs[static_cast<std::size_t>(ni1)]
-                                                                 : 0.0;
-      const std::size_t b = grid_index(bi, bj, bnx);
-      const double gz = pz < block_min[b] ? block_min[b] - pz : pz > block_max[b] ? pz - block_max[b] : 0.0;
-      if (gx * gx + gy * gy + gz * gz > best) continue;
-      for (int j = nj0; j <= nj1; ++j) {
-        for (int i = ni0; i <= ni1; ++i) visit(i, j);
+  const auto beyond = [&](double bound) { return bound > best * margin; };
+  const auto run = [&](int j, double ey2, int r) {  // false: this run and every later one in its direction are beyond
+    const int lo = r * block;
+    const int hi = std::min(nx - 1, lo + block - 1);
+    const double gx = px < xs[static_cast<std::size_t>(lo)]   ? xs[static_cast<std::size_t>(lo)] - px
+                      : px > xs[static_cast<std::size_t>(hi)] ? px - xs[static_cast<std::size_t>(hi)]
+                                                              : 0.0;
+    const double planar = gx * gx + ey2;
+    if (beyond(planar)) return false;
+    const std::size_t b = grid_index(r, j, runs_x);
+    const double gz = pz < run_min[b] ? run_min[b] - pz : pz > run_max[b] ? pz - run_max[b] : 0.0;
+    if (beyond(planar + gz * gz)) return true;
+    const std::size_t base = grid_index(0, j, nx);
+    for (int i = lo; i <= hi; ++i) {
+      const double ex = xs[static_cast<std::size_t>(i)] - px;
+      const std::size_t k = base + static_cast<std::size_t>(i);
+      const double ez = z[k] - pz;
+      const double d = ex * ex + ey2 + ez * ez;
+      if (d < best || (d == best && k < best_index)) {
+        best = d;
+        best_index = k;
       }
     }
+    return true;
+  };
+  const int r0 = i0 / block;
+  const auto row = [&](int j) {  // false: the row is beyond
+    const double ey = ys[static_cast<std::size_t>(j)] - py;
+    const double ey2 = ey * ey;
+    if (beyond(ey2)) return false;
+    run(j, ey2, r0);
+    for (int r = r0 + 1; r < runs_x && run(j, ey2, r); ++r) {
+    }
+    for (int r = r0 - 1; r >= 0 && run(j, ey2, r); --r) {
+    }
+    return true;
+  };
+  row(j0);
+  for (int j = j0 + 1; j < ny && row(j); ++j) {
+  }
+  for (int j = j0 - 1; j >= 0 && row(j); --j) {
   }
   return best_index;
 }
@@ -350,7 +357,10 @@ namespace plan_detail {
 
 std::pair<double, double> pad_offset_bounds(const PlanTip& tip) {
   const double half = 0.5 * tip.depth_mm;
-  return {std::max(-half, -half - tip.max_height()), std::min(half, half - tip.min_height())};
+  // The index holds the height range: scanning the grid for it cost an eighth of a 2F-85 search.
+  const double lowest = tip.index && !tip.heights.empty() ? tip.index->min_z : tip.min_height();
+  const double highest = tip.index && !tip.heights.empty() ? tip.index->max_z : tip.max_height();
+  return {std::max(-half, -half - highest), std::min(half, half - lowest)};
 }
 
 double pad_offset(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, PadPlacement placement,

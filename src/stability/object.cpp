@@ -2,6 +2,7 @@
 // pseudo-normals (Bærentzen & Aanæs 2005, exact for a closed manifold mesh), contact normals at
 // edges and vertices from the feature's normal cone, and the centre of mass.
 
+#include "stability_internal.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/geometry/aabb_tree.hpp"
 #include "tipforge/stability/stability.hpp"
@@ -254,19 +255,38 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> feature_normals(const StabilityObjec
 
 }  // namespace stability_detail
 
-StabilityObject::Query StabilityObject::query(const Eigen::Vector3d& point, const Eigen::Vector3d& pad_normal) const {
-  const ClosestPoint cp = impl_->tree.closest_point(point);
-  const auto [sign, normal] = stability_detail::feature_normals(*impl_, cp, &pad_normal);
-  Query q;
+namespace stability_detail {
+
+ClosestPoint closest_point(const StabilityObject& object, const Eigen::Vector3d& point, std::size_t hint_face) {
+  return object.impl().tree.closest_point(point, hint_face);
+}
+
+double signed_distance_from(const StabilityObject& object, const Eigen::Vector3d& point, const ClosestPoint& cp) {
+  const Eigen::Vector3d sign = feature_normals(object.impl(), cp, nullptr).first;
+  return (point - cp.point).dot(sign) < 0 ? -cp.distance : cp.distance;
+}
+
+StabilityObject::Query query_from(const StabilityObject& object, const Eigen::Vector3d& point, const ClosestPoint& cp,
+                                  const Eigen::Vector3d& pad_normal) {
+  const auto [sign, normal] = feature_normals(object.impl(), cp, &pad_normal);
+  StabilityObject::Query q;
   q.signed_distance_mm = (point - cp.point).dot(sign) < 0 ? -cp.distance : cp.distance;
   q.normal = normal;
+  q.face = cp.face;
   return q;
 }
 
-double StabilityObject::signed_distance(const Eigen::Vector3d& point) const {
-  const ClosestPoint cp = impl_->tree.closest_point(point);
-  const Eigen::Vector3d sign = stability_detail::feature_normals(*impl_, cp, nullptr).first;
-  return (point - cp.point).dot(sign) < 0 ? -cp.distance : cp.distance;
+}  // namespace stability_detail
+
+StabilityObject::Query StabilityObject::query(const Eigen::Vector3d& point, const Eigen::Vector3d& pad_normal,
+                                              std::size_t hint_face) const {
+  return stability_detail::query_from(*this, point, impl_->tree.closest_point(point, hint_face), pad_normal);
+}
+
+double StabilityObject::signed_distance(const Eigen::Vector3d& point, std::size_t hint_face, std::size_t* face) const {
+  const ClosestPoint cp = impl_->tree.closest_point(point, hint_face);
+  if (face != nullptr) *face = cp.face;
+  return stability_detail::signed_distance_from(*this, point, cp);
 }
 
 }  // namespace tipforge

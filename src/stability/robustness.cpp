@@ -48,16 +48,20 @@ RigidTransform perturbation(const RigidTransform& gripper, const RobustnessOptio
 struct NominalPad {
   std::vector<Eigen::Vector3d> points;
   std::vector<double> distance;
-  double press = 0;  // the smallest signed distance: the planned press (negative: into the object)
+  std::vector<std::size_t> face;  // each point's nearest face: the hint of its later queries
+  double press = 0;               // the smallest signed distance: the planned press (negative: into the object)
 };
 
 NominalPad nominal_pad(const StabilityObject& object, const PlacedPad& pad) {
   NominalPad n;
   n.points.reserve(pad.points.size());
   n.distance.reserve(pad.points.size());
+  n.face.reserve(pad.points.size());
+  std::size_t hint = StabilityObject::no_hint;  // neighbouring pad points, neighbouring faces
   for (const Eigen::Vector3d& p : pad.points) {
     n.points.push_back(pad.frame.apply(p));
-    n.distance.push_back(object.signed_distance(n.points.back()));
+    n.distance.push_back(object.signed_distance(n.points.back(), hint, &hint));
+    n.face.push_back(hint);
   }
   n.press = n.distance.empty() ? 0 : *std::min_element(n.distance.begin(), n.distance.end());
   return n;
@@ -70,10 +74,12 @@ struct MovedPad {
   std::vector<Eigen::Vector3d> points;
   std::vector<double> bound;
   std::vector<std::size_t> order;
+  const std::vector<std::size_t>* face = nullptr;  // the nominal nearest faces, hints
 };
 
 MovedPad moved_pad(const NominalPad& nominal, const RigidTransform& motion) {
   MovedPad m;
+  m.face = &nominal.face;
   m.points.reserve(nominal.points.size());
   m.bound.reserve(nominal.points.size());
   for (std::size_t k = 0; k < nominal.points.size(); ++k) {
@@ -92,7 +98,8 @@ MovedPad moved_pad(const NominalPad& nominal, const RigidTransform& motion) {
 /// distance bound could beat the best so far. Each point keeps its tightest bound: its value at the
 /// last travel it was queried at, minus the travel since (1-Lipschitz), or its moved_pad() bound
 /// minus |u|. As the travel converges the bounds tighten and only points near the minimum are
-/// queried again.
+/// queried again. Each point's last closest point is kept: the contacts at the final travel reuse
+/// those queried there (the same point and hint give the same closest point).
 class ClosingSearch {
  public:
   ClosingSearch(const StabilityObject& object, const MovedPad& pad, const Eigen::Vector3d& a)
@@ -101,7 +108,8 @@ class ClosingSearch {
         a_(a),
         at_(pad.points.size(), 0.0),
         value_(pad.points.size(), HUGE_VAL),
-        known_(pad.points.size(), false) {}
+        known_(pad.points.size(), false),
+        closest_(pad.points.size()) {}
 
   double min_distance_at(double u) {
     double best = HUGE_VAL;
@@ -119,10 +127,17 @@ class ClosingSearch {
     return best;
   }
 
+  /// Point k's closest point if it was last queried at travel u exactly, else null.
+  [[nodiscard]] const ClosestPoint* closest_at(std::size_t k, double u) const {
+    return known_[k] && at_[k] == u ? &closest_[k] : nullptr;
+  }
+
  private:
   double query(std::size_t k, double u) {
+    const Eigen::Vector3d p = pad_.points[k] + u * a_;
     at_[k] = u;
-    value_[k] = object_.signed_distance(pad_.points[k] + u * a_);
+    closest_[k] = stability_detail::closest_point(object_, p, (*pad_.face)[k]);
+    value_[k] = stability_detail::signed_distance_from(object_, p, closest_[k]);
     known_[k] = true;
     return value_[k];
   }
@@ -133,15 +148,15 @@ class ClosingSearch {
   std::vector<double> at_;
   std::vector<double> value_;
   std::vector<bool> known_;
+  std::vector<ClosestPoint> closest_;
   std::size_t argmin_ = static_cast<std::size_t>(-1);
 };
 
 /// The closing travel u along `a` at which the pad's smallest signed distance is `target`:
 /// sphere tracing (a step of the distance error never overshoots a 1-Lipschitz minimum), sped up
 /// by the observed slope once two values are known.
-double reclose(const StabilityObject& object, const MovedPad& m, const Eigen::Vector3d& a, double target) {
+double reclose(const MovedPad& m, double target, ClosingSearch& search) {
   if (m.points.empty()) return 0;
-  ClosingSearch search(object, m, a);
   double u = 0;
   double g = search.min_distance_at(u);
   double prev_u = u;
@@ -170,7 +185,8 @@ double sample_stability(const StabilityObject& object, const StabilityGrasp& gra
     const Eigen::Vector3d closing = -(motion.rotation * pad.opening);
     problem.closing[j] = closing;
     const MovedPad m = moved_pad(nominal[j], motion);
-    const double u = reclose(object, m, closing, nominal[j].press);
+    ClosingSearch search(object, m, closing);
+    const double u = reclose(m, nominal[j].press, search);
     const Eigen::Matrix3d rotation = motion.rotation * pad.frame.rotation;
     // Contacts in pad order, as grasp_stability lists them (the LP's tie-breaks follow the order).
     std::vector<std::size_t> candidates;
@@ -182,7 +198,9 @@ double sample_stability(const StabilityObject& object, const StabilityGrasp& gra
     for (const std::size_t k : candidates) {
       const Eigen::Vector3d p = m.points[k] + u * closing;
       const Eigen::Vector3d normal = pad.normals.empty() ? rotation.col(2) : Eigen::Vector3d(rotation * pad.normals[k]);
-      const StabilityObject::Query q = object.query(p, normal);
+      const ClosestPoint* known = search.closest_at(k, u);
+      const StabilityObject::Query q = known != nullptr ? stability_detail::query_from(object, p, *known, normal)
+                                                        : object.query(p, normal, (*m.face)[k]);
       if (q.signed_distance_mm <= options.compliance_mm) problem.contacts.push_back({p, q.normal, static_cast<int>(j)});
     }
   }

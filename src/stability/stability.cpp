@@ -97,10 +97,13 @@ void pad_contacts(const StabilityObject& object, const PlacedPad& pad, int finge
                   std::vector<Contact>& out) {
   const Eigen::Matrix3d& r = pad.frame.rotation;
   const Eigen::Vector3d z = r.col(2);
+  // Neighbouring pad points have neighbouring closest points: each search starts from the last face.
+  std::size_t hint = StabilityObject::no_hint;
   for (std::size_t k = 0; k < pad.points.size(); ++k) {
     const Eigen::Vector3d p = pad.frame.apply(pad.points[k]);
     const Eigen::Vector3d m = pad.normals.empty() ? z : Eigen::Vector3d(r * pad.normals[k]);
-    const StabilityObject::Query q = object.query(p, m);
+    const StabilityObject::Query q = object.query(p, m, hint);
+    hint = q.face;
     if (q.signed_distance_mm <= compliance_mm) out.push_back({p, q.normal, finger});
   }
 }

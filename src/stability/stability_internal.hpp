@@ -1,6 +1,7 @@
 #pragma once
 // Private to the stability module: the contact set of a grasp and the pull LPs (GLPK stays in lp.cpp).
 
+#include "tipforge/geometry/aabb_tree.hpp"
 #include "tipforge/stability/stability.hpp"
 
 #include <Eigen/Core>
@@ -41,6 +42,17 @@ struct PullSolution {
 /// Builds one LP over the problem's cone columns and solves it for the six directions, warm-started
 /// from the previous direction's basis. \throws SolverError when GLPK fails
 [[nodiscard]] PullSolution solve_pulls(const PullProblem& problem, const StabilityOptions& options);
+
+/// The surface point nearest to `point` (object frame, mm), the search started at `hint_face`
+/// (StabilityObject::no_hint for none).
+[[nodiscard]] ClosestPoint closest_point(const StabilityObject& object, const Eigen::Vector3d& point,
+                                         std::size_t hint_face);
+/// StabilityObject::signed_distance of `point` from its closest point `cp`.
+[[nodiscard]] double signed_distance_from(const StabilityObject& object, const Eigen::Vector3d& point,
+                                          const ClosestPoint& cp);
+/// StabilityObject::query of `point` from its closest point `cp`.
+[[nodiscard]] StabilityObject::Query query_from(const StabilityObject& object, const Eigen::Vector3d& point,
+                                                const ClosestPoint& cp, const Eigen::Vector3d& pad_normal);
 
 /// Appends the pad's points with signed distance ≤ compliance_mm, with their contact normals.
 void pad_contacts(const StabilityObject& object, const PlacedPad& pad, int finger, double compliance_mm,

@@ -92,6 +92,12 @@ TEST(AabbTree, FaceIndicesSurviveSkippedDegenerateFaces) {
   }
   const ClosestPoint c = tree.closest_point({1, 1, 9});
   EXPECT_TRUE(face_normal(mesh, c.face).isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
+  // Hints name mesh faces: a skipped face is no hint, a kept one starts the search.
+  for (std::size_t hint = 0; hint <= mesh.faces.size(); ++hint) {
+    const ClosestPoint h = tree.closest_point({1, 1, 9}, hint);
+    EXPECT_EQ(h.face, c.face) << hint;
+    EXPECT_EQ(h.distance, c.distance) << hint;
+  }
 }
 
 TEST(AabbTree, MissesGiveNothing) {
@@ -205,6 +211,29 @@ TEST(AabbTree, ClosestPointOnSphere) {
     EXPECT_NEAR(c.distance, std::abs(q.norm() - radius), 0.02);
     EXPECT_NEAR(c.distance, (q - c.point).norm(), 1e-12);
     EXPECT_GT(c.normal.dot(q.normalized()), 0.99);
+  }
+}
+
+TEST(AabbTree, HintedClosestPointFindsTheSameDistanceFromAnyHint) {
+  // A fine sphere (no ties) and a box (ties on its edges and corners); hints: the answer's face,
+  // a random face, the farthest face and indices that are no face at all.
+  for (const TriangleMesh& mesh : {make_icosphere(10.0, 4), make_box({0, 0, 0}, {2, 3, 4})}) {
+    const AabbTree tree(mesh);
+    std::mt19937_64 rng(12);
+    std::uniform_real_distribution<double> u(-15.0, 15.0);
+    std::uniform_int_distribution<std::size_t> face(0, mesh.faces.size() - 1);
+    for (int i = 0; i < 300; ++i) {
+      const Eigen::Vector3d q(u(rng), u(rng), u(rng));
+      const ClosestPoint plain = tree.closest_point(q);
+      for (const std::size_t hint : {plain.face, face(rng), std::size_t{0}, mesh.faces.size(), std::size_t(-1)}) {
+        const ClosestPoint hinted = tree.closest_point(q, hint);
+        ASSERT_EQ(hinted.distance, plain.distance) << q.transpose() << " hint " << hint;
+        EXPECT_NEAR((hinted.point - q).norm(), hinted.distance, 1e-12);
+        EXPECT_TRUE(face_normal(mesh, hinted.face).isApprox(hinted.normal, 1e-12));
+        // The reported face holds the point.
+        EXPECT_NEAR(face_normal(mesh, hinted.face).dot(hinted.point - mesh.corner(hinted.face, 0)), 0.0, 1e-9);
+      }
+    }
   }
 }
 

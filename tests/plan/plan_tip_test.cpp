@@ -117,6 +117,47 @@ TEST(PlanTip, StlTipErrors) {
                       "x.stl", "pad offset is not finite");
 }
 
+/// The 3-D nearest τ node by brute force, ties to the lowest index.
+std::size_t brute_nearest(const PlanTip& tip, const Eigen::Vector3d& p) {
+  const std::vector<Eigen::Vector3d> nodes = tip.samples();
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < nodes.size(); ++k) {
+    if ((nodes[k] - p).squaredNorm() < (nodes[best] - p).squaredNorm()) best = k;
+  }
+  return best;
+}
+
+TEST(PlanTip, NearestNodeSearchIsExactWithTiesOffThePadAndFarAway) {
+  // A tall saddle clamped to ±h/2 (plateaus: many equally near nodes) and the flat tip (every
+  // node at one height: exact ties between rows and columns).
+  BezierPatch tall = saddle();
+  Eigen::Matrix4d h;
+  h << 9.0, 0.5, 0.5, 9.0,  //
+      0.4, -9, -9, 0.4,     //
+      0.4, -9, -9, 0.4,     //
+      9.0, 0.5, 0.5, 9.0;
+  tall = BezierPatch::from_heights(PadSize{}, h);
+  const PlanTip clamped = plan_tip_from_patch("t", tall, 4.0, baxter_mount(), PlanTipOptions{0.5, 0.2});
+  const PlanTip flat = flat_plan_tip(PadSize{}, 10.0, baxter_mount());
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(-12, 12);  // beyond the 15 × 20 mm pad too
+  std::uniform_real_distribution<double> uy(-14, 14);
+  std::uniform_real_distribution<double> uz(-15, 15);
+  for (const PlanTip* tip : {&clamped, &flat}) {
+    const std::vector<Eigen::Vector3d> nodes = tip->samples();
+    for (int k = 0; k < 400; ++k) {
+      const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+      ASSERT_EQ(tip->index->nearest_index(p.x(), p.y(), p.z()), brute_nearest(*tip, p)) << p.transpose();
+    }
+    // Midway between nodes (two, four equally near nodes) and on nodes.
+    for (std::size_t k = 0; k + 1 < nodes.size(); k += 37) {
+      const Eigen::Vector3d mid = 0.5 * (nodes[k] + nodes[k + 1]) + Eigen::Vector3d(0, 0, 0.3);
+      ASSERT_EQ(tip->index->nearest_index(mid.x(), mid.y(), mid.z()), brute_nearest(*tip, mid)) << k;
+      ASSERT_EQ(tip->index->nearest_index(nodes[k].x(), nodes[k].y(), nodes[k].z()), k);
+    }
+  }
+}
+
 TEST(PlanTip, GammaIsTheFitsDifferenceAndNearestNodesAreExact) {
   const BezierPatch patch = saddle();
   const PlanTip tip = plan_tip_from_patch("s", patch, 10.0, baxter_mount(), PlanTipOptions{0.25, 0.2});

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 namespace tipforge {
 namespace {
@@ -243,6 +244,28 @@ TEST(Stability, SignedDistanceAndCentreOfMass) {
   EXPECT_FALSE(opened.closed());
   EXPECT_FALSE(opened.warning().empty());
   EXPECT_NEAR((opened.centre_of_mass() - Eigen::Vector3d(5, -2, 1)).norm(), 0, 0.2);
+}
+
+TEST(Stability, HintedQueriesGiveTheSameDistanceAndNormal) {
+  // On a box (edges and corners: equally near faces) every hint gives the unhinted answer.
+  const StabilityObject box(make_box(20, 10, 10, 1.0));
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-14, 14);
+  const Eigen::Vector3d pad = Eigen::Vector3d(-1, 0.3, 0.2).normalized();
+  std::size_t last = StabilityObject::no_hint;
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector3d p(u(rng), 0.6 * u(rng), 0.6 * u(rng));
+    const StabilityObject::Query plain = box.query(p, pad);
+    for (const std::size_t hint : {last, plain.face, std::size_t{3}, StabilityObject::no_hint}) {
+      const StabilityObject::Query q = box.query(p, pad, hint);
+      ASSERT_EQ(q.signed_distance_mm, plain.signed_distance_mm) << p.transpose();
+      EXPECT_NEAR((q.normal - plain.normal).norm(), 0, 1e-12) << p.transpose();
+      std::size_t face = 0;
+      EXPECT_EQ(box.signed_distance(p, hint, &face), plain.signed_distance_mm);
+      EXPECT_EQ(face, q.face);
+    }
+    last = plain.face;
+  }
 }
 
 TEST(Stability, OptionsAreValidated) {

@@ -59,6 +59,14 @@ class AabbTree {
   /// Closest point of the surface to `query` (inside or outside the mesh).
   /// \throws InvalidInput when the query is not finite
   [[nodiscard]] ClosestPoint closest_point(const Eigen::Vector3d& query) const;
+  /// Closest point of the surface to `query`, the search started from mesh face `hint_face` (any
+  /// index; a face that is not in the tree is ignored). The distance is the one closest_point(query)
+  /// finds; where several faces are equally close, which one is reported may differ. Much faster
+  /// when the hint is near the answer, e.g. the face found for a nearby query (a pad point next to
+  /// the last one, the same point slightly moved): nearer boxes are searched first and boxes farther
+  /// than the best point so far are skipped.
+  /// \throws InvalidInput when the query is not finite
+  [[nodiscard]] ClosestPoint closest_point(const Eigen::Vector3d& query, std::size_t hint_face) const;
 
  private:
   struct Impl;

@@ -107,13 +107,23 @@ class StabilityObject {
   struct Query {
     double signed_distance_mm = 0;                      ///< < 0 inside
     Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit outward contact normal
+    std::size_t face = 0;                               ///< the nearest face (a hint for a nearby query)
   };
+  /// No hint: the closest-point search starts from nothing.
+  static constexpr std::size_t no_hint = static_cast<std::size_t>(-1);
   /// \param pad_normal unit pad normal toward the object (object frame)
-  [[nodiscard]] Query query(const Eigen::Vector3d& point, const Eigen::Vector3d& pad_normal) const;
-  /// Signed distance only (faster: no normal-cone search), mm.
-  [[nodiscard]] double signed_distance(const Eigen::Vector3d& point) const;
+  /// \param hint_face a face near the answer (e.g. Query::face of a nearby point): the same result,
+  ///        found faster (where faces are equally near, which one decides may differ)
+  [[nodiscard]] Query query(const Eigen::Vector3d& point, const Eigen::Vector3d& pad_normal,
+                            std::size_t hint_face = no_hint) const;
+  /// Signed distance only (faster: no normal-cone search), mm; `hint_face` as for query(), and the
+  /// nearest face into `face` when it is not null.
+  [[nodiscard]] double signed_distance(const Eigen::Vector3d& point, std::size_t hint_face = no_hint,
+                                       std::size_t* face = nullptr) const;
 
   struct Impl;
+  /// The module's private state (stability_internal.hpp's helpers work on it).
+  [[nodiscard]] const Impl& impl() const { return *impl_; }
 
  private:
   std::unique_ptr<Impl> impl_;
