@@ -198,7 +198,7 @@ SolidStageResult build_and_write_solids(const Design& design, const std::string&
 
 std::filesystem::path resolve_print_profile(const PlateStageOptions& options,
                                             const std::filesystem::path& templates_dir) {
-  const std::filesystem::path profile =
+  std::filesystem::path profile =
       options.profile.empty() ? templates_dir / "print" / "tpu95a_prusaslicer.ini" : options.profile;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(profile, ec)) {

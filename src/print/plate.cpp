@@ -98,8 +98,10 @@ PlateResult write_plate(const std::vector<PlateTip>& tips, const fs::path& file,
   result.orientation = options.orientation;
   result.footprint_mm = footprint;
   for (std::size_t k = 0; k < parts.size(); ++k) {
-    const Eigen::Vector2d at = origin + Eigen::Vector2d(static_cast<double>(k % columns) * cell.x(),
-                                                        static_cast<double>(k / columns) * cell.y());
+    const std::size_t row = k / columns;
+    const std::size_t column = k % columns;
+    const Eigen::Vector2d at =
+        origin + Eigen::Vector2d(static_cast<double>(column) * cell.x(), static_cast<double>(row) * cell.y());
     transform_mesh(parts[k].second, Eigen::Matrix3d::Identity(), Eigen::Vector3d(at.x(), at.y(), 0));
     result.parts.push_back(
         PlatePart{parts[k].first, bounding_box(parts[k].second), overhang_area_mm2(parts[k].second)});
@@ -158,7 +160,7 @@ fs::path find_prusa_slicer() {
   std::string dir;
   while (std::getline(dirs, dir, ':')) {
     if (dir.empty()) continue;
-    const fs::path candidate = fs::path(dir) / "prusa-slicer";
+    fs::path candidate = fs::path(dir) / "prusa-slicer";
     std::error_code ec;
     if (fs::is_regular_file(candidate, ec)) return candidate;
   }

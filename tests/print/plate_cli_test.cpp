@@ -69,7 +69,9 @@ void expect_plate_of(const fs::path& dir, const std::string& orientation, int up
   ASSERT_EQ(plate["parts"].size(), 2 * tips.size());
   std::vector<Eigen::AlignedBox2d> footprints;
   double volume = 0;
-  for (const auto& [name, mesh] : tips) {
+  for (const auto& tip : tips) {
+    const std::string& name = tip.first;
+    const TriangleMesh& mesh = tip.second;
     const double height = bounding_box(mesh).sizes()(up_axis);
     volume += 2 * signed_volume(mesh);
     for (const std::string copy : {" #1", " #2"}) {
