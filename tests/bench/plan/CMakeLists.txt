@@ -6,3 +6,8 @@ if(TARGET tipforge::plan AND TARGET tipforge::pipeline)
   target_compile_definitions(plan_bench PRIVATE TIPFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              TIPFORGE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endif()
+# The τ nearest-node search alone (no shared data needed).
+if(TARGET tipforge::plan)
+  tipforge_add_benchmark(plan_tip_bench SOURCES tip_bench.cpp DEPS tipforge::plan PRIVATE_HEADERS plan)
+  target_compile_definitions(plan_tip_bench PRIVATE TIPFORGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
