@@ -171,9 +171,10 @@ Neighbourhood gather(const GraspContext& ctx, const Eigen::Vector3d& c, const Ei
   const double r2 = ctx.radius * ctx.radius;
   ctx.object->grid.for_each_within(c, ctx.reach, [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
     const Eigen::Vector3d o = p - c;
-    out.offsets.push_back(o);
-    if (!(n.dot(axis) < 0.0) || o.squaredNorm() > r2) return;
     const double z = o.dot(axis);
+    out.offsets.push_back(o);
+    out.along.push_back(z);
+    if (!(n.dot(axis) < 0.0) || o.squaredNorm() > r2) return;
     if (std::abs(z) > hz) return;
     out.area.push_back(static_cast<std::uint32_t>(out.offsets.size() - 1));
     out.z.push_back(z);
@@ -206,9 +207,15 @@ double body_depth(const Neighbourhood& hood, const RigidTransform& frame, const 
   const Eigen::Matrix3d to_body = body.axes.transpose() * frame.rotation.transpose();
   // The tip sits `offset` along Z^F from the contact frame.
   const Eigen::Vector3d shift = body.axes.transpose() * (body.centre + Eigen::Vector3d(0, 0, offset));
+  // A point inside the body lies within the body's extent along Z^F, whatever θ: its support
+  // Σ|axes(z, i)|·half_i about the centre. That slab test on the precomputed (p − c)·Z^F rejects
+  // most of the neighbourhood before the full test (the margin covers Z^F against the hood's axis).
+  const double slab_centre = body.centre.z() + offset;
+  const double slab_half = body.axes.row(2).cwiseAbs().dot(body.half) + 1e-6;
   double depth = -1.0;
-  for (const Eigen::Vector3d& o : hood.offsets) {
-    const Eigen::Vector3d q = to_body * o - shift;
+  for (std::size_t k = 0; k < hood.offsets.size(); ++k) {
+    if (std::abs(hood.along[k] - slab_centre) > slab_half) continue;
+    const Eigen::Vector3d q = to_body * hood.offsets[k] - shift;
     if (std::abs(q.x()) <= body.half.x() && std::abs(q.y()) <= body.half.y() && std::abs(q.z()) <= body.half.z()) {
       depth = std::max(depth, body.half.y() - q.y());  // T's y is the body's front normal
       if (!deepest) return depth;

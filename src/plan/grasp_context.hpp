@@ -63,6 +63,7 @@ struct GraspContext {
 /// those that may belong to a contact area (facing the pad, |z| ≤ h/2, inside the cuboid's sphere).
 struct Neighbourhood {
   std::vector<Eigen::Vector3d> offsets;  ///< p − c, mm
+  std::vector<double> along;             ///< (p − c)·axis of each offset, mm (body_depth's slab test)
   std::vector<std::uint32_t> area;       ///< indices into offsets of the area candidates
   std::vector<double> z;                 ///< their z along the axis
 };
