@@ -1,13 +1,12 @@
 // Runs the built `tipforge` executable (TIPFORGE_EXECUTABLE) and checks exit codes and outputs.
 
+#include "cli_run.hpp"
 #include "test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/geometry/shapes.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -17,30 +16,12 @@ namespace tipforge {
 namespace {
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;  ///< stdout
-  std::string err;  ///< stderr
-};
-
-std::string quoted(const std::string& text) {
-  std::string q = "'";
-  for (const char ch : text) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
+using RunResult = testing::CliRun;
+using testing::shell_quoted;
 
 // Runs `tipforge <arguments>` in `dir` (arguments are passed to the shell as written).
 RunResult run(const fs::path& dir, const std::string& arguments) {
-  const fs::path out = dir / "stdout.txt";
-  const fs::path err = dir / "stderr.txt";
-  const std::string command = "cd " + quoted(dir.string()) + " && " + quoted(TIPFORGE_EXECUTABLE) + " " + arguments +
-                              " > " + quoted(out.string()) + " 2> " + quoted(err.string());
-  const int status = std::system(command.c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = read_file(out);
-  result.err = read_file(err);
-  return result;
+  return testing::run_in(dir, TIPFORGE_EXECUTABLE, arguments);
 }
 
 TEST(Cli, Version) {
@@ -71,7 +52,7 @@ TEST(Cli, ShapesThenInspectEachAsJson) {
     SCOPED_TRACE(name);
     const fs::path file = dir / "shapes" / (name + ".stl");
     ASSERT_TRUE(fs::is_regular_file(file));
-    const RunResult r = run(dir, "inspect --json " + quoted(file.string()));
+    const RunResult r = run(dir, "inspect --json " + shell_quoted(file.string()));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
     EXPECT_TRUE(j.at("closed").get<bool>());

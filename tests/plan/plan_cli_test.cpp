@@ -1,6 +1,7 @@
 // `tipforge plan` and `tipforge check` run through the built executable: plan.json contents, PLY
 // files, batches, exit codes (0, 2, 4) and check reproducing plan on our own printed STLs.
 
+#include "cli_run.hpp"
 #include "plan_test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/content_hash.hpp"
@@ -27,21 +28,10 @@ using nlohmann::json;
 using plan_testing::bundled_design;
 using plan_testing::BundledDesign;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using RunResult = testing::CliRun;
 
 RunResult run(const fs::path& dir, const std::string& arguments) {
-  const std::string command = "cd '" + dir.string() + "' && '" + std::string(TIPFORGE_EXECUTABLE) + "' " + arguments +
-                              " > stdout.txt 2> stderr.txt";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_file(dir / "stdout.txt");
-  r.err = read_file(dir / "stderr.txt");
-  return r;
+  return testing::run_in(dir, TIPFORGE_EXECUTABLE, arguments);
 }
 
 json read_json(const fs::path& file) {

@@ -4,6 +4,7 @@
 // PATH (here a stand-in that checks its arguments, so the wiring is tested without a minute of
 // slicing; plate_test.cpp slices with the real one) the summary and plate.json carry its figures.
 
+#include "cli_run.hpp"
 #include "test_support.hpp"
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/io/mesh_io.hpp"
@@ -12,7 +13,6 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
 #include <map>
 #include <regex>
 #include <string>
@@ -21,28 +21,12 @@ namespace tipforge {
 namespace {
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;  ///< stdout
-  std::string err;  ///< stderr
-};
-
-std::string quoted(const std::string& text) {
-  std::string q = "'";
-  for (const char ch : text) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
+using RunResult = testing::CliRun;
+using testing::shell_quoted;
 
 /// Runs `tipforge <arguments>` in `dir` with PATH set to `path` (so prusa-slicer is found or not).
 RunResult run(const fs::path& dir, const std::string& path, const std::string& arguments) {
-  const std::string command = "cd " + quoted(dir.string()) + " && PATH=" + quoted(path) + " " +
-                              quoted(TIPFORGE_EXECUTABLE) + " " + arguments + " > stdout.txt 2> stderr.txt";
-  const int status = std::system(command.c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = read_file(dir / "stdout.txt");
-  result.err = read_file(dir / "stderr.txt");
-  return result;
+  return testing::run_in(dir, TIPFORGE_EXECUTABLE, arguments, "PATH=" + shell_quoted(path));
 }
 
 /// The written tips (tip_<name>.stl in `dir`) by name, in the tip frame T.
@@ -103,7 +87,7 @@ TEST(PlateCli, DesignWritesThePlateAndSaysWhyThereIsNoGcodeWithoutTheSlicer) {
   const fs::path dir = testing::fresh_temp_dir();
   fs::create_directories(dir / "no-slicer");  // PATH without prusa-slicer
   const std::string job = (testing::source_dir() / "examples" / "baxter" / "job.yaml").string();
-  const RunResult design = run(dir, (dir / "no-slicer").string(), "design " + quoted(job) + " --out d --gcode");
+  const RunResult design = run(dir, (dir / "no-slicer").string(), "design " + shell_quoted(job) + " --out d --gcode");
   ASSERT_EQ(design.exit_code, 0) << design.err;
   EXPECT_NE(design.out.find("print plate"), std::string::npos) << design.out;
   EXPECT_NE(design.out.find("8 parts, pad up"), std::string::npos) << design.out;
@@ -124,7 +108,7 @@ TEST(PlateCli, DesignWritesThePlateAndSaysWhyThereIsNoGcodeWithoutTheSlicer) {
 TEST(PlateCli, GcodeRunsTheSlicerOnThePlateWithTheProfileAndReportsItsFigures) {
   const fs::path dir = testing::fresh_temp_dir();
   const std::string job = (testing::source_dir() / "examples" / "baxter" / "job.yaml").string();
-  ASSERT_EQ(run(dir, "/usr/bin:/bin", "design " + quoted(job) + " --out d").exit_code, 0);
+  ASSERT_EQ(run(dir, "/usr/bin:/bin", "design " + shell_quoted(job) + " --out d").exit_code, 0);
   // A stand-in prusa-slicer (shell builtins only): it insists on the arguments tipforge must pass
   // and writes PrusaSlicer's closing comments.
   fs::create_directories(dir / "bin");
