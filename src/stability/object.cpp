@@ -12,7 +12,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <map>
 #include <unordered_map>
 #include <utility>
 
@@ -22,23 +21,29 @@ struct StabilityObject::Impl {
   explicit Impl(const TriangleMesh& m) : mesh(m), tree(m) {}
   TriangleMesh mesh;
   AabbTree tree;
-  std::vector<Eigen::Vector3d> face_normals;                     // unit, zero for degenerate faces
-  std::vector<int> welded;                                       // vertex → representative of its position
-  std::vector<Eigen::Vector3d> vertex_pseudo;                    // per representative vertex, unit
-  std::vector<std::vector<int>> vertex_faces;                    // per representative vertex
-  std::map<std::pair<int, int>, std::array<int, 2>> edge_faces;  // welded edge → up to two faces (−1 none)
-  std::map<std::pair<int, int>, int> edge_uses;                  // welded edge → incident face count
+  std::vector<Eigen::Vector3d> face_normals;   // unit, zero for degenerate faces
+  std::vector<int> welded;                     // vertex → representative of its position
+  std::vector<Eigen::Vector3d> vertex_pseudo;  // per representative vertex, unit
+  std::vector<std::vector<int>> vertex_faces;  // per representative vertex
+  /// A welded edge's first two faces (−1 none) and how many faces use it.
+  struct Edge {
+    std::array<int, 2> faces{-1, -1};
+    int uses = 0;
+  };
+  // Hashed: a tree map here was most of the object's set-up, which runs before every plan's search.
+  std::unordered_map<std::uint64_t, Edge> edges;  // welded edge (edge_key) → its faces
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   bool closed = false;
   std::string warning;
   double size = 1;
 
-  [[nodiscard]] std::pair<int, int> edge_key(int face, int a, int b) const {
+  [[nodiscard]] std::uint64_t edge_key(int face, int a, int b) const {
     const int va =
         welded[static_cast<std::size_t>(mesh.faces[static_cast<std::size_t>(face)][static_cast<std::size_t>(a)])];
     const int vb =
         welded[static_cast<std::size_t>(mesh.faces[static_cast<std::size_t>(face)][static_cast<std::size_t>(b)])];
-    return {std::min(va, vb), std::max(va, vb)};
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(va, vb))) << 32U) |
+           static_cast<std::uint32_t>(std::max(va, vb));
   }
 };
 
@@ -68,6 +73,7 @@ void weld_and_adjacency(StabilityObject::Impl& impl) {
     impl.welded[v] = first.emplace(mesh.vertices[v], static_cast<int>(v)).first->second;
   }
   impl.face_normals.resize(mesh.faces.size());
+  impl.edges.reserve(3 * mesh.faces.size() / 2 + 1);
   impl.vertex_pseudo.assign(mesh.vertices.size(), Eigen::Vector3d::Zero());
   impl.vertex_faces.assign(mesh.vertices.size(), {});
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
@@ -83,16 +89,20 @@ void weld_and_adjacency(StabilityObject::Impl& impl) {
       impl.vertex_pseudo[v] += angle * impl.face_normals[f];
       impl.vertex_faces[v].push_back(static_cast<int>(f));
       const auto key = impl.edge_key(static_cast<int>(f), c, (c + 1) % 3);
-      auto [it, inserted] = impl.edge_faces.emplace(key, std::array<int, 2>{static_cast<int>(f), -1});
-      if (!inserted && it->second[1] < 0) it->second[1] = static_cast<int>(f);
-      ++impl.edge_uses[key];
+      StabilityObject::Impl::Edge& edge = impl.edges[key];
+      if (edge.faces[0] < 0) {
+        edge.faces[0] = static_cast<int>(f);
+      } else if (edge.faces[1] < 0) {
+        edge.faces[1] = static_cast<int>(f);
+      }
+      ++edge.uses;
     }
   }
   for (Eigen::Vector3d& n : impl.vertex_pseudo) {
     if (n.norm() > 0) n.normalize();
   }
-  impl.closed = !impl.edge_uses.empty() &&
-                std::all_of(impl.edge_uses.begin(), impl.edge_uses.end(), [](const auto& e) { return e.second == 2; });
+  impl.closed = !impl.edges.empty() &&
+                std::all_of(impl.edges.begin(), impl.edges.end(), [](const auto& e) { return e.second.uses == 2; });
 }
 
 void compute_centre_of_mass(StabilityObject::Impl& impl) {
@@ -216,9 +226,10 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> feature_normals(const StabilityObjec
   if (feature.kind == 0) return {n_face, n_face};
   const int f = static_cast<int>(cp.face);
   if (feature.kind == 1) {
-    const auto it = impl.edge_faces.find(impl.edge_key(f, feature.a, feature.b));
-    const int other = it == impl.edge_faces.end() ? -1 : (it->second[0] == f ? it->second[1] : it->second[0]);
-    if (other < 0 || impl.edge_uses.at(it->first) != 2) return {n_face, n_face};
+    const auto it = impl.edges.find(impl.edge_key(f, feature.a, feature.b));
+    const int other =
+        it == impl.edges.end() ? -1 : (it->second.faces[0] == f ? it->second.faces[1] : it->second.faces[0]);
+    if (other < 0 || it->second.uses != 2) return {n_face, n_face};
     const Eigen::Vector3d& n_other = impl.face_normals[static_cast<std::size_t>(other)];
     const Eigen::Vector3d sign = (n_face + n_other).norm() > 1e-12 ? (n_face + n_other).normalized() : n_face;
     if (pad_normal == nullptr) return {sign, sign};
@@ -239,9 +250,9 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> feature_normals(const StabilityObjec
           impl.mesh.faces[static_cast<std::size_t>(g)][static_cast<std::size_t>(c)])];
       if (static_cast<std::size_t>(vc) != v) continue;
       for (const int other_corner : {(c + 1) % 3, (c + 2) % 3}) {
-        const auto it = impl.edge_faces.find(impl.edge_key(g, c, other_corner));
-        if (it == impl.edge_faces.end() || it->second[1] < 0) continue;
-        const int h = it->second[0] == g ? it->second[1] : it->second[0];
+        const auto it = impl.edges.find(impl.edge_key(g, c, other_corner));
+        if (it == impl.edges.end() || it->second.faces[1] < 0) continue;
+        const int h = it->second.faces[0] == g ? it->second.faces[1] : it->second.faces[0];
         const Eigen::Vector3d candidate = clamp_to_arc(ng, impl.face_normals[static_cast<std::size_t>(h)], w);
         if (w.dot(candidate) > best_dot) {
           best_dot = w.dot(candidate);
