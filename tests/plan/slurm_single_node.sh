@@ -19,21 +19,26 @@ done
 # munged and a single-node Slurm whose SlurmUser is the caller need root here (no systemd, no slurm user).
 [[ $(id -u) -eq 0 ]] || skip "a single-node Slurm started by the test needs root (munged, SlurmUser)"
 
-mkdir -p "$dir/munge" "$dir/state" "$dir/spool"
-chmod 700 "$dir/munge"
+# The daemons' Unix sockets (munged's, slurmstepd's in the spool) must fit in 108 bytes, which a
+# build tree's path need not: they live in a short folder of their own under /tmp.
+run=$(mktemp -d /tmp/tfslurm.XXXXXX) || skip "cannot create a folder under /tmp"
+mkdir -p "$run/munge" "$dir/state" "$run/spool"
+chmod 700 "$run/munge"
 pids=()
 cleanup() {
   for pid in "${pids[@]}"; do kill "$pid" 2> /dev/null; done
   for pid in "${pids[@]}"; do wait "$pid" 2> /dev/null; done
+  cp "$run/munge/munged.log" "$dir/" 2> /dev/null
+  rm -rf "$run"
 }
 trap cleanup EXIT
-head -c 1024 /dev/urandom > "$dir/munge/munge.key"
-chmod 600 "$dir/munge/munge.key"
-munged -F -f --socket="$dir/munge/socket" --key-file="$dir/munge/munge.key" --log-file="$dir/munge/munged.log" \
-  --pid-file="$dir/munge/munged.pid" --seed-file="$dir/munge/munged.seed" > "$dir/munge/out.txt" 2>&1 &
+head -c 1024 /dev/urandom > "$run/munge/munge.key"
+chmod 600 "$run/munge/munge.key"
+munged -F -f --socket="$run/munge/socket" --key-file="$run/munge/munge.key" --log-file="$run/munge/munged.log" \
+  --pid-file="$run/munge/munged.pid" --seed-file="$run/munge/munged.seed" > "$dir/munged.out" 2>&1 &
 pids+=($!)
-for _ in $(seq 50); do [[ -S $dir/munge/socket ]] && break; sleep 0.1; done
-[[ -S $dir/munge/socket ]] || skip "munged did not start: $(tail -n 3 "$dir/munge/munged.log" 2> /dev/null)"
+for _ in $(seq 50); do [[ -S $run/munge/socket ]] && break; sleep 0.1; done
+[[ -S $run/munge/socket ]] || skip "munged did not start: $(tail -n 3 "$run/munge/munged.log" 2> /dev/null)"
 
 host=$(hostname -s)
 port=$((20000 + $$ % 20000))
@@ -43,12 +48,12 @@ SlurmctldHost=$host(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
-AuthInfo=socket=$dir/munge/socket
+AuthInfo=socket=$run/munge/socket
 CredType=cred/munge
 SlurmctldPort=$port
 SlurmdPort=$((port + 1))
 StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool
+SlurmdSpoolDir=$run/spool
 SlurmctldPidFile=$dir/slurmctld.pid
 SlurmdPidFile=$dir/slurmd.pid
 SlurmctldLogFile=$dir/slurmctld.log
@@ -86,8 +91,10 @@ ids=$("$script" "$@") || {
 }
 echo "jobs: $ids"
 merge=${ids##* }
-# Wait for the merge job to leave the queue (at most 10 minutes).
-for _ in $(seq 3000); do
+# Wait for the merge job to leave the queue (at most 5 minutes; a job Slurm cannot launch is
+# requeued for ever, so the deadline is what ends that case).
+deadline=$((SECONDS + 300))
+while ((SECONDS < deadline)); do
   state=$(squeue -h -j "$merge" -o %T 2> /dev/null)
   [[ -z $state ]] && break
   sleep 0.2
@@ -95,7 +102,7 @@ done
 out=$2
 [[ -f $out/merged/summary.json ]] || {
   echo "no merged summary; logs:"
-  tail -n 20 tipforge-*.log slurmctld.log 2> /dev/null
+  tail -n 20 tipforge-*.log slurmctld.log slurmd.log 2> /dev/null
   exit 1
 }
 echo "merged: $out/merged/summary.json"
