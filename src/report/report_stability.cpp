@@ -153,6 +153,15 @@ std::vector<double> caps(const std::vector<StabilityRow>& rows) {
   return out;
 }
 
+/// The chart as img/<stem>_<n>.png with its caption, or nothing when it has no value to draw.
+std::string chart_figure(Page& page, const BarChart& chart, const std::string& stem, int width,
+                         const std::string& caption) {
+  if (!has_values(chart)) return {};
+  const std::filesystem::path file = page.img_dir / (stem + "_" + std::to_string(page.images.size()) + ".png");
+  write_bar_chart_png(file, chart, width, 300);
+  return page.image(file, chart.title, caption);
+}
+
 std::string charts(Page& page, const std::vector<StabilityRow>& rows) {
   const int width = std::max(420, 110 * static_cast<int>(rows.size()) + 90);
   std::string html = "<div class=\"gallery\">";
@@ -160,26 +169,18 @@ std::string charts(Page& page, const std::vector<StabilityRow>& rows) {
   stability.title = "Stability (smallest pull that breaks the grasp), designed vs flat";
   stability.y_label = "min pull over +-X, +-Z, N";
   for (const double cap : caps(rows)) stability.lines.push_back({cap, "cap"});
-  if (has_values(stability)) {
-    const std::filesystem::path file = page.img_dir / ("stability_" + std::to_string(page.images.size()) + ".png");
-    write_bar_chart_png(file, stability, width, 300);
-    html += page.image(file, stability.title,
+  html += chart_figure(page, stability, "stability", width,
                        "Stability per object and pair " + ref("(Fig. 13)") +
                            ": the designed pair's and the flat baseline's min pull (values of the table above); "
                            "the dashed line is the pull cap; no bar: no grasp.");
-  }
   BarChart hold = chart_of(rows, "robustness", "hold_fraction");
   hold.title = "Perturbed executions that still hold, designed vs flat";
   hold.y_label = "hold fraction";
   hold.y_max = 1;
-  if (has_values(hold)) {
-    const std::filesystem::path file = page.img_dir / ("robustness_" + std::to_string(page.images.size()) + ".png");
-    write_bar_chart_png(file, hold, width, 300);
-    html += page.image(file, hold.title,
+  html += chart_figure(page, hold, "robustness", width,
                        "Robustness " + ref("(Fig. 14)") +
                            ": the share of perturbed executions whose stability stays at or above the threshold "
                            "(values of the table above).");
-  }
   return html + "</div>\n";
 }
 

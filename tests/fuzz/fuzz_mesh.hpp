@@ -4,8 +4,8 @@
 // the expected outcome; anything else escaping (std::bad_alloc, std::out_of_range, a crash) is a
 // finding.
 
+#include "fuzz_errors.hpp"
 #include "mesh_io_internal.hpp"
-#include "tipforge/core/errors.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -20,16 +20,6 @@ inline const std::filesystem::path& fuzz_path() {
 
 inline std::string_view as_text(const std::uint8_t* data, std::size_t size) {
   return {reinterpret_cast<const char*>(data), size};
-}
-
-/// Runs `read` and swallows tipforge's own errors only.
-template <typename F>
-int expect_clean(F&& read) {
-  try {
-    read();
-  } catch (const Error&) {
-  }
-  return 0;
 }
 
 }  // namespace tipforge::fuzz

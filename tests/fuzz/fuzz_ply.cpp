@@ -3,7 +3,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace tipforge;
-  return fuzz::expect_clean([&] {
+  return fuzz::expect_typed_errors([&] {
     io_detail::PlyData ply = io_detail::parse_ply(fuzz::fuzz_path(), fuzz::as_text(data, size));
     io_detail::TriangleSoup soup;
     for (const auto& face : ply.faces) {

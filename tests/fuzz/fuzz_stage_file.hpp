@@ -1,9 +1,9 @@
 #pragma once
-// Shared by the stage-file fuzz targets (clusters.json, design.json, solids.json, plan.json): the
-// readers take a path, so the bytes go to a file of this process's own first. tipforge's typed
+// Shared by the fuzz targets of readers that take a path (the job, clusters.json, design.json,
+// solids.json, plan.json): the bytes go to a file of this process's own first. tipforge's typed
 // errors are the expected outcome for bad input; anything else escaping is a finding.
 
-#include "tipforge/core/errors.hpp"
+#include "fuzz_errors.hpp"
 
 #include <unistd.h>
 
@@ -26,16 +26,6 @@ inline std::filesystem::path stage_file_input(const std::string& name, const std
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
-}
-
-/// Runs `read` and swallows tipforge's own errors only.
-template <typename F>
-int expect_typed_errors(F&& read) {
-  try {
-    read();
-  } catch (const Error&) {
-  }
-  return 0;
 }
 
 }  // namespace tipforge::fuzz
