@@ -167,8 +167,12 @@ class LineSearch {
       ++out_.collided;
       return;
     }
-    const double cost = body_collides ? inf : bounded_cost(swapped, offset1, offset2);
-    if (!body_collides && cost == inf) {
+    // Without a bound (no collision-free grasp ranked yet) γ prunes nothing, and a grasp that
+    // collides needs its γ only to rank it among the colliding ones: then the collision check
+    // goes first (the same candidates are checked either way).
+    const bool check_first = !body_collides && !std::isfinite(bound_);
+    const double cost = body_collides || check_first ? inf : bounded_cost(swapped, offset1, offset2);
+    if (!body_collides && !check_first && cost == inf) {
       ++out_.pruned;
       return;
     }
@@ -182,8 +186,10 @@ class LineSearch {
       out_.collision_seconds += watch.seconds();
       if (c.collision.checked) ++out_.checks;
     }
+    if (check_first && !c.collision.collides) c.cost = bounded_cost(swapped, offset1, offset2, inf);
     if (c.collision.collides) {
       ++out_.collided;
+      if (check_first && !ranks_colliding(c, swapped)) return;
       if (!body_collides) c.severity = severity_other + c.cost;
       if (!have_free_ && (!out_.best_colliding || less_severe(c, *out_.best_colliding))) out_.best_colliding = c;
       return;
@@ -191,13 +197,32 @@ class LineSearch {
     out_.candidates.push_back(c);
   }
 
+  /// For a grasp colliding with a gripper piece, found before its γ (check_first): whether it may
+  /// become the line's least colliding one (severity_other + γ), with c.cost set when it may.
+  /// Not once a collision-free grasp is ranked, nor after a tip-body collision (always less
+  /// severe), nor when γ provably exceeds the least colliding one's (summed by index, an exact γ
+  /// is the one the ranking always used; the slack lies far above rounding).
+  [[nodiscard]] bool ranks_colliding(Candidate& c, bool swapped) const {
+    if (have_free_) return false;
+    const std::optional<Candidate>& least = out_.best_colliding;
+    if (least && least->severity < severity_other) return false;
+    const double limit = least ? least->cost * (1 + 1e-9) + 1e-12 : inf;
+    c.cost = bounded_cost(swapped, c.offset1, c.offset2, limit, GammaOrder::index);
+    return c.cost != inf;
+  }
+
   /// γ(τ1, C at tip1) + γ(τ2, C at tip2) of eq. 12, or +∞ once it provably exceeds the bound.
   [[nodiscard]] double bounded_cost(bool swapped, double offset1, double offset2) const {
+    return bounded_cost(swapped, offset1, offset2, bound_);
+  }
+  /// The same against `bound`, summed in `order`.
+  [[nodiscard]] double bounded_cost(bool swapped, double offset1, double offset2, double bound,
+                                    GammaOrder order = GammaOrder::farthest_first) const {
     const std::vector<Eigen::Vector3d>& first = swapped ? area2_ : area1_;
     const std::vector<Eigen::Vector3d>& second = swapped ? area1_ : area2_;
-    const BoundedGamma ga = gamma_bounded(*ctx_.tip1, first, bound_, offset1);
+    const BoundedGamma ga = gamma_bounded(*ctx_.tip1, first, bound, offset1, order);
     if (!ga.exact) return inf;
-    const BoundedGamma gb = gamma_bounded(*ctx_.tip2, second, bound_ - ga.value, offset2);
+    const BoundedGamma gb = gamma_bounded(*ctx_.tip2, second, bound - ga.value, offset2, order);
     return gb.exact ? ga.value + gb.value : inf;
   }
 

@@ -16,25 +16,33 @@ namespace tipforge {
 /// rows outward from the x-y nearest node and in each row the runs outward from it, skipping a run
 /// whose lower bound (x-y distance to the run, z distance to its height range) exceeds the best
 /// so far and stopping where the x-y distance alone does. Ties go to the lowest node index, as KdTree.
+///
+/// For γ's early stop it also keeps, around every node, the height range of the square windows of
+/// half-sizes window_half[l] nodes (docs/design-notes.md, "γ's floor"): the nearest node lies
+/// within |p − u| of p (u the node under p), so within the window that reach asks for, and its
+/// height within that window's range; the z gap of p to that range bounds |p_z − z| from below.
 struct TipSurfaceIndex {
   static constexpr int block = 4;  ///< run length, nodes
 
-  int nx = 0;                   ///< nodes along x
-  int ny = 0;                   ///< nodes along y
-  double x0 = 0;                ///< x of node column 0, mm
-  double y0 = 0;                ///< y of node row 0, mm
-  double dx = 1;                ///< node spacing along x, mm
-  double dy = 1;                ///< node spacing along y, mm
-  std::vector<double> xs;       ///< x of each column
-  std::vector<double> ys;       ///< y of each row
-  std::vector<double> z;        ///< height of node (i, j) at j·nx + i
-  int runs_x = 0;               ///< runs per row
-  std::vector<double> run_min;  ///< lowest height per run, index j·runs_x + run
-  std::vector<double> run_max;  ///< highest height per run
-  bool flat = false;            ///< all heights equal
-  double flat_z = 0;            ///< that height
-  double min_z = 0;             ///< lowest height, mm (PlanTip::min_height, kept: the search asks per candidate)
-  double max_z = 0;             ///< highest height, mm
+  int nx = 0;                      ///< nodes along x
+  int ny = 0;                      ///< nodes along y
+  double x0 = 0;                   ///< x of node column 0, mm
+  double y0 = 0;                   ///< y of node row 0, mm
+  double dx = 1;                   ///< node spacing along x, mm
+  double dy = 1;                   ///< node spacing along y, mm
+  std::vector<double> xs;          ///< x of each column
+  std::vector<double> ys;          ///< y of each row
+  std::vector<double> z;           ///< height of node (i, j) at j·nx + i
+  int runs_x = 0;                  ///< runs per row
+  std::vector<double> run_min;     ///< lowest height per run, index j·runs_x + run
+  std::vector<double> run_max;     ///< highest height per run
+  bool flat = false;               ///< all heights equal
+  double flat_z = 0;               ///< that height
+  double min_z = 0;                ///< lowest height, mm (PlanTip::min_height, kept: the search asks per candidate)
+  double max_z = 0;                ///< highest height, mm
+  std::vector<int> window_half;    ///< half-sizes of the windows, nodes (ascending; each ≤ twice the last + 1)
+  std::vector<double> window_min;  ///< lowest height of window l around node k at l·(nx·ny) + k
+  std::vector<double> window_max;  ///< highest height of window l around node k
 
   /// Builds the index over a tip's grid.
   explicit TipSurfaceIndex(const PlanTip& tip);
@@ -45,6 +53,14 @@ struct TipSurfaceIndex {
   [[nodiscard]] double z_under(double px, double py) const;
   /// Index of that node.
   [[nodiscard]] std::size_t nearest_index(double px, double py, double pz) const;
+  /// Index of the node nearest to (px, py) in x-y (z_under's node).
+  [[nodiscard]] std::size_t under_index(double px, double py) const;
+  /// A lower bound of |p_z − z[nearest_index(p)]|, mm, from node `under` = under_index(px, py):
+  /// never above it (as computed: the floor's square is at most the computed term), cheap (no search).
+  [[nodiscard]] double gap_floor(double px, double py, double pz, std::size_t under) const;
+
+ private:
+  void build_windows();
 };
 
 namespace plan_detail {
@@ -84,13 +100,19 @@ struct PlacedResiduals {
 /// values any area can give (points at |p_z| ≤ h/2): [max(−h/2, −h/2 − max S), min(h/2, h/2 − min S)], mm.
 [[nodiscard]] std::pair<double, double> pad_offset_bounds(const PlanTip& tip);
 
+/// The order of gamma_bounded's sum when it has a limit (without one, always by index).
+enum class GammaOrder {
+  farthest_first,  ///< the points farthest from the node under them first: stops soonest
+  index,           ///< by index: an exact result equals the unlimited γ to the bit
+};
+
 /// γ(τ(tip), area): mean over the smaller set of the squared z difference to the 3-D nearest point
 /// of the other set (equal sizes: over τ, the first argument). Stops early, returning a lower bound
 /// with exact = false, once the running mean is certain to exceed `limit` (pass +∞ for no limit).
 /// With an `offset` δ the pad surface is S + δ (τ moved by δ along Z^F, see pad_offset()).
 /// \pre area not empty
 [[nodiscard]] BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit,
-                                         double offset = 0.0);
+                                         double offset = 0.0, GammaOrder sum_order = GammaOrder::farthest_first);
 
 /// γ(τ(tip) + δ, area) without a limit, mm². \pre area not empty
 [[nodiscard]] double gamma(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double offset = 0.0);

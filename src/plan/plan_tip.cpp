@@ -283,6 +283,85 @@ TipSurfaceIndex::TipSurfaceIndex(const PlanTip& tip) : nx(tip.count_x), ny(tip.c
   flat_z = lo;
   min_z = lo;
   max_z = hi;
+  if (!flat) build_windows();
+}
+
+void TipSurfaceIndex::build_windows() {
+  // Window l + 1 (half-size R + s, s ≤ R + 1) is the union of the four windows l centred s nodes
+  // off diagonally (clamped to the grid, which still covers the clamped window): O(nodes) per level.
+  const std::size_t n = z.size();
+  window_half = {1};
+  window_min.resize(n);
+  window_max.resize(n);
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      double lo = std::numeric_limits<double>::infinity();
+      double hi = -lo;
+      for (int b = std::max(0, j - 1); b <= std::min(ny - 1, j + 1); ++b) {
+        for (int a = std::max(0, i - 1); a <= std::min(nx - 1, i + 1); ++a) {
+          lo = std::min(lo, z[grid_index(a, b, nx)]);
+          hi = std::max(hi, z[grid_index(a, b, nx)]);
+        }
+      }
+      window_min[grid_index(i, j, nx)] = lo;
+      window_max[grid_index(i, j, nx)] = hi;
+    }
+  }
+  while (window_half.back() < std::max(nx, ny)) {
+    const int r = window_half.back();
+    const int s = r < 4 ? 1 : r / 2;  // 1, 2, 3, 4, 6, 8, 12, 16, 24, … nodes
+    const std::size_t last = (window_half.size() - 1) * n;
+    window_half.push_back(r + s);
+    window_min.resize(window_min.size() + n);
+    window_max.resize(window_max.size() + n);
+    const std::size_t next = last + n;
+    for (int j = 0; j < ny; ++j) {
+      const int jy[] = {std::max(0, j - s), std::min(ny - 1, j + s)};
+      for (int i = 0; i < nx; ++i) {
+        const int ix[] = {std::max(0, i - s), std::min(nx - 1, i + s)};
+        double lo = std::numeric_limits<double>::infinity();
+        double hi = -lo;
+        for (const int b : jy) {
+          for (const int a : ix) {
+            lo = std::min(lo, window_min[last + grid_index(a, b, nx)]);
+            hi = std::max(hi, window_max[last + grid_index(a, b, nx)]);
+          }
+        }
+        window_min[next + grid_index(i, j, nx)] = lo;
+        window_max[next + grid_index(i, j, nx)] = hi;
+      }
+    }
+  }
+}
+
+std::size_t TipSurfaceIndex::under_index(double px, double py) const {
+  const int i = std::clamp(static_cast<int>(std::lround((px - x0) / dx)), 0, nx - 1);
+  const int j = std::clamp(static_cast<int>(std::lround((py - y0) / dy)), 0, ny - 1);
+  return grid_index(i, j, nx);
+}
+
+double TipSurfaceIndex::gap_floor(double px, double py, double pz, std::size_t under) const {
+  if (window_half.empty()) return 0.0;
+  const auto i = static_cast<std::size_t>(under % static_cast<std::size_t>(nx));
+  const auto j = static_cast<std::size_t>(under / static_cast<std::size_t>(nx));
+  const double ex = xs[i] - px;
+  const double ey = ys[j] - py;
+  const double ez = z[under] - pz;
+  // The nearest node n has |p − n| ≤ |p − u| = reach, so |x_n − x_u| ≤ reach + |x_p − x_u| (and
+  // in y): the window of that many nodes around u holds it. The small slack covers rounding.
+  const double reach = std::sqrt(ex * ex + ey * ey + ez * ez);
+  const double need = std::max((reach + std::abs(ex)) / dx, (reach + std::abs(ey)) / dy) * (1 + 1e-9) + 1e-9;
+  double lo = min_z;
+  double hi = max_z;
+  for (std::size_t l = 0; l < window_half.size(); ++l) {
+    if (window_half[l] >= need) {
+      lo = window_min[l * z.size() + under];
+      hi = window_max[l * z.size() + under];
+      break;
+    }
+  }
+  // p_z − hi rounds no lower than p_z − z_n does for any z_n ≤ hi (rounding is monotone).
+  return pz < lo ? lo - pz : pz > hi ? pz - hi : 0.0;
 }
 
 std::size_t TipSurfaceIndex::nearest_index(double px, double py, double pz) const {
@@ -433,10 +512,12 @@ BoundedGamma bounded_mean(const Order& order, double n, double limit, Term&& ter
   return BoundedGamma{sum / n, true};
 }
 
-/// γ as the mean over the area: each point's nearest τ node; points farthest from the node under
-/// them first when there is a limit (their terms are likely the largest, so a hopeless candidate
-/// stops after few nearest-node searches).
-BoundedGamma gamma_over_area(const TipSurfaceIndex& index, const std::vector<Eigen::Vector3d>& area, double limit) {
+/// γ as the mean over the area: each point's nearest τ node. With a limit, the points farthest
+/// from the node under them first (their terms are likely the largest, so a hopeless candidate
+/// stops after few nearest-node searches), or in index order when asked (then an exact γ is the
+/// unlimited one to the bit).
+BoundedGamma gamma_over_area(const TipSurfaceIndex& index, const std::vector<Eigen::Vector3d>& area, double limit,
+                             GammaOrder sum_order) {
   const double n = static_cast<double>(area.size());
   const auto term = [&](std::size_t k) {
     const Eigen::Vector3d& p = area[k];
@@ -450,15 +531,42 @@ BoundedGamma gamma_over_area(const TipSurfaceIndex& index, const std::vector<Eig
     }
     return BoundedGamma{sum / n, !(sum > limit * n)};
   }
+  // Each term's floor (TipSurfaceIndex::gap_floor) costs no search: their sum proves most hopeless
+  // candidates hopeless at once, and the floors of the terms not yet summed stop the exact sum
+  // sooner. The exact sum runs in the same order as without floors, so an exact γ is the same to
+  // the bit; the slack (far above the sums' rounding) keeps every γ within the limit exact.
   thread_local std::vector<std::pair<double, std::uint32_t>> order;
+  thread_local std::vector<double> floors;
   order.clear();
+  floors.resize(area.size());
+  double floor_sum = 0;
   for (std::size_t k = 0; k < area.size(); ++k) {
     const Eigen::Vector3d& p = area[k];
-    order.emplace_back(-std::abs(p.z() - index.z_under(p.x(), p.y())), static_cast<std::uint32_t>(k));
+    const std::size_t under = index.under_index(p.x(), p.y());
+    order.emplace_back(sum_order == GammaOrder::index ? 0.0 : -std::abs(p.z() - index.z[under]),
+                       static_cast<std::uint32_t>(k));
+    const double g = index.gap_floor(p.x(), p.y(), p.z(), under);
+    floors[k] = g * g;
+    floor_sum += floors[k];
   }
-  const auto head = order.begin() + static_cast<std::ptrdiff_t>(order.size() / 4);
-  std::nth_element(order.begin(), head, order.end());
-  return bounded_mean(order, n, limit, [&](const std::pair<double, std::uint32_t>& e) { return term(e.second); });
+  const double stop = limit * n;
+  const double slack = 1e-9 * std::abs(stop);
+  if (floor_sum > stop + slack) return BoundedGamma{floor_sum / n, false};
+  if (sum_order == GammaOrder::farthest_first) {
+    const auto head = order.begin() + static_cast<std::ptrdiff_t>(order.size() / 4);
+    std::nth_element(order.begin(), head, order.end());
+  }
+  thread_local std::vector<double> rest;  // rest[i]: the floors of order[i …]
+  rest.assign(order.size() + 1, 0.0);
+  for (std::size_t i = order.size(); i-- > 0;) rest[i] = rest[i + 1] + floors[order[i].second];
+  double sum = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const double dz = term(order[i].second);
+    sum += dz * dz;
+    if (sum > stop) return BoundedGamma{sum / n, false};
+    if (sum + rest[i + 1] > stop + slack) return BoundedGamma{(sum + rest[i + 1]) / n, false};
+  }
+  return BoundedGamma{sum / n, true};
 }
 
 /// γ as the mean over τ: each node's nearest area point.
@@ -471,16 +579,17 @@ BoundedGamma gamma_over_tau(const PlanTip& tip, const std::vector<Eigen::Vector3
 
 }  // namespace
 
-BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit, double offset) {
+BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit, double offset,
+                           GammaOrder sum_order) {
   if (offset != 0.0) {
     // τ + δ against C is τ against C − δ (z differences and 3-D distances alike).
     thread_local std::vector<Eigen::Vector3d> shifted;
     shifted.assign(area.begin(), area.end());
     for (Eigen::Vector3d& p : shifted) p.z() -= offset;
-    return gamma_bounded(tip, shifted, limit, 0.0);
+    return gamma_bounded(tip, shifted, limit, 0.0, sum_order);
   }
   // The mean runs over the smaller set (equal sizes: over τ, the first argument).
-  if (area.size() < tip.sample_count()) return gamma_over_area(*tip.index, area, limit);
+  if (area.size() < tip.sample_count()) return gamma_over_area(*tip.index, area, limit, sum_order);
   return gamma_over_tau(tip, area, limit);
 }
 

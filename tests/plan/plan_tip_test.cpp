@@ -189,6 +189,69 @@ TEST(PlanTip, GammaIsTheFitsDifferenceAndNearestNodesAreExact) {
   EXPECT_NEAR(plan_detail::gamma(coarse, area), surface_difference(patch, area, 2.5), 1e-9);
 }
 
+TEST(PlanTip, GapFloorsNeverExceedTheNearestNodesGapAndBoundedGammaIsExact) {
+  // A steep clamped saddle (plateaus, slopes up to ~3) on the 2F-85's pad and the Baxter saddle;
+  // queries over and beyond the pad, near the surface and far from it.
+  Eigen::Matrix4d h;
+  h << 9.0, 0.5, 0.5, 9.0,  //
+      0.4, -9, -9, 0.4,     //
+      0.4, -9, -9, 0.4,     //
+      9.0, 0.5, 0.5, 9.0;
+  const PlanTip steep =
+      plan_tip_from_patch("t", BezierPatch::from_heights(PadSize{22, 38}, h), 6.0, baxter_mount(), PlanTipOptions{});
+  const PlanTip curved = plan_tip_from_patch("s", saddle(), 10.0, baxter_mount(), PlanTipOptions{});
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> gap(0.0, 3.0);
+  for (const PlanTip* tip : {&steep, &curved}) {
+    const TipSurfaceIndex& index = *tip->index;
+    std::uniform_real_distribution<double> ux(-0.6 * tip->pad.width_mm, 0.6 * tip->pad.width_mm);
+    std::uniform_real_distribution<double> uy(-0.6 * tip->pad.length_mm, 0.6 * tip->pad.length_mm);
+    std::size_t positive = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const double x = ux(rng);
+      const double y = uy(rng);
+      const double z = tip->height_at(x, y) + gap(rng);
+      const double g = index.gap_floor(x, y, z, index.under_index(x, y));
+      const double dz = z - index.z[index.nearest_index(x, y, z)];
+      ASSERT_GE(g, 0.0);
+      // As computed: the floor's square never exceeds the term γ sums.
+      ASSERT_LE(g * g, dz * dz) << tip->name << " at " << x << ", " << y << ", " << z;
+      positive += g > 0.5 * std::abs(dz) ? 1 : 0;
+    }
+    // Not vacuous: many floors are at least half the gap (most on the gentle saddle).
+    EXPECT_GT(positive, tip == &steep ? 6000U : 10000U) << tip->name;
+    // γ with a limit (both orders) is exact and equal to the unlimited γ, to the bit in index
+    // order, whenever that is within the limit; above it, a lower bound.
+    std::uniform_real_distribution<double> uz(-3, 3);
+    for (int trial = 0; trial < 40; ++trial) {
+      std::vector<Eigen::Vector3d> area;
+      const double tilt = uz(rng);
+      for (int k = 0; k < 150; ++k) {
+        const double x = 0.5 * ux(rng);
+        const double y = 0.5 * uy(rng);
+        area.emplace_back(x, y, tip->height_at(x, y) + 0.3 * tilt * x + 0.5 * gap(rng));
+      }
+      const double g = plan_detail::gamma(*tip, area);
+      for (const double f : {0.5, 0.999, 1.001, 2.0}) {
+        const plan_detail::BoundedGamma by_index =
+            plan_detail::gamma_bounded(*tip, area, f * g, 0.0, plan_detail::GammaOrder::index);
+        const plan_detail::BoundedGamma fast = plan_detail::gamma_bounded(*tip, area, f * g);
+        EXPECT_EQ(by_index.exact, f > 1) << trial << " " << f;
+        EXPECT_EQ(fast.exact, f > 1) << trial << " " << f;
+        if (f > 1) {
+          EXPECT_EQ(by_index.value, g);
+          EXPECT_NEAR(fast.value, g, 1e-12 * g);
+        } else {
+          EXPECT_GT(by_index.value, f * g);
+          EXPECT_LE(by_index.value, g * (1 + 1e-12));
+          EXPECT_GT(fast.value, f * g);
+          EXPECT_LE(fast.value, g * (1 + 1e-12));
+        }
+      }
+    }
+  }
+}
+
 TEST(PlanTip, PrintedPadTipFollowsThePrintedSurfaceAndCountsContactsOnItsSupport) {
   // A flat surface whose support is the half x < 0 of the pad, measured at z = 0.
   const PadSize pad;
