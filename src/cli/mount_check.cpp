@@ -41,17 +41,26 @@ void print_result(std::ostream& out, const MountCheckCliOptions& o, const MountT
                          std::to_string(r.kept_triangles) + " checked, the rest replaced by the tip)");
   row("tip", (o.tip.empty() ? std::string("flat tip of the mount") : o.tip) + " (" + std::to_string(r.tip_triangles) +
                  " triangles)");
-  row("intersection", r.intersects ? "YES: the tip and the finger collide" : "none");
+  if (!r.intersects) {
+    row("intersection", "none");
+  } else if (r.stated_clearance_mm < 0) {
+    row("intersection", "press fit: they overlap by " + mm(r.overlap_mm) + " (stated at most " +
+                            mm(-r.stated_clearance_mm) + ": " + (r.clearance_kept ? "kept" : "NOT kept, they collide") +
+                            ")");
+  } else {
+    row("intersection", "YES: the tip and the finger collide (overlap " + mm(r.overlap_mm) + ")");
+  }
+  const auto point = [](const Eigen::Vector3d& p) {
+    return "[" + format_number(p.x(), 3) + ", " + format_number(p.y(), 3) + ", " + format_number(p.z(), 3) + "]";
+  };
   if (r.kept_triangles == 0) {
     row("clearance", "not measured: the tip replaces every part of this mesh");
+  } else if (r.intersects) {
+    row("deepest overlap (T, mm)", point(r.closest_tip));
   } else {
     row("clearance", mm(r.clearance_mm) + " (stated " + mm(r.stated_clearance_mm) + ": " +
                          (r.clearance_kept ? "kept" : "NOT kept") + ")");
-    const Eigen::Vector3d& a = r.closest_tip;
-    const Eigen::Vector3d& b = r.closest_finger;
-    row("closest points (T, mm)", "tip [" + format_number(a.x(), 3) + ", " + format_number(a.y(), 3) + ", " +
-                                      format_number(a.z(), 3) + "], finger [" + format_number(b.x(), 3) + ", " +
-                                      format_number(b.y(), 3) + ", " + format_number(b.z(), 3) + "]");
+    row("closest points (T, mm)", "tip " + point(r.closest_tip) + ", finger " + point(r.closest_finger));
   }
   row("opening range (pad to pad)", mm(r.range.min_mm) + " ... " + mm(r.range.max_mm));
 }
@@ -90,7 +99,7 @@ void add_mount_check_command(CLI::App& app, Context& context) {
       }
       const MountCheckResult result = check_mount_fit(mount, gripper, GripperConfiguration{}, finger, check);
       print_result(std::cout, o, mount, result);
-      return result.intersects || !result.clearance_kept ? 4 : 0;
+      return result.collides() || !result.clearance_kept ? 4 : 0;
     };
   });
 }

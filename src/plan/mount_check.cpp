@@ -5,8 +5,11 @@
 #include "tipforge/core/errors.hpp"
 #include "tipforge/geometry/aabb_tree.hpp"
 #include "tipforge/solid/solid.hpp"
+#include "tipforge/stability/stability.hpp"
 
+#include <cmath>
 #include <limits>
+#include <vector>
 
 namespace tipforge {
 namespace {
@@ -64,6 +67,44 @@ void closest_between(const TriangleMesh& from, const TriangleMesh& to, bool from
   }
 }
 
+/// Points of `mesh` where an overlap is deepest when the other mesh is a slightly offset copy of a
+/// face of it: the vertices and points every `spacing` mm along the edges (a rail's flange corner
+/// is an edge whose ends may lie outside the overlap).
+std::vector<Eigen::Vector3d> overlap_probes(const TriangleMesh& mesh, double spacing) {
+  std::vector<Eigen::Vector3d> probes = mesh.vertices;
+  for (const auto& f : mesh.faces) {
+    for (int e = 0; e < 3; ++e) {
+      const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(f[static_cast<std::size_t>(e)])];
+      const Eigen::Vector3d& b = mesh.vertices[static_cast<std::size_t>(f[static_cast<std::size_t>((e + 1) % 3)])];
+      const int steps = static_cast<int>(std::ceil((b - a).norm() / spacing));
+      for (int k = 1; k < steps; ++k) probes.push_back(a + (b - a) * (static_cast<double>(k) / steps));
+    }
+  }
+  return probes;
+}
+
+/// Deepest point of `probes` inside the closed `solid`, kept in `out` when deeper than the one there.
+void deepest_inside(const std::vector<Eigen::Vector3d>& probes, const StabilityObject& solid, MountCheckResult& out) {
+  std::size_t hint = StabilityObject::no_hint;
+  for (const Eigen::Vector3d& p : probes) {
+    const double d = solid.signed_distance(p, hint, &hint);
+    if (-d > out.overlap_mm) {
+      out.overlap_mm = -d;
+      out.closest_tip = p;  // a point of both
+      out.closest_finger = p;
+    }
+  }
+}
+
+/// How deep the kept mesh and the tip overlap (MountCheckResult::overlap_mm).
+void measure_overlap(const TriangleMesh& kept, const TriangleMesh& tip, MountCheckResult& out) {
+  constexpr double probe_spacing_mm = 0.25;
+  out.overlap_mm = 0;
+  deepest_inside(overlap_probes(kept, probe_spacing_mm), StabilityObject(tip), out);
+  const StabilityObject finger(kept);
+  if (finger.closed()) deepest_inside(tip.vertices, finger, out);
+}
+
 }  // namespace
 
 MountCheckResult check_mount_fit(const MountTemplate& mount, const GripperModel& gripper,
@@ -90,8 +131,14 @@ MountCheckResult check_mount_fit(const MountTemplate& mount, const GripperModel&
     closest_between(tip, kept, true, out);
     closest_between(kept, tip, false, out);
   }
-  if (out.intersects) out.clearance_mm = 0;
-  out.clearance_kept = !out.intersects && out.clearance_mm >= out.stated_clearance_mm - 0.01;
+  if (out.intersects) {
+    out.clearance_mm = 0;
+    measure_overlap(kept, tip, out);
+  }
+  constexpr double tolerance_mm = 0.01;
+  out.clearance_kept = out.stated_clearance_mm < 0
+                           ? out.overlap_mm <= -out.stated_clearance_mm + tolerance_mm
+                           : !out.intersects && out.clearance_mm >= out.stated_clearance_mm - tolerance_mm;
   RigidTransform reference = mount.fingertip_to_tip;
   reference.translation += mount.fingertip_to_tip.rotation.col(2) * options.pad_offset_mm;
   out.range = opening_range(gripper, config, reference, reference);

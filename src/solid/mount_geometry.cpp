@@ -356,8 +356,9 @@ void check_link_frame(const MountTemplate& mount) {
       !(std::abs(M.determinant() - 1.0) < 1e-6)) {
     bad("fit.mesh_x_axis", "the fit's mesh axes must be orthonormal unit vectors with x × y = z");
   }
-  if (!(std::isfinite(mount.fit.clearance_mm) && mount.fit.clearance_mm >= 0)) {
-    bad("fit.clearance_mm", "expected a clearance ≥ 0 (mm), got " + num(mount.fit.clearance_mm));
+  if (!(std::abs(mount.fit.clearance_mm) < 1.0)) {
+    bad("fit.clearance_mm",
+        "expected a clearance between -1 and 1 mm (negative: a press fit), got " + num(mount.fit.clearance_mm));
   }
   const Eigen::AlignedBox3d& r = mount.fit.replaced;
   if (!r.isEmpty() && !(r.min().allFinite() && r.max().allFinite()))

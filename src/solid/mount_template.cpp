@@ -71,7 +71,7 @@ const std::vector<Field>& fields() {
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.fit.replaced.min() = v; }},
       {"fit.replaced_max_mm", Kind::vector3, kOptional,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.fit.replaced.max() = v; }},
-      TF_NUMBER("fit.clearance_mm", fit.clearance_mm, Kind::non_negative, kOptional),
+      TF_NUMBER("fit.clearance_mm", fit.clearance_mm, Kind::number, kOptional),
       {"link_frame.x_axis", Kind::vector3, kOptional,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.link_frame.rotation.col(0) = v; }},
       {"link_frame.y_axis", Kind::vector3, kOptional,

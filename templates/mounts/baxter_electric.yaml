@@ -9,7 +9,9 @@ description: >-
   Baxter electric gripper, standard_narrow finger, inner grasp. Rail measured by slicing
   standard_narrow.STL (release 1.2.0 of rethink_ee_description) placed as the xacro files say; the
   slot is the rail offset by the clearance, with 45-degree chamfers for the web gussets and a
-  full-length channel for the ridge near the finger's end, so a rigid print slides on.
+  full-length channel for the ridge near the finger's end. The slot is designed line to line
+  (clearance 0) for TPU 95A, whose printed slot comes out smaller and grips the rail; a rigid
+  print wants slot.clearance_mm 0.2 and fit.clearance_mm 0.1 (docs/printing.md).
 tip_frame: Rethink tip frame <side>_gripper_<r|l>_finger_tip (x across, y toward the object, z along the finger)
 
 rail:
@@ -27,17 +29,18 @@ rail:
 # The maker's finger mesh for `tipforge mount-check`: standard_narrow.STL in the right finger's
 # frame, which has T's axes with T at (0, -17.25, 75) mm (standard_narrow.xacro, finger_tip joint,
 # reflect = -1); the tip slides onto it, so the whole finger is checked. Stated clearance: the slot's
-# 0.2 mm less the rail's measured tolerance (the flange's edges and the ridge are within 0.1 mm of
-# the template's envelope, docs/mounts.md).
+# (0) less the rail's measured tolerance: the mesh's ridge edge stands 0.057 mm out of the
+# template's envelope, so the designed slot may overlap the mesh by up to 0.1 mm (a press fit;
+# docs/mounts.md, "Fit").
 fit:
   mesh_origin_mm: [0, 17.25, -75]
   mesh_x_axis: [1, 0, 0]
   mesh_y_axis: [0, 1, 0]
   mesh_z_axis: [0, 0, 1]
-  clearance_mm: 0.15
+  clearance_mm: -0.1
 
 slot:
-  clearance_mm: 0.2          # signed, per side; negative = press fit (soft prints)
+  clearance_mm: 0.0          # signed, per side, as designed; TPU 95A: 0 (docs/printing.md), rigid: 0.2
   neck_depth_mm: 2.6         # lip thickness behind the flange, as the stock tip
   cap_mm: 3.0                # closed top resting on the finger's end
   min_wall_mm: 1.5           # over the ridge channel, and at the slot's sides
@@ -53,9 +56,10 @@ pad:
   min_height_mm: 0.1         # lowest pad point above the body's front face
 
 # Fingertip frame F in T: Z^F (pad normal, toward the object) = +y, Y^F (finger direction t) = +z,
-# X^F = Y^F x Z^F = -x. The origin, the contact point of a flat tip, is centred on the rail and on
-# the body's length, 0.686 mm above the body's front face (2.19 mm of material over the ridge
-# channel, 3.37 mm over the chamber with the default clearance).
+# X^F = Y^F x Z^F = -x. The origin, the contact point of a flat tip, is centred on the rail, 0.2 mm
+# above the body's middle, 0.885 mm above the body's front face (2.39 mm of material over the ridge
+# channel, 3.57 mm over the chamber with the default clearance 0; 0.685, 2.19 and 3.37 mm with a
+# rigid print's 0.2).
 fingertip_frame:
   origin_mm: [-0.545, 9.2, -16.9]
   x_axis: [-1, 0, 0]

@@ -181,5 +181,25 @@ TEST(Cli, ShapesListAndFormats) {
   EXPECT_TRUE(nlohmann::json::parse(r.out).at("closed").get<bool>());
 }
 
+// mount-check's exit code: 0 for Baxter's stated press fit on the maker's finger (the TPU slot at
+// clearance 0), 4 once the slot is narrower than that fit allows.
+TEST(Cli, MountCheckAcceptsTheStatedPressFitAndExitsFourBeyondIt) {
+  TIPFORGE_REQUIRE_SHARED_DATA(data);
+  const fs::path dir = testing::fresh_temp_dir();
+  const std::string finger = " --finger " + shell_quoted((data / "baxter" / "standard_narrow.STL").string());
+  const RunResult fit = run(dir, "mount-check --gripper baxter_electric" + finger);
+  EXPECT_EQ(fit.exit_code, 0) << fit.out << fit.err;
+  EXPECT_NE(fit.out.find("press fit: they overlap by"), std::string::npos) << fit.out;
+  EXPECT_NE(fit.out.find(": kept)"), std::string::npos) << fit.out;
+  std::string text = read_file(testing::source_dir() / "templates" / "mounts" / "baxter_electric.yaml");
+  const std::string slot = "  clearance_mm: 0.0 ";
+  ASSERT_NE(text.find(slot), std::string::npos);
+  text.replace(text.find(slot), slot.size(), "  clearance_mm: -0.2 ");
+  write_text_file_atomically(dir / "tight.yaml", text);
+  const RunResult tight = run(dir, "mount-check --gripper baxter_electric --mount tight.yaml" + finger);
+  EXPECT_EQ(tight.exit_code, 4) << tight.out << tight.err;
+  EXPECT_NE(tight.out.find("NOT kept, they collide"), std::string::npos) << tight.out;
+}
+
 }  // namespace
 }  // namespace tipforge

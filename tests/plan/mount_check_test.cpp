@@ -36,11 +36,16 @@ TEST_P(MountFit, FlatTipClearsTheMakersFingerWithTheStatedClearance) {
   const MountTemplate m = mount(c.name);
   const GripperModel g = gripper(c.name);
   const MountCheckResult r = check_mount_fit(m, g, {}, finger);
-  EXPECT_FALSE(r.intersects) << c.name;
-  EXPECT_TRUE(r.clearance_kept) << c.name << ": clearance " << r.clearance_mm << " mm, stated "
-                                << r.stated_clearance_mm;
+  EXPECT_FALSE(r.collides()) << c.name << ": overlap " << r.overlap_mm << " mm";
+  EXPECT_TRUE(r.clearance_kept) << c.name << ": clearance " << r.clearance_mm << " mm, overlap " << r.overlap_mm
+                                << " mm, stated " << r.stated_clearance_mm;
   EXPECT_GT(r.kept_triangles, 0U) << c.name << ": nothing of the finger mesh was checked";
-  EXPECT_GE(r.clearance_mm, m.fit.clearance_mm - 0.01);
+  if (m.fit.clearance_mm >= 0) {
+    EXPECT_FALSE(r.intersects) << c.name;
+    EXPECT_GE(r.clearance_mm, m.fit.clearance_mm - 0.01);
+  } else {
+    EXPECT_LE(r.overlap_mm, -m.fit.clearance_mm + 0.01) << c.name;
+  }
   // Our flat pads keep the stock opening range (the pads' faces where the stock pads grasp).
   EXPECT_NEAR(r.range.max_mm - r.range.min_mm, 2 * (g.travel_max_mm - g.travel_min_mm), 1e-9);
 }
@@ -61,6 +66,34 @@ TEST(MountFitCheck, ATipPushedIntoTheFingerCollides) {
   const MountCheckResult r = check_mount_fit(m, gripper("robotiq_2f85"), {}, finger);
   EXPECT_TRUE(r.intersects);
   EXPECT_FALSE(r.clearance_kept);
+}
+
+// Baxter's slot is a press fit for TPU (slot.clearance_mm 0): the overlap mount-check measures is
+// the rail's protrusion from the template's envelope (0.057 mm, docs/mounts.md) less the slot's
+// clearance, so it grows one to one as the slot narrows, and a slot narrower than the stated press
+// fit allows collides.
+TEST(MountFitCheck, BaxterPressFitOverlapFollowsTheSlotClearance) {
+  TIPFORGE_REQUIRE_SHARED_DATA(data);
+  const TriangleMesh finger = load_mesh(data / "baxter" / "standard_narrow.STL", 1000.0).mesh;
+  const auto check = [&](double slot_clearance) {
+    MountTemplate m = mount("baxter_electric");
+    apply_mount_overrides(m, {{"slot.clearance_mm", std::to_string(slot_clearance)}});
+    return check_mount_fit(m, gripper("baxter_electric"), {}, finger);
+  };
+  const MountCheckResult rigid = check(0.2);
+  EXPECT_FALSE(rigid.intersects);
+  EXPECT_DOUBLE_EQ(rigid.overlap_mm, 0.0);
+  EXPECT_GT(rigid.clearance_mm, 0.1);
+  const MountCheckResult tpu = check(0.0);
+  const MountCheckResult tight = check(-0.2);
+  ASSERT_TRUE(tpu.intersects);
+  ASSERT_TRUE(tight.intersects);
+  EXPECT_GT(tpu.overlap_mm, 0.0);
+  EXPECT_NEAR(tight.overlap_mm - tpu.overlap_mm, 0.2, 0.02);
+  EXPECT_TRUE(tpu.clearance_kept);
+  EXPECT_FALSE(tpu.collides());
+  EXPECT_FALSE(tight.clearance_kept);
+  EXPECT_TRUE(tight.collides());
 }
 
 TEST(MountFitCheck, TheFrankaFingerIsReplacedWhole) {

@@ -83,10 +83,13 @@ TEST(BaxterFit, RailMeasuredFromTheFingerMatchesTheTemplate) {
   }
 }
 
-TEST(BaxterFit, FingerDoesNotTouchOurTipAndTheRailHasTheClearance) {
+// With a rigid print's clearance (docs/printing.md) the slot is the rail's envelope plus a gap; the
+// default TPU slot (0, a press fit) is checked against the same mesh by mount_check_test.cpp.
+TEST(BaxterFit, FingerDoesNotTouchOurRigidTipAndTheRailHasTheClearance) {
   TIPFORGE_REQUIRE_SHARED_DATA(data);
   const TriangleMesh finger = finger_in_tip_frame(data);
-  const MountTemplate mount = testing::baxter_mount();
+  MountTemplate mount = testing::baxter_mount();
+  apply_mount_overrides(mount, {{"slot.clearance_mm", "0.2"}});
   const MountGeometry g = mount_geometry(mount);
   const double c = mount.slot.clearance_mm;
   for (const auto& surface : {PadSurface{[](double, double) { return 0.0; }, 15, 20},

@@ -44,7 +44,8 @@ std::string load_error(const fs::path& path, const std::map<std::string, std::st
 TEST(MountTemplate, BaxterValuesAndDerivedSlot) {
   const MountTemplate m = testing::baxter_mount();
   EXPECT_EQ(m.name, "baxter_electric");
-  EXPECT_DOUBLE_EQ(m.slot.clearance_mm, 0.2);
+  EXPECT_DOUBLE_EQ(m.slot.clearance_mm, 0.0);  // TPU 95A, line to line (docs/printing.md)
+  EXPECT_DOUBLE_EQ(m.fit.clearance_mm, -0.1);  // a press fit on the maker's mesh
   EXPECT_DOUBLE_EQ(m.slot.min_wall_mm, 1.5);
   EXPECT_DOUBLE_EQ(m.rail.flange_width_mm, 8.99);
   EXPECT_TRUE(m.fingertip_to_tip.rotation.isApprox((Eigen::Matrix3d() << -1, 0, 0, 0, 0, 1, 0, 1, 0).finished()));
@@ -112,7 +113,7 @@ TEST(MountTemplate, BadValuesNameTheKeyAndLine) {
       << negative;
   const std::string text = load_error(edited("origin_mm: [-0.545, 9.2, -16.9]", "origin_mm: [-0.545, 9.2]"));
   EXPECT_NE(text.find("fingertip_frame.origin_mm: expected a list of 3 finite numbers"), std::string::npos) << text;
-  const std::string word = load_error(edited("clearance_mm: 0.2", "clearance_mm: tight"));
+  const std::string word = load_error(edited("clearance_mm: 0.0 ", "clearance_mm: tight "));
   EXPECT_NE(word.find("slot.clearance_mm: expected a finite number"), std::string::npos) << word;
 }
 

@@ -3,7 +3,8 @@
 /// The fit of a printed tip on the maker's finger (`tipforge mount-check`, docs/mounts.md, "Fit"):
 /// the tip placed on the maker's finger mesh as the xacro places it (the mount's `fit.mesh_to_tip`),
 /// the parts of the mesh the tip replaces left out (`fit.replaced`), then whether they intersect,
-/// the least distance between them against the stated clearance, and the pad-to-pad opening range
+/// the least distance between them against the stated clearance (or, for a stated press fit, how
+/// deep they overlap against what it allows), and the pad-to-pad opening range
 /// that results on the gripper.
 
 #include "tipforge/core/mesh.hpp"
@@ -31,13 +32,23 @@ struct MountCheckResult {
   std::size_t kept_triangles = 0;    ///< those not in the replaced part (the ones checked)
   std::size_t tip_triangles = 0;     ///< triangles of the tip
   bool intersects = false;           ///< some kept triangle meets the tip, or one contains the other
-  double clearance_mm = 0;           ///< least vertex-to-surface distance, both ways (∞ when nothing is kept)
-  double stated_clearance_mm = 0;    ///< the mount's fit.clearance_mm
-  bool clearance_kept = false;       ///< !intersects and clearance_mm ≥ stated − 0.01 mm
-  Eigen::Vector3d closest_tip = Eigen::Vector3d::Zero();      ///< the tip's point of the least distance
-  Eigen::Vector3d closest_finger = Eigen::Vector3d::Zero();   ///< the finger's point of the least distance
-  OpeningRange range;                                         ///< Ω1 … Ω2 of two such tips on the gripper
-  [[nodiscard]] bool collides() const { return intersects; }  ///< exit code 4 in the CLI
+  double clearance_mm =
+      0;  ///< least vertex-to-surface distance, both ways (0 when they intersect, ∞ when nothing is kept)
+  /// How deep they overlap when they intersect, mm: the deepest point of either inside the other
+  /// (the kept mesh's vertices and points every 0.25 mm along its edges inside the tip; the tip's
+  /// vertices inside the kept mesh when that is closed). 0 when they do not intersect.
+  double overlap_mm = 0;
+  double stated_clearance_mm = 0;  ///< the mount's fit.clearance_mm (negative: a press fit)
+  /// The stated fit holds: for a stated clearance ≥ 0, no intersection and clearance_mm ≥ stated −
+  /// 0.01 mm; for a press fit (stated < 0), overlap_mm ≤ −stated + 0.01 mm.
+  bool clearance_kept = false;
+  Eigen::Vector3d closest_tip =
+      Eigen::Vector3d::Zero();  ///< the tip's point of the least distance (or deepest overlap)
+  Eigen::Vector3d closest_finger = Eigen::Vector3d::Zero();  ///< the finger's point of it
+  OpeningRange range;                                        ///< Ω1 … Ω2 of two such tips on the gripper
+  /// They collide: they intersect more than the stated press fit allows (any intersection when the
+  /// stated clearance is ≥ 0). Exit code 4 in the CLI, as is !clearance_kept.
+  [[nodiscard]] bool collides() const { return intersects && !(stated_clearance_mm < 0 && clearance_kept); }
 };
 
 /// Checks the tip against the maker's finger mesh `finger` (in the maker's mesh frame, mm).

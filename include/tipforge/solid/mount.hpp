@@ -39,11 +39,13 @@ struct RailSpec {
   double end_z_mm = 0;            ///< z of the finger's end (highest point of the rail)
 };
 
-/// The T-slot in the tip, derived from the rail. Clearance is signed and per side: positive = a
-/// gap (rigid prints), negative = a press fit (soft prints). Nothing else holds the tip
-/// (docs/architecture.md, "Mount").
+/// The T-slot in the tip, derived from the rail. Clearance is signed and per side, as designed:
+/// positive = a gap, negative = a press fit. The default 0 suits TPU 95A, whose printed slot comes
+/// out smaller than designed and grips the rail; rigid prints want 0.2 (docs/printing.md, "The
+/// mount's clearance and minimum wall for TPU"). Nothing else holds the tip (docs/architecture.md,
+/// "Mount").
 struct SlotSpec {
-  double clearance_mm = 0.2;   ///< signed gap between rail and slot on every face, |c| < 1
+  double clearance_mm = 0.0;   ///< signed gap between rail and slot on every face, as designed, |c| < 1
   double neck_depth_mm = 2.6;  ///< lip thickness: from the tip's back face to the chamber floor, > 0
   double cap_mm = 3.0;         ///< closed cap over the finger's end (the slot's top), > 0
   double min_wall_mm = 1.5;  ///< minimum material over the slot's highest point (toward the pad) and at its sides, > 0
@@ -114,7 +116,9 @@ struct MountFit {
   /// Parts of the maker's mesh the tip replaces (e.g. the stock pad), in T: triangles with a vertex
   /// strictly inside are left out of the check. Empty = none.
   Eigen::AlignedBox3d replaced;
-  double clearance_mm = 0;  ///< least distance the tip keeps to what stays of the maker's mesh, mm (≥ 0)
+  /// Least distance the tip keeps to what stays of the maker's mesh, mm, |c| < 1. Negative: a
+  /// designed press fit, the tip may overlap the mesh by at most −clearance_mm.
+  double clearance_mm = 0;
 };
 
 /// A gripper mount: everything the solid stage needs besides the pad surface.
