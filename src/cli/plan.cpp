@@ -129,9 +129,11 @@ void add_verify_options(CLI::App* command, VerifyCliOptions& o) {
   command->add_option("--sampling", o.object.sampling_mm, "Spacing of the sampled object cloud, mm")
       ->check(CLI::Range(0.05, 50.0))
       ->capture_default_str();
-  command->add_option("--resolution", o.tip.resolution_mm, "Spacing of the discretised tip surface, mm")
-      ->check(CLI::Range(0.01, 5.0))
-      ->capture_default_str();
+  command
+      ->add_option("--resolution", o.tip.resolution_mm,
+                   "Spacing of the discretised tip surface, mm (default: 0.5 on pads up to 15 x 20 mm, "
+                   "0.5 * sqrt(area / 300 mm2) on larger ones, at most 0.75)")
+      ->check(CLI::Range(0.01, 5.0));
   command->add_flag("--contact-point", o.contact_point,
                     "Place each tip with S = 0 at the contact point, as the paper (no pad offset)");
   command->add_flag("--no-collisions", o.no_collisions, "Skip the collision check");

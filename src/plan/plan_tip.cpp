@@ -38,8 +38,9 @@ void check_common(const PadSize& pad, double depth_mm, const PlanTipOptions& opt
   if (!(std::isfinite(depth_mm) && depth_mm > 0)) {
     throw InvalidInput("plan tip: depth_mm (the contact cuboid depth h) expected > 0, got " + num(depth_mm));
   }
-  if (!(std::isfinite(options.resolution_mm) && options.resolution_mm >= 0.01 && options.resolution_mm <= 5)) {
-    throw InvalidInput("plan tip: resolution_mm expected in [0.01, 5] mm, got " + num(options.resolution_mm));
+  const double resolution = options.resolution_for(pad);
+  if (!(std::isfinite(resolution) && resolution >= 0.01 && resolution <= 5)) {
+    throw InvalidInput("plan tip: resolution_mm expected in [0.01, 5] mm, got " + num(resolution));
   }
   if (!(std::isfinite(options.print_resolution_mm) && resolution_in_range(options.print_resolution_mm))) {
     throw InvalidInput(std::string("plan tip: print_resolution_mm expected in ") + resolution_range_text + " mm, got " +
@@ -144,6 +145,15 @@ MountGeometry checked_geometry(const MountTemplate& mount) {
 
 }  // namespace
 
+double default_tau_resolution(const PadSize& pad) {
+  constexpr double base_mm = 0.5;
+  constexpr double reference_area_mm2 = 15.0 * 20.0;  // Baxter's stock pad
+  // Half the default object cloud spacing (1.5 mm) at most: each area point keeps nodes between it
+  // and its neighbours in every direction.
+  constexpr double coarsest_mm = 0.75;
+  return std::min(coarsest_mm, base_mm * std::sqrt(std::max(1.0, pad.width_mm * pad.length_mm / reference_area_mm2)));
+}
+
 PlanTip plan_tip_from_printed_pad(const std::string& name, const PrintedPad& pad, double depth_mm,
                                   const MountTemplate& mount, const PlanTipOptions& options) {
   const BezierPatch& patch = pad.surface;
@@ -154,7 +164,7 @@ PlanTip plan_tip_from_printed_pad(const std::string& name, const PrintedPad& pad
   tip.source = "fitted surface of tip " + name;
   tip.pad = patch.pad();
   tip.depth_mm = depth_mm;
-  tip.resolution_mm = options.resolution_mm;
+  tip.resolution_mm = options.resolution_for(tip.pad);
   set_grid(tip);
   for (int j = 0; j < tip.count_y; ++j) {
     for (int i = 0; i < tip.count_x; ++i) {
@@ -176,8 +186,8 @@ PlanTip plan_tip_from_patch(const std::string& name, const BezierPatch& patch, d
                             const MountTemplate& mount, const PlanTipOptions& options) {
   check_common(patch.pad(), depth_mm, options);
   // The slab clamp is the printed pad of a whole-pad support with the range ±h/2.
-  const PrintedPad slab =
-      make_printed_pad(patch, PadSupport(patch.pad(), options.resolution_mm, -depth_mm / 2, depth_mm / 2));
+  const PrintedPad slab = make_printed_pad(
+      patch, PadSupport(patch.pad(), options.resolution_for(patch.pad()), -depth_mm / 2, depth_mm / 2));
   PlanTip tip = plan_tip_from_printed_pad(name, slab, depth_mm, mount, options);
   tip.support = nullptr;
   return tip;
@@ -203,7 +213,7 @@ PlanTip plan_tip_from_stl(const std::string& name, const std::string& source, co
   tip.source = source;
   tip.pad = pad;
   tip.depth_mm = depth_mm;
-  tip.resolution_mm = options.resolution_mm;
+  tip.resolution_mm = options.resolution_for(tip.pad);
   set_grid(tip);
   // Every ray starts above the whole mesh along Z^F.
   const RigidTransform& f_to_t = mount.fingertip_to_tip;

@@ -189,6 +189,22 @@ TEST(PlanTip, GammaIsTheFitsDifferenceAndNearestNodesAreExact) {
   EXPECT_NEAR(plan_detail::gamma(coarse, area), surface_difference(patch, area, 2.5), 1e-9);
 }
 
+TEST(PlanTip, DefaultResolutionGrowsWithThePadUpToHalfTheCloudSpacing) {
+  EXPECT_DOUBLE_EQ(default_tau_resolution(PadSize{15, 20}), 0.5);  // Baxter's pad
+  EXPECT_DOUBLE_EQ(default_tau_resolution(PadSize{5, 5}), 0.5);    // never finer than 0.5 mm
+  EXPECT_NEAR(default_tau_resolution(PadSize{17.5, 18.5}), 0.5 * std::sqrt(17.5 * 18.5 / 300.0), 1e-12);
+  EXPECT_GT(default_tau_resolution(PadSize{17.5, 18.5}), 0.5);
+  EXPECT_DOUBLE_EQ(default_tau_resolution(PadSize{22, 38}), 0.75);  // 0.84 capped
+  // The builders use it when no spacing is given, and the given one otherwise.
+  const PlanTip wide = flat_plan_tip(PadSize{22, 38}, 6.0, baxter_mount());
+  EXPECT_DOUBLE_EQ(wide.resolution_mm, 0.75);
+  EXPECT_EQ(wide.count_x, 31);
+  EXPECT_EQ(wide.count_y, 52);
+  const PlanTip fine = flat_plan_tip(PadSize{22, 38}, 6.0, baxter_mount(), PlanTipOptions{0.5, 0.2});
+  EXPECT_EQ(fine.sample_count(), 45U * 77U);
+  EXPECT_DOUBLE_EQ(flat_plan_tip(PadSize{15, 20}, 10.0, baxter_mount()).resolution_mm, 0.5);
+}
+
 TEST(PlanTip, GapFloorsNeverExceedTheNearestNodesGapAndBoundedGammaIsExact) {
   // A steep clamped saddle (plateaus, slopes up to ~3) on the 2F-85's pad and the Baxter saddle;
   // queries over and beyond the pad, near the surface and far from it.
@@ -197,8 +213,8 @@ TEST(PlanTip, GapFloorsNeverExceedTheNearestNodesGapAndBoundedGammaIsExact) {
       0.4, -9, -9, 0.4,     //
       0.4, -9, -9, 0.4,     //
       9.0, 0.5, 0.5, 9.0;
-  const PlanTip steep =
-      plan_tip_from_patch("t", BezierPatch::from_heights(PadSize{22, 38}, h), 6.0, baxter_mount(), PlanTipOptions{});
+  const PlanTip steep = plan_tip_from_patch("t", BezierPatch::from_heights(PadSize{22, 38}, h), 6.0, baxter_mount(),
+                                            PlanTipOptions{0.5, 0.2});
   const PlanTip curved = plan_tip_from_patch("s", saddle(), 10.0, baxter_mount(), PlanTipOptions{});
   std::mt19937_64 rng(23);
   std::normal_distribution<double> gap(0.0, 3.0);

@@ -79,15 +79,28 @@ struct PlanTip {
   [[nodiscard]] double max_height() const;
 };
 
+/// The default τ spacing for a pad, mm: 0.5 mm on pads up to 300 mm² (Baxter's 15 × 20 mm), and
+/// 0.5 mm · √(w·l / 300 mm²) on larger ones (so a larger pad gets about as many nodes), at most
+/// 0.75 mm (half the default object cloud spacing). The 2F-85's 22 × 38 mm pad: 0.75 mm, 1,612
+/// nodes instead of 3,465. The planner's work per candidate grows with the nodes (γ's searches, the
+/// pull test's pad points); γ changes by at most about (slope · r / 2)² per point
+/// (docs/verification.md, "Tip surface resolution").
+[[nodiscard]] double default_tau_resolution(const PadSize& pad);
+
 /// Options shared by the tip builders.
 struct PlanTipOptions {
-  /// τ spacing, mm. Coarser than the fit's 0.25 mm: a nearest-node search costs about the number of
-  /// nodes within the query's distance, so 0.5 mm makes the planner about 3× faster, while γ changes
-  /// by at most about (slope · r / 2)² per point.
-  double resolution_mm = 0.5;
+  /// τ spacing, mm; unset: default_tau_resolution of the pad. Coarser than the fit's 0.25 mm: a
+  /// nearest-node search costs about the number of nodes within the query's distance, so 0.5 mm
+  /// makes the planner about 3× faster, while γ changes by at most about (slope · r / 2)² per point.
+  std::optional<double> resolution_mm;
   /// Print resolution of the solid stage, mm: the grid on which it finds the lowest pad point to
   /// decide the pad shift (solid_pad_shift); by default the solid stage's own.
   double print_resolution_mm = SolidOptions{}.resolution_mm;
+
+  /// The τ spacing for `pad`, mm: resolution_mm, else default_tau_resolution(pad).
+  [[nodiscard]] double resolution_for(const PadSize& pad) const {
+    return resolution_mm ? *resolution_mm : default_tau_resolution(pad);
+  }
 };
 
 /// A tip from a printed pad (design.json's surface and support): S = pad.height_at(x, y) exactly as
