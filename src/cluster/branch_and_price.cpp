@@ -33,6 +33,9 @@ namespace {
 constexpr double infinity = std::numeric_limits<double>::infinity();
 constexpr double prune_tolerance = 1e-9;  // relative: a node whose bound is this close to the best is done
 constexpr int columns_per_round = 16;
+// Cap of the central duals' common slack, relative to the master's optimum per area (it only keeps
+// that LP bounded; measured slacks stay below it).
+constexpr double central_slack_cap = 0.1;
 
 struct Branch {
   int i, j;
@@ -103,8 +106,14 @@ bool compatible(const Column& c, const std::vector<Branch>& branches) {
 class BranchAndPrice {
  public:
   BranchAndPrice(const Eigen::MatrixXd& s, int k, const std::vector<int>& initial, Budget& budget,
-                 const ProgressFn& progress)
-      : s_(s), n_(static_cast<int>(s.rows())), k_(k), budget_(budget), progress_(progress) {
+                 const ProgressFn& progress, std::int64_t stabilise_after_nodes)
+      : s_(s),
+        n_(static_cast<int>(s.rows())),
+        k_(k),
+        budget_(budget),
+        progress_(progress),
+        stabilise_after_(stabilise_after_nodes),
+        stabilise_(stabilise_after_nodes == 0) {
     best_ = initial;
     ub_ = half_objective(s, initial);
     big_m_ = 1.0 + 2.0 * s.sum();
@@ -149,7 +158,14 @@ class BranchAndPrice {
 
   [[nodiscard]] bool closed(double lb) const { return lb >= ub_ - prune_tolerance * std::abs(ub_); }
 
+  // What one pricing round of a node led to.
+  enum class Round { added, closed, stopped, converged, check_vertex };
+
   PricingProblem pricing_problem(const Grouping& g, const MasterSolution& sol) const;
+  MasterSolution central_or_vertex(const MasterSolution& sol, const std::vector<int>& in_lp) const;
+  double lagrangian_bound(const MasterSolution& duals, double max_g) const;
+  Round price_round(const Grouping& g, const MasterSolution& sol, bool central, MasterLp& lp, std::vector<int>& in_lp,
+                    NodeOutcome& out);
   NodeOutcome solve_node(const Node& node);
   bool add_priced(const Grouping& g, const PricingResult& r, MasterLp& lp, std::vector<int>& in_lp);
   void use_solution(const MasterSolution& sol, const std::vector<int>& in_lp, NodeOutcome& out);
@@ -182,6 +198,8 @@ class BranchAndPrice {
   std::set<std::vector<int>> seen_;
   std::int64_t lp_solves_ = 0;
   double root_lb_ = -infinity;
+  std::int64_t stabilise_after_;  // ClusteringOptions::stabilise_after_nodes
+  bool stabilise_;                // price at central duals (set once an exact pricing search was long)
 };
 
 PricingProblem BranchAndPrice::pricing_problem(const Grouping& g, const MasterSolution& sol) const {
@@ -292,6 +310,61 @@ void BranchAndPrice::try_partition(std::vector<int> a) {
   }
 }
 
+// Duals for the exact pricing: the centre of the restricted master's optimal dual face
+// (central_duals) once the master is feasible without artificials, else the simplex vertex. The
+// vertex GLPK returns on this highly degenerate master is one of many optimal duals, typically an
+// extreme one at which many classes price out and the exact pricing search is long; the central
+// point keeps a common slack to every known column outside the support.
+MasterSolution BranchAndPrice::central_or_vertex(const MasterSolution& sol, const std::vector<int>& in_lp) const {
+  if (sol.artificial >= 1e-9) return sol;
+  std::vector<DualColumn> columns;
+  columns.reserve(in_lp.size());
+  for (std::size_t c = 0; c < in_lp.size(); ++c) {
+    const Column& column = pool_[static_cast<std::size_t>(in_lp[c])];
+    columns.push_back({&column.members, column.cost, sol.x[c] > 1e-9});
+  }
+  const double cap = central_slack_cap * std::max(1.0, std::abs(sol.objective)) / n_;
+  MasterSolution central;
+  if (!central_duals(n_, k_, columns, sol.objective, cap, central)) return sol;
+  return central;
+}
+
+// Lagrangian bound of the duals given an upper bound on max g (see the file comment).
+double BranchAndPrice::lagrangian_bound(const MasterSolution& duals, double max_g) const {
+  const double pi_sum = std::accumulate(duals.pi.begin(), duals.pi.end(), 0.0);
+  return pi_sum + k_ * duals.mu - k_ * std::max(0.0, max_g + duals.mu);
+}
+
+// One pricing round at the master solution `sol`: heuristic at the simplex duals, then (with
+// `central`) heuristic and exact pricing at the central duals, else exact at the vertex. Updates
+// out.lb; returns what the loop of solve_node does next.
+BranchAndPrice::Round BranchAndPrice::price_round(const Grouping& g, const MasterSolution& sol, bool central,
+                                                  MasterLp& lp, std::vector<int>& in_lp, NodeOutcome& out) {
+  const double eps = 1e-10 * std::max(1.0, std::abs(ub_));
+  const std::vector<std::vector<int>> starts = support_groups(g, sol, in_lp);
+  if (add_priced(g, price_heuristic(pricing_problem(g, sol), -sol.mu + eps, columns_per_round, starts), lp, in_lp))
+    return Round::added;
+  central = central && stabilise_;
+  const MasterSolution duals = central ? central_or_vertex(sol, in_lp) : sol;
+  const PricingProblem pr = pricing_problem(g, duals);
+  const double threshold = -duals.mu + eps;
+  if (central && add_priced(g, price_heuristic(pr, threshold, columns_per_round, starts), lp, in_lp))
+    return Round::added;
+  const std::int64_t nodes_before = budget_.nodes();
+  const PricingResult exact = price_exact(pr, threshold, columns_per_round, budget_);
+  if (stabilise_after_ >= 0 && budget_.nodes() - nodes_before > stabilise_after_) stabilise_ = true;
+  const double bound = lagrangian_bound(duals, exact.upper_bound);
+  out.lb = std::max(out.lb, bound);
+  if (progress_) progress_(std::min(out.lb, ub_), ub_);
+  if (closed(out.lb)) return Round::closed;
+  if (!exact.complete) return Round::stopped;
+  if (add_priced(g, exact, lp, in_lp)) return Round::added;
+  // Nothing new prices out. At the vertex that is convergence (as without stabilisation); at the
+  // central duals only when their bound reaches the master's optimum, otherwise the vertex decides.
+  const bool at_optimum = bound >= sol.objective - prune_tolerance * std::max(1.0, std::abs(sol.objective));
+  return !central || at_optimum ? Round::converged : Round::check_vertex;
+}
+
 BranchAndPrice::NodeOutcome BranchAndPrice::solve_node(const Node& node) {
   NodeOutcome out;
   out.lb = node.lb;
@@ -304,31 +377,24 @@ BranchAndPrice::NodeOutcome BranchAndPrice::solve_node(const Node& node) {
       in_lp.push_back(static_cast<int>(c));
     }
   MasterSolution sol;
+  bool central = true;
   while (true) {
     if (!budget_.time_left() || !lp.solve(sol)) {
       out.stopped = true;
       return out;
     }
     ++lp_solves_;
-    const PricingProblem pr = pricing_problem(g, sol);
-    const double eps = 1e-10 * std::max(1.0, std::abs(ub_));
-    const double threshold = -sol.mu + eps;
-    if (add_priced(g, price_heuristic(pr, threshold, columns_per_round, support_groups(g, sol, in_lp)), lp, in_lp))
-      continue;
-    const PricingResult exact = price_exact(pr, threshold, columns_per_round, budget_);
-    const double pi_sum = std::accumulate(sol.pi.begin(), sol.pi.end(), 0.0);
-    const double bound = pi_sum + k_ * sol.mu - k_ * std::max(0.0, exact.upper_bound + sol.mu);
-    out.lb = std::max(out.lb, bound);
-    if (progress_) progress_(std::min(out.lb, ub_), ub_);
-    if (closed(out.lb)) {
+    const Round round = price_round(g, sol, central, lp, in_lp, out);
+    if (round == Round::closed) {
       out.resolved = true;
       return out;
     }
-    if (!exact.complete) {
+    if (round == Round::stopped) {
       out.stopped = true;
       return out;
     }
-    if (!add_priced(g, exact, lp, in_lp)) break;  // converged: no new column prices out
+    if (round == Round::converged) break;
+    central = round != Round::check_vertex;
   }
   use_solution(sol, in_lp, out);
   if (closed(out.lb)) out.resolved = true;
@@ -375,7 +441,8 @@ SearchOutcome BranchAndPrice::run(BranchAndPriceStats& stats) {
 }  // namespace
 
 SearchOutcome branch_and_price(const Eigen::MatrixXd& s, int k, const std::vector<int>& initial, Budget& budget,
-                               const ProgressFn& progress, BranchAndPriceStats& stats) {
+                               const ProgressFn& progress, std::int64_t stabilise_after_nodes,
+                               BranchAndPriceStats& stats) {
   const int n = static_cast<int>(s.rows());
   if (k <= 1 || k >= n) {
     SearchOutcome out;
@@ -387,7 +454,7 @@ SearchOutcome branch_and_price(const Eigen::MatrixXd& s, int k, const std::vecto
   }
   std::vector<int> start = initial;
   canonicalize(start);
-  return BranchAndPrice(s, k, start, budget, progress).run(stats);
+  return BranchAndPrice(s, k, start, budget, progress, stabilise_after_nodes).run(stats);
 }
 
 }  // namespace tipforge::cluster_detail

@@ -79,4 +79,52 @@ bool MasterLp::solve(MasterSolution& out) {
   return true;
 }
 
+bool central_duals(int n, int k, const std::vector<DualColumn>& columns, double objective, double cap,
+                   MasterSolution& out) {
+  release_glpk_at_thread_exit();
+  glp_prob* lp = glp_create_prob();
+  glp_set_obj_dir(lp, GLP_MAX);
+  // Structural variables: π_1 … π_n, μ, δ.
+  glp_add_cols(lp, n + 2);
+  for (int j = 1; j <= n + 1; ++j) glp_set_col_bnds(lp, j, GLP_FR, 0.0, 0.0);
+  glp_set_col_bnds(lp, n + 2, GLP_DB, 0.0, cap);
+  glp_set_obj_coef(lp, n + 2, 1.0);
+  const int rows = static_cast<int>(columns.size()) + 1;
+  glp_add_rows(lp, rows);
+  std::vector<int> index;
+  std::vector<double> value;
+  for (int r = 0; r < rows - 1; ++r) {
+    const DualColumn& c = columns[static_cast<std::size_t>(r)];
+    index.assign(1, 0);
+    for (int m : *c.members) index.push_back(m + 1);
+    index.push_back(n + 1);
+    if (!c.support) index.push_back(n + 2);
+    value.assign(index.size(), 1.0);
+    glp_set_mat_row(lp, r + 1, static_cast<int>(index.size()) - 1, index.data(), value.data());
+    glp_set_row_bnds(lp, r + 1, GLP_UP, 0.0, c.cost);
+  }
+  index.assign(1, 0);
+  value.assign(1, 0.0);
+  for (int j = 1; j <= n + 1; ++j) {
+    index.push_back(j);
+    value.push_back(j <= n ? 1.0 : static_cast<double>(k));
+  }
+  glp_set_mat_row(lp, rows, n + 1, index.data(), value.data());
+  glp_set_row_bnds(lp, rows, GLP_LO, objective, 0.0);
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  parm.tol_bnd = 1e-9;
+  parm.tol_dj = 1e-9;
+  const bool ok = glp_simplex(lp, &parm) == 0 && glp_get_status(lp) == GLP_OPT;
+  if (ok) {
+    out.pi.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) out.pi[static_cast<std::size_t>(i)] = glp_get_col_prim(lp, i + 1);
+    out.mu = glp_get_col_prim(lp, n + 1);
+    out.objective = glp_get_col_prim(lp, n + 2);  // the slack reached
+  }
+  glp_delete_prob(lp);
+  return ok;
+}
+
 }  // namespace tipforge::cluster_detail

@@ -39,4 +39,20 @@ class MasterLp {
   int columns_ = 0;
 };
 
+/// One column of the restricted master as `central_duals` sees it.
+struct DualColumn {
+  const std::vector<int>* members;  ///< member areas (0-based)
+  double cost;                      ///< c(S)
+  bool support;                     ///< in the support of the restricted master's optimum (kept tight)
+};
+
+/// Stabilised pricing duals: among the optimal duals of the restricted master (Σπ + Kμ ≥
+/// `objective`, π(S) + μ ≤ c(S) for every column), those maximising the slack δ ∈ [0, `cap`] common
+/// to every column outside the support (π(S) + μ + δ ≤ c(S)); a point deep inside the optimal dual
+/// face instead of the vertex the simplex returns, so the columns pricing finds there cut the face
+/// near its centre (Chebyshev-centre cutting planes). Fills `pi` and `mu` of `out`. False when GLPK
+/// reports no optimum.
+bool central_duals(int n, int k, const std::vector<DualColumn>& columns, double objective, double cap,
+                   MasterSolution& out);
+
 }  // namespace tipforge::cluster_detail

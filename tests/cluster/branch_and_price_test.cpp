@@ -91,6 +91,43 @@ TEST(BranchAndPrice, ProvesEveryKOnTheRealThirtyAreaInstance) {
   }
 }
 
+// Central (stabilised) pricing duals from the first round: brute-force optima on small instances,
+// including unstructured ones whose LP is fractional (branching, so central duals at child nodes
+// with artificials in the master), and the optima without stabilisation on the real 30 areas.
+TEST(BranchAndPrice, CentralDualsGiveTheSameOptima) {
+  ClusteringOptions central = with_search(ClusteringSearch::branch_and_price);
+  central.stabilise_after_nodes = 0;
+  ClusteringOptions vertex = central;
+  vertex.stabilise_after_nodes = -1;
+  for (int n = 6; n <= 10; ++n) {
+    for (int seed = 0; seed < 2; ++seed) {
+      const Eigen::MatrixXd d = seed == 1 ? structured_matrix(n, 3, 700 + static_cast<std::uint64_t>(n), 3.0)
+                                          : random_matrix(n, 900 + static_cast<std::uint64_t>(n));
+      const std::vector<double> best = brute_force(d);
+      for (int k = 2; k <= 4; ++k) {
+        SCOPED_TRACE("n=" + std::to_string(n) + " seed=" + std::to_string(seed) + " k=" + std::to_string(k));
+        const ClusteringResult r = cluster_areas(d, k, central);
+        expect_valid(d, r, k);
+        EXPECT_TRUE(r.optimal) << r.stop_reason;
+        EXPECT_TRUE(near_relative(r.objective, best[static_cast<std::size_t>(k)], 1e-9))
+            << r.objective << " vs brute force " << best[static_cast<std::size_t>(k)];
+      }
+    }
+  }
+  const Eigen::MatrixXd d = real30_matrix();
+  bool differs = false;
+  for (int k = 2; k <= 6; ++k) {
+    SCOPED_TRACE("real30 k=" + std::to_string(k));
+    const ClusteringResult a = cluster_areas(d, k, central);
+    const ClusteringResult b = cluster_areas(d, k, vertex);
+    expect_valid(d, a, k);
+    ASSERT_TRUE(a.optimal && b.optimal);
+    EXPECT_TRUE(near_relative(a.objective, b.objective, 1e-9)) << a.objective << " vs " << b.objective;
+    differs = differs || a.columns != b.columns || a.nodes_expanded != b.nodes_expanded;
+  }
+  EXPECT_TRUE(differs) << "the central duals should change the column generation";
+}
+
 TEST(BranchAndPrice, NodeAndTimeLimitsReturnABoundedIncumbent) {
   const Eigen::MatrixXd small = random_matrix(10, 17);
   const double best = brute_force(small)[4];

@@ -67,6 +67,12 @@ struct ClusteringOptions {
   /// pricing of branch-and-price is hard and the depth-first search often proves K = 2 alone).
   /// Default 10 000 000 (about 3 s).
   std::int64_t dfs_node_budget_large_classes = 10'000'000;
+  /// automatic and branch_and_price: once one exact pricing search of branch-and-price expands more
+  /// than this many nodes, the rest of that K prices at central duals of the restricted master (the
+  /// centre of its optimal dual face, docs/design-notes.md "Clustering bound") instead of the simplex
+  /// vertex; 0 = from the start, < 0 = never. The optimum is the same either way. Default 20 000
+  /// (on small instances the vertex is cheap to price and the central LP only adds work).
+  std::int64_t stabilise_after_nodes = 20'000;
   /// `cluster_all_k` only: worker threads, each solving one K at a time; 0 = all cores. Results do
   /// not depend on it (each K is deterministic). Default 0.
   int threads = 0;

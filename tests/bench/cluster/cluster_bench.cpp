@@ -4,7 +4,8 @@
 //   real30: the difference matrix of a real run (30 contact areas from automatic grasps on training
 //           shapes and YCB objects), K = 4 (target ≤ 5 s, proven optimal; optimum 423.08601…);
 //           K = 3, 5, 6 show the rest of the sweep; search 2 = branch-and-price, 3 = automatic.
-//   real_large: 60 and 108 real contact areas (real60_job.yaml, real108_job.yaml), one K each.
+//   real_large: 60 and 108 real contact areas (real60_job.yaml, real108_job.yaml), one K each
+//               (search 2 = branch-and-price alone, 3 = automatic).
 //   real_sweep: the whole sweep K = 1 … 6 on them as `tipforge cluster` runs it, on 2 threads.
 // Counters: nodes = nodes expanded, optimal = 1 when proven, rel_gap = relative gap at the limit.
 
@@ -196,7 +197,7 @@ void real_large(benchmark::State& state) {
   state.SetLabel(r.method + " " + r.stop_reason);
 }
 BENCHMARK(real_large)
-    ->ArgsProduct({{60, 108}, {3}, {1, 2, 3, 4, 5, 6}, {60}})
+    ->ArgsProduct({{60, 108}, {2, 3}, {1, 2, 3, 4, 5, 6}, {60}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
