@@ -221,10 +221,16 @@ MountGeometry checked_mount_geometry(const MountTemplate& mount) {
 }
 
 // Minimum wall over the slot: the body's front face lies min_wall above the slot's roof and every
-// pad point must stay pad.min_height above it. Otherwise the surface is shifted along +Z^F.
+// pad point must stay pad.min_height above it. Otherwise the surface is shifted along +Z^F. A pad
+// whose lowest point lies more than pad.min_height above F's origin (the flat pad's face) moves in
+// until it lies pad.min_height above it: the material under it would only make the tip thicker
+// than the flat one and cost opening range, since the planner places any pad by its surface, not
+// by F's origin (issue 13: tip I's corner cavity starts 1.52 mm above it). The allowance keeps
+// surfaces that touch F's origin between print-grid nodes (a V-groove) where they are.
 double shift_for_lowest(double lowest_s, const MountTemplate& mount, const MountGeometry& geometry) {
   const double lowest_needed = geometry.front_y + mount.pad.min_height_mm;
-  return std::max(0.0, lowest_needed - (mount.fingertip_to_tip.translation.y() + lowest_s));
+  const double for_wall = lowest_needed - (mount.fingertip_to_tip.translation.y() + lowest_s);
+  return std::max(for_wall, std::min(0.0, mount.pad.min_height_mm - lowest_s));
 }
 
 /// Where the printed pad sits in T.
@@ -251,6 +257,9 @@ PadPlacement place_pad(const Samples& g, const MountTemplate& mount, const Mount
   if (shift > 0) {
     log_info("solid: pad surface shifted by " + num(shift) + " mm along +Z^F to keep " + num(mount.slot.min_wall_mm) +
              " mm of wall over the slot");
+  } else if (shift < 0) {
+    log_info("solid: pad surface moved in by " + num(-shift) + " mm along −Z^F: its lowest point " +
+             num(mount.pad.min_height_mm) + " mm above the flat pad's face");
   }
   place.highest = origin_y + shift + g.max - geometry.front_y;
   if (place.highest > mount.pad.max_height_mm + 1e-9) {

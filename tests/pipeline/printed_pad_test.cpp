@@ -118,8 +118,11 @@ TEST(PrintedPad, ShiftAndThicknessComeFromSupportedGeometry) {
     const SolidsFileTip& solid = solids.tips[t];
     ASSERT_EQ(solid.name, tip.name);
     const PrintedPad printed = printed_pad(tip, design);
-    // The shift is what the deepest supported point needs, to the print grid's 0.05 mm.
-    EXPECT_NEAR(solid.pad_shift_mm, std::max(0.0, -printed.floor_mm - allowance), 0.05) << tip.name;
+    // The shift is what the deepest supported point needs, to the print grid's 0.05 mm; a pad lying
+    // above F's origin moves in until its lowest point is pad.min_height above it.
+    const double m = mount.pad.min_height_mm;
+    EXPECT_NEAR(solid.pad_shift_mm, std::max(-printed.floor_mm - allowance, std::min(0.0, m - printed.floor_mm)), 0.05)
+        << tip.name;
     EXPECT_LE(solid.pad_shift_mm, std::max(0.0, -tip.support->low_mm() - allowance) + 1e-9) << tip.name;
     // Thickness: the flat tip's body plus the shift and the highest supported point.
     EXPECT_NEAR(solid.thickness_mm, flat->thickness_mm + solid.pad_shift_mm + tip.printed.printed_high_mm, 0.05)

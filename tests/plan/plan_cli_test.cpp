@@ -361,15 +361,17 @@ TEST(PlanCli, CheckOnOurOwnStlsReproducesPlan) {
   const fs::path dir = testing::fresh_temp_dir();
   const BundledDesign& b = bundled_design();
   const fs::path object = cylinder_stl(dir);
+  double shift_i = 0;
   double shift_ii = 0;
   for (const SolidStageTip& t : b.solids.tips) {
+    if (t.name == "I") shift_i = t.solid.pad_shift_mm;
     if (t.name == "II") shift_ii = t.solid.pad_shift_mm;
   }
   RunResult r = run(dir, "plan --design '" + (b.dir / "design.json").string() + "' --object '" + object.string() +
                              "' --pair I,II --out planned --no-ply" + kFast);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ostringstream offsets;
-  offsets << std::setprecision(17) << "0," << shift_ii;  // solids.json's shift to the bit
+  offsets << std::setprecision(17) << shift_i << "," << shift_ii;  // solids.json's shifts to the bit
   r = run(dir, "check --tip '" + (b.dir / "tip_I.stl").string() + "' --tip '" + (b.dir / "tip_II.stl").string() +
                    "' --pad-offset " + offsets.str() + " --object '" + object.string() + "' --out checked --no-ply" +
                    kFast);

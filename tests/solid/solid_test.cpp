@@ -111,6 +111,35 @@ TEST(Solid, DeepGrooveIsShiftedToKeepTheMinimumWall) {
   }
 }
 
+TEST(Solid, PadAboveTheContactPlaneMovesInToTheFlatFace) {
+  // A cradle whose lowest point lies 1.5 mm above F's origin (a corner cavity that starts above the
+  // contact plane): moved in until that point is pad.min_height above the flat pad's face, so the
+  // tip is 1.4 mm thinner, and never closer to the finger than the flat tip. The cradle's bottom
+  // (0, 0) is between print-grid nodes (0.1 mm off), hence the 1e-3 tolerances.
+  const MountTemplate mount = baxter_mount();
+  const double m = mount.pad.min_height_mm;
+  const PadSurface high{[](double x, double y) { return 1.5 + 0.02 * (x * x + y * y); }, 15, 20};
+  const SolidResult r = build_fingertip_solid(high, mount);
+  expect_valid(r);
+  EXPECT_NEAR(r.pad_shift_mm, m - 1.5, 1e-3);
+  EXPECT_NEAR(r.fingertip_to_tip.translation.y(), 9.2 + r.pad_shift_mm, 1e-12);
+  const Eigen::Vector3d lowest = r.fingertip_to_tip.apply({0, 0, high.height(0, 0)});
+  EXPECT_NEAR(lowest.y(), 9.2 + m, 1e-3);
+  EXPECT_GE(lowest.y(), 9.2 + m - 1e-3);
+  const SolidResult flat = build_fingertip_solid({[](double, double) { return 0.0; }, 15, 20}, mount);
+  EXPECT_NEAR(r.thickness_mm, flat.thickness_mm + high.height(7.5, 10) + r.pad_shift_mm, 1e-6);
+  EXPECT_GE(r.min_wall_over_slot_mm, mount.slot.min_wall_mm - 1e-9);
+  EXPECT_EQ(solid_pad_shift(high, mount, SolidOptions{}.resolution_mm), r.pad_shift_mm);
+  // Under the policy 'fail' too: moving in never thins the wall.
+  SolidOptions strict;
+  strict.thin_wall = ThinWallPolicy::fail;
+  EXPECT_EQ(build_fingertip_solid(high, mount, strict).pad_shift_mm, r.pad_shift_mm);
+  // Surfaces whose lowest point is within pad.min_height of F's origin, or below it within the
+  // wall's allowance, stay where they are.
+  EXPECT_EQ(solid_pad_shift({[m](double x, double) { return std::abs(x - 0.1) + 0.9 * m; }, 15, 20}, mount, 0.2), 0.0);
+  EXPECT_EQ(solid_pad_shift({[](double x, double) { return std::abs(x) - 0.3; }, 15, 20}, mount, 0.2), 0.0);
+}
+
 TEST(Solid, PadShiftRuleUsesTheLowestPrintGridNode) {
   const MountTemplate mount = baxter_mount();
   const MountGeometry g = mount_geometry(mount);

@@ -106,7 +106,8 @@ struct PlanTipOptions {
 /// A tip from a printed pad (design.json's surface and support): S = pad.height_at(x, y) exactly as
 /// the solid stage prints it, on `mount`, with pad.support as the tip's support. The pad shift is the solid stage's
 /// (solid_pad_shift of tipforge/solid/solid.hpp, ThinWallPolicy::shift): the lowest S on the print grid must stay
-/// pad.min_height_mm above the body's front face, else the whole surface moves out along +Z^F by the missing amount
+/// pad.min_height_mm above the body's front face, else the whole surface moves out along +Z^F by the missing amount,
+/// and a surface lying wholly above F's origin moves in until its lowest point is pad.min_height_mm above it
 /// (docs/mounts.md, step 2); F's origin (the contact reference) moves with it, so S itself is unchanged. The body box
 /// is the mount's body. \pre depth_mm > 0; mount valid \throws InvalidInput for a non-positive depth or resolution, or
 /// a mount that does not validate

@@ -60,7 +60,9 @@ struct SolidResult {
   std::size_t triangles = 0;                ///< face count of `mesh`
   std::vector<ValidationCheck> validation;  ///< every check, in order
   bool valid = false;                       ///< all checks passed
-  double pad_shift_mm = 0;                  ///< how far the surface was moved along +Z^F (≥ 0)
+  /// How far the surface was moved along +Z^F (solid_pad_shift): > 0 out for the wall over the slot,
+  /// < 0 in, to pad.min_height_mm above the flat pad's face, for a surface lying wholly above it.
+  double pad_shift_mm = 0;
   /// F → T of the printed pad: the template's frame moved by pad_shift_mm along Z^F, so a point
   /// (x, y, S(x, y)) of the input surface is at fingertip_to_tip.apply({x, y, S}) on the solid.
   RigidTransform fingertip_to_tip;
@@ -89,9 +91,11 @@ struct SolidResult {
                                                 const SolidOptions& options = {});
 
 /// How far build_fingertip_solid moves `surface` along +Z^F on `mount` at `resolution_mm` (the
-/// reported SolidResult::pad_shift_mm), mm: max(0, front_y + pad.min_height_mm − (y of F's origin in
-/// T + the lowest S on the print grid's nodes)), so every pad point keeps pad.min_height_mm above
-/// the body's front face, which lies slot.min_wall_mm over the slot's roof (docs/mounts.md).
+/// reported SolidResult::pad_shift_mm), mm: with s_min the lowest S on the print grid's nodes and
+/// m = pad.min_height_mm, max(front_y + m − (y of F's origin in T + s_min), min(0, m − s_min)). So
+/// every pad point keeps m above the body's front face, which lies slot.min_wall_mm over the slot's
+/// roof, and a surface whose lowest point lies more than m above F's origin moves in (negative
+/// shift) until that point is m above the flat pad's face, no further (docs/mounts.md, step 2).
 /// The planner calls it to place a designed tip exactly where the solid stage prints it.
 /// \throws InvalidInput for an empty height function, a non-positive pad size, a resolution outside
 ///         [0.02, 5] mm, a bad mount geometry or a non-finite S (naming the point)
