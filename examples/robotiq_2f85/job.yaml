@@ -4,7 +4,9 @@
 # replaces the stock pad on the fingertip link (STL in robotiq_85_left_finger_tip_link). The stock
 # pad stands only 4.96 mm proud of the link, so the contact cuboid is 6 mm deep: the base plate keeps
 # the printed surface from dipping more than 2 mm below the stock face (deeper pads are shifted out).
-# Plan and check with `--gripper robotiq_2f85`. Schema: docs/job-file.md.
+# Plan and check with `--gripper robotiq_2f85`. The elbow picks K = 2 here (corner and edge
+# together): the shallow cuboid and the long pad make them alike (docs/design-notes.md, "Why the
+# 2F-85 example clusters to K = 2"). Schema: docs/job-file.md.
 tipforge_job: 1
 seed: 1
 
