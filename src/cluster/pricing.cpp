@@ -189,7 +189,8 @@ class ExactPricer {
     for (const Candidate& c : cand) optimistic += c.m;
     if (optimistic <= level_) return minus_infinity;
     if (!budget_.expand()) return optimistic;
-    const double bound = value + pair_bound(cand);
+    bool bound_exact = true;
+    const double bound = value + pair_bound(cand, level_ - value, bound_exact);
     if (bound <= level_) return minus_infinity;
 
     std::size_t pick = 0;
@@ -221,31 +222,55 @@ class ExactPricer {
     chosen_.pop_back();
     slack_.pop_back();
     for (std::size_t c = 0; c < chosen_.size(); ++c) slack_[c] += pr_.p(chosen_[c], r);
-    if (budget_.stopped()) return std::max(u1, bound);
+    if (budget_.stopped()) return std::max(u1, bound_exact ? bound : optimistic);
     const double u2 = dfs(without, value);
     return std::max(u1, u2);
   }
 
   // Bound on the gain of adding any T ⊆ candidates: gain(T) = Σ_{r∈T} (m_r − ½ Σ_{j∈T∖r} P(r, j))
   // ≤ Σ_{r∈T} (m_r − ½ σ_r(|T|−1)), σ_r(q) = the q smallest P(r, ·) over the other candidates; so
-  // gain ≤ max over t of the sum of the t largest m_r − ½ σ_r(t−1).
-  double pair_bound(const std::vector<Candidate>& cand) {
+  // gain ≤ max over t of the sum of the t largest m_r − ½ σ_r(t−1). The search only needs to know
+  // whether the bound exceeds `enough`: it stops there, with `exact` = false when larger t were
+  // left out (the value returned is then only a lower value of the bound).
+  double pair_bound(const std::vector<Candidate>& cand, double enough, bool& exact) {
     const int c = static_cast<int>(cand.size());
     for (int a = 0; a < c; ++a) mark_[static_cast<std::size_t>(cand[static_cast<std::size_t>(a)].g)] = a;
+    const int t_max = addition_limit(c);
+    // σ_r(q) is needed for q < t_max only.
     for (int a = 0; a < c; ++a) {
       const int g = cand[static_cast<std::size_t>(a)].g;
       double* sigma = &sigma_[at(a, 0, c)];
       sigma[0] = 0.0;
       int q = 1;
       for (int j : pr_.by_cost[static_cast<std::size_t>(g)]) {
-        if (q >= c) break;
+        if (q >= t_max) break;
         if (mark_[static_cast<std::size_t>(j)] < 0) continue;
         sigma[q] = sigma[q - 1] + pr_.p(g, j);
         ++q;
       }
     }
-    // Every chosen member c must keep P(c, T) ≤ its slack: at most as many additions as the
-    // cheapest candidates of c fit in its slack.
+    for (const Candidate& cd : cand) mark_[static_cast<std::size_t>(cd.g)] = -1;
+    double best = 0.0;
+    for (int t = 1; t <= t_max; ++t) {
+      // A member of a locally optimal T also needs P(r, T∖r) ≤ m_r, so σ_r(t−1) > m_r rules r out.
+      for (int a = 0; a < c; ++a) {
+        const double m = cand[static_cast<std::size_t>(a)].m, sigma = sigma_[at(a, t - 1, c)];
+        values_[static_cast<std::size_t>(a)] = sigma > m ? minus_infinity : m - 0.5 * sigma;
+      }
+      std::nth_element(values_.begin(), values_.begin() + (t - 1), values_.begin() + c, std::greater<>());
+      if (values_[static_cast<std::size_t>(t) - 1] <= 0.0) break;  // larger t only loses (see header)
+      best = std::max(best, std::accumulate(values_.begin(), values_.begin() + t, 0.0));
+      if (best > enough) {
+        exact = t == t_max;
+        break;
+      }
+    }
+    return best;
+  }
+
+  // Every chosen member c must keep P(c, T) ≤ its slack: at most as many additions as the cheapest
+  // candidates of c fit in its slack. Reads the candidates' marks in mark_.
+  [[nodiscard]] int addition_limit(int c) const {
     int t_max = c;
     for (std::size_t k = 0; k < chosen_.size() && t_max > 0; ++k) {
       double used = 0.0;
@@ -259,19 +284,7 @@ class ExactPricer {
       }
       t_max = std::min(t_max, fit);
     }
-    for (const Candidate& cd : cand) mark_[static_cast<std::size_t>(cd.g)] = -1;
-    double best = 0.0;
-    for (int t = 1; t <= t_max; ++t) {
-      // A member of a locally optimal T also needs P(r, T∖r) ≤ m_r, so σ_r(t−1) > m_r rules r out.
-      for (int a = 0; a < c; ++a) {
-        const double m = cand[static_cast<std::size_t>(a)].m, sigma = sigma_[at(a, t - 1, c)];
-        values_[static_cast<std::size_t>(a)] = sigma > m ? minus_infinity : m - 0.5 * sigma;
-      }
-      std::nth_element(values_.begin(), values_.begin() + (t - 1), values_.begin() + c, std::greater<>());
-      if (values_[static_cast<std::size_t>(t) - 1] <= 0.0) break;  // larger t only loses (see header)
-      best = std::max(best, std::accumulate(values_.begin(), values_.begin() + t, 0.0));
-    }
-    return best;
+    return t_max;
   }
 
   const PricingProblem& pr_;

@@ -129,17 +129,22 @@ TEST(BranchAndPrice, CentralDualsGiveTheSameOptima) {
 }
 
 TEST(BranchAndPrice, NodeAndTimeLimitsReturnABoundedIncumbent) {
+  // Limits that stop an exact pricing search part way (its bound then comes from the parts left).
   const Eigen::MatrixXd small = random_matrix(10, 17);
-  const double best = brute_force(small)[4];
-  for (std::int64_t limit : {1, 5, 50}) {
-    ClusteringOptions o = with_search(ClusteringSearch::branch_and_price);
-    o.node_limit = limit;
-    const ClusteringResult r = cluster_areas(small, 4, o);
-    expect_valid(small, r, 4);
-    EXPECT_LE(r.lower_bound, best * (1 + 1e-9));
-    EXPECT_GE(r.objective, best * (1 - 1e-12));
-    if (!r.optimal) {
-      EXPECT_EQ(r.stop_reason, "node limit");
+  const std::vector<double> best = brute_force(small);
+  for (int k : {2, 3, 4}) {
+    for (std::int64_t limit : {1, 5, 50, 200, 1000}) {
+      SCOPED_TRACE("k=" + std::to_string(k) + " limit=" + std::to_string(limit));
+      ClusteringOptions o = with_search(ClusteringSearch::branch_and_price);
+      o.node_limit = limit;
+      o.stabilise_after_nodes = limit % 2 == 0 ? 0 : -1;
+      const ClusteringResult r = cluster_areas(small, k, o);
+      expect_valid(small, r, k);
+      EXPECT_LE(r.lower_bound, best[static_cast<std::size_t>(k)] * (1 + 1e-9));
+      EXPECT_GE(r.objective, best[static_cast<std::size_t>(k)] * (1 - 1e-12));
+      if (!r.optimal) {
+        EXPECT_EQ(r.stop_reason, "node limit");
+      }
     }
   }
   const Eigen::MatrixXd d = random_matrix(40, 3);

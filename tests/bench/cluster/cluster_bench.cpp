@@ -6,6 +6,7 @@
 //           K = 3, 5, 6 show the rest of the sweep; search 2 = branch-and-price, 3 = automatic.
 //   real_large: 60 and 108 real contact areas (real60_job.yaml, real108_job.yaml), one K each
 //               (search 2 = branch-and-price alone, 3 = automatic).
+//   real_nodes: branch-and-price on them with a node limit (the same work whatever the load).
 //   real_sweep: the whole sweep K = 1 … 6 on them as `tipforge cluster` runs it, on 2 threads.
 // Counters: nodes = nodes expanded, optimal = 1 when proven, rel_gap = relative gap at the limit.
 
@@ -198,6 +199,27 @@ void real_large(benchmark::State& state) {
 }
 BENCHMARK(real_large)
     ->ArgsProduct({{60, 108}, {2, 3}, {1, 2, 3, 4, 5, 6}, {60}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+// Branch-and-price alone with a node limit instead of a time limit, so that the work done is the
+// same on a loaded machine: CPU time per pricing node and the bound reached. Arg 0: instance (60 or
+// 108); arg 1: K; arg 2: node limit; arg 3: ClusteringOptions::stabilise_after_nodes.
+void real_nodes(benchmark::State& state) {
+  const Eigen::MatrixXd d = state.range(0) == 60 ? real60_matrix() : real108_matrix();
+  auto o = options_for(2, state.range(2));
+  o.stabilise_after_nodes = state.range(3);
+  tipforge::ClusteringResult r;
+  for (auto _ : state) {
+    r = tipforge::cluster_areas(d, static_cast<int>(state.range(1)), o);
+    benchmark::DoNotOptimize(r.assignment.data());
+  }
+  record_search(state, r);
+  state.counters["columns"] = static_cast<double>(r.columns);
+  state.SetLabel(r.method + " " + r.stop_reason);
+}
+BENCHMARK(real_nodes)
+    ->ArgsProduct({{60}, {2, 3}, {2'000'000}, {-1, 20'000}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
