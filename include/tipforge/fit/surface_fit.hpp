@@ -67,8 +67,13 @@ struct FitOptions {
   /// y_{i,j+1} − y_ij ≥ margin, mm.
   double monotone_margin_mm = 0.25;
   /// Paper mode: every Bernstein coefficient of the xy Jacobian determinant must be at least this
-  /// fraction of w·l (its value on the uniform grid), which makes (u, v) ↦ (x, y) injective.
-  double jacobian_margin_fraction = 0.01;
+  /// fraction of w·l (its value on the uniform grid), in (0, 1). Any positive value makes
+  /// (u, v) ↦ (x, y) injective; the default also bounds how much the map may compress the pad
+  /// locally (by 1/0.75), because the smoothness term bends z over (u, v) and does not see a
+  /// compressed map: without the bound eq. 10's 3-D nearest-neighbour γ is lowered by steep walls
+  /// placed beside the data, whose z residuals stay large (docs/design-notes.md, "Paper
+  /// parameterisation"; 0.01 until December 2026).
+  double jacobian_margin_fraction = 0.75;
   /// Paper mode: trust region of one inner solve — no control point's x or y moves more than this
   /// (mm) from where the matches were made. Halved after a round that does not lower F; the
   /// loop stops when it would fall below resolution_mm / 2.
