@@ -16,7 +16,7 @@ namespace {
 
 /// Sides of the polygon that stands in for a hole's circle. The polygon is circumscribed (its
 /// edges touch the circle), so a screw of the stated diameter still fits.
-constexpr int kHoleSides = 24;
+constexpr int hole_sides = 24;
 
 /// A closed solid of revolution about +z: rings of radius r_k at height z_k (z increasing), capped
 /// at both ends; `sides` vertices per ring, outward-oriented.
@@ -90,7 +90,7 @@ std::vector<TriangleMesh> block_hole_meshes(const MountTemplate& mount, double o
     } else {
       rings = {{r, -overshoot_mm}, {r, h.depth_mm}};
     }
-    out.push_back(transformed(revolved(rings, kHoleSides), frame_along(h.axis), h.start_mm));
+    out.push_back(transformed(revolved(rings, hole_sides), frame_along(h.axis), h.start_mm));
   }
   return out;
 }

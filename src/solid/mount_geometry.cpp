@@ -189,6 +189,7 @@ std::vector<Eigen::Vector2d> slot_profile(const SlotProfileInput& in, double bac
     right.emplace_back(in.ridge_half + c, in.flange_top + in.ridge_height + c);
   }
   std::vector<Eigen::Vector2d> polygon;
+  polygon.reserve(2 * right.size());
   for (const auto& p : right) polygon.emplace_back(in.centre_x + p.x(), p.y());
   for (auto it = right.rbegin(); it != right.rend(); ++it) polygon.emplace_back(in.centre_x - it->x(), it->y());
   return clean_polygon(polygon);
@@ -310,12 +311,13 @@ void check_body_fits_slot(const MountTemplate& mount, const MountGeometry& g) {
 
 // Fingertip frame: orthonormal, right-handed, Z^F = +y of T, origin on the body's front.
 void check_fingertip_frame(const MountTemplate& mount, const MountGeometry& g) {
-  const Eigen::Matrix3d& R = mount.fingertip_to_tip.rotation;
-  if (!R.allFinite() || !((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
-      !(std::abs(R.determinant() - 1.0) < 1e-6)) {
+  const Eigen::Matrix3d& rotation = mount.fingertip_to_tip.rotation;
+  if (!rotation.allFinite() ||
+      !((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
+      !(std::abs(rotation.determinant() - 1.0) < 1e-6)) {
     bad("fingertip_frame", "x_axis, y_axis and z_axis must be orthonormal unit vectors with x × y = z");
   }
-  if (!((R.col(2) - Eigen::Vector3d::UnitY()).norm() < 1e-6)) {
+  if (!((rotation.col(2) - Eigen::Vector3d::UnitY()).norm() < 1e-6)) {
     bad("fingertip_frame.z_axis", "expected [0, 1, 0]: the pad normal Z^F must be the body's front normal +y of T");
   }
   const Eigen::Vector3d& o = mount.fingertip_to_tip.translation;
@@ -343,17 +345,17 @@ solid_detail::SlotProfileInput slot_profile_input(const MountTemplate& mount) {
 
 // T in the maker's link frame: a rigid transform (the STL is written through it).
 void check_link_frame(const MountTemplate& mount) {
-  const Eigen::Matrix3d& R = mount.link_frame.rotation;
-  if (!R.allFinite() || !mount.link_frame.translation.allFinite() ||
-      !((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
-      !(std::abs(R.determinant() - 1.0) < 1e-6)) {
+  const Eigen::Matrix3d& rotation = mount.link_frame.rotation;
+  if (!rotation.allFinite() || !mount.link_frame.translation.allFinite() ||
+      !((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
+      !(std::abs(rotation.determinant() - 1.0) < 1e-6)) {
     bad("link_frame",
         "x_axis, y_axis and z_axis must be orthonormal unit vectors with x × y = z, and origin_mm finite");
   }
-  const Eigen::Matrix3d& M = mount.fit.mesh_to_tip.rotation;
-  if (!M.allFinite() || !mount.fit.mesh_to_tip.translation.allFinite() ||
-      !((M.transpose() * M - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
-      !(std::abs(M.determinant() - 1.0) < 1e-6)) {
+  const Eigen::Matrix3d& mesh_rotation = mount.fit.mesh_to_tip.rotation;
+  if (!mesh_rotation.allFinite() || !mount.fit.mesh_to_tip.translation.allFinite() ||
+      !((mesh_rotation.transpose() * mesh_rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
+      !(std::abs(mesh_rotation.determinant() - 1.0) < 1e-6)) {
     bad("fit.mesh_x_axis", "the fit's mesh axes must be orthonormal unit vectors with x × y = z");
   }
   if (!(std::abs(mount.fit.clearance_mm) < 1.0)) {
@@ -384,9 +386,9 @@ void check_block_lengths(const MountTemplate& mount) {
                                  " and " + num(p.max_height_mm));
   }
   for (const MountBox& box : b.boxes) {
-    const Eigen::Matrix3d& R = box.rotation;
+    const Eigen::Matrix3d& rotation = box.rotation;
     if (!box.centre_mm.allFinite() || !box.size_mm.allFinite() || !(box.size_mm.minCoeff() > 0) ||
-        !((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6)) {
+        !((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6)) {
       bad("block.boxes", "box '" + box.name + "' needs a finite centre, three positive sizes and a rotation");
     }
   }

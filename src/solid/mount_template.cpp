@@ -20,16 +20,15 @@
 namespace tipforge {
 namespace {
 using yaml_detail::join;
-using yaml_detail::suggestion;
 using yaml_detail::Where;
 
 enum class Kind { number, positive, non_negative, text, vector3, mount_kind };
 
 /// Which templates need a key: every one, none, or those of one mount kind (the others must not give it).
 enum class Need { optional, always, t_slot, block };
-constexpr Need kOptional = Need::optional;
-constexpr Need kRequired = Need::always;
-constexpr Need kSlot = Need::t_slot;
+constexpr Need optional_key = Need::optional;
+constexpr Need required_key = Need::always;
+constexpr Need slot_key = Need::t_slot;
 
 struct Field {
   const char* key;  ///< dotted path
@@ -49,62 +48,62 @@ struct Field {
 
 const std::vector<Field>& fields() {
   static const std::vector<Field> table = {
-      {"name", Kind::text, kRequired,
+      {"name", Kind::text, required_key,
        [](MountTemplate& m, const Eigen::Vector3d&, const std::string& s) { m.name = s; }},
-      {"description", Kind::text, kOptional,
+      {"description", Kind::text, optional_key,
        [](MountTemplate& m, const Eigen::Vector3d&, const std::string& s) { m.description = s; }},
-      {"tip_frame", Kind::text, kOptional,
+      {"tip_frame", Kind::text, optional_key,
        [](MountTemplate& m, const Eigen::Vector3d&, const std::string& s) { m.tip_frame = s; }},
-      {"kind", Kind::mount_kind, kOptional,
+      {"kind", Kind::mount_kind, optional_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.kind = static_cast<MountKind>(v[0]); }},
       TF_VECTOR("block.base_centre_mm", block.base_centre_mm, Need::block),
       TF_VECTOR("block.base_size_mm", block.base_size_mm, Need::block),
-      TF_VECTOR("link_frame.origin_mm", link_frame.translation, kOptional),
-      TF_VECTOR("fit.mesh_origin_mm", fit.mesh_to_tip.translation, kOptional),
-      {"fit.mesh_x_axis", Kind::vector3, kOptional,
+      TF_VECTOR("link_frame.origin_mm", link_frame.translation, optional_key),
+      TF_VECTOR("fit.mesh_origin_mm", fit.mesh_to_tip.translation, optional_key),
+      {"fit.mesh_x_axis", Kind::vector3, optional_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.fit.mesh_to_tip.rotation.col(0) = v; }},
-      {"fit.mesh_y_axis", Kind::vector3, kOptional,
+      {"fit.mesh_y_axis", Kind::vector3, optional_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.fit.mesh_to_tip.rotation.col(1) = v; }},
-      {"fit.mesh_z_axis", Kind::vector3, kOptional,
+      {"fit.mesh_z_axis", Kind::vector3, optional_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.fit.mesh_to_tip.rotation.col(2) = v; }},
-      {"fit.replaced_min_mm", Kind::vector3, kOptional,
+      {"fit.replaced_min_mm", Kind::vector3, optional_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.fit.replaced.min() = v; }},
-      {"fit.replaced_max_mm", Kind::vector3, kOptional,
+      {"fit.replaced_max_mm", Kind::vector3, optional_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.fit.replaced.max() = v; }},
-      TF_NUMBER("fit.clearance_mm", fit.clearance_mm, Kind::number, kOptional),
-      {"link_frame.x_axis", Kind::vector3, kOptional,
+      TF_NUMBER("fit.clearance_mm", fit.clearance_mm, Kind::number, optional_key),
+      {"link_frame.x_axis", Kind::vector3, optional_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.link_frame.rotation.col(0) = v; }},
-      {"link_frame.y_axis", Kind::vector3, kOptional,
+      {"link_frame.y_axis", Kind::vector3, optional_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.link_frame.rotation.col(1) = v; }},
-      {"link_frame.z_axis", Kind::vector3, kOptional,
+      {"link_frame.z_axis", Kind::vector3, optional_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.link_frame.rotation.col(2) = v; }},
-      TF_NUMBER("rail.centre_x_mm", rail.centre_x_mm, Kind::number, kSlot),
-      TF_NUMBER("rail.web_width_mm", rail.web_width_mm, Kind::positive, kSlot),
-      TF_NUMBER("rail.gusset_mm", rail.gusset_mm, Kind::non_negative, kSlot),
-      TF_NUMBER("rail.flange_width_mm", rail.flange_width_mm, Kind::positive, kSlot),
-      TF_NUMBER("rail.flange_bottom_y_mm", rail.flange_bottom_y_mm, Kind::number, kSlot),
-      TF_NUMBER("rail.flange_top_y_mm", rail.flange_top_y_mm, Kind::number, kSlot),
-      TF_NUMBER("rail.ridge_width_mm", rail.ridge_width_mm, Kind::non_negative, kSlot),
-      TF_NUMBER("rail.ridge_height_mm", rail.ridge_height_mm, Kind::non_negative, kSlot),
-      TF_NUMBER("rail.back_limit_y_mm", rail.back_limit_y_mm, Kind::number, kSlot),
-      TF_NUMBER("rail.end_z_mm", rail.end_z_mm, Kind::number, kSlot),
-      TF_NUMBER("slot.clearance_mm", slot.clearance_mm, Kind::number, kOptional),
-      TF_NUMBER("slot.neck_depth_mm", slot.neck_depth_mm, Kind::positive, kOptional),
-      TF_NUMBER("slot.cap_mm", slot.cap_mm, Kind::positive, kOptional),
-      TF_NUMBER("slot.min_wall_mm", slot.min_wall_mm, Kind::positive, kOptional),
-      TF_NUMBER("body.width_mm", body.width_mm, Kind::positive, kSlot),
-      TF_NUMBER("body.length_mm", body.length_mm, Kind::positive, kSlot),
-      TF_NUMBER("pad.width_mm", pad.width_mm, Kind::positive, kOptional),
-      TF_NUMBER("pad.length_mm", pad.length_mm, Kind::positive, kOptional),
-      TF_NUMBER("pad.max_height_mm", pad.max_height_mm, Kind::positive, kOptional),
-      TF_NUMBER("pad.min_height_mm", pad.min_height_mm, Kind::positive, kOptional),
-      {"fingertip_frame.origin_mm", Kind::vector3, kRequired,
+      TF_NUMBER("rail.centre_x_mm", rail.centre_x_mm, Kind::number, slot_key),
+      TF_NUMBER("rail.web_width_mm", rail.web_width_mm, Kind::positive, slot_key),
+      TF_NUMBER("rail.gusset_mm", rail.gusset_mm, Kind::non_negative, slot_key),
+      TF_NUMBER("rail.flange_width_mm", rail.flange_width_mm, Kind::positive, slot_key),
+      TF_NUMBER("rail.flange_bottom_y_mm", rail.flange_bottom_y_mm, Kind::number, slot_key),
+      TF_NUMBER("rail.flange_top_y_mm", rail.flange_top_y_mm, Kind::number, slot_key),
+      TF_NUMBER("rail.ridge_width_mm", rail.ridge_width_mm, Kind::non_negative, slot_key),
+      TF_NUMBER("rail.ridge_height_mm", rail.ridge_height_mm, Kind::non_negative, slot_key),
+      TF_NUMBER("rail.back_limit_y_mm", rail.back_limit_y_mm, Kind::number, slot_key),
+      TF_NUMBER("rail.end_z_mm", rail.end_z_mm, Kind::number, slot_key),
+      TF_NUMBER("slot.clearance_mm", slot.clearance_mm, Kind::number, optional_key),
+      TF_NUMBER("slot.neck_depth_mm", slot.neck_depth_mm, Kind::positive, optional_key),
+      TF_NUMBER("slot.cap_mm", slot.cap_mm, Kind::positive, optional_key),
+      TF_NUMBER("slot.min_wall_mm", slot.min_wall_mm, Kind::positive, optional_key),
+      TF_NUMBER("body.width_mm", body.width_mm, Kind::positive, slot_key),
+      TF_NUMBER("body.length_mm", body.length_mm, Kind::positive, slot_key),
+      TF_NUMBER("pad.width_mm", pad.width_mm, Kind::positive, optional_key),
+      TF_NUMBER("pad.length_mm", pad.length_mm, Kind::positive, optional_key),
+      TF_NUMBER("pad.max_height_mm", pad.max_height_mm, Kind::positive, optional_key),
+      TF_NUMBER("pad.min_height_mm", pad.min_height_mm, Kind::positive, optional_key),
+      {"fingertip_frame.origin_mm", Kind::vector3, required_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.fingertip_to_tip.translation = v; }},
-      {"fingertip_frame.x_axis", Kind::vector3, kRequired,
+      {"fingertip_frame.x_axis", Kind::vector3, required_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.fingertip_to_tip.rotation.col(0) = v; }},
-      {"fingertip_frame.y_axis", Kind::vector3, kRequired,
+      {"fingertip_frame.y_axis", Kind::vector3, required_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.fingertip_to_tip.rotation.col(1) = v; }},
-      {"fingertip_frame.z_axis", Kind::vector3, kRequired,
+      {"fingertip_frame.z_axis", Kind::vector3, required_key,
        [](MountTemplate& m, const Eigen::Vector3d& v, const std::string&) { m.fingertip_to_tip.rotation.col(2) = v; }},
   };
   return table;

@@ -96,11 +96,11 @@ Samples sample(const PadSurface& surface, double resolution) {
 
 /// Pad boundary coordinates closer than this to a body face plane are moved onto it (mm): faces
 /// that are nearly but not exactly coplanar make corefinement round its result into slivers.
-constexpr double kSnapTolerance = 0.01;
+constexpr double snap_tolerance = 0.01;
 
 double snap(double v, double a, double b) {
-  if (std::abs(v - a) < kSnapTolerance) return a;
-  if (std::abs(v - b) < kSnapTolerance) return b;
+  if (std::abs(v - a) < snap_tolerance) return a;
+  if (std::abs(v - b) < snap_tolerance) return b;
   return v;
 }
 
@@ -313,9 +313,9 @@ TipParts tip_parts(const Samples& g, const PadPlacement& place, const MountGeome
     ys.push_back(p.y());
     if (std::abs(p.y() - geometry.back_y) < 1e-12) xs.push_back(p.x());
   }
-  const Eigen::Matrix3d& R = place.printed.rotation;
-  const bool axis_aligned =
-      (std::abs(R(0, 0)) == 1.0 || std::abs(R(2, 0)) == 1.0) && (std::abs(R(0, 1)) == 1.0 || std::abs(R(2, 1)) == 1.0);
+  const Eigen::Matrix3d& rotation = place.printed.rotation;
+  const bool axis_aligned = (std::abs(rotation(0, 0)) == 1.0 || std::abs(rotation(2, 0)) == 1.0) &&
+                            (std::abs(rotation(0, 1)) == 1.0 || std::abs(rotation(2, 1)) == 1.0);
   if (axis_aligned) {  // the pad's walls are planes x = const and z = const: put body edges there
     const Eigen::Vector3d& first = parts.pad.vertices.front();
     const Eigen::Vector3d& last = parts.pad.vertices[(g.nx + 1) * (g.ny + 1) - 1];
