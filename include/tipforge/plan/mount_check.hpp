@@ -32,8 +32,8 @@ struct MountCheckResult {
   std::size_t kept_triangles = 0;    ///< those not in the replaced part (the ones checked)
   std::size_t tip_triangles = 0;     ///< triangles of the tip
   bool intersects = false;           ///< some kept triangle meets the tip, or one contains the other
-  double clearance_mm =
-      0;  ///< least vertex-to-surface distance, both ways (0 when they intersect, ∞ when nothing is kept)
+  /// Least vertex-to-surface distance, both ways, mm (0 when they intersect, ∞ when nothing is kept).
+  double clearance_mm = 0;
   /// How deep they overlap when they intersect, mm: the deepest point of either inside the other
   /// (the kept mesh's vertices and points every 0.25 mm along its edges inside the tip; the tip's
   /// vertices inside the kept mesh when that is closed). 0 when they do not intersect.
@@ -42,8 +42,8 @@ struct MountCheckResult {
   /// The stated fit holds: for a stated clearance ≥ 0, no intersection and clearance_mm ≥ stated −
   /// 0.01 mm; for a press fit (stated < 0), overlap_mm ≤ −stated + 0.01 mm.
   bool clearance_kept = false;
-  Eigen::Vector3d closest_tip =
-      Eigen::Vector3d::Zero();  ///< the tip's point of the least distance (or deepest overlap)
+  /// The tip's point of the least distance (when they intersect: the deepest point of the overlap).
+  Eigen::Vector3d closest_tip = Eigen::Vector3d::Zero();
   Eigen::Vector3d closest_finger = Eigen::Vector3d::Zero();  ///< the finger's point of it
   OpeningRange range;                                        ///< Ω1 … Ω2 of two such tips on the gripper
   /// They collide: they intersect more than the stated press fit allows (any intersection when the
