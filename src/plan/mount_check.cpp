@@ -99,7 +99,6 @@ void deepest_inside(const std::vector<Eigen::Vector3d>& probes, const StabilityO
 /// How deep the kept mesh and the tip overlap (MountCheckResult::overlap_mm).
 void measure_overlap(const TriangleMesh& kept, const TriangleMesh& tip, MountCheckResult& out) {
   constexpr double probe_spacing_mm = 0.25;
-  out.overlap_mm = 0;
   deepest_inside(overlap_probes(kept, probe_spacing_mm), StabilityObject(tip), out);
   const StabilityObject finger(kept);
   if (finger.closed()) deepest_inside(tip.vertices, finger, out);

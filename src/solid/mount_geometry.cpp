@@ -198,6 +198,12 @@ std::vector<Eigen::Vector2d> slot_profile(const SlotProfileInput& in, double bac
 }  // namespace solid_detail
 
 namespace {
+/// A finite orthonormal matrix (within 1e-6), right-handed (det +1) when `proper`.
+bool is_rotation(const Eigen::Matrix3d& m, bool proper = true) {
+  return m.allFinite() && (m.transpose() * m - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
+         (!proper || std::abs(m.determinant() - 1.0) < 1e-6);
+}
+
 std::string num(double v) {
   return format_number(v, 4);
 }
@@ -312,9 +318,7 @@ void check_body_fits_slot(const MountTemplate& mount, const MountGeometry& g) {
 // Fingertip frame: orthonormal, right-handed, Z^F = +y of T, origin on the body's front.
 void check_fingertip_frame(const MountTemplate& mount, const MountGeometry& g) {
   const Eigen::Matrix3d& rotation = mount.fingertip_to_tip.rotation;
-  if (!rotation.allFinite() ||
-      !((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
-      !(std::abs(rotation.determinant() - 1.0) < 1e-6)) {
+  if (!is_rotation(rotation)) {
     bad("fingertip_frame", "x_axis, y_axis and z_axis must be orthonormal unit vectors with x × y = z");
   }
   if (!((rotation.col(2) - Eigen::Vector3d::UnitY()).norm() < 1e-6)) {
@@ -345,17 +349,11 @@ solid_detail::SlotProfileInput slot_profile_input(const MountTemplate& mount) {
 
 // T in the maker's link frame: a rigid transform (the STL is written through it).
 void check_link_frame(const MountTemplate& mount) {
-  const Eigen::Matrix3d& rotation = mount.link_frame.rotation;
-  if (!rotation.allFinite() || !mount.link_frame.translation.allFinite() ||
-      !((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
-      !(std::abs(rotation.determinant() - 1.0) < 1e-6)) {
+  if (!is_rotation(mount.link_frame.rotation) || !mount.link_frame.translation.allFinite()) {
     bad("link_frame",
         "x_axis, y_axis and z_axis must be orthonormal unit vectors with x × y = z, and origin_mm finite");
   }
-  const Eigen::Matrix3d& mesh_rotation = mount.fit.mesh_to_tip.rotation;
-  if (!mesh_rotation.allFinite() || !mount.fit.mesh_to_tip.translation.allFinite() ||
-      !((mesh_rotation.transpose() * mesh_rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6) ||
-      !(std::abs(mesh_rotation.determinant() - 1.0) < 1e-6)) {
+  if (!is_rotation(mount.fit.mesh_to_tip.rotation) || !mount.fit.mesh_to_tip.translation.allFinite()) {
     bad("fit.mesh_x_axis", "the fit's mesh axes must be orthonormal unit vectors with x × y = z");
   }
   if (!(std::abs(mount.fit.clearance_mm) < 1.0)) {
@@ -386,9 +384,8 @@ void check_block_lengths(const MountTemplate& mount) {
                                  " and " + num(p.max_height_mm));
   }
   for (const MountBox& box : b.boxes) {
-    const Eigen::Matrix3d& rotation = box.rotation;
     if (!box.centre_mm.allFinite() || !box.size_mm.allFinite() || !(box.size_mm.minCoeff() > 0) ||
-        !((rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6)) {
+        !is_rotation(box.rotation, false)) {
       bad("block.boxes", "box '" + box.name + "' needs a finite centre, three positive sizes and a rotation");
     }
   }

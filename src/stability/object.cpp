@@ -272,16 +272,22 @@ ClosestPoint closest_point(const StabilityObject& object, const Eigen::Vector3d&
   return object.impl().tree.closest_point(point, hint_face);
 }
 
-double signed_distance_from(const StabilityObject& object, const Eigen::Vector3d& point, const ClosestPoint& cp) {
-  const Eigen::Vector3d sign = feature_normals(object.impl(), cp, nullptr).first;
+namespace {
+/// cp.distance, negative when `point` lies behind the surface by the feature's sign normal.
+double signed_by(const Eigen::Vector3d& point, const ClosestPoint& cp, const Eigen::Vector3d& sign) {
   return (point - cp.point).dot(sign) < 0 ? -cp.distance : cp.distance;
+}
+}  // namespace
+
+double signed_distance_from(const StabilityObject& object, const Eigen::Vector3d& point, const ClosestPoint& cp) {
+  return signed_by(point, cp, feature_normals(object.impl(), cp, nullptr).first);
 }
 
 StabilityObject::Query query_from(const StabilityObject& object, const Eigen::Vector3d& point, const ClosestPoint& cp,
                                   const Eigen::Vector3d& pad_normal) {
   const auto [sign, normal] = feature_normals(object.impl(), cp, &pad_normal);
   StabilityObject::Query q;
-  q.signed_distance_mm = (point - cp.point).dot(sign) < 0 ? -cp.distance : cp.distance;
+  q.signed_distance_mm = signed_by(point, cp, sign);
   q.normal = normal;
   q.face = cp.face;
   return q;
