@@ -161,50 +161,47 @@ class EliminationHeap {
   std::vector<std::size_t> position_;
 };
 
-/// Weighted sample elimination (Yuksel 2015, "Sample Elimination for Generating Poisson Disk
-/// Sample Sets", §3–4): repeatedly removes the sample of largest weight
-/// W_i = Σ_j (1 − d̂_ij / (2 r_max))^α over neighbours closer than 2 r_max, until `target` remain.
-/// Surface (2-D) constants: r_max = √(A / (2√3 N)), α = 8, weight limiting
-/// d̂ = max(d, r_min), r_min = r_max·(1 − (N/M)^γ)·β with γ = 1.5, β = 0.65.
-PointCloud eliminate(const PointCloud& input, std::size_t target, double area, unsigned threads) {
-  const std::size_t m = input.size();
-  if (target >= m) return input;
-  if (m > std::numeric_limits<std::uint32_t>::max()) {
-    throw InvalidInput("sample_surface: blue noise supports at most 2^32 oversampled points, got " + std::to_string(m));
+/// Yuksel's weight kernel w(d) = (1 − d̂ / (2 r_max))^α with the surface constants (see
+/// `eliminate`).
+struct EliminationKernel {
+  double r_min = 0.0;  ///< weight limiting distance, mm
+  double reach = 0.0;  ///< 2 r_max: neighbours at or beyond it weigh nothing, mm
+
+  EliminationKernel(double area, std::size_t target, std::size_t count) {
+    constexpr double wse_gamma = 1.5;
+    constexpr double wse_beta = 0.65;
+    const double r_max = std::sqrt(area / (2.0 * std::sqrt(3.0) * static_cast<double>(target)));
+    r_min = r_max * (1.0 - std::pow(static_cast<double>(target) / static_cast<double>(count), wse_gamma)) * wse_beta;
+    reach = 2.0 * r_max;
   }
-  constexpr double wse_alpha = 8.0;
-  constexpr double wse_gamma = 1.5;
-  constexpr double wse_beta = 0.65;
-  const double r_max = std::sqrt(area / (2.0 * std::sqrt(3.0) * static_cast<double>(target)));
-  const double r_min =
-      r_max * (1.0 - std::pow(static_cast<double>(target) / static_cast<double>(m), wse_gamma)) * wse_beta;
-  const double reach = 2.0 * r_max;
-  static_assert(wse_alpha == 8.0, "weight() computes the 8th power by squaring");
-  auto weight = [&](double squared_distance) {
+
+  /// α = 8, computed by squaring.
+  [[nodiscard]] double weight(double squared_distance) const {
     const double d = std::max(std::sqrt(squared_distance), r_min);
     const double x2 = (1.0 - d / reach) * (1.0 - d / reach);
     const double x4 = x2 * x2;
     return x4 * x4;
-  };
+  }
+};
 
-  // Work in Morton (Z-curve) order: neighbours are then close in memory, which makes the m radius
-  // queries several times faster than on the randomly ordered input. Deterministic (ties by index).
-  const std::vector<std::size_t> order = detail::morton_order(input.points);
-  std::vector<Eigen::Vector3d> points(m);
-  for (std::size_t i = 0; i < m; ++i) points[i] = input.points[order[i]];
+/// Neighbour lists (excluding the sample itself) with their weights, one compact list per chunk
+/// so that chunks can be filled in parallel.
+struct ChunkNeighbours {
+  std::vector<std::size_t> begin;  ///< per sample of the chunk, offset into index/contribution; one extra
+  std::vector<std::uint32_t> index;
+  std::vector<float> contribution;
+};
 
+/// Every sample's neighbours within the kernel's reach and its total weight W_i (into `weights`).
+std::vector<ChunkNeighbours> neighbour_lists(const std::vector<Eigen::Vector3d>& points,
+                                             const EliminationKernel& kernel, unsigned threads,
+                                             std::vector<double>& weights) {
+  const std::size_t m = points.size();
   const KdTree tree(points);
-  // Neighbour lists (excluding the sample itself) with their weights, one compact list per chunk
-  // so that chunks can be filled in parallel.
-  struct ChunkNeighbours {
-    std::vector<std::size_t> begin;  ///< per sample of the chunk, offset into index/contribution; one extra
-    std::vector<std::uint32_t> index;
-    std::vector<float> contribution;
-  };
-  const std::size_t chunks = (m + chunk_size - 1) / chunk_size;
-  std::vector<ChunkNeighbours> lists(chunks);
-  std::vector<double> weights(m, 0.0);
-  parallel_for(chunks, threads, [&](std::size_t chunk) {
+  std::vector<ChunkNeighbours> lists((m + chunk_size - 1) / chunk_size);
+  weights.assign(m, 0.0);
+  const double reach = kernel.reach;
+  parallel_for(lists.size(), threads, [&](std::size_t chunk) {
     ChunkNeighbours& list = lists[chunk];
     const std::size_t first = chunk * chunk_size;
     const std::size_t end = std::min(m, first + chunk_size);
@@ -214,7 +211,7 @@ PointCloud eliminate(const PointCloud& input, std::size_t target, double area, u
       double sum = 0.0;
       for (const Neighbor& n : tree.within_radius(points[i], reach)) {
         if (n.index == i || n.squared_distance >= reach * reach) continue;
-        const auto w = static_cast<float>(weight(n.squared_distance));
+        const auto w = static_cast<float>(kernel.weight(n.squared_distance));
         list.index.push_back(static_cast<std::uint32_t>(n.index));
         list.contribution.push_back(w);
         sum += static_cast<double>(w);
@@ -223,7 +220,14 @@ PointCloud eliminate(const PointCloud& input, std::size_t target, double area, u
     }
     list.begin.push_back(list.index.size());
   });
+  return lists;
+}
 
+/// Removes the heaviest sample and takes its contribution off its neighbours until `target`
+/// remain; returns which were removed.
+std::vector<bool> eliminate_heaviest(const std::vector<ChunkNeighbours>& lists, std::vector<double>& weights,
+                                     std::size_t target) {
+  const std::size_t m = weights.size();
   EliminationHeap heap(weights);
   std::vector<bool> removed(m, false);
   for (std::size_t remaining = m; remaining > target; --remaining) {
@@ -238,11 +242,15 @@ PointCloud eliminate(const PointCloud& input, std::size_t target, double area, u
       heap.decreased(j);
     }
   }
+  return removed;
+}
 
-  // Survivors in their input order.
+/// The samples not removed (`removed` is indexed in `order`), in their input order.
+PointCloud survivors(const PointCloud& input, const std::vector<std::size_t>& order, const std::vector<bool>& removed,
+                     std::size_t target) {
   std::vector<std::size_t> kept;
   kept.reserve(target);
-  for (std::size_t i = 0; i < m; ++i) {
+  for (std::size_t i = 0; i < order.size(); ++i) {
     if (!removed[i]) kept.push_back(order[i]);
   }
   std::sort(kept.begin(), kept.end());
@@ -254,6 +262,29 @@ PointCloud eliminate(const PointCloud& input, std::size_t target, double area, u
     out.normals.push_back(input.normals[i]);
   }
   return out;
+}
+
+/// Weighted sample elimination (Yuksel 2015, "Sample Elimination for Generating Poisson Disk
+/// Sample Sets", §3–4): repeatedly removes the sample of largest weight
+/// W_i = Σ_j (1 − d̂_ij / (2 r_max))^α over neighbours closer than 2 r_max, until `target` remain.
+/// Surface (2-D) constants: r_max = √(A / (2√3 N)), α = 8, weight limiting
+/// d̂ = max(d, r_min), r_min = r_max·(1 − (N/M)^γ)·β with γ = 1.5, β = 0.65.
+PointCloud eliminate(const PointCloud& input, std::size_t target, double area, unsigned threads) {
+  const std::size_t m = input.size();
+  if (target >= m) return input;
+  if (m > std::numeric_limits<std::uint32_t>::max()) {
+    throw InvalidInput("sample_surface: blue noise supports at most 2^32 oversampled points, got " + std::to_string(m));
+  }
+  // Work in Morton (Z-curve) order: neighbours are then close in memory, which makes the m radius
+  // queries several times faster than on the randomly ordered input. Deterministic (ties by index).
+  const std::vector<std::size_t> order = detail::morton_order(input.points);
+  std::vector<Eigen::Vector3d> points(m);
+  for (std::size_t i = 0; i < m; ++i) points[i] = input.points[order[i]];
+
+  std::vector<double> weights;
+  const std::vector<ChunkNeighbours> lists =
+      neighbour_lists(points, EliminationKernel(area, target, m), threads, weights);
+  return survivors(input, order, eliminate_heaviest(lists, weights, target), target);
 }
 
 }  // namespace
