@@ -165,7 +165,10 @@ MeshLoadResult finish_mesh(const fs::path& path, const TriangleSoup& soup, doubl
   return finish_indexed_mesh(path, std::move(indexed), scale_to_mm);
 }
 
-MeshLoadResult finish_indexed_mesh(const fs::path& path, IndexedTriangles indexed, double scale_to_mm) {
+namespace {
+
+/// Refuses empty meshes and sizes past int indexing.
+void check_mesh_size(const fs::path& path, const IndexedTriangles& indexed) {
   const std::size_t triangles = indexed.faces.size();
   if (triangles == 0) throw InvalidInput(prefix(path) + "contains no triangles, expected a triangle mesh");
   if (triangles > static_cast<std::size_t>(std::numeric_limits<int>::max() / 3) ||
@@ -173,7 +176,10 @@ MeshLoadResult finish_indexed_mesh(const fs::path& path, IndexedTriangles indexe
     throw InvalidInput(prefix(path) + "has " + std::to_string(triangles) + " triangles and " +
                        std::to_string(indexed.positions.size()) + " vertices, more than tipforge supports");
   }
-  std::vector<Eigen::Vector3d>& positions = indexed.positions;
+}
+
+/// Scales every position to mm; a non-finite coordinate before or after is an error.
+void scale_positions(const fs::path& path, std::vector<Eigen::Vector3d>& positions, double scale_to_mm) {
   for (std::size_t i = 0; i < positions.size(); ++i) {
     if (!positions[i].allFinite()) {
       throw InvalidInput(prefix(path) + "vertex " + std::to_string(i + 1) +
@@ -185,14 +191,17 @@ MeshLoadResult finish_indexed_mesh(const fs::path& path, IndexedTriangles indexe
                          ", expected a smaller scale");
     }
   }
+}
 
-  MeshLoadResult result;
-  result.warnings = std::move(indexed.warnings);
+/// The faces with three distinct vertices and non-zero area (indices range-checked); counts the
+/// others in `dropped`.
+std::vector<std::array<int, 3>> non_degenerate_faces(const fs::path& path, const IndexedTriangles& indexed,
+                                                     std::size_t& dropped) {
+  const std::vector<Eigen::Vector3d>& positions = indexed.positions;
   const auto count = static_cast<int>(positions.size());
-  std::vector<int> remap(positions.size(), -1);  // -1: unused; else the new index once numbered
-  std::vector<std::array<int, 3>>& faces = result.mesh.faces;
-  faces.reserve(triangles);
-  for (std::size_t t = 0; t < triangles; ++t) {
+  std::vector<std::array<int, 3>> faces;
+  faces.reserve(indexed.faces.size());
+  for (std::size_t t = 0; t < indexed.faces.size(); ++t) {
     const auto& face = indexed.faces[t];
     for (const int v : face) {
       if (v < 0 || v >= count) {
@@ -200,36 +209,51 @@ MeshLoadResult finish_indexed_mesh(const fs::path& path, IndexedTriangles indexe
                            " but there are " + std::to_string(count) + " vertices");
       }
     }
-    const int a = face[0];
-    const int b = face[1];
-    const int c = face[2];
-    const Eigen::Vector3d& pa = positions[static_cast<std::size_t>(a)];
-    if (a == b || b == c || a == c ||
-        (positions[static_cast<std::size_t>(b)] - pa)
-                .cross(positions[static_cast<std::size_t>(c)] - pa)
-                .squaredNorm() == 0.0) {
-      ++result.degenerate_faces_dropped;
+    const Eigen::Vector3d& pa = positions[static_cast<std::size_t>(face[0])];
+    const Eigen::Vector3d& pb = positions[static_cast<std::size_t>(face[1])];
+    const Eigen::Vector3d& pc = positions[static_cast<std::size_t>(face[2])];
+    if (face[0] == face[1] || face[1] == face[2] || face[0] == face[2] ||
+        (pb - pa).cross(pc - pa).squaredNorm() == 0.0) {
+      ++dropped;
       continue;
     }
-    for (const int v : face) remap[static_cast<std::size_t>(v)] = 0;
     faces.push_back(face);
   }
-  if (faces.empty()) {
-    throw InvalidInput(prefix(path) + "all " + std::to_string(triangles) +
-                       " triangles are degenerate (repeated vertex or zero area), expected a mesh with area");
+  return faces;
+}
+
+/// Drops the vertices no face uses (the others keep their relative order) and renumbers faces.
+void compact_vertices(const std::vector<Eigen::Vector3d>& positions, TriangleMesh& mesh) {
+  std::vector<int> remap(positions.size(), -1);  // -1: unused; else the new index once numbered
+  for (const auto& face : mesh.faces) {
+    for (const int v : face) remap[static_cast<std::size_t>(v)] = 0;
   }
-  // Drop unused vertices; the others keep their relative order.
   std::size_t used = 0;
   for (int& slot : remap) {
     if (slot == 0) slot = static_cast<int>(used++);
   }
-  result.mesh.vertices.resize(used);
+  mesh.vertices.resize(used);
   for (std::size_t i = 0; i < positions.size(); ++i) {
-    if (remap[i] >= 0) result.mesh.vertices[static_cast<std::size_t>(remap[i])] = positions[i];
+    if (remap[i] >= 0) mesh.vertices[static_cast<std::size_t>(remap[i])] = positions[i];
   }
-  for (auto& face : faces) {
+  for (auto& face : mesh.faces) {
     for (int& v : face) v = remap[static_cast<std::size_t>(v)];
   }
+}
+
+}  // namespace
+
+MeshLoadResult finish_indexed_mesh(const fs::path& path, IndexedTriangles indexed, double scale_to_mm) {
+  check_mesh_size(path, indexed);
+  scale_positions(path, indexed.positions, scale_to_mm);
+  MeshLoadResult result;
+  result.warnings = std::move(indexed.warnings);
+  result.mesh.faces = non_degenerate_faces(path, indexed, result.degenerate_faces_dropped);
+  if (result.mesh.faces.empty()) {
+    throw InvalidInput(prefix(path) + "all " + std::to_string(indexed.faces.size()) +
+                       " triangles are degenerate (repeated vertex or zero area), expected a mesh with area");
+  }
+  compact_vertices(indexed.positions, result.mesh);
   if (result.degenerate_faces_dropped > 0) {
     result.warnings.push_back(prefix(path) + "dropped " + std::to_string(result.degenerate_faces_dropped) +
                               " degenerate faces (repeated vertex or zero area)");

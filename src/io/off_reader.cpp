@@ -75,60 +75,83 @@ bool parse_word(std::string_view word, T& value) {
   return ec == std::errc() && ptr == last && first != last;
 }
 
-}  // namespace
+/// Reads an OFF file in its three parts: header with counts, vertex lines, face lines.
+class OffReader {
+ public:
+  OffReader(const std::filesystem::path& path, std::string_view bytes) : path_(path), lines_(bytes) {}
 
-IndexedTriangles parse_off(const std::filesystem::path& path, std::string_view bytes) {
-  Lines lines(bytes);
-  std::string_view line;
-  std::size_t number = 0;
-  auto fail = [&](const std::string& what) {
-    throw InvalidInput(prefix(path) + "line " + std::to_string(number) + ": " + what);
-  };
-  if (!lines.next(line, number)) throw InvalidInput(prefix(path) + "holds no OFF header, expected 'OFF'");
-  std::vector<std::string_view> words = words_of(line);
-  const std::string_view keyword = words.front();
-  static const std::string_view variants[] = {"OFF", "COFF", "NOFF", "CNOFF", "STOFF", "STCOFF", "STNOFF", "STCNOFF"};
-  bool known = false;
-  for (const std::string_view v : variants) known = known || keyword == v;
-  if (!known)
-    fail("expected an OFF header ('OFF', 'COFF', 'NOFF', ...), got '" + std::string(keyword.substr(0, 40)) + "'");
-  words.erase(words.begin());
-  if (!words.empty() && words.front() == "BINARY") fail("binary OFF is not supported, expected ASCII OFF");
-  if (words.empty()) {
-    if (!lines.next(line, number)) throw InvalidInput(prefix(path) + "OFF header has no counts line");
-    words = words_of(line);
-  }
-  std::size_t vertices = 0;
-  std::size_t faces = 0;
-  if (words.size() < 2 || words.size() > 3 || !parse_word(words[0], vertices) || !parse_word(words[1], faces)) {
-    fail("expected the counts '<vertices> <faces> [<edges>]' as whole numbers >= 0");
-  }
-  const std::size_t left = lines.remaining_lines();
-  if (vertices > left || faces > left - vertices) {
-    fail("the header promises " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
-         " faces, one line each, but only " + std::to_string(left) + " lines follow");
-  }
-  IndexedTriangles out;
-  out.positions.resize(vertices);
-  for (std::size_t v = 0; v < vertices; ++v) {
-    if (!lines.next(line, number)) {
-      throw InvalidInput(prefix(path) + "the file ends at vertex " + std::to_string(v) + " of " +
-                         std::to_string(vertices) + " promised by the header");
+  /// The header keyword and `<vertices> <faces> [<edges>]`, checked against the lines left.
+  void read_counts() {
+    if (!lines_.next(line_, number_)) throw InvalidInput(prefix(path_) + "holds no OFF header, expected 'OFF'");
+    std::vector<std::string_view> words = words_of(line_);
+    const std::string_view keyword = words.front();
+    static const std::string_view variants[] = {"OFF", "COFF", "NOFF", "CNOFF", "STOFF", "STCOFF", "STNOFF", "STCNOFF"};
+    bool known = false;
+    for (const std::string_view v : variants) known = known || keyword == v;
+    if (!known)
+      fail("expected an OFF header ('OFF', 'COFF', 'NOFF', ...), got '" + std::string(keyword.substr(0, 40)) + "'");
+    words.erase(words.begin());
+    if (!words.empty() && words.front() == "BINARY") fail("binary OFF is not supported, expected ASCII OFF");
+    if (words.empty()) {
+      if (!lines_.next(line_, number_)) throw InvalidInput(prefix(path_) + "OFF header has no counts line");
+      words = words_of(line_);
     }
-    words = words_of(line);
-    Eigen::Vector3d& p = out.positions[v];
-    if (words.size() < 3 || !parse_word(words[0], p.x()) || !parse_word(words[1], p.y()) ||
-        !parse_word(words[2], p.z())) {
-      fail("vertex " + std::to_string(v) + ": expected three numbers 'x y z'");
+    if (words.size() < 2 || words.size() > 3 || !parse_word(words[0], vertices_) || !parse_word(words[1], faces_)) {
+      fail("expected the counts '<vertices> <faces> [<edges>]' as whole numbers >= 0");
+    }
+    const std::size_t left = lines_.remaining_lines();
+    if (vertices_ > left || faces_ > left - vertices_) {
+      fail("the header promises " + std::to_string(vertices_) + " vertices and " + std::to_string(faces_) +
+           " faces, one line each, but only " + std::to_string(left) + " lines follow");
     }
   }
-  out.faces.reserve(faces);
-  for (std::size_t f = 0; f < faces; ++f) {
-    if (!lines.next(line, number)) {
-      throw InvalidInput(prefix(path) + "the file ends at face " + std::to_string(f) + " of " + std::to_string(faces) +
-                         " promised by the header");
+
+  /// One `x y z` line per promised vertex.
+  void read_vertices(IndexedTriangles& out) {
+    out.positions.resize(vertices_);
+    for (std::size_t v = 0; v < vertices_; ++v) {
+      if (!lines_.next(line_, number_)) {
+        throw InvalidInput(prefix(path_) + "the file ends at vertex " + std::to_string(v) + " of " +
+                           std::to_string(vertices_) + " promised by the header");
+      }
+      const std::vector<std::string_view> words = words_of(line_);
+      Eigen::Vector3d& p = out.positions[v];
+      if (words.size() < 3 || !parse_word(words[0], p.x()) || !parse_word(words[1], p.y()) ||
+          !parse_word(words[2], p.z())) {
+        fail("vertex " + std::to_string(v) + ": expected three numbers 'x y z'");
+      }
     }
-    words = words_of(line);
+  }
+
+  /// One `<n> <index 1> … <index n>` line per promised face, fanned into triangles.
+  void read_faces(IndexedTriangles& out) {
+    out.faces.reserve(faces_);
+    for (std::size_t f = 0; f < faces_; ++f) {
+      if (!lines_.next(line_, number_)) {
+        throw InvalidInput(prefix(path_) + "the file ends at face " + std::to_string(f) + " of " +
+                           std::to_string(faces_) + " promised by the header");
+      }
+      const std::vector<int> index = face_indices(f);
+      for (std::size_t k = 1; k + 1 < index.size(); ++k) out.faces.push_back({index[0], index[k], index[k + 1]});
+    }
+  }
+
+  /// Nothing may follow the promised faces.
+  void expect_end() {
+    if (lines_.next(line_, number_)) {
+      fail("more data after the " + std::to_string(faces_) +
+           " faces the header promises, expected the end of the file (or fix the header's counts)");
+    }
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InvalidInput(prefix(path_) + "line " + std::to_string(number_) + ": " + what);
+  }
+
+  /// The range-checked vertex indices of face `f`, the current line.
+  std::vector<int> face_indices(std::size_t f) const {
+    const std::vector<std::string_view> words = words_of(line_);
     std::size_t corners = 0;
     if (words.empty() || !parse_word(words[0], corners) || corners < 3 || corners > words.size() - 1) {
       fail("face " + std::to_string(f) + ": expected '<n> <index 1> … <index n>' with n >= 3");
@@ -136,19 +159,33 @@ IndexedTriangles parse_off(const std::filesystem::path& path, std::string_view b
     std::vector<int> index(corners);
     for (std::size_t k = 0; k < corners; ++k) {
       long long i = -1;
-      if (!parse_word(words[k + 1], i) || i < 0 || i >= static_cast<long long>(vertices)) {
+      if (!parse_word(words[k + 1], i) || i < 0 || i >= static_cast<long long>(vertices_)) {
         fail("face " + std::to_string(f) + " refers to vertex '" + std::string(words[k + 1].substr(0, 40)) +
-             "', expected an index in 0 … " + std::to_string(vertices == 0 ? 0 : vertices - 1) + " (the file has " +
-             std::to_string(vertices) + " vertices)");
+             "', expected an index in 0 … " + std::to_string(vertices_ == 0 ? 0 : vertices_ - 1) + " (the file has " +
+             std::to_string(vertices_) + " vertices)");
       }
       index[k] = static_cast<int>(i);
     }
-    for (std::size_t k = 1; k + 1 < corners; ++k) out.faces.push_back({index[0], index[k], index[k + 1]});
+    return index;
   }
-  if (lines.next(line, number)) {
-    fail("more data after the " + std::to_string(faces) +
-         " faces the header promises, expected the end of the file (or fix the header's counts)");
-  }
+
+  const std::filesystem::path& path_;
+  Lines lines_;
+  std::string_view line_;
+  std::size_t number_ = 0;
+  std::size_t vertices_ = 0;
+  std::size_t faces_ = 0;
+};
+
+}  // namespace
+
+IndexedTriangles parse_off(const std::filesystem::path& path, std::string_view bytes) {
+  OffReader reader(path, bytes);
+  reader.read_counts();
+  IndexedTriangles out;
+  reader.read_vertices(out);
+  reader.read_faces(out);
+  reader.expect_end();
   return out;
 }
 

@@ -94,16 +94,69 @@ std::vector<std::string_view> split_words(std::string_view line) {
   return words;
 }
 
+/// Throws the error for the header line being read, naming the file and the line.
+struct HeaderFailure {
+  const std::filesystem::path& path;
+  int line_number = 0;
+
+  [[noreturn]] void operator()(const std::string& what) const {
+    throw InvalidInput(prefix(path) + "PLY header line " + std::to_string(line_number) + ": " + what);
+  }
+};
+
+/// `format <ascii|binary_little_endian|binary_big_endian> 1.0`.
+Format parse_format(const std::vector<std::string_view>& words, const HeaderFailure& fail) {
+  if (words.size() != 3 || words[2] != "1.0")
+    fail("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
+  if (words[1] == "ascii") return Format::ascii;
+  if (words[1] == "binary_little_endian") return Format::binary_le;
+  if (words[1] == "binary_big_endian") return Format::binary_be;
+  fail("unknown format '" + std::string(words[1]) + "'");
+}
+
+/// `element <name> <count>`.
+Element parse_element(const std::vector<std::string_view>& words, const HeaderFailure& fail) {
+  if (words.size() != 3) fail("expected 'element <name> <count>'");
+  Element element;
+  element.name = std::string(words[1]);
+  const auto [p, ec] = std::from_chars(words[2].data(), words[2].data() + words[2].size(), element.count);
+  if (ec != std::errc() || p != words[2].data() + words[2].size()) {
+    fail("element '" + element.name + "': count '" + std::string(words[2]) + "' is not a whole number >= 0");
+  }
+  return element;
+}
+
+/// `property <type> <name>` or `property list <count type> <type> <name>`.
+Property parse_property(const std::vector<std::string_view>& words, const HeaderFailure& fail) {
+  Property property;
+  if (words.size() == 5 && words[1] == "list") {
+    const auto count_type = parse_scalar_type(words[2]);
+    const auto item_type = parse_scalar_type(words[3]);
+    if (!count_type || !item_type || !is_integer(*count_type)) {
+      fail("expected 'property list <integer type> <type> <name>'");
+    }
+    property.is_list = true;
+    property.count_type = *count_type;
+    property.type = *item_type;
+    property.name = std::string(words[4]);
+  } else if (words.size() == 3) {
+    const auto type = parse_scalar_type(words[1]);
+    if (!type) fail("unknown property type '" + std::string(words[1]) + "'");
+    property.type = *type;
+    property.name = std::string(words[2]);
+  } else {
+    fail("expected 'property <type> <name>' or 'property list <count type> <type> <name>'");
+  }
+  return property;
+}
+
 /// Reads the header; `data_offset` is right after the single line break ending `end_header`, so a
 /// binary body may start with any byte (0x0a included).
 Header parse_header(const std::filesystem::path& path, std::string_view bytes) {
   Header header;
   std::size_t pos = 0;
-  int line_number = 0;
+  HeaderFailure fail{path, 0};
   bool have_format = false;
-  auto fail = [&](const std::string& what) {
-    throw InvalidInput(prefix(path) + "PLY header line " + std::to_string(line_number) + ": " + what);
-  };
   while (true) {
     const std::size_t end = bytes.find('\n', pos);
     if (end == std::string_view::npos) {
@@ -114,9 +167,9 @@ Header parse_header(const std::filesystem::path& path, std::string_view bytes) {
     std::string_view line = bytes.substr(pos, end - pos);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     pos = end + 1;
-    ++line_number;
+    ++fail.line_number;
     const std::vector<std::string_view> words = split_words(line);
-    if (line_number == 1) {
+    if (fail.line_number == 1) {
       if (words.size() != 1 || words[0] != "ply") fail("expected 'ply', got '" + std::string(line.substr(0, 40)) + "'");
       continue;
     }
@@ -129,49 +182,13 @@ Header parse_header(const std::filesystem::path& path, std::string_view bytes) {
       return header;
     }
     if (keyword == "format") {
-      if (words.size() != 3 || words[2] != "1.0")
-        fail("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
-      if (words[1] == "ascii") {
-        header.format = Format::ascii;
-      } else if (words[1] == "binary_little_endian") {
-        header.format = Format::binary_le;
-      } else if (words[1] == "binary_big_endian") {
-        header.format = Format::binary_be;
-      } else {
-        fail("unknown format '" + std::string(words[1]) + "'");
-      }
+      header.format = parse_format(words, fail);
       have_format = true;
     } else if (keyword == "element") {
-      if (words.size() != 3) fail("expected 'element <name> <count>'");
-      Element element;
-      element.name = std::string(words[1]);
-      const auto [p, ec] = std::from_chars(words[2].data(), words[2].data() + words[2].size(), element.count);
-      if (ec != std::errc() || p != words[2].data() + words[2].size()) {
-        fail("element '" + element.name + "': count '" + std::string(words[2]) + "' is not a whole number >= 0");
-      }
-      header.elements.push_back(std::move(element));
+      header.elements.push_back(parse_element(words, fail));
     } else if (keyword == "property") {
       if (header.elements.empty()) fail("'property' before any 'element'");
-      Property property;
-      if (words.size() == 5 && words[1] == "list") {
-        const auto count_type = parse_scalar_type(words[2]);
-        const auto item_type = parse_scalar_type(words[3]);
-        if (!count_type || !item_type || !is_integer(*count_type)) {
-          fail("expected 'property list <integer type> <type> <name>'");
-        }
-        property.is_list = true;
-        property.count_type = *count_type;
-        property.type = *item_type;
-        property.name = std::string(words[4]);
-      } else if (words.size() == 3) {
-        const auto type = parse_scalar_type(words[1]);
-        if (!type) fail("unknown property type '" + std::string(words[1]) + "'");
-        property.type = *type;
-        property.name = std::string(words[2]);
-      } else {
-        fail("expected 'property <type> <name>' or 'property list <count type> <type> <name>'");
-      }
-      header.elements.back().properties.push_back(std::move(property));
+      header.elements.back().properties.push_back(parse_property(words, fail));
     } else {
       fail("unknown keyword '" + std::string(keyword.substr(0, 40)) + "'");
     }
