@@ -137,6 +137,69 @@ ContactOptions contact_options_from_job(const Job& job) {
   return options;
 }
 
+namespace {
+
+/// The object's example grasps, snapped to its surface, with their two contact areas each.
+void add_example_grasps(const LoadedObject& object, const AabbTree& tree, const ContactOptions& options,
+                        ObjectGrasps& grasps, ContactSet& result) {
+  const ObjectSpec& spec = object.spec;
+  const auto min_points = static_cast<std::size_t>(options.min_area_points);
+  for (std::size_t g = 0; g < spec.grasps.size(); ++g) {
+    const Grasp grasp = snap_grasp(spec.grasps[g], spec, g, tree, options.snap);
+    const double opening = (grasp.c2 - grasp.c1).norm();
+    if (opening < options.automatic.min_opening_mm || opening > options.automatic.max_opening_mm) {
+      log_warning(grasp_location(spec, &spec.grasps[g], g) + ": the opening " + format_mm(opening) +
+                  " mm is outside the gripper range [" + format_mm(options.automatic.min_opening_mm) + ", " +
+                  format_mm(options.automatic.max_opening_mm) + "] mm of the grasping section");
+    }
+    auto [first, second] = grasp_areas(object, grasp, g, options.pad);
+    for (const ContactArea* area : {&first, &second}) {
+      if (area->size() < min_points) {
+        throw InvalidInput(grasp_location(spec, &spec.grasps[g], g) + " finger " + std::to_string(area->finger) +
+                           ": the contact area holds " + std::to_string(area->size()) +
+                           " points (expected at least grasping.min_area_points = " + std::to_string(min_points) +
+                           "; is the contact on the object and is t sensible?)");
+      }
+    }
+    grasps.grasps.push_back(grasp);
+    result.areas.push_back(std::move(first));
+    result.areas.push_back(std::move(second));
+  }
+}
+
+/// `wanted` automatic grasps planned on the object (warning when fewer qualify), with their areas.
+void add_automatic_grasps(const LoadedObject& object, const AabbTree& tree, int wanted, const ContactOptions& options,
+                          ObjectGrasps& grasps, ContactSet& result) {
+  const ObjectSpec& spec = object.spec;
+  const auto min_points = static_cast<std::size_t>(options.min_area_points);
+  const auto accept = [&](const Grasp& candidate) {
+    return extract_contact_area(object.cloud, fingertip_frame(candidate, 1), options.pad).size() >= min_points &&
+           extract_contact_area(object.cloud, fingertip_frame(candidate, 2), options.pad).size() >= min_points;
+  };
+  const std::vector<Grasp> planned = automatic_grasps(tree, object.cloud, wanted, options.automatic,
+                                                      derive_seed(options.seed, planner_stream, spec.name), accept);
+  if (planned.empty()) {
+    log_warning(
+        object_location(spec) + ": no automatic grasp qualifies among " + std::to_string(options.automatic.lines) +
+        " lines (an opening in [" + format_mm(options.automatic.min_opening_mm) + ", " +
+        format_mm(options.automatic.max_opening_mm) +
+        "] mm with |n1 + n2| <= grasping.antipodal_tolerance = " + format_mm(options.automatic.antipodal_tolerance) +
+        " and areas of at least grasping.min_area_points points); give explicit grasps");
+  } else if (static_cast<int>(planned.size()) < wanted) {
+    log_warning(object_location(spec) + ": only " + std::to_string(planned.size()) + " of " + std::to_string(wanted) +
+                " automatic grasps qualify");
+  }
+  for (const Grasp& grasp : planned) {
+    const std::size_t index = grasps.grasps.size();
+    auto [first, second] = grasp_areas(object, grasp, index, options.pad);
+    grasps.grasps.push_back(grasp);
+    result.areas.push_back(std::move(first));
+    result.areas.push_back(std::move(second));
+  }
+}
+
+}  // namespace
+
 ContactSet extract_contact_areas(const std::vector<LoadedObject>& objects, const ContactOptions& options) {
   if (options.min_area_points < 1) {
     throw InvalidInput("grasping.min_area_points: expected a positive number of points, got " +
@@ -146,7 +209,6 @@ ContactSet extract_contact_areas(const std::vector<LoadedObject>& objects, const
     throw InvalidInput("contact options: default_auto_grasps must be >= 0, got " +
                        std::to_string(options.default_auto_grasps));
   }
-  const auto min_points = static_cast<std::size_t>(options.min_area_points);
   std::set<std::string> names;
   ContactSet result;
   for (const LoadedObject& object : objects) {
@@ -159,60 +221,13 @@ ContactSet extract_contact_areas(const std::vector<LoadedObject>& objects, const
     }
     const AabbTree tree(object.mesh);
     ObjectGrasps grasps{spec.name, {}};
-
-    for (std::size_t g = 0; g < spec.grasps.size(); ++g) {
-      const Grasp grasp = snap_grasp(spec.grasps[g], spec, g, tree, options.snap);
-      const double opening = (grasp.c2 - grasp.c1).norm();
-      if (opening < options.automatic.min_opening_mm || opening > options.automatic.max_opening_mm) {
-        log_warning(grasp_location(spec, &spec.grasps[g], g) + ": the opening " + format_mm(opening) +
-                    " mm is outside the gripper range [" + format_mm(options.automatic.min_opening_mm) + ", " +
-                    format_mm(options.automatic.max_opening_mm) + "] mm of the grasping section");
-      }
-      auto [first, second] = grasp_areas(object, grasp, g, options.pad);
-      for (const ContactArea* area : {&first, &second}) {
-        if (area->size() < min_points) {
-          throw InvalidInput(grasp_location(spec, &spec.grasps[g], g) + " finger " + std::to_string(area->finger) +
-                             ": the contact area holds " + std::to_string(area->size()) +
-                             " points (expected at least grasping.min_area_points = " + std::to_string(min_points) +
-                             "; is the contact on the object and is t sensible?)");
-        }
-      }
-      grasps.grasps.push_back(grasp);
-      result.areas.push_back(std::move(first));
-      result.areas.push_back(std::move(second));
-    }
-
+    add_example_grasps(object, tree, options, grasps, result);
     const int wanted = spec.auto_grasps.value_or(spec.grasps.empty() ? options.default_auto_grasps : 0);
     if (wanted < 0) {
       throw InvalidInput(object_location(spec) + ".auto: expected a number of grasps >= 0, got " +
                          std::to_string(wanted));
     }
-    if (wanted > 0) {
-      const auto accept = [&](const Grasp& candidate) {
-        return extract_contact_area(object.cloud, fingertip_frame(candidate, 1), options.pad).size() >= min_points &&
-               extract_contact_area(object.cloud, fingertip_frame(candidate, 2), options.pad).size() >= min_points;
-      };
-      const std::vector<Grasp> planned = automatic_grasps(tree, object.cloud, wanted, options.automatic,
-                                                          derive_seed(options.seed, planner_stream, spec.name), accept);
-      if (planned.empty()) {
-        log_warning(object_location(spec) + ": no automatic grasp qualifies among " +
-                    std::to_string(options.automatic.lines) + " lines (an opening in [" +
-                    format_mm(options.automatic.min_opening_mm) + ", " + format_mm(options.automatic.max_opening_mm) +
-                    "] mm with |n1 + n2| <= grasping.antipodal_tolerance = " +
-                    format_mm(options.automatic.antipodal_tolerance) +
-                    " and areas of at least grasping.min_area_points points); give explicit grasps");
-      } else if (static_cast<int>(planned.size()) < wanted) {
-        log_warning(object_location(spec) + ": only " + std::to_string(planned.size()) + " of " +
-                    std::to_string(wanted) + " automatic grasps qualify");
-      }
-      for (const Grasp& grasp : planned) {
-        const std::size_t index = grasps.grasps.size();
-        auto [first, second] = grasp_areas(object, grasp, index, options.pad);
-        grasps.grasps.push_back(grasp);
-        result.areas.push_back(std::move(first));
-        result.areas.push_back(std::move(second));
-      }
-    }
+    if (wanted > 0) add_automatic_grasps(object, tree, wanted, options, grasps, result);
     if (grasps.grasps.empty() && wanted == 0)
       log_warning(object_location(spec) + ": contributes no contact area (auto: 0)");
     result.objects.push_back(std::move(grasps));
