@@ -99,6 +99,61 @@ void write_elbow_plot(const std::filesystem::path& path, const std::vector<doubl
   });
 }
 
+namespace {
+
+/// The pad's grey rectangle with one dot per residual; pad x to the right, pad y up (the image's
+/// y grows downward). (x0, y0): the pad's top-left corner, px.
+void draw_residual_dots(cairo_t* cr, const HeatMap& map, const HeatMapOptions& options, double x0, double y0) {
+  const double s = options.pixels_per_mm;
+  const double pad_px_w = map.pad_width_mm * s;
+  const double pad_px_h = map.pad_length_mm * s;
+  cairo_set_source_rgb(cr, 0.93, 0.93, 0.93);
+  cairo_rectangle(cr, x0, y0, pad_px_w, pad_px_h);
+  cairo_fill(cr);
+  const double r = std::max(options.dot_radius_mm * s, 0.75);
+  for (std::size_t i = 0; i < map.xy.size(); ++i) {
+    const ResidualColor c = residual_color(map.residual_mm[i], options.max_abs_mm);
+    cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
+    const double px = x0 + (map.xy[i].x() + map.pad_width_mm / 2) * s;
+    const double py = y0 + (map.pad_length_mm / 2 - map.xy[i].y()) * s;
+    cairo_arc(cr, px, py, r, 0, 2 * pi);
+    cairo_fill(cr);
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 1);
+  cairo_rectangle(cr, x0, y0, pad_px_w, pad_px_h);
+  cairo_stroke(cr);
+}
+
+/// The residual colour bar of height `bh` px at (bx, by) with five ticks in mm.
+void draw_residual_colour_bar(cairo_t* cr, double max_abs_mm, double bx, double by, double bh) {
+  const int steps = 64;
+  for (int i = 0; i < steps; ++i) {
+    const double v = max_abs_mm * (1.0 - 2.0 * (i + 0.5) / steps);
+    const ResidualColor c = residual_color(v, max_abs_mm);
+    cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
+    cairo_rectangle(cr, bx, by + bh * i / steps, 16, bh / steps + 0.5);
+    cairo_fill(cr);
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_rectangle(cr, bx, by, 16, bh);
+  cairo_stroke(cr);
+  for (int i = 0; i <= 4; ++i) {
+    const double v = max_abs_mm * (1.0 - i / 2.0);
+    const double y = by + bh * i / 4.0;
+    cairo_move_to(cr, bx + 16, y);
+    cairo_line_to(cr, bx + 20, y);
+    cairo_stroke(cr);
+    // The ends saturate: residuals beyond the scale get the end colours.
+    // ASCII: not every machine's sans-serif font has the "≥" glyph.
+    const std::string end = i == 0 ? ">= " : (i == 4 ? "<= " : "");
+    draw_label(cr, bx + 23, y, end + short_number(v, 2), 10, 0.0, 0.5);
+  }
+  draw_label(cr, bx, by + bh + 14, "mm", 10);
+}
+
+}  // namespace
+
 void write_heat_map_png(const std::filesystem::path& path, const HeatMap& map, const HeatMapOptions& options) {
   if (map.xy.size() != map.residual_mm.size()) {
     throw InvalidInput(path.string() + ": heat map has " + std::to_string(map.xy.size()) + " points but " +
@@ -121,51 +176,8 @@ void write_heat_map_png(const std::filesystem::path& path, const HeatMap& map, c
     const double y0 = margin + title_h;
     cairo_set_source_rgb(cr, 0, 0, 0);
     if (!map.title.empty()) draw_label(cr, x0, margin + 4, map.title, 13);
-    cairo_set_source_rgb(cr, 0.93, 0.93, 0.93);
-    cairo_rectangle(cr, x0, y0, pad_px_w, pad_px_h);
-    cairo_fill(cr);
-    // Pad x to the right, pad y up (the image's y grows downward).
-    const double r = std::max(options.dot_radius_mm * s, 0.75);
-    for (std::size_t i = 0; i < map.xy.size(); ++i) {
-      const ResidualColor c = residual_color(map.residual_mm[i], options.max_abs_mm);
-      cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
-      const double px = x0 + (map.xy[i].x() + map.pad_width_mm / 2) * s;
-      const double py = y0 + (map.pad_length_mm / 2 - map.xy[i].y()) * s;
-      cairo_arc(cr, px, py, r, 0, 2 * pi);
-      cairo_fill(cr);
-    }
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_set_line_width(cr, 1);
-    cairo_rectangle(cr, x0, y0, pad_px_w, pad_px_h);
-    cairo_stroke(cr);
-
-    // Colour bar with ticks in mm.
-    const double bx = x0 + pad_px_w + 18;
-    const double by = y0;
-    const double bh = std::max(pad_px_h, 160.0);
-    const int steps = 64;
-    for (int i = 0; i < steps; ++i) {
-      const double v = options.max_abs_mm * (1.0 - 2.0 * (i + 0.5) / steps);
-      const ResidualColor c = residual_color(v, options.max_abs_mm);
-      cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
-      cairo_rectangle(cr, bx, by + bh * i / steps, 16, bh / steps + 0.5);
-      cairo_fill(cr);
-    }
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_rectangle(cr, bx, by, 16, bh);
-    cairo_stroke(cr);
-    for (int i = 0; i <= 4; ++i) {
-      const double v = options.max_abs_mm * (1.0 - i / 2.0);
-      const double y = by + bh * i / 4.0;
-      cairo_move_to(cr, bx + 16, y);
-      cairo_line_to(cr, bx + 20, y);
-      cairo_stroke(cr);
-      // The ends saturate: residuals beyond the scale get the end colours.
-      // ASCII: not every machine's sans-serif font has the "≥" glyph.
-      const std::string end = i == 0 ? ">= " : (i == 4 ? "<= " : "");
-      draw_label(cr, bx + 23, y, end + short_number(v, 2), 10, 0.0, 0.5);
-    }
-    draw_label(cr, bx, by + bh + 14, "mm", 10);
+    draw_residual_dots(cr, map, options, x0, y0);
+    draw_residual_colour_bar(cr, options.max_abs_mm, x0 + pad_px_w + 18, y0, std::max(pad_px_h, 160.0));
   });
 }
 
