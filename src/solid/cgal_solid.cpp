@@ -164,15 +164,17 @@ TriangleMesh boolean_block_tip(const TriangleMesh& body, const std::vector<Trian
 
 }  // namespace solid_detail
 
-std::vector<ValidationCheck> validate_solid_mesh(const TriangleMesh& mesh, std::optional<double> expected_volume_mm3,
-                                                 double volume_tolerance) {
-  std::vector<ValidationCheck> checks;
-  auto add = [&](const std::string& name, bool passed, const std::string& detail) {
-    checks.push_back({name, passed, detail});
-    return passed;
-  };
+namespace {
 
-  // Indices and finite coordinates first: everything else assumes them.
+using Checks = std::vector<ValidationCheck>;
+
+bool add_check(Checks& checks, const std::string& name, bool passed, const std::string& detail) {
+  checks.push_back({name, passed, detail});
+  return passed;
+}
+
+/// Indices in range and finite coordinates, which every other check assumes.
+bool add_index_check(const TriangleMesh& mesh, Checks& checks) {
   bool indices_ok = !mesh.faces.empty();
   std::string index_detail = mesh.faces.empty() ? "no faces" : "";
   for (std::size_t v = 0; v < mesh.vertices.size() && indices_ok; ++v) {
@@ -186,69 +188,88 @@ std::vector<ValidationCheck> validate_solid_mesh(const TriangleMesh& mesh, std::
       }
     }
   }
-  if (!add("triangle_mesh", indices_ok,
-           indices_ok
-               ? std::to_string(mesh.faces.size()) + " triangles, " + std::to_string(mesh.vertices.size()) + " vertices"
-               : index_detail)) {
-    return checks;
-  }
+  return add_check(checks, "triangle_mesh", indices_ok,
+                   indices_ok ? std::to_string(mesh.faces.size()) + " triangles, " +
+                                    std::to_string(mesh.vertices.size()) + " vertices"
+                              : index_detail);
+}
 
-  const MeshReport report = report_mesh(mesh);
-  Mesh sm;
+/// Closed, 2-manifold and consistently oriented; true when all three hold (then `sm` holds the
+/// mesh).
+bool add_topology_checks(const TriangleMesh& mesh, const MeshReport& report, Mesh& sm, Checks& checks) {
   std::string why;
   const bool converted = to_surface_mesh(mesh, sm, &why);
   const bool closed = report.boundary_edges == 0 && report.non_manifold_edges == 0 && converted && CGAL::is_closed(sm);
-  add("closed", closed, std::to_string(report.boundary_edges) + " boundary edges" + (converted ? "" : "; " + why));
+  add_check(checks, "closed", closed,
+            std::to_string(report.boundary_edges) + " boundary edges" + (converted ? "" : "; " + why));
   const bool manifold = report.manifold && converted;
-  add("2-manifold", manifold,
-      std::to_string(report.non_manifold_edges) + " non-manifold edges, " +
-          std::to_string(report.non_manifold_vertices) + " non-manifold vertices");
-  add("consistently_oriented", report.consistently_oriented,
-      report.consistently_oriented ? "every edge used once in each direction"
-                                   : "some edge is used twice in one direction");
-  if (!(closed && manifold && report.consistently_oriented)) {
-    add("outward_oriented", false, "not checked: the mesh is not a closed oriented 2-manifold");
-    return checks;
-  }
+  add_check(checks, "2-manifold", manifold,
+            std::to_string(report.non_manifold_edges) + " non-manifold edges, " +
+                std::to_string(report.non_manifold_vertices) + " non-manifold vertices");
+  add_check(checks, "consistently_oriented", report.consistently_oriented,
+            report.consistently_oriented ? "every edge used once in each direction"
+                                         : "some edge is used twice in one direction");
+  return closed && manifold && report.consistently_oriented;
+}
 
+/// One volume component whose boundary is one shell (needs a mesh without self-intersections).
+void add_shell_check(Mesh& sm, bool self_intersects, std::size_t components, Checks& checks) {
+  if (self_intersects) {
+    add_check(checks, "one_shell", false, "not checked: the mesh intersects itself");
+    return;
+  }
+  auto volume_id = sm.add_property_map<FaceIndex, std::size_t>("f:tipforge_volume", 0).first;
+  std::vector<PMP::Volume_error_code> errors;
+  const std::size_t volumes = PMP::volume_connected_components(
+      sm, volume_id, PMP::parameters::error_codes(std::ref(errors)).do_orientation_tests(true));
+  bool error_free = true;
+  for (const auto e : errors) error_free = error_free && e == PMP::VALID_VOLUME;
+  add_check(checks, "one_shell", volumes == 1 && error_free && components == 1,
+            std::to_string(volumes) + " volume components, " + std::to_string(components) + " boundary shells");
+}
+
+/// Degenerate faces, self-intersections, components, orientation, volume and shells of a closed
+/// oriented 2-manifold; returns its volume, mm³.
+double add_geometry_checks(Mesh& sm, const MeshReport& report, Checks& checks) {
   std::size_t degenerate = 0;
   for (const FaceIndex f : sm.faces()) {
     if (PMP::is_degenerate_triangle_face(f, sm)) ++degenerate;
   }
-  add("no_degenerate_faces", degenerate == 0, std::to_string(degenerate) + " zero-area faces");
-
+  add_check(checks, "no_degenerate_faces", degenerate == 0, std::to_string(degenerate) + " zero-area faces");
   const bool self_intersects = PMP::does_self_intersect(sm);
-  add("no_self_intersections", !self_intersects,
-      self_intersects ? "some faces intersect each other" : "no two faces intersect");
-
+  add_check(checks, "no_self_intersections", !self_intersects,
+            self_intersects ? "some faces intersect each other" : "no two faces intersect");
   auto face_cc = sm.add_property_map<FaceIndex, std::size_t>("f:tipforge_cc", 0).first;
   const std::size_t components = PMP::connected_components(sm, face_cc);
-  add("one_component", components == 1 && report.components == 1, std::to_string(components) + " connected components");
-
+  add_check(checks, "one_component", components == 1 && report.components == 1,
+            std::to_string(components) + " connected components");
   const double volume = CGAL::to_double(PMP::volume(sm));
   const bool outward = PMP::is_outward_oriented(sm) && volume > 0;
-  add("outward_oriented", outward, outward ? "normals point out of the solid" : "normals point inward");
-  add("positive_volume", volume > 0, fixed(volume, 1) + " mm³");
+  add_check(checks, "outward_oriented", outward, outward ? "normals point out of the solid" : "normals point inward");
+  add_check(checks, "positive_volume", volume > 0, fixed(volume, 1) + " mm³");
+  add_shell_check(sm, self_intersects, components, checks);
+  return volume;
+}
 
-  if (!self_intersects) {
-    auto volume_id = sm.add_property_map<FaceIndex, std::size_t>("f:tipforge_volume", 0).first;
-    std::vector<PMP::Volume_error_code> errors;
-    const std::size_t volumes = PMP::volume_connected_components(
-        sm, volume_id, PMP::parameters::error_codes(std::ref(errors)).do_orientation_tests(true));
-    bool error_free = true;
-    for (const auto e : errors) error_free = error_free && e == PMP::VALID_VOLUME;
-    add("one_shell", volumes == 1 && error_free && components == 1,
-        std::to_string(volumes) + " volume components, " + std::to_string(components) + " boundary shells");
-  } else {
-    add("one_shell", false, "not checked: the mesh intersects itself");
+}  // namespace
+
+std::vector<ValidationCheck> validate_solid_mesh(const TriangleMesh& mesh, std::optional<double> expected_volume_mm3,
+                                                 double volume_tolerance) {
+  Checks checks;
+  if (!add_index_check(mesh, checks)) return checks;
+  const MeshReport report = report_mesh(mesh);
+  Mesh sm;
+  if (!add_topology_checks(mesh, report, sm, checks)) {
+    add_check(checks, "outward_oriented", false, "not checked: the mesh is not a closed oriented 2-manifold");
+    return checks;
   }
-
+  const double volume = add_geometry_checks(sm, report, checks);
   if (expected_volume_mm3) {
     const double expected = *expected_volume_mm3;
     const double relative = expected != 0 ? std::abs(volume - expected) / std::abs(expected) : INFINITY;
-    add("volume_matches_estimate", relative <= volume_tolerance,
-        fixed(volume, 1) + " mm³ vs estimate " + fixed(expected, 1) + " mm³ (" + fixed(100 * relative, 3) +
-            " %, limit " + fixed(100 * volume_tolerance, 2) + " %)");
+    add_check(checks, "volume_matches_estimate", relative <= volume_tolerance,
+              fixed(volume, 1) + " mm³ vs estimate " + fixed(expected, 1) + " mm³ (" + fixed(100 * relative, 3) +
+                  " %, limit " + fixed(100 * volume_tolerance, 2) + " %)");
   }
   return checks;
 }
