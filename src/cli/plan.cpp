@@ -112,6 +112,11 @@ void add_stability_options(CLI::App* command, VerifyCliOptions& o) {
                    "holding best)")
       ->check(CLI::IsMember({"residual", "stability"}))
       ->capture_default_str();
+  command
+      ->add_option("--objective-candidates", o.objective_candidates,
+                   "With --objective stability: how many of the best candidates by eq. 12 get the pull test")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
 }
 
 }  // namespace
@@ -251,6 +256,7 @@ int run_verify(const VerifyCliOptions& options, const std::vector<PlanTip>& tips
     verify.robustness.seed = options.plan.seed;
   }
   verify.objective = from_string<PlanObjective>(options.objective, "--objective");
+  verify.objective_candidates = options.objective_candidates;
   if (verify.objective == PlanObjective::stability && options.no_stability) {
     throw InvalidInput("--objective stability: needs the pull test (drop --no-stability)");
   }

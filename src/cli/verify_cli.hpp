@@ -44,6 +44,7 @@ struct VerifyCliOptions {
   RobustnessOptions robustness;        ///< --perturb N (samples; 0 turns robustness off)
   bool no_stability = false;           ///< --no-stability
   std::string objective = "residual";  ///< --objective residual | stability
+  int objective_candidates = 16;       ///< --objective-candidates N (VerifyOptions::objective_candidates)
   std::string shard;                   ///< --shard I/N (empty: every object)
 };
 

@@ -84,6 +84,8 @@ LoadedObject load_object(const ObjectSpec& spec, const SamplingOptions& sampling
     }
     try {
       object.mesh = make_training_shape(spec.shape).mesh;
+      // `scale` (job-file.md): about the shape's centre, the origin, like a mesh unit.
+      for (Eigen::Vector3d& v : object.mesh.vertices) v *= spec.scale_to_mm;
     } catch (const InvalidInput& error) {
       throw InvalidInput(object_location(spec) + ".shape: " + error.what());
     }

@@ -14,6 +14,7 @@
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/format.hpp"
 #include "tipforge/io/grasps_file.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "yaml_fields.hpp"
@@ -372,7 +373,7 @@ GraspsFileSpec parse_grasps_file(const Value& value) {
 }
 
 ObjectSpec parse_object(const Value& item, const std::vector<std::string>& known_shapes) {
-  const Map m = item.map({"name", "mesh", "shape", "unit", "grasps", "grasps_file", "auto"});
+  const Map m = item.map({"name", "mesh", "shape", "scale", "unit", "grasps", "grasps_file", "auto"});
   ObjectSpec o;
   o.where = item.where();
   const auto mesh = m.get("mesh");
@@ -405,8 +406,19 @@ ObjectSpec parse_object(const Value& item, const std::vector<std::string>& known
       v->fail("expected m, cm, mm or a positive number (scale to mm), got " + v->describe());
     }
     if (shape && o.scale_to_mm != 1.0) {
-      v->fail("built-in shapes are in mm; unit applies to mesh files only (remove it or use mm)");
+      v->fail(
+          "built-in shapes are in mm; unit applies to mesh files only (remove it or use mm; to resize the shape "
+          "give scale)");
     }
+  }
+  if (auto v = m.get("scale")) {
+    if (!shape) v->fail("scale applies to built-in shapes only (a mesh file takes unit)");
+    // The scale acts like a mesh unit: the grasps stay in the unscaled shape's millimetres.
+    o.scale_to_mm = v->number("a number in 0.01 … 100 (the shape's size factor)");
+    if (!(o.scale_to_mm >= 0.01 && o.scale_to_mm <= 100)) {
+      v->fail("expected a number in 0.01 … 100 (the shape's size factor), got " + v->describe());
+    }
+    o.unit = format_number(o.scale_to_mm, 6);
   }
   if (auto v = m.get("name")) {
     o.name = v->text("an object name");

@@ -34,6 +34,21 @@ TEST(LoadObject, BuildsATrainingShapeAndSamplesIt) {
   EXPECT_EQ(object.cloud.points, again.cloud.points);
 }
 
+TEST(LoadObject, AScaledTrainingShapeIsScaledAboutItsCentre) {
+  ObjectSpec spec;
+  spec.name = "c";
+  spec.shape = "cylinder";  // r 20 mm, h 50 mm
+  spec.scale_to_mm = 0.75;
+  SamplingOptions sampling;
+  sampling.spacing_mm = 1.0;
+  const LoadedObject object = load_object(spec, sampling);
+  const Eigen::AlignedBox3d box = bounding_box(object.mesh);
+  EXPECT_NEAR(box.max().x(), 15.0, 0.01);
+  EXPECT_NEAR(box.min().x(), -15.0, 0.01);
+  EXPECT_NEAR(box.max().z(), 18.75, 0.01);
+  EXPECT_NEAR(box.min().z(), -18.75, 0.01);
+}
+
 TEST(LoadObject, AMeshWhoseSizeLooksWrongForItsUnitIsAWarningNamingTheLikelyUnit) {
   // A 40 x 30 x 50 mm box stored in mm but declared in metres: 50 m long, likely mm.
   const std::filesystem::path path = ::tipforge::testing::fresh_temp_dir() / "crate.stl";

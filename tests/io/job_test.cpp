@@ -220,6 +220,23 @@ TEST(Job, BadUnit) {
   EXPECT_EQ(job.objects.at(0).name, "part");  // defaults to the mesh file's stem
 }
 
+TEST(Job, ShapeScale) {
+  // A scaled shape keeps its grasps in the unscaled shape's millimetres, like a mesh unit.
+  const Job job = load_job(write_job("tipforge_job: 1\nobjects:\n  - shape: cylinder\n    scale: 0.75\n    grasps:\n"
+                                     "      - {c1: [-20, 0, 0], c2: [20, 0, 0], t: [0, 0, 1]}\n"),
+                           training_shape_names());
+  EXPECT_DOUBLE_EQ(job.objects.at(0).scale_to_mm, 0.75);
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\n    scale: 0\n", {":4:", "objects[0].scale", "0.01"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - mesh: meshes/part.stl\n    scale: 2\n",
+                 {":4:", "objects[0].scale", "built-in shapes only"});
+  expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\n    unit: cm\n", {":4:", "objects[0].unit", "give scale"});
+  // The opening is checked on the scaled shape: 40 mm across the cylinder at scale 2 is 80 mm.
+  expect_invalid(
+      "tipforge_job: 1\nobjects:\n  - shape: cylinder\n    scale: 2\n    grasps:\n"
+      "      - {c1: [-20, 0, 0], c2: [20, 0, 0], t: [0, 0, 1]}\ngrasping:\n  max_opening: 60\n",
+      {"objects[0].grasps[0]", "80 mm"});
+}
+
 TEST(Job, BadValues) {
   expect_invalid("tipforge_job: 1\nobjects:\n  - shape: box\ngrasping:\n  min_opening: 50\n  max_opening: 40\n",
                  {":6:", "grasping.max_opening", "min_opening < max_opening"});

@@ -145,6 +145,13 @@ TEST(PlanCli, StabilityFlagsReachThePullTest) {
   EXPECT_EQ(read_json(dir / "e" / "plan.json")["options"]["objective_candidates"], 16);
   EXPECT_EQ(read_json(dir / "b" / "plan.json")["options"]["objective"], "residual");
   EXPECT_NE(run(dir, base + " --out f --objective stability --no-stability").exit_code, 0);
+  // --objective-candidates sets N; the 4 best are among the 16, so they hold at most as much.
+  const RunResult g = run(dir, base + " --out g --perturb 0 --objective stability --objective-candidates 4");
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  EXPECT_EQ(read_json(dir / "g" / "plan.json")["options"]["objective_candidates"], 4);
+  EXPECT_LE(read_json(dir / "g" / "plan.json")["stability"]["min_n"].get<double>(),
+            read_json(dir / "e" / "plan.json")["stability"]["min_n"].get<double>() + 1e-9);
+  EXPECT_NE(run(dir, base + " --out h --objective stability --objective-candidates 0").exit_code, 0);
   const RunResult bad = run(dir, base + " --out d --friction -1");
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("--friction"), std::string::npos) << bad.err;

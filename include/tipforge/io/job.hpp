@@ -46,7 +46,7 @@ struct ObjectSpec {
   std::filesystem::path mesh;  ///< absolute path (the job gives it relative to the job file); empty when `shape` is set
   std::string shape;           ///< built-in training shape (see geometry/shapes.hpp) instead of `mesh`, e.g. "box"
   std::string unit = "mm";     ///< unit as written: m, cm, mm or a number
-  double scale_to_mm = 1.0;    ///< parsed unit
+  double scale_to_mm = 1.0;    ///< parsed unit; for a built-in shape, its `scale` (1 when not given)
   std::vector<GraspSpec> grasps;      ///< explicit example grasps (may be empty), those of `grasps_file` last
   std::filesystem::path grasps_file;  ///< `grasps_file` the grasps were also read from, absolute (empty = none)
   std::optional<int> auto_grasps;     ///< `auto: N`; automatic grasps also when `grasps` is empty
