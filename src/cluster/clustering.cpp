@@ -12,7 +12,9 @@
 #include <unistd.h>
 
 #include "cluster_internal.hpp"
+#include "sdp_bound.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/log.hpp"
 #include "tipforge/core/parallel.hpp"
 
 namespace tipforge {
@@ -181,6 +183,22 @@ Searched run_uniform_cost(const Eigen::MatrixXd& s, int k, const ClusteringOptio
   return r;
 }
 
+// K = 2: the certified semidefinite bound (sdp_bound.hpp) when it beats the bound so far.
+void add_sdp_bound(const Eigen::MatrixXd& s, const ClusteringOptions& options, double seconds, Searched& r) {
+  cluster_detail::SdpBoundLimits limits;
+  limits.rounds = std::max(1, options.sdp_rounds);
+  limits.cuts_per_area = std::max(1, options.sdp_cuts_per_area);
+  limits.time_limit_s = options.time_limit_s > 0.0 ? seconds : 0.0;
+  const cluster_detail::SdpBoundResult sdp = cluster_detail::two_class_sdp_bound(s, limits);
+  if (!sdp.ran) {
+    log_debug("clustering K = 2: no semidefinite bound: " + sdp.note);
+    return;
+  }
+  if (sdp.half_lower_bound <= r.outcome.half_lower_bound) return;
+  r.outcome.half_lower_bound = std::min(sdp.half_lower_bound, r.outcome.half_objective);
+  r.method = "sdp";
+}
+
 // Depth-first branch-and-bound and / or branch-and-price from the k-medoids partition.
 Searched run_exact(const Eigen::MatrixXd& s, int k, const ClusteringOptions& options, ProgressLine& line) {
   const auto start = std::chrono::steady_clock::now();
@@ -207,6 +225,10 @@ Searched run_exact(const Eigen::MatrixXd& s, int k, const ClusteringOptions& opt
     r.stop_reason = budget.stop_reason();
     if (r.method.empty()) r.method = "branch_and_bound";
     if (nodes_left > 0) nodes_left = std::max<std::int64_t>(1, nodes_left - budget.nodes());
+    line.update(r.outcome.half_lower_bound, r.outcome.half_objective);
+  }
+  if (bp && !r.outcome.complete && k == 2 && s.rows() > 2 && options.sdp_bound) {
+    add_sdp_bound(s, options, seconds_left(options, elapsed()), r);
     line.update(r.outcome.half_lower_bound, r.outcome.half_objective);
   }
   if (bp && !r.outcome.complete) {

@@ -73,6 +73,17 @@ struct ClusteringOptions {
   /// vertex; 0 = from the start, < 0 = never. The optimum is the same either way. Default 20 000
   /// (on small instances the vertex is cheap to price and the central LP only adds work).
   std::int64_t stabilise_after_nodes = 20'000;
+  /// automatic and branch_and_price, K = 2 only: when the depth-first search did not prove K = 2,
+  /// bound it by the semidefinite relaxation of the two-class partition with triangle cuts
+  /// (docs/design-notes.md, "Clustering bound"), solved by CSDP's `csdp` program (Debian package
+  /// coinor-csdp) when it is on PATH; the bound is certified from its dual solution. The result's
+  /// `method` is "sdp" when that bound is the best one. Default true.
+  bool sdp_bound = true;
+  /// SDP solves of that bound: the first without cuts, each later one with `sdp_cuts_per_area` · N
+  /// more of the most violated triangle cuts. Default 3.
+  int sdp_rounds = 3;
+  /// Triangle cuts added per SDP round, per area. Default 5.
+  int sdp_cuts_per_area = 5;
   /// `cluster_all_k` only: worker threads, each solving one K at a time; 0 = all cores. Results do
   /// not depend on it (each K is deterministic). Default 0.
   int threads = 0;
@@ -129,7 +140,8 @@ struct ClusteringResult {
   /// The search that was asked for.
   ClusteringSearch search = ClusteringSearch::automatic;
   /// Which method proved the optimum or, when not proven, gave the lower bound: "trivial" (K = 1 or
-  /// K = N), "branch_and_bound", "uniform_cost" or "branch_and_price".
+  /// K = N), "branch_and_bound", "uniform_cost", "branch_and_price" or "sdp" (K = 2 bound only,
+  /// never a proof).
   std::string method;
   /// Branch-and-price: tree nodes solved (0 when it did not run).
   std::int64_t bp_nodes = 0;
