@@ -9,6 +9,7 @@
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/log.hpp"
 #include "tipforge/io/mesh_io.hpp"
+#include "tipforge/stage_files/design_file.hpp"
 #include "tipforge/stage_files/provenance.hpp"
 #include "tipforge/stage_files/solids_file.hpp"
 #include "verify_cli.hpp"
@@ -97,6 +98,36 @@ StlPadReference parse_reference(const std::string& text, const std::string& tip,
   return reference;
 }
 
+/// The support design.json records for the tip of this STL (issue 13), so that `check` counts
+/// residuals and the pad offset's mean on the same points as `plan`: only when solids.json beside
+/// the STL names it (hash-checked by recorded_shift) and records a "design" input whose bytes are
+/// still those of the design.json it names. Otherwise none: every pad point counts.
+std::shared_ptr<const PadSupport> recorded_support(const std::filesystem::path& stl, const std::string& tip) {
+  std::error_code ec;
+  const std::filesystem::path file = stl.parent_path() / "solids.json";
+  if (!std::filesystem::is_regular_file(file, ec)) return nullptr;
+  try {
+    const SolidsFile solids = load_solids(file);
+    const SolidsFileTip* solid = find_solid_by_stl(solids, stl.filename().string());
+    const InputRecord* design_input = find_input(solids.inputs, "design");
+    if (solid == nullptr || design_input == nullptr) return nullptr;
+    std::filesystem::path design_path = design_input->path;
+    if (design_path.is_relative()) design_path = stl.parent_path() / design_path;
+    if (!std::filesystem::is_regular_file(design_path, ec) || file_content_hash(design_path) != design_input->hash) {
+      return nullptr;
+    }
+    const Design design = load_design(design_path);
+    for (const DesignedTip& t : design.tips) {
+      if (t.name != solid->name || !t.support) continue;
+      log_info("tip " + tip + ": support (where its members touched the pad) from " + design_path.string());
+      return std::make_shared<const PadSupport>(*t.support);
+    }
+  } catch (const InvalidInput& e) {
+    log_warning(file.string() + ": the support of " + stl.string() + " not taken from the design (" + e.what() + ")");
+  }
+  return nullptr;
+}
+
 int run_check(const CheckCommandOptions& options, const Context& context) {
   if (options.tips.empty() || options.tips.size() > 2) {
     throw InvalidInput("--tip: expected one or two tip STL files (finger 1, finger 2), got " +
@@ -131,6 +162,12 @@ int run_check(const CheckCommandOptions& options, const Context& context) {
     const StlPadReference reference = parse_reference(offset, name, path);
     tips.push_back(
         plan_tip_from_stl(name, path.string(), loaded.mesh, mount, pad, options.depth, reference, tip_options));
+    if (auto support = recorded_support(path, name)) {
+      const PadSize& p = support->pad();
+      if (std::abs(p.width_mm - pad.width_mm) < 1e-9 && std::abs(p.length_mm - pad.length_mm) < 1e-9) {
+        tips.back().support = std::move(support);
+      }
+    }
     // A pad whose lowest point sits at the mount's minimum height above the body may have been
     // shifted by the solid stage; the STL cannot tell by how much.
     const PlanTip& tip = tips.back();

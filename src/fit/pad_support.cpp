@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <memory>
 
@@ -45,6 +46,74 @@ void check_grid(const PadSize& pad, double resolution_mm) {
 double smooth_weight(double distance, double falloff) {
   const double t = std::min(distance / falloff, 1.0);
   return 1.0 - t * t * (3.0 - 2.0 * t);
+}
+
+/// The harmonic extension of `value` (fixed where `fixed`) over the other nodes of an nx × ny grid:
+/// each free node the mean of its in-grid 4-neighbours (so a zero normal derivative at the border).
+/// A breadth-first sweep from the fixed nodes gives the start (each node the mean of its neighbours
+/// reached before it), successive over-relaxation the rest. By the maximum principle every free
+/// value lies within the fixed values' range.
+void harmonic_fill(std::vector<double>& value, const std::vector<std::uint8_t>& fixed, int nx, int ny) {
+  std::vector<std::uint8_t> known(fixed);
+  std::deque<std::size_t> queue;
+  for (std::size_t k = 0; k < fixed.size(); ++k) {
+    if (fixed[k]) queue.push_back(k);
+  }
+  if (queue.empty()) return;
+  const auto neighbours = [&](std::size_t k, auto&& visit) {
+    const int i = static_cast<int>(k % static_cast<std::size_t>(nx));
+    const int j = static_cast<int>(k / static_cast<std::size_t>(nx));
+    if (i > 0) visit(k - 1);
+    if (i + 1 < nx) visit(k + 1);
+    if (j > 0) visit(k - static_cast<std::size_t>(nx));
+    if (j + 1 < ny) visit(k + static_cast<std::size_t>(nx));
+  };
+  while (!queue.empty()) {
+    const std::size_t k = queue.front();
+    queue.pop_front();
+    neighbours(k, [&](std::size_t n) {
+      if (known[n]) return;
+      double sum = 0;
+      int count = 0;
+      neighbours(n, [&](std::size_t m) {
+        if (known[m]) sum += value[m], ++count;
+      });
+      value[n] = sum / count;
+      known[n] = 1;
+      queue.push_back(n);
+    });
+  }
+  // Over-relaxation factor of the model problem on the longer side; stop when no node moves by
+  // more than 1e-7 mm (far below the print grid's resolution).
+  const double omega = 2.0 / (1.0 + std::sin(M_PI / std::max(nx, ny)));
+  for (int sweep = 0; sweep < 20000; ++sweep) {
+    double change = 0;
+    for (std::size_t k = 0; k < value.size(); ++k) {
+      if (fixed[k]) continue;
+      double sum = 0;
+      int count = 0;
+      neighbours(k, [&](std::size_t m) { sum += value[m], ++count; });
+      const double step = omega * (sum / count - value[k]);
+      value[k] += step;
+      change = std::max(change, std::abs(step));
+    }
+    if (change < 1e-7) break;
+  }
+}
+
+/// Bilinear interpolation of per-node values on the support's grid (border values extend).
+double bilinear(const PadSupport& grid, const std::vector<double>& values, double x, double y) {
+  const PadSize& pad = grid.pad();
+  const int nx = grid.count_x();
+  const int ny = grid.count_y();
+  const double fx = std::clamp((x + 0.5 * pad.width_mm) / pad.width_mm, 0.0, 1.0) * (nx - 1);
+  const double fy = std::clamp((y + 0.5 * pad.length_mm) / pad.length_mm, 0.0, 1.0) * (ny - 1);
+  const int i = std::min(static_cast<int>(fx), nx - 2);
+  const int j = std::min(static_cast<int>(fy), ny - 2);
+  const double a = fx - i;
+  const double b = fy - j;
+  return (1 - a) * (1 - b) * values[index_of(i, j, nx)] + a * (1 - b) * values[index_of(i + 1, j, nx)] +
+         (1 - a) * b * values[index_of(i, j + 1, nx)] + a * b * values[index_of(i + 1, j + 1, nx)];
 }
 
 }  // namespace
@@ -217,11 +286,21 @@ PadSupport compute_pad_support(const std::vector<std::vector<Eigen::Vector3d>>& 
   return PadSupport(pad, options.resolution_mm, std::move(mask), low, high);
 }
 
+double PrintedPad::rim_at(double x, double y) const {
+  if (rim_mm.empty()) return std::clamp(surface.height_at(x, y), support.low_mm(), support.high_mm());
+  return bilinear(support, rim_mm, x, y);
+}
+
 double PrintedPad::height_at(double x, double y) const {
   const double s = std::clamp(surface.height_at(x, y), support.low_mm(), support.high_mm());
   const double d = support.distance_mm(x, y);
   if (d == 0.0) return s;
-  return floor_mm + smooth_weight(d, falloff_mm) * (s - floor_mm);
+  if (falloff == PadFalloff::surface || rim_mm.empty()) return floor_mm + smooth_weight(d, falloff_mm) * (s - floor_mm);
+  // Across the support's boundary cells (d < one grid step) B moves from S to R, so P is
+  // continuous where the cells' bilinear R differs from S by S's curvature between nodes.
+  const double v = smooth_weight(d, support.resolution_mm());
+  const double base = std::clamp(v * s + (1 - v) * rim_at(x, y), floor_mm, support.high_mm());
+  return floor_mm + smooth_weight(d, falloff_mm) * (base - floor_mm);
 }
 
 std::function<double(double, double)> PrintedPad::height_function() const {
@@ -243,15 +322,26 @@ PrintedPad make_printed_pad(const BezierPatch& surface, const PadSupport& suppor
   pad.surface = surface;
   pad.support = support;
   pad.falloff_mm = options.falloff_mm;
+  pad.falloff = options.falloff;
   pad.floor_mm = std::numeric_limits<double>::infinity();
+  std::vector<double> rim(support.mask().size(), 0.0);
   for (int j = 0; j < support.count_y(); ++j) {
     for (int i = 0; i < support.count_x(); ++i) {
       if (!support.supported(i, j)) continue;
       const double s = surface.height_at(support.node_x(i), support.node_y(j));
-      pad.floor_mm = std::min(pad.floor_mm, std::clamp(s, support.low_mm(), support.high_mm()));
+      const double clamped = std::clamp(s, support.low_mm(), support.high_mm());
+      pad.floor_mm = std::min(pad.floor_mm, clamped);
+      rim[index_of(i, j, support.count_x())] = clamped;
     }
   }
-  if (!std::isfinite(pad.floor_mm)) pad.floor_mm = support.low_mm();
+  if (!std::isfinite(pad.floor_mm)) {
+    pad.floor_mm = support.low_mm();
+    return pad;  // nothing supported: the pad is F everywhere, whatever the rule
+  }
+  if (options.falloff == PadFalloff::rim) {
+    harmonic_fill(rim, support.mask(), support.count_x(), support.count_y());
+    pad.rim_mm = std::move(rim);
+  }
   return pad;
 }
 
@@ -289,21 +379,29 @@ PrintedPadFigures printed_pad_figures(const std::function<double(double, double)
   f.fitted_high_mm = *std::max_element(s.begin(), s.end());
   // The level below which printing adds nothing no member asked for: the deepest supported point.
   const double low = supported > 0 ? f.lowest_supported_printed_mm : support.low_mm();
-  std::size_t plateau = 0, recess = 0;
+  std::size_t plateau = 0, recess = 0, raised = 0, near_flat = 0;
+  const double gentle = 0.05 * std::min(support.pad().width_mm / (nx - 1), support.pad().length_mm / (ny - 1));
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
       const std::size_t k = index_of(i, j, nx);
       const double v = p[k];
-      const auto same = [&](int ii, int jj) {
-        return ii < 0 || jj < 0 || ii >= nx || jj >= ny || std::abs(p[index_of(ii, jj, nx)] - v) <= 1e-9;
+      const auto within = [&](int ii, int jj, double tolerance) {
+        return ii < 0 || jj < 0 || ii >= nx || jj >= ny || std::abs(p[index_of(ii, jj, nx)] - v) <= tolerance;
       };
-      const bool level = same(i - 1, j) && same(i + 1, j) && same(i, j - 1) && same(i, j + 1);
+      const auto level_within = [&](double tolerance) {
+        return within(i - 1, j, tolerance) && within(i + 1, j, tolerance) && within(i, j - 1, tolerance) &&
+               within(i, j + 1, tolerance);
+      };
       // 0.01 mm: the lowest supported point on this grid and on the support's own grid differ by the
       // surface's curvature between nodes (up to 2 µm measured on the bundled example).
       if (!on[k] && v <= low + 0.01) {
         ++recess;
-      } else if (level && v > low + 0.01 && std::abs(v - s[k]) > 1e-6) {
-        ++plateau;
+        continue;
+      }
+      if (v > low + 0.01 && std::abs(v - s[k]) > 1e-6 && level_within(1e-9)) ++plateau;
+      if (!on[k] && v > low + 0.01) {
+        ++raised;
+        if (level_within(gentle)) ++near_flat;
       }
     }
   }
@@ -312,6 +410,8 @@ PrintedPadFigures printed_pad_figures(const std::function<double(double, double)
   f.clamped_on_support_fraction = supported > 0 ? static_cast<double>(clamped) / static_cast<double>(supported) : 0;
   f.plateau_fraction = static_cast<double>(plateau) / n;
   f.recess_fraction = static_cast<double>(recess) / n;
+  f.raised_unsupported_fraction = static_cast<double>(raised) / n;
+  f.near_flat_unsupported_fraction = static_cast<double>(near_flat) / n;
   return f;
 }
 

@@ -239,8 +239,8 @@ void parse_cluster(const Value& section, Job& job) {
 }
 
 void parse_fit(const Value& section, Job& job) {
-  const Map m = section.map(
-      {"parameterisation", "resolution", "max_outer_rounds", "max_inner_evaluations", "outer_tolerance", "smoothness"});
+  const Map m = section.map({"parameterisation", "resolution", "max_outer_rounds", "max_inner_evaluations",
+                             "outer_tolerance", "smoothness", "falloff", "falloff_mm"});
   FitSpec& f = job.fit;
   if (auto v = m.get("parameterisation")) f.parameterisation = v->choice({"height_field", "paper"});
   if (auto v = m.get("resolution")) {
@@ -256,6 +256,11 @@ void parse_fit(const Value& section, Job& job) {
   if (auto v = m.get("smoothness")) {
     f.smoothness = v->number("a number >= 0 (dimensionless smoothness weight)");
     if (*f.smoothness < 0) v->fail("expected a number >= 0 (dimensionless smoothness weight), got " + v->describe());
+  }
+  if (auto v = m.get("falloff")) f.falloff = v->choice({"rim", "surface"});
+  if (auto v = m.get("falloff_mm")) {
+    f.falloff_mm = v->positive("mm");
+    if (*f.falloff_mm > 100.0) v->fail("expected a fall-off of at most 100 mm, got " + v->describe());
   }
 }
 

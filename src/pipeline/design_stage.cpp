@@ -22,6 +22,10 @@ FitStageOptions fit_stage_options_from_job(const Job& job) {
   options.fit.max_inner_evaluations = job.fit.max_inner_evaluations;
   options.fit.outer_relative_tolerance = job.fit.outer_tolerance;
   if (job.fit.smoothness) options.fit.smoothness_weight = *job.fit.smoothness;
+  if (job.fit.falloff) {
+    options.printed_pad.falloff = from_string<PadFalloff>(*job.fit.falloff, job.path.string() + ": fit.falloff");
+  }
+  if (job.fit.falloff_mm) options.printed_pad.falloff_mm = *job.fit.falloff_mm;
   return options;
 }
 

@@ -196,6 +196,7 @@ void fit_tip(std::size_t t, const Primitive& primitive, const FitStageInput& inp
   tip.solver = {fit.nlopt_status, fit.inner_evaluations, fit.outer_rounds, fit.stop_reason};
   tip.support = fit.support;
   tip.falloff_mm = stage.printed_pad.falloff_mm;
+  tip.falloff = stage.printed_pad.falloff;
   const PrintedPad printed = make_printed_pad(tip.surface, fit.support, stage.printed_pad);
   tip.printed = printed_pad_figures(printed.height_function(), tip.surface, fit.support, SolidOptions{}.resolution_mm);
   std::tie(tip.training_antipodal, tip.training_antipodal_area) = training_antipodal(input, primitive);

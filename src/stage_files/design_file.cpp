@@ -71,6 +71,7 @@ nlohmann::json support_json(const DesignedTip& tip) {
           {"low_mm", s.low_mm()},
           {"high_mm", s.high_mm()},
           {"falloff_mm", tip.falloff_mm},
+          {"falloff", std::string(enum_name(tip.falloff))},
           {"fraction", s.fraction()},
           {"rows", s.rows()}};
 }
@@ -79,6 +80,8 @@ nlohmann::json printed_json(const PrintedPadFigures& f) {
   return {{"support_fraction", f.support_fraction},
           {"plateau_fraction", f.plateau_fraction},
           {"recess_fraction", f.recess_fraction},
+          {"raised_unsupported_fraction", f.raised_unsupported_fraction},
+          {"near_flat_unsupported_fraction", f.near_flat_unsupported_fraction},
           {"clamped_on_support_fraction", f.clamped_on_support_fraction},
           {"max_deviation_on_support_mm", f.max_deviation_on_support_mm},
           {"lowest_supported_fitted_mm", f.lowest_supported_fitted_mm},
@@ -121,6 +124,9 @@ void read_support(const JsonNode& node, const Design& design, DesignedTip& tip) 
   const double low = node["low_mm"].get<double>("a number (mm)");
   const double high = node["high_mm"].get<double>("a number (mm)");
   tip.falloff_mm = node.get_or("falloff_mm", tip.falloff_mm, "a number (mm)");
+  // A design.json written before the rim rule fell off from the surface's extrapolation.
+  const std::string falloff = node.get_or<std::string>("falloff", "surface", "a string (rim or surface)");
+  tip.falloff = from_string<PadFalloff>(falloff, node.file() + ": " + node.where() + ".falloff");
   const std::vector<std::string> rows = node["rows"].get<std::vector<std::string>>("a list of '0'/'1' strings");
   try {
     tip.support = PadSupport::from_rows(design.pad, resolution, rows, low, high, "rows");
@@ -133,6 +139,8 @@ PrintedPadFigures read_printed(const JsonNode& node) {
   PrintedPadFigures f;
   f.support_fraction = node.get_or("support_fraction", 0.0, "a number");
   f.plateau_fraction = node.get_or("plateau_fraction", 0.0, "a number");
+  f.raised_unsupported_fraction = node.get_or("raised_unsupported_fraction", 0.0, "a number");
+  f.near_flat_unsupported_fraction = node.get_or("near_flat_unsupported_fraction", 0.0, "a number");
   f.recess_fraction = node.get_or("recess_fraction", 0.0, "a number");
   f.clamped_on_support_fraction = node.get_or("clamped_on_support_fraction", 0.0, "a number");
   f.max_deviation_on_support_mm = node.get_or("max_deviation_on_support_mm", 0.0, "a number (mm)");
@@ -273,7 +281,7 @@ void write_design(const std::filesystem::path& path, const Design& design) {
 }
 
 PrintedPad printed_pad(const DesignedTip& tip, const Design& design) {
-  if (tip.support) return make_printed_pad(tip.surface, *tip.support, PrintedPadOptions{tip.falloff_mm});
+  if (tip.support) return make_printed_pad(tip.surface, *tip.support, PrintedPadOptions{tip.falloff_mm, tip.falloff});
   const double half = design.depth_mm / 2;
   return make_printed_pad(tip.surface, PadSupport(design.pad, design.fit.resolution_mm, -half, half));
 }

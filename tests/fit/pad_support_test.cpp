@@ -9,7 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <utility>
 
 namespace tipforge {
 namespace {
@@ -133,7 +135,7 @@ TEST(PrintedPad, FollowsTheFitWithinTheMeasuredRangeAndFallsToItsDeepestLevel) {
   const PadSupport support = compute_pad_support({points}, test_pad);
   const PrintedPad printed = make_printed_pad(surface, support);
   EXPECT_NEAR(support.low_mm(), -1.0, 1e-9);  // the bowl's bottom (0, 0) is a lattice point
-  EXPECT_NEAR(printed.floor_mm, -1.0, 1e-9);   // and a node of the support
+  EXPECT_NEAR(printed.floor_mm, -1.0, 1e-9);  // and a node of the support
   EXPECT_NEAR(support.high_mm(), 0.06 * ((2 + 2.5) * (2 + 2.5) + (1 + 1.5) * (1 + 1.5)) - 1.0, 0.3);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> ux(-7.5, 7.5), uy(-10, 10);
@@ -167,6 +169,102 @@ TEST(PrintedPad, FollowsTheFitWithinTheMeasuredRangeAndFallsToItsDeepestLevel) {
   EXPECT_LT(worst, 0.06);
 }
 
+TEST(PrintedPad, TheRimFallOffKeepsTheRimsHeightNearTheSupport) {
+  const BezierPatch surface = bowl();
+  const auto points = disc_points(0.0, 0.0, 4.5, 0.5, &surface);
+  const PadSupport support = compute_pad_support({points}, test_pad);
+  const PrintedPad rim = make_printed_pad(surface, support, PrintedPadOptions{6.0, PadFalloff::rim});
+  const PrintedPad old = make_printed_pad(surface, support, PrintedPadOptions{2.0, PadFalloff::surface});
+  const int nx = support.count_x(), ny = support.count_y();
+  ASSERT_EQ(rim.rim_mm.size(), support.mask().size());
+  EXPECT_TRUE(old.rim_mm.empty());
+  // R: the supported printed heights on the support; elsewhere each node the mean of its in-grid
+  // neighbours (harmonic) and, by the maximum principle, within the supported heights' range.
+  double rim_low = std::numeric_limits<double>::infinity(), rim_high = -rim_low;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      if (!support.supported(i, j)) continue;
+      const double r = rim.rim_mm[static_cast<std::size_t>(j * nx + i)];
+      EXPECT_DOUBLE_EQ(
+          r, std::clamp(surface.height_at(support.node_x(i), support.node_y(j)), support.low_mm(), support.high_mm()));
+      rim_high = std::max(rim_high, r);
+    }
+  }
+  double worst_mean = 0;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const double r = rim.rim_mm[static_cast<std::size_t>(j * nx + i)];
+      EXPECT_GE(r, rim.floor_mm - 1e-9);
+      EXPECT_LE(r, rim_high + 1e-9);
+      if (support.supported(i, j)) continue;
+      rim_low = std::min(rim_low, r);
+      double sum = 0;
+      int count = 0;
+      for (const auto& [di, dj] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+        if (i + di < 0 || j + dj < 0 || i + di >= nx || j + dj >= ny) continue;
+        sum += rim.rim_mm[static_cast<std::size_t>((j + dj) * nx + i + di)];
+        ++count;
+      }
+      worst_mean = std::max(worst_mean, std::abs(sum / count - r));
+    }
+  }
+  EXPECT_LT(worst_mean, 1e-5);
+  // The bowl's supported rim (radius ≈ 5 mm) is clamped to H ≈ 0.215 mm, 1.215 mm above its
+  // floor; 2–2.1 mm past the support the rim rule keeps at least w(2.1 / 6) = 72 % of that height,
+  // the old rule nothing.
+  EXPECT_GT(rim_low - rim.floor_mm, 1.2);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(-7.5, 7.5), uy(-10, 10);
+  int far = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double x = ux(rng), y = uy(rng);
+    const double d = support.distance_mm(x, y);
+    const double p = rim.height_at(x, y);
+    EXPECT_GE(p, rim.floor_mm - 1e-12);
+    EXPECT_LE(p, rim_high + 1e-12);
+    if (support.contains(x, y)) {
+      EXPECT_EQ(p, old.height_at(x, y));  // both follow clamp(S, L, H) on the support
+    } else if (d >= 6.0) {
+      EXPECT_DOUBLE_EQ(p, rim.floor_mm);
+    } else if (d >= 2.0 && d <= 2.1) {
+      ++far;
+      EXPECT_GE(p, rim.floor_mm + 0.71 * (rim_low - rim.floor_mm)) << x << ", " << y;
+      EXPECT_DOUBLE_EQ(old.height_at(x, y), old.floor_mm);
+    }
+  }
+  EXPECT_GT(far, 20);
+  // Continuous across the support's boundary and the ramp: samples 0.05 mm apart never jump by
+  // more than the surface's slope allows.
+  double worst = 0;
+  for (double y = -10; y <= 10; y += 0.05) {
+    for (double x = -7.5; x + 0.05 <= 7.5; x += 0.05) {
+      worst = std::max(worst, std::abs(rim.height_at(x + 0.05, y) - rim.height_at(x, y)));
+    }
+  }
+  EXPECT_LT(worst, 0.06);
+  // No flat plateau: the ramp falls everywhere it stands above the floor.
+  const PrintedPadFigures f = printed_pad_figures(rim.height_function(), surface, support, 0.2);
+  EXPECT_LT(f.plateau_fraction, 0.01);
+  // Nearly flat only in the ring where the ramp starts (w' = 0 at the rim: slope < 5 % for the first
+  // ≈ 0.26 mm of a 1.2 mm fall over 6 mm) along a rim that the clamp holds at H.
+  EXPECT_LT(f.near_flat_unsupported_fraction, 0.04);
+  EXPECT_GT(f.raised_unsupported_fraction, 0.3);
+  EXPECT_LE(f.printed_high_mm, support.high_mm() + 1e-12);
+}
+
+TEST(PrintedPad, TheSurfaceFallOffIsTheFormerRule) {
+  const BezierPatch surface = bowl();
+  const PadSupport support = compute_pad_support({disc_points(2.0, 1.0, 3.0, 0.5, &surface)}, test_pad);
+  const PrintedPad old = make_printed_pad(surface, support, PrintedPadOptions{2.0, PadFalloff::surface});
+  for (double y = -10; y <= 10; y += 0.7) {
+    for (double x = -7.5; x <= 7.5; x += 0.7) {
+      const double s = std::clamp(surface.height_at(x, y), support.low_mm(), support.high_mm());
+      const double t = std::min(support.distance_mm(x, y) / 2.0, 1.0);
+      EXPECT_NEAR(old.height_at(x, y), old.floor_mm + (1 - 3 * t * t + 2 * t * t * t) * (s - old.floor_mm), 1e-12);
+    }
+  }
+}
+
 TEST(PrintedPadFigures, TheSlabClampLeavesAPlateauTheRuleDoesNot) {
   const BezierPatch surface = bowl();  // reaches 0.06·(7.5² + 10²) − 1 = 8.4 mm at the corners
   // The members measured the bowl up to 5 mm (the slab) around the centre.
@@ -182,7 +280,10 @@ TEST(PrintedPadFigures, TheSlabClampLeavesAPlateauTheRuleDoesNot) {
   const PrintedPad printed = make_printed_pad(surface, support);
   const PrintedPadFigures after = printed_pad_figures(printed.height_function(), surface, support, 0.2);
   EXPECT_LT(after.plateau_fraction, 0.01);
-  EXPECT_GT(after.recess_fraction, 0.0);  // the corners beyond the fall-off
+  const PrintedPad old = make_printed_pad(surface, support, PrintedPadOptions{2.0, PadFalloff::surface});
+  const PrintedPadFigures former = printed_pad_figures(old.height_function(), surface, support, 0.2);
+  EXPECT_LT(former.plateau_fraction, 0.01);
+  EXPECT_GT(former.recess_fraction, 0.0);  // the corners beyond its 2 mm fall-off
   EXPECT_LT(after.clamped_on_support_fraction, 0.05);
   EXPECT_LE(after.printed_high_mm, support.high_mm() + 1e-12);
   EXPECT_GE(after.printed_low_mm, printed.floor_mm - 1e-12);
@@ -201,7 +302,7 @@ TEST(PrintedPad, NeverDipsBelowTheDeepestSupportedPoint) {
   EXPECT_NEAR(printed.floor_mm, -1.0, 1e-9);
   const PrintedPadFigures f = printed_pad_figures(printed.height_function(), surface, support, 0.2);
   EXPECT_GE(f.printed_low_mm, -1.0 - 1e-9);
-  EXPECT_GT(f.recess_fraction, 0.5);
+  EXPECT_GT(f.recess_fraction, 0.3);     // beyond the 6 mm fall-off of the 2.6 mm support disc
   EXPECT_LT(f.plateau_fraction, 0.005);  // only where the dilated rim rises past the measured range
 }
 

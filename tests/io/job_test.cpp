@@ -293,6 +293,8 @@ TEST(JobFitSolidSections, ParsedWithDefaultsAndOverrides) {
   const auto dir = testing::fresh_temp_dir();
   const Job defaults = load_job(write_job_text(dir, "tipforge_job: 1\nobjects:\n  - shape: box\n"));
   EXPECT_EQ(defaults.fit.parameterisation, "height_field");
+  EXPECT_FALSE(defaults.fit.falloff);
+  EXPECT_FALSE(defaults.fit.falloff_mm);
   EXPECT_DOUBLE_EQ(defaults.solid.resolution_mm, 0.2);
   EXPECT_EQ(defaults.solid.mount, "baxter_electric");
   EXPECT_DOUBLE_EQ(defaults.solid.density_kg_m3, 1210.0);
@@ -300,10 +302,13 @@ TEST(JobFitSolidSections, ParsedWithDefaultsAndOverrides) {
   const Job job = load_job(write_job_text(dir,
                                           "tipforge_job: 1\nobjects:\n  - shape: box\n"
                                           "fit:\n  parameterisation: paper\n  resolution: 0.5\n"
+                                          "  falloff: surface\n  falloff_mm: 2.5\n"
                                           "solid:\n  resolution: 0.3\n  thin_wall: fail\n  density: 1100\n"
                                           "  overrides:\n    slot.clearance: -0.1\n"));
   EXPECT_EQ(job.fit.parameterisation, "paper");
   EXPECT_DOUBLE_EQ(job.fit.resolution_mm, 0.5);
+  EXPECT_EQ(job.fit.falloff.value_or(""), "surface");
+  EXPECT_DOUBLE_EQ(job.fit.falloff_mm.value_or(0), 2.5);
   EXPECT_EQ(job.solid.thin_wall, "fail");
   EXPECT_DOUBLE_EQ(job.solid.density_kg_m3, 1100.0);
   ASSERT_EQ(job.solid.mount_overrides.size(), 1u);
@@ -319,6 +324,9 @@ TEST(JobFitSolidSections, BadValuesNameTheKey) {
   };
   expect_error("fit:\n  parameterisation: spline\n", "fit.parameterisation");
   expect_error("fit:\n  resolutoin: 0.2\n", "fit.resolutoin");
+  expect_error("fit:\n  falloff: ramp\n", "fit.falloff");
+  expect_error("fit:\n  falloff_mm: 0\n", "fit.falloff_mm");
+  expect_error("fit:\n  falloff_mm: 500\n", "fit.falloff_mm");
   expect_error("solid:\n  resolution: 0.001\n", "solid.resolution");
   expect_error("solid:\n  mount: missing.yaml\n", "solid.mount");
   expect_error("solid:\n  overrides: 3\n", "solid.overrides");

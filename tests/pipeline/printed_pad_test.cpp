@@ -1,6 +1,7 @@
 // Issue 13 on the bundled example: each tip's support, the printed pad against the fitted surface,
 // the pad shift and thickness from supported geometry, and design.json / solids.json records.
 
+#include "expect_error.hpp"
 #include "test_support.hpp"
 #include "tipforge/fit/residual.hpp"
 #include "tipforge/io/job.hpp"
@@ -10,9 +11,11 @@
 #include "tipforge/stage_files/solids_file.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 
 namespace tipforge {
@@ -70,6 +73,12 @@ TEST(PrintedPad, UnsupportedPlateauIsAtMostFivePercentOfEachPad) {
     const PrintedPadFigures after = printed_pad_figures(printed.height_function(), tip.surface, *tip.support, 0.2);
     EXPECT_LE(after.plateau_fraction, 0.05) << tip.name;
     EXPECT_NEAR(after.plateau_fraction, tip.printed.plateau_fraction, 1e-12) << tip.name;
+    // The rim rule's ramp: unsupported geometry that falls off, nearly flat (slope < 5 %) on at most
+    // 1 % of the pad (0.1–0.2 % measured).
+    EXPECT_EQ(tip.falloff, PadFalloff::rim) << tip.name;
+    EXPECT_DOUBLE_EQ(tip.falloff_mm, PrintedPadOptions{}.falloff_mm) << tip.name;
+    EXPECT_LE(after.near_flat_unsupported_fraction, 0.01) << tip.name;
+    EXPECT_NEAR(after.near_flat_unsupported_fraction, tip.printed.near_flat_unsupported_fraction, 1e-12) << tip.name;
     // The slab clamp printed before: a plateau at +h/2 over 20–55 % of the pad.
     const double half = design.depth_mm / 2;
     const BezierPatch& s = tip.surface;
@@ -130,6 +139,25 @@ TEST(PrintedPad, ShiftAndThicknessComeFromSupportedGeometry) {
     EXPECT_NEAR(solid.relief_mm, tip.support->high_mm() - tip.support->low_mm(), 1e-9);
     EXPECT_TRUE(solid.valid) << tip.name;
   }
+}
+
+// The fall-off rule is part of the design: a design.json written before the rim rule (no
+// `falloff`) is printed with the surface rule, and an unknown rule is named.
+TEST(PrintedPad, DesignJsonKeepsTheFallOffRule) {
+  nlohmann::json doc = nlohmann::json::parse(std::ifstream(example().dir / "design.json"));
+  for (auto& tip : doc["tips"]) EXPECT_EQ(tip["support"]["falloff"], "rim");
+  const auto dir = testing::fresh_temp_dir();
+  doc["tips"][0]["support"].erase("falloff");
+  std::ofstream(dir / "old.json") << doc.dump();
+  const Design old = load_design(dir / "old.json");
+  EXPECT_EQ(old.tips[0].falloff, PadFalloff::surface);
+  EXPECT_EQ(old.tips[1].falloff, PadFalloff::rim);
+  const PrintedPad printed = printed_pad(old.tips[0], old);
+  EXPECT_EQ(printed.falloff, PadFalloff::surface);
+  EXPECT_TRUE(printed.rim_mm.empty());
+  doc["tips"][0]["support"]["falloff"] = "ramp";
+  std::ofstream(dir / "bad.json") << doc.dump();
+  EXPECT_THROW_NAMING((void)load_design(dir / "bad.json"), InvalidInput, "tips[0].support.falloff", "rim");
 }
 
 TEST(PrintedPad, TipsOfADesignWithoutASupportArePrintedWithTheSlabClamp) {

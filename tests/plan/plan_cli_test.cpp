@@ -374,15 +374,22 @@ TEST(PlanCli, CheckOnOurOwnStlsReproducesPlan) {
     if (t.name == "I") shift_i = t.solid.pad_shift_mm;
     if (t.name == "II") shift_ii = t.solid.pad_shift_mm;
   }
+  // The full search (not kFast): on the symmetric cylinder the fast search's two centres land on
+  // either of two mirror-image optima whose costs differ by 17 %, and the STL's print-grid heights
+  // against the exact pad decide which; the full search finds the same grasp for both.
+  const std::string search = " --threads 2";
   RunResult r = run(dir, "plan --design '" + (b.dir / "design.json").string() + "' --object '" + object.string() +
-                             "' --pair I,II --out planned --no-ply" + kFast);
+                             "' --pair I,II --out planned --no-ply" + search);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ostringstream offsets;
   offsets << std::setprecision(17) << shift_i << "," << shift_ii;  // solids.json's shifts to the bit
   r = run(dir, "check --tip '" + (b.dir / "tip_I.stl").string() + "' --tip '" + (b.dir / "tip_II.stl").string() +
                    "' --pad-offset " + offsets.str() + " --object '" + object.string() + "' --out checked --no-ply" +
-                   kFast);
+                   search);
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The supports come from design.json (named by solids.json beside the STLs), so residuals and
+  // offsets are taken on the same points as in plan.
+  EXPECT_NE(r.err.find("tip II: support (where its members touched the pad) from"), std::string::npos) << r.err;
   const json planned = read_json(dir / "planned" / "plan.json");
   const json checked = read_json(dir / "checked" / "plan.json");
   EXPECT_EQ(checked["command"], "check");
@@ -401,7 +408,7 @@ TEST(PlanCli, CheckOnOurOwnStlsReproducesPlan) {
   EXPECT_NEAR(checked["flat"]["cost_mm2"].get<double>(), planned["flat"]["cost_mm2"].get<double>(), 1e-9);
   // Without --pad-offset, the shifts come from solids.json beside the STLs: the same result.
   r = run(dir, "check --tip '" + (b.dir / "tip_I.stl").string() + "' --tip '" + (b.dir / "tip_II.stl").string() +
-                   "' --object '" + object.string() + "' --out automatic --no-ply" + kFast);
+                   "' --object '" + object.string() + "' --out automatic --no-ply" + search);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("solids.json"), std::string::npos) << r.err;
   const json automatic = read_json(dir / "automatic" / "plan.json");

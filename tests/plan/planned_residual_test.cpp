@@ -72,10 +72,16 @@ TEST(PlannedResidual, CornerTipOnATrainingCornerShapeMatchesItsTraining) {
   const PlanTip corner = bundled_tip("I");
   const double trained = training_rms("I");
   const PlanOptions options = training_range_options();
-  // Planned: measured 0.82 / 1.06 mm.
+  // Planned: shape RMS within issue 13's 1.5× of training (measured 0.88 / 1.08 mm against 0.89).
+  // The placed RMS (pressed offset) was 0.82 / 1.06 mm with the 2 mm surface fall-off; the rim
+  // fall-off's ramp stands where the prism's faces are and touches first, so the pad sits back
+  // (offset −4.53 mm): 1.18 / 1.45 mm (docs/design-notes.md, "The fall-off from the rim").
   const GraspPlan plan = plan_grasp(prism, corner, corner, nullptr, options);
   ASSERT_TRUE(plan.feasible) << plan.reason;
-  for (const PlannedFinger& f : plan.fingers) EXPECT_LT(f.residual_rms_mm, 1.5 * trained) << "finger " << f.finger;
+  for (const PlannedFinger& f : plan.fingers) {
+    EXPECT_LT(f.shape_rms_mm, 1.5 * trained) << "finger " << f.finger;
+    EXPECT_LT(f.residual_rms_mm, 1.75 * trained) << "finger " << f.finger;
+  }
   // At the training grasp itself (opposite corners at opposite ends) the shape residual is the
   // fit's (measured 0.45 / 0.54 mm against 0.52 / 0.55 mm in design.json).
   const Grasp training{{23.094, 0, 25}, {-23.094, 0, -25}, {1, 0, 0}, {-1, 0, 0}, {0, -1, 0}, "corner", false};

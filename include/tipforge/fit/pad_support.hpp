@@ -11,22 +11,34 @@
 ///
 /// The printed pad P follows the fitted surface S within the members' height range on the support,
 /// and off the support falls off smoothly (C¹ in the x-y distance d to the support, over
-/// PrintedPadOptions::falloff_mm) to the deepest printed point of the support F:
-///   P = F + w(d)·(clamp(S, L, H) − F),   w(d) = 1 − 3t² + 2t³, t = min(d / falloff, 1),
-/// with F = the lowest clamp(S, L, H) over the support's nodes (≥ L), so P = clamp(S, L, H) on the
-/// support (d = 0) and P = F beyond the fall-off. P never rises above the highest point a member
-/// measured and never dips below the deepest supported point of the pad, so no unsupported dip
-/// pushes the tip outward and no unsupported rise makes it thicker. Where S stays in [L, H] (it
-/// does wherever it follows the data) P = S; where S leaves [L, H] it extrapolates beyond every
-/// measured point, and the clamp moves P toward every member point there, so a member's residual
-/// against P is never larger than against S. A whole-pad support with [L, H] = [−h/2, h/2] is the
-/// slab clamp that designs written before the support existed are printed with.
+/// PrintedPadOptions::falloff_mm) to the deepest printed point of the support F. What it falls
+/// off from is PrintedPadOptions::falloff (docs/design-notes.md, "The fall-off from the rim"):
+/// - `rim` (default): from the rim's own height. R is the harmonic extension of the supported
+///   printed heights clamp(S, L, H) over the unsupported nodes (ΔR = 0 there, R = clamp(S, L, H) on
+///   the support, a zero normal derivative at the pad's border), so near the support R is the
+///   height of the nearest rim and farther out a smooth blend of the rims around; by the maximum
+///   principle F ≤ R ≤ the highest supported printed height. Then
+///   P = F + w(d)·(B − F),   B = clamp(v·clamp(S, L, H) + (1 − v)·R, F, H),   v = w(d / step),
+///   with step the support grid's resolution (B follows S across the support's boundary cells).
+/// - `surface`: from the fitted surface's own extrapolation, P = F + w(d)·(clamp(S, L, H) − F): the
+///   rule of designs written before the rim rule.
+/// with w(d) = 1 − 3t² + 2t³, t = min(d / falloff, 1), and F = the lowest clamp(S, L, H) over the
+/// support's nodes (≥ L), so P = clamp(S, L, H) on the support (d = 0) and P = F beyond the
+/// fall-off. P never rises above the highest point a member measured and never dips below the
+/// deepest supported point of the pad, so no unsupported dip pushes the tip outward and no
+/// unsupported rise makes it thicker. Where S stays in [L, H] (it does wherever it follows the
+/// data) P = S on the support; where S leaves [L, H] it extrapolates beyond every measured point,
+/// and the clamp moves P toward every member point there, so a member's residual against P is never
+/// larger than against S. A whole-pad support with [L, H] = [−h/2, h/2] is the slab clamp that
+/// designs written before the support existed are printed with.
 
+#include "tipforge/core/enum_names.hpp"
 #include "tipforge/core/pad_size.hpp"
 #include "tipforge/fit/bezier_patch.hpp"
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -110,22 +122,43 @@ class PadSupport {
 [[nodiscard]] PadSupport compute_pad_support(const std::vector<std::vector<Eigen::Vector3d>>& members,
                                              const PadSize& pad, const SupportOptions& options = {});
 
+/// What the printed pad falls off from outside the support (see the file comment).
+enum class PadFalloff {
+  rim,      ///< the rim's height, harmonically extended (default)
+  surface,  ///< the fitted surface's extrapolation, clamped to [L, H] (designs before the rim rule)
+};
+
+/// Spellings of PadFalloff in job files and design.json.
+constexpr std::array<EnumName<PadFalloff>, 2> enum_names(PadFalloff /*unused*/) {
+  return {{{PadFalloff::rim, "rim"}, {PadFalloff::surface, "surface"}}};
+}
+
 /// Options of make_printed_pad().
 struct PrintedPadOptions {
-  /// Width of the fall-off from the support to the deepest supported level, mm (> 0).
-  double falloff_mm = 2.0;
+  /// Width of the fall-off from the support to the deepest supported level, mm (> 0). 6 mm: the
+  /// measured choice between the plateau, the pad's reach and stability (docs/design-notes.md, "The
+  /// fall-off from the rim").
+  double falloff_mm = 6.0;
+  /// What the pad falls off from.
+  PadFalloff falloff = PadFalloff::rim;
 };
 
 /// The printed pad surface of one tip (see the file comment for the rule).
 struct PrintedPad {
   BezierPatch surface{PadSize{}};              ///< the fitted S
   PadSupport support{PadSize{}, 0.25, -5, 5};  ///< where S is data, and the members' height range
-  double falloff_mm = 2.0;                     ///< fall-off width
+  double falloff_mm = 6.0;                     ///< fall-off width
+  PadFalloff falloff = PadFalloff::rim;        ///< what the pad falls off from
   /// F: the lowest clamp(S, L, H) over the support's nodes (L when no node is supported), the
   /// level the pad falls off to.
   double floor_mm = 0;
+  /// R per node of the support's grid (index j·count_x + i), mm: clamp(S, L, H) on the support,
+  /// its harmonic extension elsewhere. Empty for PadFalloff::surface.
+  std::vector<double> rim_mm;
   /// P(x, y), mm (x, y in the pad; outside it the border values extend).
   [[nodiscard]] double height_at(double x, double y) const;
+  /// R(x, y), bilinear in rim_mm, mm (the fitted surface, clamped, for PadFalloff::surface).
+  [[nodiscard]] double rim_at(double x, double y) const;
   /// P as a function object (shares this pad's data).
   [[nodiscard]] std::function<double(double, double)> height_function() const;
 };
@@ -147,6 +180,13 @@ struct PrintedPadFigures {
   /// Share of the nodes off the support where the printed surface lies at its lowest supported
   /// height (the recess the rule leaves where no member touched).
   double recess_fraction = 0;
+  /// Share of the nodes off the support where the printed surface stands above its lowest supported
+  /// height (+0.01 mm): unsupported geometry that is raised, flat or not (the fall-off's ramp).
+  double raised_unsupported_fraction = 0;
+  /// Share of the nodes off the support, above the lowest supported height (+0.01 mm), where the
+  /// printed surface is nearly flat: no neighbour differs by more than 0.05 × the grid step (a
+  /// slope under 2.9°). A stricter reading of "flat" than plateau_fraction's, for comparison.
+  double near_flat_unsupported_fraction = 0;
   /// Share of the supported nodes where the printed surface differs from S by more than 1e-6 mm.
   double clamped_on_support_fraction = 0;
   double max_deviation_on_support_mm = 0;  ///< largest |printed − S| over the supported nodes

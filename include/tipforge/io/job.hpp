@@ -90,6 +90,11 @@ struct FitSpec {
   int max_inner_evaluations = 40;                 ///< SLSQP evaluations per round (FitOptions default)
   double outer_tolerance = 1e-4;                  ///< stop when a round improves eq. 10 by less (relative)
   std::optional<double> smoothness;  ///< FitOptions::smoothness_weight (≥ 0, 0 = eq. 10 alone); unset = its default
+  /// PrintedPadOptions::falloff: what the printed pad falls off from outside the support, "rim"
+  /// (default) or "surface"; unset = its default.
+  std::optional<std::string> falloff;
+  /// PrintedPadOptions::falloff_mm: the fall-off's width, mm (> 0); unset = its default.
+  std::optional<double> falloff_mm;
 };
 
 /// `solid` section: the printable solid (docs/mounts.md).

@@ -58,6 +58,7 @@ struct DesignedTip {
   /// design.json written before issue 13, whose tips are printed with the slab clamp.
   std::optional<PadSupport> support;
   double falloff_mm = PrintedPadOptions{}.falloff_mm;  ///< the printed pad's fall-off off the support, mm
+  PadFalloff falloff = PrintedPadOptions{}.falloff;    ///< what the printed pad falls off from
   /// The printed pad against the fitted surface on the print grid (docs/design-notes.md, "Support
   /// and printed pad"); zeros when read from a file without them.
   PrintedPadFigures printed;
