@@ -364,6 +364,39 @@ TEST(PlanCli, BadInputIsExitCodeTwo) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+// check takes a tip's support from the design.json solids.json records only while its bytes are
+// those recorded; otherwise every pad point counts, as for a foreign tip.
+TEST(PlanCli, CheckTakesTheSupportOnlyFromTheRecordedDesign) {
+  const fs::path dir = testing::fresh_temp_dir();
+  const BundledDesign& b = bundled_design();
+  const fs::path object = cylinder_stl(dir);
+  for (const char* name : {"tip_I.stl", "solids.json", "design.json"}) {
+    fs::create_directories(dir / "same");
+    fs::copy_file(b.dir / name, dir / "same" / name);
+  }
+  fs::create_directories(dir / "edited");
+  fs::copy_file(b.dir / "tip_I.stl", dir / "edited" / "tip_I.stl");
+  fs::copy_file(b.dir / "solids.json", dir / "edited" / "solids.json");
+  write_text_file_atomically(dir / "edited" / "design.json", read_file(b.dir / "design.json") + "\n");
+  std::map<std::string, json> plans;
+  for (const char* which : {"same", "edited"}) {
+    const RunResult r = run(dir, "check --tip '" + (dir / which / "tip_I.stl").string() + "' --object '" +
+                                     object.string() + "' --out out_" + which + " --no-ply" + kFast);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const bool taken = r.err.find("tip I: support (where its members touched the pad) from") != std::string::npos;
+    EXPECT_EQ(taken, std::string(which) == "same") << which << ": " << r.err;
+    plans[which] = read_json(dir / ("out_" + std::string(which)) / "plan.json");
+  }
+  for (const json& f : plans["same"]["fingers"]) {
+    EXPECT_LT(f["supported_area_points"].get<double>(), f["area_points"].get<double>());
+    EXPECT_LT(f["designed_contact_fraction"].get<double>(), 1.0);
+  }
+  for (const json& f : plans["edited"]["fingers"]) {
+    EXPECT_EQ(f["supported_area_points"], f["area_points"]);
+    EXPECT_DOUBLE_EQ(f["designed_contact_fraction"].get<double>(), 1.0);
+  }
+}
+
 TEST(PlanCli, CheckOnOurOwnStlsReproducesPlan) {
   const fs::path dir = testing::fresh_temp_dir();
   const BundledDesign& b = bundled_design();
