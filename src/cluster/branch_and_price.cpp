@@ -106,14 +106,15 @@ bool compatible(const Column& c, const std::vector<Branch>& branches) {
 class BranchAndPrice {
  public:
   BranchAndPrice(const Eigen::MatrixXd& s, int k, const std::vector<int>& initial, Budget& budget,
-                 const ProgressFn& progress, std::int64_t stabilise_after_nodes)
+                 const ProgressFn& progress, std::int64_t stabilise_after_nodes, double dual_smoothing)
       : s_(s),
         n_(static_cast<int>(s.rows())),
         k_(k),
         budget_(budget),
         progress_(progress),
         stabilise_after_(stabilise_after_nodes),
-        stabilise_(stabilise_after_nodes == 0) {
+        stabilise_(stabilise_after_nodes == 0),
+        smoothing_(std::clamp(dual_smoothing, 0.0, 0.99)) {
     best_ = initial;
     ub_ = half_objective(s, initial);
     big_m_ = 1.0 + 2.0 * s.sum();
@@ -159,10 +160,11 @@ class BranchAndPrice {
   [[nodiscard]] bool closed(double lb) const { return lb >= ub_ - prune_tolerance * std::abs(ub_); }
 
   // What one pricing round of a node led to.
-  enum class Round { added, closed, stopped, converged, check_vertex };
+  enum class Round { added, closed, stopped, converged, check_vertex, mispriced };
 
   PricingProblem pricing_problem(const Grouping& g, const MasterSolution& sol) const;
   MasterSolution central_or_vertex(const MasterSolution& sol, const std::vector<int>& in_lp) const;
+  MasterSolution smoothed(const MasterSolution& centre) const;
   double lagrangian_bound(const MasterSolution& duals, double max_g) const;
   Round price_round(const Grouping& g, const MasterSolution& sol, bool central, MasterLp& lp, std::vector<int>& in_lp,
                     NodeOutcome& out);
@@ -200,6 +202,10 @@ class BranchAndPrice {
   double root_lb_ = -infinity;
   std::int64_t stabilise_after_;  // ClusteringOptions::stabilise_after_nodes
   bool stabilise_;                // price at central duals (set once an exact pricing search was long)
+  double smoothing_;              // ClusteringOptions::dual_smoothing
+  // The duals of the best bound of the node being solved (empty before its first exact pricing).
+  MasterSolution best_duals_;
+  double best_duals_bound_ = -infinity;
 };
 
 PricingProblem BranchAndPrice::pricing_problem(const Grouping& g, const MasterSolution& sol) const {
@@ -329,6 +335,19 @@ MasterSolution BranchAndPrice::central_or_vertex(const MasterSolution& sol, cons
   return central;
 }
 
+// In-out separation point: α · (duals of the node's best bound) + (1 − α) · centre. Pricing there
+// either finds columns or, when none prices out, gives a bound of at least α · (best bound) +
+// (1 − α) · (master optimum) (the Lagrangian function is concave and equals Σπ + Kμ where nothing
+// prices out), so the best bound moves towards the master's optimum.
+MasterSolution BranchAndPrice::smoothed(const MasterSolution& centre) const {
+  if (smoothing_ <= 0.0 || best_duals_.pi.empty()) return centre;
+  MasterSolution mix = centre;
+  for (std::size_t i = 0; i < mix.pi.size(); ++i)
+    mix.pi[i] = smoothing_ * best_duals_.pi[i] + (1.0 - smoothing_) * centre.pi[i];
+  mix.mu = smoothing_ * best_duals_.mu + (1.0 - smoothing_) * centre.mu;
+  return mix;
+}
+
 // Lagrangian bound of the duals given an upper bound on max g (see the file comment).
 double BranchAndPrice::lagrangian_bound(const MasterSolution& duals, double max_g) const {
   const double pi_sum = std::accumulate(duals.pi.begin(), duals.pi.end(), 0.0);
@@ -345,7 +364,9 @@ BranchAndPrice::Round BranchAndPrice::price_round(const Grouping& g, const Maste
   if (add_priced(g, price_heuristic(pricing_problem(g, sol), -sol.mu + eps, columns_per_round, starts), lp, in_lp))
     return Round::added;
   central = central && stabilise_;
-  const MasterSolution duals = central ? central_or_vertex(sol, in_lp) : sol;
+  const MasterSolution centre = central ? central_or_vertex(sol, in_lp) : sol;
+  const bool mixed = central && smoothing_ > 0.0 && !best_duals_.pi.empty() && sol.artificial < 1e-9;
+  const MasterSolution duals = mixed ? smoothed(centre) : centre;
   const PricingProblem pr = pricing_problem(g, duals);
   const double threshold = -duals.mu + eps;
   if (central && add_priced(g, price_heuristic(pr, threshold, columns_per_round, starts), lp, in_lp))
@@ -354,6 +375,11 @@ BranchAndPrice::Round BranchAndPrice::price_round(const Grouping& g, const Maste
   const PricingResult exact = price_exact(pr, threshold, columns_per_round, budget_);
   if (stabilise_after_ >= 0 && budget_.nodes() - nodes_before > stabilise_after_) stabilise_ = true;
   const double bound = lagrangian_bound(duals, exact.upper_bound);
+  const double previous_best = best_duals_bound_;
+  if (exact.complete && bound > best_duals_bound_) {
+    best_duals_bound_ = bound;
+    best_duals_ = duals;
+  }
   out.lb = std::max(out.lb, bound);
   if (progress_) progress_(std::min(out.lb, ub_), ub_);
   if (closed(out.lb)) return Round::closed;
@@ -362,7 +388,10 @@ BranchAndPrice::Round BranchAndPrice::price_round(const Grouping& g, const Maste
   // Nothing new prices out. At the vertex that is convergence (as without stabilisation); at the
   // central duals only when their bound reaches the master's optimum, otherwise the vertex decides.
   const bool at_optimum = bound >= sol.objective - prune_tolerance * std::max(1.0, std::abs(sol.objective));
-  return !central || at_optimum ? Round::converged : Round::check_vertex;
+  if (!central || at_optimum) return Round::converged;
+  // A mixed point that prices nothing out moved the best bound: price again nearer the centre.
+  const double progress = prune_tolerance * std::max(1.0, std::abs(sol.objective));
+  return mixed && bound > previous_best + progress ? Round::mispriced : Round::check_vertex;
 }
 
 BranchAndPrice::NodeOutcome BranchAndPrice::solve_node(const Node& node) {
@@ -378,6 +407,8 @@ BranchAndPrice::NodeOutcome BranchAndPrice::solve_node(const Node& node) {
     }
   MasterSolution sol;
   bool central = true;
+  best_duals_ = MasterSolution{};
+  best_duals_bound_ = -infinity;
   while (true) {
     if (!budget_.time_left() || !lp.solve(sol)) {
       out.stopped = true;
@@ -395,6 +426,8 @@ BranchAndPrice::NodeOutcome BranchAndPrice::solve_node(const Node& node) {
     }
     if (round == Round::converged) break;
     central = round != Round::check_vertex;
+    // After a mispriced round the master is unchanged; the loop re-solves it (a no-op for the
+    // simplex) and prices at the point moved towards the centre.
   }
   use_solution(sol, in_lp, out);
   if (closed(out.lb)) out.resolved = true;
@@ -441,7 +474,7 @@ SearchOutcome BranchAndPrice::run(BranchAndPriceStats& stats) {
 }  // namespace
 
 SearchOutcome branch_and_price(const Eigen::MatrixXd& s, int k, const std::vector<int>& initial, Budget& budget,
-                               const ProgressFn& progress, std::int64_t stabilise_after_nodes,
+                               const ProgressFn& progress, std::int64_t stabilise_after_nodes, double dual_smoothing,
                                BranchAndPriceStats& stats) {
   const int n = static_cast<int>(s.rows());
   if (k <= 1 || k >= n) {
@@ -454,7 +487,7 @@ SearchOutcome branch_and_price(const Eigen::MatrixXd& s, int k, const std::vecto
   }
   std::vector<int> start = initial;
   canonicalize(start);
-  return BranchAndPrice(s, k, start, budget, progress, stabilise_after_nodes).run(stats);
+  return BranchAndPrice(s, k, start, budget, progress, stabilise_after_nodes, dual_smoothing).run(stats);
 }
 
 }  // namespace tipforge::cluster_detail

@@ -81,9 +81,9 @@ struct BranchAndPriceStats {
 
 /// Branch-and-price on the set-partitioning relaxation (branch_and_price.cpp). `initial` (k classes)
 /// is the first incumbent and seeds the column pool. Pricing nodes count in `budget`.
-/// `stabilise_after_nodes`: as `ClusteringOptions::stabilise_after_nodes`.
+/// `stabilise_after_nodes`, `dual_smoothing`: as in `ClusteringOptions`.
 SearchOutcome branch_and_price(const Eigen::MatrixXd& s, int k, const std::vector<int>& initial, Budget& budget,
-                               const ProgressFn& progress, std::int64_t stabilise_after_nodes,
+                               const ProgressFn& progress, std::int64_t stabilise_after_nodes, double dual_smoothing,
                                BranchAndPriceStats& stats);
 
 /// Uniform-cost search of Algorithm 1 (exact, no heuristic).

@@ -235,8 +235,8 @@ Searched run_exact(const Eigen::MatrixXd& s, int k, const ClusteringOptions& opt
     Budget budget(nodes_left, seconds_left(options, elapsed()), options.max_stored_nodes);
     const cluster_detail::ProgressFn progress = [&](double lb, double ub) { line.update(lb, ub); };
     if (budget.time_left()) {
-      const SearchOutcome priced = cluster_detail::branch_and_price(s, k, r.outcome.assignment, budget, progress,
-                                                                    options.stabilise_after_nodes, r.bp);
+      const SearchOutcome priced = cluster_detail::branch_and_price(
+          s, k, r.outcome.assignment, budget, progress, options.stabilise_after_nodes, options.dual_smoothing, r.bp);
       const double lb = std::max(priced.half_lower_bound, r.outcome.half_lower_bound);
       if (priced.complete || priced.half_lower_bound >= r.outcome.half_lower_bound || r.method.empty())
         r.method = k <= 1 || k >= s.rows() ? "trivial" : "branch_and_price";

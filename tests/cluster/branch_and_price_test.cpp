@@ -128,6 +128,44 @@ TEST(BranchAndPrice, CentralDualsGiveTheSameOptima) {
   EXPECT_TRUE(differs) << "the central duals should change the column generation";
 }
 
+// In-out smoothing of the central duals (ClusteringOptions::dual_smoothing): brute-force optima on
+// small instances (fractional LPs and branching included) and the unsmoothed optima on the real 30
+// areas, whose column generation it changes.
+TEST(BranchAndPrice, SmoothedDualsGiveTheSameOptima) {
+  ClusteringOptions smoothed = with_search(ClusteringSearch::branch_and_price);
+  smoothed.stabilise_after_nodes = 0;
+  smoothed.dual_smoothing = 0.5;
+  ClusteringOptions centre = smoothed;
+  centre.dual_smoothing = 0.0;
+  for (int n = 6; n <= 10; ++n) {
+    for (int seed = 0; seed < 2; ++seed) {
+      const Eigen::MatrixXd d = seed == 1 ? structured_matrix(n, 3, 800 + static_cast<std::uint64_t>(n), 3.0)
+                                          : random_matrix(n, 1900 + static_cast<std::uint64_t>(n));
+      const std::vector<double> best = brute_force(d);
+      for (int k = 2; k <= 4; ++k) {
+        SCOPED_TRACE("n=" + std::to_string(n) + " seed=" + std::to_string(seed) + " k=" + std::to_string(k));
+        const ClusteringResult r = cluster_areas(d, k, smoothed);
+        expect_valid(d, r, k);
+        EXPECT_TRUE(r.optimal) << r.stop_reason;
+        EXPECT_TRUE(near_relative(r.objective, best[static_cast<std::size_t>(k)], 1e-9))
+            << r.objective << " vs brute force " << best[static_cast<std::size_t>(k)];
+      }
+    }
+  }
+  const Eigen::MatrixXd d = real30_matrix();
+  bool differs = false;
+  for (int k = 2; k <= 6; ++k) {
+    SCOPED_TRACE("real30 k=" + std::to_string(k));
+    const ClusteringResult a = cluster_areas(d, k, smoothed);
+    const ClusteringResult b = cluster_areas(d, k, centre);
+    expect_valid(d, a, k);
+    ASSERT_TRUE(a.optimal && b.optimal);
+    EXPECT_TRUE(near_relative(a.objective, b.objective, 1e-9)) << a.objective << " vs " << b.objective;
+    differs = differs || a.columns != b.columns || a.nodes_expanded != b.nodes_expanded;
+  }
+  EXPECT_TRUE(differs) << "the smoothing should change the column generation";
+}
+
 TEST(BranchAndPrice, NodeAndTimeLimitsReturnABoundedIncumbent) {
   // Limits that stop an exact pricing search part way (its bound then comes from the parts left).
   const Eigen::MatrixXd small = random_matrix(10, 17);

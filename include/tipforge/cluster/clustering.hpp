@@ -73,6 +73,11 @@ struct ClusteringOptions {
   /// vertex; 0 = from the start, < 0 = never. The optimum is the same either way. Default 20 000
   /// (on small instances the vertex is cheap to price and the central LP only adds work).
   std::int64_t stabilise_after_nodes = 20'000;
+  /// automatic and branch_and_price, once pricing at central duals: price at α · (the duals of the
+  /// best bound so far) + (1 − α) · (the central duals) instead (in-out separation,
+  /// docs/design-notes.md "Clustering bound"), α = this; 0 = at the central duals. The optimum is
+  /// the same. Default 0.5 (60 real areas, K = 3: proven in 9 exact pricing calls instead of ≈ 15).
+  double dual_smoothing = 0.5;
   /// automatic and branch_and_price, K = 2 only: when the depth-first search did not prove K = 2,
   /// bound it by the semidefinite relaxation of the two-class partition with triangle cuts
   /// (docs/design-notes.md, "Clustering bound"), solved by CSDP's `csdp` program (Debian package

@@ -220,6 +220,7 @@ void real_nodes(benchmark::State& state) {
 }
 BENCHMARK(real_nodes)
     ->ArgsProduct({{60}, {2, 3}, {2'000'000}, {-1, 20'000}})
+    ->Args({60, 3, 20'000'000, 20'000})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
