@@ -76,8 +76,9 @@ struct ClusteringOptions {
   /// automatic and branch_and_price, once pricing at central duals: price at α · (the duals of the
   /// best bound so far) + (1 − α) · (the central duals) instead (in-out separation,
   /// docs/design-notes.md "Clustering bound"), α = this; 0 = at the central duals. The optimum is
-  /// the same. Default 0.5 (60 real areas, K = 3: proven in 9 exact pricing calls instead of ≈ 15).
-  double dual_smoothing = 0.5;
+  /// the same. Default 0.7 (60 real areas: K = 4 proven in 0.72 M pricing nodes instead of 2.39 M;
+  /// K = 3 within 2.0 % at 2 M nodes instead of 3.5 %; docs/benchmarks.md).
+  double dual_smoothing = 0.7;
   /// automatic and branch_and_price, K = 2 only: when the depth-first search did not prove K = 2,
   /// bound it by the semidefinite relaxation of the two-class partition with triangle cuts
   /// (docs/design-notes.md, "Clustering bound"), solved by CSDP's `csdp` program (Debian package
