@@ -88,4 +88,39 @@ inline void draw_label(cairo_t* cr, double x, double y, const std::string& text,
   cairo_show_text(cr, text.c_str());
 }
 
+/// Where a vertical colour bar goes and how it is drawn (px).
+struct ColourBarLayout {
+  double x = 0.0;             ///< left edge
+  double y = 0.0;             ///< top edge
+  double width = 14.0;        ///< bar width
+  double height = 110.0;      ///< bar height
+  double band_overlap = 0.6;  ///< each of the 64 bands reaches this far into the next, hiding seams
+  double caption_gap = 12.0;  ///< caption baseline below the bar's bottom
+};
+
+/// A colour bar of 64 bands, top to bottom, each filled after `set_colour(cr, f)` with f in (0, 1)
+/// its centre's fraction of the height; a frame; five ticks at f = i / 4 labelled `tick_label(i)`;
+/// `caption` below.
+template <typename SetColour, typename TickLabel>
+void draw_colour_bar(cairo_t* cr, const ColourBarLayout& bar, SetColour set_colour, TickLabel tick_label,
+                     const std::string& caption) {
+  const int steps = 64;
+  for (int i = 0; i < steps; ++i) {
+    set_colour(cr, (i + 0.5) / steps);
+    cairo_rectangle(cr, bar.x, bar.y + bar.height * i / steps, bar.width, bar.height / steps + bar.band_overlap);
+    cairo_fill(cr);
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_rectangle(cr, bar.x, bar.y, bar.width, bar.height);
+  cairo_stroke(cr);
+  for (int i = 0; i <= 4; ++i) {
+    const double y = bar.y + bar.height * i / 4.0;
+    cairo_move_to(cr, bar.x + bar.width, y);
+    cairo_line_to(cr, bar.x + bar.width + 4, y);
+    cairo_stroke(cr);
+    draw_label(cr, bar.x + bar.width + 7, y, tick_label(i), 10, 0.0, 0.5);
+  }
+  draw_label(cr, bar.x, bar.y + bar.height + bar.caption_gap, caption, 10);
+}
+
 }  // namespace tipforge::report_detail

@@ -15,6 +15,8 @@ namespace tipforge {
 namespace {
 
 // Rendering, numbers and text are the report module's (cairo_util.hpp).
+using report_detail::ColourBarLayout;
+using report_detail::draw_colour_bar;
 using report_detail::draw_label;
 using report_detail::render_image;
 using report_detail::short_number;
@@ -127,29 +129,20 @@ void draw_residual_dots(cairo_t* cr, const HeatMap& map, const HeatMapOptions& o
 
 /// The residual colour bar of height `bh` px at (bx, by) with five ticks in mm.
 void draw_residual_colour_bar(cairo_t* cr, double max_abs_mm, double bx, double by, double bh) {
-  const int steps = 64;
-  for (int i = 0; i < steps; ++i) {
-    const double v = max_abs_mm * (1.0 - 2.0 * (i + 0.5) / steps);
-    const ResidualColor c = residual_color(v, max_abs_mm);
-    cairo_set_source_rgb(cr, c.r / 255.0, c.g / 255.0, c.b / 255.0);
-    cairo_rectangle(cr, bx, by + bh * i / steps, 16, bh / steps + 0.5);
-    cairo_fill(cr);
-  }
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_rectangle(cr, bx, by, 16, bh);
-  cairo_stroke(cr);
-  for (int i = 0; i <= 4; ++i) {
-    const double v = max_abs_mm * (1.0 - i / 2.0);
-    const double y = by + bh * i / 4.0;
-    cairo_move_to(cr, bx + 16, y);
-    cairo_line_to(cr, bx + 20, y);
-    cairo_stroke(cr);
-    // The ends saturate: residuals beyond the scale get the end colours.
-    // ASCII: not every machine's sans-serif font has the "≥" glyph.
-    const std::string end = i == 0 ? ">= " : (i == 4 ? "<= " : "");
-    draw_label(cr, bx + 23, y, end + short_number(v, 2), 10, 0.0, 0.5);
-  }
-  draw_label(cr, bx, by + bh + 14, "mm", 10);
+  const ColourBarLayout bar{bx, by, 16.0, bh, 0.5, 14.0};
+  draw_colour_bar(
+      cr, bar,
+      [&](cairo_t* c, double f) {
+        const ResidualColor colour = residual_color(max_abs_mm * (1.0 - 2.0 * f), max_abs_mm);
+        cairo_set_source_rgb(c, colour.r / 255.0, colour.g / 255.0, colour.b / 255.0);
+      },
+      [&](int i) {
+        // The ends saturate: residuals beyond the scale get the end colours.
+        // ASCII: not every machine's sans-serif font has the "≥" glyph.
+        const std::string end = i == 0 ? ">= " : (i == 4 ? "<= " : "");
+        return end + short_number(max_abs_mm * (1.0 - i / 2.0), 2);
+      },
+      "mm");
 }
 
 }  // namespace

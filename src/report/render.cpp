@@ -16,6 +16,8 @@ namespace tipforge {
 namespace {
 
 using report_detail::check_cairo;
+using report_detail::ColourBarLayout;
+using report_detail::draw_colour_bar;
 using report_detail::draw_label;
 using report_detail::render_png;
 using report_detail::short_number;
@@ -68,28 +70,12 @@ void draw_height_frame(cairo_t* cr, const HeightMapLayout& l, const HeightMapOpt
   cairo_rectangle(cr, l.x0 + 0.5, l.y0 + 0.5, l.pad_w - 1, l.pad_h - 1);
   cairo_stroke(cr);
   if (!o.color_bar) return;
-  const double bx = l.x0 + l.pad_w + 14;
-  const double by = l.y0;
-  const double bh = std::max(l.pad_h, 110.0);
-  const int steps = 64;
-  for (int i = 0; i < steps; ++i) {
-    const double z = o.z_max_mm - (o.z_max_mm - o.z_min_mm) * (i + 0.5) / steps;
-    set_source(cr, height_color(z, o.z_min_mm, o.z_max_mm));
-    cairo_rectangle(cr, bx, by + bh * i / steps, 14, bh / steps + 0.6);
-    cairo_fill(cr);
-  }
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_rectangle(cr, bx, by, 14, bh);
-  cairo_stroke(cr);
-  for (int i = 0; i <= 4; ++i) {
-    const double z = o.z_max_mm - (o.z_max_mm - o.z_min_mm) * i / 4.0;
-    const double y = by + bh * i / 4.0;
-    cairo_move_to(cr, bx + 14, y);
-    cairo_line_to(cr, bx + 18, y);
-    cairo_stroke(cr);
-    draw_label(cr, bx + 21, y, short_number(z, 3), 10, 0.0, 0.5);
-  }
-  draw_label(cr, bx, by + bh + 12, "z, mm", 10);
+  const ColourBarLayout bar{l.x0 + l.pad_w + 14, l.y0, 14.0, std::max(l.pad_h, 110.0), 0.6, 12.0};
+  const double span = o.z_max_mm - o.z_min_mm;
+  draw_colour_bar(
+      cr, bar,
+      [&](cairo_t* c, double f) { set_source(c, height_color(o.z_max_mm - span * f, o.z_min_mm, o.z_max_mm)); },
+      [&](int i) { return short_number(o.z_max_mm - span * i / 4.0, 3); }, "z, mm");
 }
 
 /// Image surface pixels are premultiplied ARGB in native-endian 32-bit words.
