@@ -101,17 +101,30 @@ void harmonic_fill(std::vector<double>& value, const std::vector<std::uint8_t>& 
   }
 }
 
-/// Bilinear interpolation of per-node values on the support's grid (border values extend).
-double bilinear(const PadSupport& grid, const std::vector<double>& values, double x, double y) {
-  const PadSize& pad = grid.pad();
-  const int nx = grid.count_x();
-  const int ny = grid.count_y();
+/// The grid cell holding (x, y) on a pad sampled by nx × ny nodes (points off the pad clamp to its
+/// border) and the point's bilinear weights (a, b) in it.
+struct GridCell {
+  int i = 0;
+  int j = 0;
+  double a = 0.0;
+  double b = 0.0;
+};
+
+GridCell grid_cell(const PadSize& pad, int nx, int ny, double x, double y) {
   const double fx = std::clamp((x + 0.5 * pad.width_mm) / pad.width_mm, 0.0, 1.0) * (nx - 1);
   const double fy = std::clamp((y + 0.5 * pad.length_mm) / pad.length_mm, 0.0, 1.0) * (ny - 1);
-  const int i = std::min(static_cast<int>(fx), nx - 2);
-  const int j = std::min(static_cast<int>(fy), ny - 2);
-  const double a = fx - i;
-  const double b = fy - j;
+  GridCell cell;
+  cell.i = std::min(static_cast<int>(fx), nx - 2);
+  cell.j = std::min(static_cast<int>(fy), ny - 2);
+  cell.a = fx - cell.i;
+  cell.b = fy - cell.j;
+  return cell;
+}
+
+/// Bilinear interpolation of per-node values on the support's grid (border values extend).
+double bilinear(const PadSupport& grid, const std::vector<double>& values, double x, double y) {
+  const int nx = grid.count_x();
+  const auto [i, j, a, b] = grid_cell(grid.pad(), nx, grid.count_y(), x, y);
   return (1 - a) * (1 - b) * values[index_of(i, j, nx)] + a * (1 - b) * values[index_of(i + 1, j, nx)] +
          (1 - a) * b * values[index_of(i, j + 1, nx)] + a * b * values[index_of(i + 1, j + 1, nx)];
 }
@@ -190,12 +203,7 @@ void PadSupport::compute_distances() {
 }
 
 double PadSupport::distance_mm(double x, double y) const {
-  const double fx = std::clamp((x + 0.5 * pad_.width_mm) / pad_.width_mm, 0.0, 1.0) * (count_x_ - 1);
-  const double fy = std::clamp((y + 0.5 * pad_.length_mm) / pad_.length_mm, 0.0, 1.0) * (count_y_ - 1);
-  const int i = std::min(static_cast<int>(fx), count_x_ - 2);
-  const int j = std::min(static_cast<int>(fy), count_y_ - 2);
-  const double a = fx - i;
-  const double b = fy - j;
+  const auto [i, j, a, b] = grid_cell(pad_, count_x_, count_y_, x, y);
   const double d00 = distance_[index_of(i, j, count_x_)];
   const double d10 = distance_[index_of(i + 1, j, count_x_)];
   const double d01 = distance_[index_of(i, j + 1, count_x_)];
