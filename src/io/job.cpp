@@ -377,10 +377,10 @@ GraspsFileSpec parse_grasps_file(const Value& value) {
   return spec;
 }
 
-ObjectSpec parse_object(const Value& item, const std::vector<std::string>& known_shapes) {
-  const Map m = item.map({"name", "mesh", "shape", "scale", "unit", "grasps", "grasps_file", "auto"});
-  ObjectSpec o;
-  o.where = item.where();
+/// `mesh` (resolved against the job's folder, must exist) or `shape` (a known built-in), exactly
+/// one of them.
+void parse_object_geometry(const Value& item, const Map& m, const std::vector<std::string>& known_shapes,
+                           ObjectSpec& o) {
   const auto mesh = m.get("mesh");
   const auto shape = m.get("shape");
   if (mesh && shape) shape->fail("give either mesh or shape, not both");
@@ -403,6 +403,11 @@ ObjectSpec parse_object(const Value& item, const std::vector<std::string>& known
     if (!fs::exists(resolved, ec)) mesh->fail("mesh file " + resolved.string() + " does not exist");
     o.mesh = resolved;
   }
+}
+
+/// `unit` (mesh files) or `scale` (built-in shapes) into the object's scale to mm.
+void parse_object_scale(const Map& m, ObjectSpec& o) {
+  const bool shape = m.has("shape");
   if (auto v = m.get("unit")) {
     o.unit = v->scalar("m, cm, mm or a positive number (scale to mm)");
     try {
@@ -425,17 +430,30 @@ ObjectSpec parse_object(const Value& item, const std::vector<std::string>& known
     }
     o.unit = format_number(o.scale_to_mm, 6);
   }
+}
+
+/// `name`, else the shape's name or the mesh file's stem; it names output files.
+void parse_object_name(const Value& item, const Map& m, ObjectSpec& o) {
   if (auto v = m.get("name")) {
     o.name = v->text("an object name");
     if (!valid_name(o.name)) {
       v->fail("expected a name of letters, digits, '_', '-' and '.' (it names output files), got " + v->describe());
     }
-  } else {
-    o.name = shape ? o.shape : o.mesh.stem().string();
-    if (!valid_name(o.name)) {
-      item.fail("the mesh file name '" + o.name + "' is not a valid object name; give one with 'name:'");
-    }
+    return;
   }
+  o.name = m.has("shape") ? o.shape : o.mesh.stem().string();
+  if (!valid_name(o.name)) {
+    item.fail("the mesh file name '" + o.name + "' is not a valid object name; give one with 'name:'");
+  }
+}
+
+ObjectSpec parse_object(const Value& item, const std::vector<std::string>& known_shapes) {
+  const Map m = item.map({"name", "mesh", "shape", "scale", "unit", "grasps", "grasps_file", "auto"});
+  ObjectSpec o;
+  o.where = item.where();
+  parse_object_geometry(item, m, known_shapes, o);
+  parse_object_scale(m, o);
+  parse_object_name(item, m, o);
   if (auto v = m.get("grasps")) {
     for (const Value& g : v->list("a list of grasps {c1, c2, t, label}")) o.grasps.push_back(parse_grasp(g));
   }
