@@ -353,48 +353,74 @@ PrintedPad make_printed_pad(const BezierPatch& surface, const PadSupport& suppor
   return pad;
 }
 
-PrintedPadFigures printed_pad_figures(const std::function<double(double, double)>& printed, const BezierPatch& surface,
-                                      const PadSupport& support, double resolution_mm) {
-  const PadSupport grid(support.pad(), resolution_mm, 0, 0);
-  const int nx = grid.count_x();
-  const int ny = grid.count_y();
-  std::vector<double> p(grid.mask().size());
-  std::vector<double> s(grid.mask().size());
-  std::vector<std::uint8_t> on(grid.mask().size());
-  PrintedPadFigures f;
+namespace {
+
+/// Printed height, fitted height and support membership at every node of a print grid.
+struct PrintGridSamples {
+  int nx = 0;
+  int ny = 0;
+  std::vector<double> printed;   ///< mm
+  std::vector<double> fitted;    ///< mm
+  std::vector<std::uint8_t> on;  ///< 1 where the node is on the support
+};
+
+PrintGridSamples sample_print_grid(const std::function<double(double, double)>& printed, const BezierPatch& surface,
+                                   const PadSupport& support, const PadSupport& grid) {
+  PrintGridSamples g;
+  g.nx = grid.count_x();
+  g.ny = grid.count_y();
+  g.printed.resize(grid.mask().size());
+  g.fitted.resize(grid.mask().size());
+  g.on.resize(grid.mask().size());
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t k = index_of(i, j, g.nx);
+      g.printed[k] = printed(grid.node_x(i), grid.node_y(j));
+      g.fitted[k] = surface.height_at(grid.node_x(i), grid.node_y(j));
+      g.on[k] = support.contains(grid.node_x(i), grid.node_y(j)) ? 1 : 0;
+    }
+  }
+  return g;
+}
+
+/// The height ranges, the support's share and the clamped share of it.
+void add_height_figures(const PrintGridSamples& g, PrintedPadFigures& f) {
   f.lowest_supported_fitted_mm = std::numeric_limits<double>::infinity();
   f.highest_supported_fitted_mm = -std::numeric_limits<double>::infinity();
   f.lowest_supported_printed_mm = std::numeric_limits<double>::infinity();
   std::size_t supported = 0, clamped = 0;
-  for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      const std::size_t k = index_of(i, j, nx);
-      p[k] = printed(grid.node_x(i), grid.node_y(j));
-      s[k] = surface.height_at(grid.node_x(i), grid.node_y(j));
-      on[k] = support.contains(grid.node_x(i), grid.node_y(j)) ? 1 : 0;
-      if (!on[k]) continue;
-      ++supported;
-      if (std::abs(p[k] - s[k]) > 1e-6) ++clamped;
-      f.lowest_supported_fitted_mm = std::min(f.lowest_supported_fitted_mm, s[k]);
-      f.lowest_supported_printed_mm = std::min(f.lowest_supported_printed_mm, p[k]);
-      f.highest_supported_fitted_mm = std::max(f.highest_supported_fitted_mm, s[k]);
-      f.max_deviation_on_support_mm = std::max(f.max_deviation_on_support_mm, std::abs(p[k] - s[k]));
-    }
+  for (std::size_t k = 0; k < g.printed.size(); ++k) {
+    if (!g.on[k]) continue;
+    const double p = g.printed[k];
+    const double s = g.fitted[k];
+    ++supported;
+    if (std::abs(p - s) > 1e-6) ++clamped;
+    f.lowest_supported_fitted_mm = std::min(f.lowest_supported_fitted_mm, s);
+    f.lowest_supported_printed_mm = std::min(f.lowest_supported_printed_mm, p);
+    f.highest_supported_fitted_mm = std::max(f.highest_supported_fitted_mm, s);
+    f.max_deviation_on_support_mm = std::max(f.max_deviation_on_support_mm, std::abs(p - s));
   }
-  f.printed_low_mm = *std::min_element(p.begin(), p.end());
-  f.printed_high_mm = *std::max_element(p.begin(), p.end());
-  f.fitted_low_mm = *std::min_element(s.begin(), s.end());
-  f.fitted_high_mm = *std::max_element(s.begin(), s.end());
-  // The level below which printing adds nothing no member asked for: the deepest supported point.
-  const double low = supported > 0 ? f.lowest_supported_printed_mm : support.low_mm();
+  f.printed_low_mm = *std::min_element(g.printed.begin(), g.printed.end());
+  f.printed_high_mm = *std::max_element(g.printed.begin(), g.printed.end());
+  f.fitted_low_mm = *std::min_element(g.fitted.begin(), g.fitted.end());
+  f.fitted_high_mm = *std::max_element(g.fitted.begin(), g.fitted.end());
+  f.support_fraction = static_cast<double>(supported) / static_cast<double>(g.printed.size());
+  f.clamped_on_support_fraction = supported > 0 ? static_cast<double>(clamped) / static_cast<double>(supported) : 0;
+}
+
+/// Plateau, recess, raised and near-flat unsupported shares of the grid: `low` is the level below
+/// which printing adds nothing no member asked for, `gentle` the height step (mm) between
+/// neighbours that counts as near flat.
+void add_area_figures(const PrintGridSamples& g, double low, double gentle, PrintedPadFigures& f) {
+  const int nx = g.nx;
+  const int ny = g.ny;
   std::size_t plateau = 0, recess = 0, raised = 0, near_flat = 0;
-  const double gentle = 0.05 * std::min(support.pad().width_mm / (nx - 1), support.pad().length_mm / (ny - 1));
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
       const std::size_t k = index_of(i, j, nx);
-      const double v = p[k];
+      const double v = g.printed[k];
       const auto within = [&](int ii, int jj, double tolerance) {
-        return ii < 0 || jj < 0 || ii >= nx || jj >= ny || std::abs(p[index_of(ii, jj, nx)] - v) <= tolerance;
+        return ii < 0 || jj < 0 || ii >= nx || jj >= ny || std::abs(g.printed[index_of(ii, jj, nx)] - v) <= tolerance;
       };
       const auto level_within = [&](double tolerance) {
         return within(i - 1, j, tolerance) && within(i + 1, j, tolerance) && within(i, j - 1, tolerance) &&
@@ -402,24 +428,37 @@ PrintedPadFigures printed_pad_figures(const std::function<double(double, double)
       };
       // 0.01 mm: the lowest supported point on this grid and on the support's own grid differ by the
       // surface's curvature between nodes (up to 2 µm measured on the bundled example).
-      if (!on[k] && v <= low + 0.01) {
+      if (!g.on[k] && v <= low + 0.01) {
         ++recess;
         continue;
       }
-      if (v > low + 0.01 && std::abs(v - s[k]) > 1e-6 && level_within(1e-9)) ++plateau;
-      if (!on[k] && v > low + 0.01) {
+      if (v > low + 0.01 && std::abs(v - g.fitted[k]) > 1e-6 && level_within(1e-9)) ++plateau;
+      if (!g.on[k] && v > low + 0.01) {
         ++raised;
         if (level_within(gentle)) ++near_flat;
       }
     }
   }
-  const double n = static_cast<double>(p.size());
-  f.support_fraction = static_cast<double>(supported) / n;
-  f.clamped_on_support_fraction = supported > 0 ? static_cast<double>(clamped) / static_cast<double>(supported) : 0;
+  const auto n = static_cast<double>(g.printed.size());
   f.plateau_fraction = static_cast<double>(plateau) / n;
   f.recess_fraction = static_cast<double>(recess) / n;
   f.raised_unsupported_fraction = static_cast<double>(raised) / n;
   f.near_flat_unsupported_fraction = static_cast<double>(near_flat) / n;
+}
+
+}  // namespace
+
+PrintedPadFigures printed_pad_figures(const std::function<double(double, double)>& printed, const BezierPatch& surface,
+                                      const PadSupport& support, double resolution_mm) {
+  const PadSupport grid(support.pad(), resolution_mm, 0, 0);
+  const PrintGridSamples samples = sample_print_grid(printed, surface, support, grid);
+  PrintedPadFigures f;
+  add_height_figures(samples, f);
+  // The level below which printing adds nothing no member asked for: the deepest supported point.
+  const double low = f.support_fraction > 0 ? f.lowest_supported_printed_mm : support.low_mm();
+  const double gentle =
+      0.05 * std::min(support.pad().width_mm / (samples.nx - 1), support.pad().length_mm / (samples.ny - 1));
+  add_area_figures(samples, low, gentle, f);
   return f;
 }
 
