@@ -128,6 +128,60 @@ std::shared_ptr<const PadSupport> recorded_support(const std::filesystem::path& 
   return nullptr;
 }
 
+/// The pad size: the mount's, or `--pad` when given.
+PadSize check_pad_size(const CheckCommandOptions& options, const MountTemplate& mount) {
+  if (options.pad.empty()) return PadSize{mount.pad.width_mm, mount.pad.length_mm};
+  if (options.pad.size() != 2 || !(options.pad[0] > 0) || !(options.pad[1] > 0)) {
+    throw InvalidInput("--pad: expected the pad's width and length in mm, e.g. 15,20");
+  }
+  return PadSize{options.pad[0], options.pad[1]};
+}
+
+/// Tip `k` read from its STL, with the support its design recorded when the pad sizes agree; warns
+/// when its pad may have been shifted by the solid stage by an amount the STL cannot tell.
+PlanTip load_check_tip(const CheckCommandOptions& options, std::size_t k, const std::vector<PlanTip>& earlier,
+                       const MountTemplate& mount, const PadSize& pad) {
+  const std::filesystem::path path = options.tips[k];
+  const MeshLoadResult loaded = load_mesh(path, parse_length_unit(options.tip_unit, "--tip-unit"));
+  std::string name = path.stem().string();
+  if (name.rfind("tip_", 0) == 0 && name.size() > 4) name = name.substr(4);
+  if (k == 1 && name == earlier.front().name) name += "'";
+  const std::string offset = options.pad_offset.empty() ? std::string("auto") : options.pad_offset[k];
+  const StlPadReference reference = parse_reference(offset, name, path);
+  PlanTip tip =
+      plan_tip_from_stl(name, path.string(), loaded.mesh, mount, pad, options.depth, reference, options.verify.tip);
+  if (auto support = recorded_support(path, name)) {
+    const PadSize& p = support->pad();
+    if (std::abs(p.width_mm - pad.width_mm) < 1e-9 && std::abs(p.length_mm - pad.length_mm) < 1e-9) {
+      tip.support = std::move(support);
+    }
+  }
+  const double lowest_above_front = tip.min_height() - tip.body_front_z_mm;
+  if (pad_offset_word(offset) == PadOffsetWord::automatic && reference.offset_mm == 0 &&
+      std::abs(lowest_above_front - mount.pad.min_height_mm) < 0.02) {
+    log_warning("tip " + name + " (" + path.string() + "): the pad's lowest point is " +
+                std::to_string(lowest_above_front) +
+                " mm above the body, the mount's minimum: the solid stage may have shifted it outward; give "
+                "--pad-offset with the shift 'tipforge solid' reported (solids.json beside the STL records it)");
+  }
+  return tip;
+}
+
+/// The tips' STL files and each folder's solids.json, hashed, for plan.json's inputs.
+std::vector<InputRecord> check_inputs(const std::vector<std::string>& tips) {
+  std::vector<InputRecord> inputs;
+  inputs.reserve(tips.size() + 1);
+  for (const std::string& tip : tips) inputs.push_back({"tip", tip, file_content_hash(tip)});
+  std::error_code ec;
+  for (const std::string& tip : tips) {
+    const std::filesystem::path solids = std::filesystem::path(tip).parent_path() / "solids.json";
+    if (std::filesystem::is_regular_file(solids, ec) && find_input(inputs, "solids") == nullptr) {
+      inputs.push_back({"solids", solids.string(), file_content_hash(solids)});
+    }
+  }
+  return inputs;
+}
+
 int run_check(const CheckCommandOptions& options, const Context& context) {
   if (options.tips.empty() || options.tips.size() > 2) {
     throw InvalidInput("--tip: expected one or two tip STL files (finger 1, finger 2), got " +
@@ -141,57 +195,15 @@ int run_check(const CheckCommandOptions& options, const Context& context) {
   const std::string mount_name = options.verify.mount.empty() ? gripper.model.mount : options.verify.mount;
   const MountTemplate mount =
       load_mount_template(resolve_template(mount_name, TemplateKind::mount, "--mount", context));
-  PadSize pad{mount.pad.width_mm, mount.pad.length_mm};
-  if (!options.pad.empty()) {
-    if (options.pad.size() != 2 || !(options.pad[0] > 0) || !(options.pad[1] > 0)) {
-      throw InvalidInput("--pad: expected the pad's width and length in mm, e.g. 15,20");
-    }
-    pad = PadSize{options.pad[0], options.pad[1]};
-  }
+  const PadSize pad = check_pad_size(options, mount);
   if (!(options.depth > 0)) throw InvalidInput("--depth: expected a positive contact depth in mm");
-  const double tip_scale = parse_length_unit(options.tip_unit, "--tip-unit");
-  const PlanTipOptions& tip_options = options.verify.tip;
   std::vector<PlanTip> tips;
-  for (std::size_t k = 0; k < options.tips.size(); ++k) {
-    const std::filesystem::path path = options.tips[k];
-    const MeshLoadResult loaded = load_mesh(path, tip_scale);
-    std::string name = path.stem().string();
-    if (name.rfind("tip_", 0) == 0 && name.size() > 4) name = name.substr(4);
-    if (k == 1 && name == tips.front().name) name += "'";
-    const std::string offset = options.pad_offset.empty() ? std::string("auto") : options.pad_offset[k];
-    const StlPadReference reference = parse_reference(offset, name, path);
-    tips.push_back(
-        plan_tip_from_stl(name, path.string(), loaded.mesh, mount, pad, options.depth, reference, tip_options));
-    if (auto support = recorded_support(path, name)) {
-      const PadSize& p = support->pad();
-      if (std::abs(p.width_mm - pad.width_mm) < 1e-9 && std::abs(p.length_mm - pad.length_mm) < 1e-9) {
-        tips.back().support = std::move(support);
-      }
-    }
-    // A pad whose lowest point sits at the mount's minimum height above the body may have been
-    // shifted by the solid stage; the STL cannot tell by how much.
-    const PlanTip& tip = tips.back();
-    const double lowest_above_front = tip.min_height() - tip.body_front_z_mm;
-    if (pad_offset_word(offset) == PadOffsetWord::automatic && reference.offset_mm == 0 &&
-        std::abs(lowest_above_front - mount.pad.min_height_mm) < 0.02) {
-      log_warning("tip " + name + " (" + path.string() + "): the pad's lowest point is " +
-                  std::to_string(lowest_above_front) +
-                  " mm above the body, the mount's minimum: the solid stage may have shifted it outward; give "
-                  "--pad-offset with the shift 'tipforge solid' reported (solids.json beside the STL records it)");
-    }
-  }
+  tips.reserve(options.tips.size());
+  for (std::size_t k = 0; k < options.tips.size(); ++k) tips.push_back(load_check_tip(options, k, tips, mount, pad));
   std::vector<VerifyPair> pairs{VerifyPair{0, tips.size() > 1 ? 1U : 0U}};
-  const PlanTip flat = flat_plan_tip(pad, options.depth, mount, tip_options);
-  std::vector<InputRecord> inputs;
-  for (const std::string& tip : options.tips) inputs.push_back({"tip", tip, file_content_hash(tip)});
-  std::error_code ec;
-  for (const std::string& tip : options.tips) {
-    const std::filesystem::path solids = std::filesystem::path(tip).parent_path() / "solids.json";
-    if (std::filesystem::is_regular_file(solids, ec) && find_input(inputs, "solids") == nullptr) {
-      inputs.push_back({"solids", solids.string(), file_content_hash(solids)});
-    }
-  }
-  return run_verify(options.verify, tips, pairs, flat, gripper, VerifyCommand::check, "", "", inputs);
+  const PlanTip flat = flat_plan_tip(pad, options.depth, mount, options.verify.tip);
+  return run_verify(options.verify, tips, pairs, flat, gripper, VerifyCommand::check, "", "",
+                    check_inputs(options.tips));
 }
 
 }  // namespace
