@@ -91,22 +91,20 @@ TEST(BranchAndPrice, ProvesEveryKOnTheRealThirtyAreaInstance) {
   }
 }
 
-// Central (stabilised) pricing duals from the first round: brute-force optima on small instances,
-// including unstructured ones whose LP is fractional (branching, so central duals at child nodes
-// with artificials in the master), and the optima without stabilisation on the real 30 areas.
-TEST(BranchAndPrice, CentralDualsGiveTheSameOptima) {
-  ClusteringOptions central = with_search(ClusteringSearch::branch_and_price);
-  central.stabilise_after_nodes = 0;
-  ClusteringOptions vertex = central;
-  vertex.stabilise_after_nodes = -1;
+/// `changed` gives the brute-force optima on small instances (structured ones from `structured_seed`,
+/// unstructured ones, whose LP is fractional so branching runs, from `random_seed`) and the same
+/// optima as `reference` on the real 30 areas, where its column generation differs somewhere.
+void expect_same_optima(const ClusteringOptions& changed, const ClusteringOptions& reference,
+                        std::uint64_t structured_seed, std::uint64_t random_seed) {
   for (int n = 6; n <= 10; ++n) {
     for (int seed = 0; seed < 2; ++seed) {
-      const Eigen::MatrixXd d = seed == 1 ? structured_matrix(n, 3, 700 + static_cast<std::uint64_t>(n), 3.0)
-                                          : random_matrix(n, 900 + static_cast<std::uint64_t>(n));
+      const Eigen::MatrixXd d = seed == 1
+                                    ? structured_matrix(n, 3, structured_seed + static_cast<std::uint64_t>(n), 3.0)
+                                    : random_matrix(n, random_seed + static_cast<std::uint64_t>(n));
       const std::vector<double> best = brute_force(d);
       for (int k = 2; k <= 4; ++k) {
         SCOPED_TRACE("n=" + std::to_string(n) + " seed=" + std::to_string(seed) + " k=" + std::to_string(k));
-        const ClusteringResult r = cluster_areas(d, k, central);
+        const ClusteringResult r = cluster_areas(d, k, changed);
         expect_valid(d, r, k);
         EXPECT_TRUE(r.optimal) << r.stop_reason;
         EXPECT_TRUE(near_relative(r.objective, best[static_cast<std::size_t>(k)], 1e-9))
@@ -118,14 +116,25 @@ TEST(BranchAndPrice, CentralDualsGiveTheSameOptima) {
   bool differs = false;
   for (int k = 2; k <= 6; ++k) {
     SCOPED_TRACE("real30 k=" + std::to_string(k));
-    const ClusteringResult a = cluster_areas(d, k, central);
-    const ClusteringResult b = cluster_areas(d, k, vertex);
+    const ClusteringResult a = cluster_areas(d, k, changed);
+    const ClusteringResult b = cluster_areas(d, k, reference);
     expect_valid(d, a, k);
     ASSERT_TRUE(a.optimal && b.optimal);
     EXPECT_TRUE(near_relative(a.objective, b.objective, 1e-9)) << a.objective << " vs " << b.objective;
     differs = differs || a.columns != b.columns || a.nodes_expanded != b.nodes_expanded;
   }
-  EXPECT_TRUE(differs) << "the central duals should change the column generation";
+  EXPECT_TRUE(differs) << "the option should change the column generation";
+}
+
+// Central (stabilised) pricing duals from the first round: brute-force optima on small instances,
+// including unstructured ones whose LP is fractional (branching, so central duals at child nodes
+// with artificials in the master), and the optima without stabilisation on the real 30 areas.
+TEST(BranchAndPrice, CentralDualsGiveTheSameOptima) {
+  ClusteringOptions central = with_search(ClusteringSearch::branch_and_price);
+  central.stabilise_after_nodes = 0;
+  ClusteringOptions vertex = central;
+  vertex.stabilise_after_nodes = -1;
+  expect_same_optima(central, vertex, 700, 900);
 }
 
 // In-out smoothing of the central duals (ClusteringOptions::dual_smoothing): brute-force optima on
@@ -137,33 +146,7 @@ TEST(BranchAndPrice, SmoothedDualsGiveTheSameOptima) {
   smoothed.dual_smoothing = 0.5;
   ClusteringOptions centre = smoothed;
   centre.dual_smoothing = 0.0;
-  for (int n = 6; n <= 10; ++n) {
-    for (int seed = 0; seed < 2; ++seed) {
-      const Eigen::MatrixXd d = seed == 1 ? structured_matrix(n, 3, 800 + static_cast<std::uint64_t>(n), 3.0)
-                                          : random_matrix(n, 1900 + static_cast<std::uint64_t>(n));
-      const std::vector<double> best = brute_force(d);
-      for (int k = 2; k <= 4; ++k) {
-        SCOPED_TRACE("n=" + std::to_string(n) + " seed=" + std::to_string(seed) + " k=" + std::to_string(k));
-        const ClusteringResult r = cluster_areas(d, k, smoothed);
-        expect_valid(d, r, k);
-        EXPECT_TRUE(r.optimal) << r.stop_reason;
-        EXPECT_TRUE(near_relative(r.objective, best[static_cast<std::size_t>(k)], 1e-9))
-            << r.objective << " vs brute force " << best[static_cast<std::size_t>(k)];
-      }
-    }
-  }
-  const Eigen::MatrixXd d = real30_matrix();
-  bool differs = false;
-  for (int k = 2; k <= 6; ++k) {
-    SCOPED_TRACE("real30 k=" + std::to_string(k));
-    const ClusteringResult a = cluster_areas(d, k, smoothed);
-    const ClusteringResult b = cluster_areas(d, k, centre);
-    expect_valid(d, a, k);
-    ASSERT_TRUE(a.optimal && b.optimal);
-    EXPECT_TRUE(near_relative(a.objective, b.objective, 1e-9)) << a.objective << " vs " << b.objective;
-    differs = differs || a.columns != b.columns || a.nodes_expanded != b.nodes_expanded;
-  }
-  EXPECT_TRUE(differs) << "the smoothing should change the column generation";
+  expect_same_optima(smoothed, centre, 800, 1900);
 }
 
 TEST(BranchAndPrice, NodeAndTimeLimitsReturnABoundedIncumbent) {
