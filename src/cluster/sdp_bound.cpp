@@ -6,6 +6,8 @@
 
 #include "sdp_bound.hpp"
 
+#include "tipforge/core/executable.hpp"
+
 #include <Eigen/Eigenvalues>
 
 #include <fcntl.h>
@@ -201,15 +203,7 @@ bool separate(const Eigen::MatrixXd& x, int count, std::vector<Cut>& cuts) {
 }  // namespace
 
 std::string find_csdp() {
-  const char* path = std::getenv("PATH");
-  std::istringstream dirs(path != nullptr ? path : "");
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    std::string candidate = (fs::path(dir) / "csdp").string();
-    if (access(candidate.c_str(), X_OK) == 0) return candidate;
-  }
-  return {};
+  return find_executable("csdp").string();
 }
 
 SdpBoundResult two_class_sdp_bound(const Eigen::MatrixXd& s, const SdpBoundLimits& limits) {

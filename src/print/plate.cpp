@@ -5,6 +5,7 @@
 #include "tipforge/core/atomic_file.hpp"
 #include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
+#include "tipforge/core/executable.hpp"
 #include "tipforge/core/format.hpp"
 #include "tipforge/core/stopwatch.hpp"
 #include "tipforge/io/mesh_io.hpp"
@@ -155,16 +156,7 @@ GcodeStats read_gcode_stats(const fs::path& gcode) {
 }
 
 fs::path find_prusa_slicer() {
-  const char* path = std::getenv("PATH");
-  std::istringstream dirs(path != nullptr ? path : "/usr/local/bin:/usr/bin:/bin");
-  std::string dir;
-  while (std::getline(dirs, dir, ':')) {
-    if (dir.empty()) continue;
-    fs::path candidate = fs::path(dir) / "prusa-slicer";
-    std::error_code ec;
-    if (fs::is_regular_file(candidate, ec)) return candidate;
-  }
-  return {};
+  return find_executable("prusa-slicer");
 }
 
 namespace {
