@@ -302,6 +302,40 @@ InnerResult inner_solve(const BezierPatch& base, const PrimitiveMatches& matches
 }  // namespace
 }  // namespace fit_detail
 
+namespace {
+
+/// One outer round's figures at debug level.
+void log_round(int round, double objective, double candidate_total, double best_total,
+               const fit_detail::InnerResult& inner, bool paper, double xy_step) {
+  std::ostringstream message;
+  message << "fit: round " << round << ": eq. 10 objective " << objective << " mm^2, with smoothness "
+          << candidate_total << " (best " << best_total << "), NLopt " << inner.status << " after " << inner.evaluations
+          << " evaluations, inner model " << inner.model_start << " -> " << inner.model_best;
+  if (paper) message << ", x-y step " << xy_step << " mm";
+  log_debug(message.str());
+}
+
+/// The best surface of the outer rounds and its figures into `result` (constraints: paper mode's,
+/// else null).
+void record_best_surface(const BezierPatch& best, const PrimitiveMatches& best_matches, double best_total,
+                         const std::vector<AreaPoints>& members, const fit_detail::PaperConstraints* constraints,
+                         FitResult& result) {
+  result.surface = best;
+  result.objective = best_matches.objective;
+  result.smoothness_energy = smoothness_energy(best, result.parameterisation);
+  result.total_objective = best_total;
+  result.member_objectives = best_matches.member_objectives;
+  result.improved = result.total_objective < result.total_objective_start;
+  for (const AreaPoints& area : members) result.residuals.push_back(surface_residuals(best, area));
+  const std::array<double, 36> d = best.jacobian_bernstein_coefficients();
+  result.min_jacobian_coefficient_mm2 = *std::min_element(d.begin(), d.end());
+  if (constraints != nullptr) {
+    result.max_constraint_violation_mm = constraints->linear_violation(free_coordinates(best, result.parameterisation));
+  }
+}
+
+}  // namespace
+
 FitResult fit_primitive_surface(const std::vector<AreaPoints>& members, const PadSize& pad, const FitOptions& options) {
   fit_detail::validate_members(members, pad, options);
   const SurfaceParameterisation parameterisation = options.parameterisation;
@@ -352,15 +386,7 @@ FitResult fit_primitive_surface(const std::vector<AreaPoints>& members, const Pa
     const BezierPatch candidate = with_free_coordinates(start, parameterisation, inner.x);
     PrimitiveMatches candidate_matches = matcher.match(candidate);
     const double candidate_total = total(candidate, candidate_matches);
-    {
-      std::ostringstream message;
-      message << "fit: round " << round << ": eq. 10 objective " << candidate_matches.objective
-              << " mm^2, with smoothness " << candidate_total << " (best " << best_total << "), NLopt " << inner.status
-              << " after " << inner.evaluations << " evaluations, inner model " << inner.model_start << " -> "
-              << inner.model_best;
-      if (paper) message << ", x-y step " << xy_step << " mm";
-      log_debug(message.str());
-    }
+    log_round(round, candidate_matches.objective, candidate_total, best_total, inner, paper, xy_step);
     if (!(candidate_total < best_total)) {
       // Paper mode: the x-y trust region was too wide for the fixed matches; retry it halved.
       if (paper && xy_step / 2 >= options.resolution_mm / 2) {
@@ -383,18 +409,7 @@ FitResult fit_primitive_surface(const std::vector<AreaPoints>& members, const Pa
     }
   }
 
-  result.surface = best;
-  result.objective = best_matches.objective;
-  result.smoothness_energy = smoothness_energy(best, parameterisation);
-  result.total_objective = best_total;
-  result.member_objectives = best_matches.member_objectives;
-  result.improved = result.total_objective < result.total_objective_start;
-  for (const AreaPoints& area : members) result.residuals.push_back(surface_residuals(best, area));
-  const std::array<double, 36> d = best.jacobian_bernstein_coefficients();
-  result.min_jacobian_coefficient_mm2 = *std::min_element(d.begin(), d.end());
-  if (paper) {
-    result.max_constraint_violation_mm = constraints->linear_violation(free_coordinates(best, parameterisation));
-  }
+  record_best_surface(best, best_matches, best_total, members, constraints.get(), result);
   return result;
 }
 
