@@ -159,28 +159,21 @@ Grasp snap_grasp(const GraspSpec& spec, const ObjectSpec& object, std::size_t in
   return grasp;
 }
 
-std::vector<Grasp> automatic_grasps(const AabbTree& tree, const PointCloud& cloud, int count,
-                                    const AutoGraspOptions& options, std::uint64_t seed,
-                                    const std::function<bool(const Grasp&)>& accept) {
-  check_auto_options(options, count);
-  if (cloud.empty()) throw InvalidInput("automatic grasps: the object's point cloud is empty");
-  if (count == 0) return {};
+namespace {
 
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  Eigen::AlignedBox3d box;
-  for (const Eigen::Vector3d& p : cloud.points) {
-    centroid += p;
-    box.extend(p);
-  }
-  centroid /= static_cast<double>(cloud.size());
-  const double diagonal = std::max(box.diagonal().norm(), 1e-9);
-  const double radius = options.centre_radius_fraction * 0.5 * box.sizes().minCoeff();
-
-  // Candidate lines (Alg. 2's getContacts). Each line has its own generator seeded from (seed,
-  // line), and uniform numbers come from the raw 64-bit output, so the candidates are the same
-  // with every standard library.
-  std::vector<Grasp> candidates;
+/// Automatic grasp candidates with their |n1 + n2|.
+struct GraspCandidates {
+  std::vector<Grasp> grasps;
   std::vector<double> antipodality;
+};
+
+/// Alg. 2's getContacts: `options.lines` random lines through a ball about the cloud's centroid,
+/// each kept as a grasp when its outermost hits are within the opening range and antipodal enough.
+/// Each line has its own generator seeded from (seed, line), and uniform numbers come from the raw
+/// 64-bit output, so the candidates are the same with every standard library.
+GraspCandidates candidate_grasps(const AabbTree& tree, const Eigen::Vector3d& centroid, double radius,
+                                 const AutoGraspOptions& options, std::uint64_t seed) {
+  GraspCandidates candidates;
   for (int line = 0; line < options.lines; ++line) {
     UniformDraw unit(mix_seed(seed, static_cast<std::uint64_t>(line)));
     const double alpha = 2.0 * pi * unit();
@@ -213,35 +206,62 @@ std::vector<Grasp> automatic_grasps(const AabbTree& tree, const PointCloud& clou
     grasp.t = (std::cos(phi) * u + std::sin(phi) * v).normalized();
     grasp.label = "auto";
     grasp.automatic = true;
-    candidates.push_back(grasp);
-    antipodality.push_back(antipodal);
+    candidates.grasps.push_back(grasp);
+    candidates.antipodality.push_back(antipodal);
   }
+  return candidates;
+}
 
-  // Greedy farthest-point selection; the first pick is the most antipodal candidate.
+/// Greedy farthest-point selection of up to `count` accepted candidates; the first pick is the
+/// most antipodal candidate. Distances are grasp_distance with the object's `diagonal`.
+std::vector<Grasp> farthest_grasps(const GraspCandidates& candidates, int count, double diagonal,
+                                   const std::function<bool(const Grasp&)>& accept) {
+  const std::vector<Grasp>& grasps = candidates.grasps;
   std::vector<Grasp> chosen;
-  std::vector<bool> used(candidates.size(), false);
-  std::vector<double> min_distance(candidates.size(), std::numeric_limits<double>::infinity());
+  std::vector<bool> used(grasps.size(), false);
+  std::vector<double> min_distance(grasps.size(), std::numeric_limits<double>::infinity());
   while (static_cast<int>(chosen.size()) < count) {
-    std::size_t best = candidates.size();
-    for (std::size_t c = 0; c < candidates.size(); ++c) {
+    std::size_t best = grasps.size();
+    for (std::size_t c = 0; c < grasps.size(); ++c) {
       if (used[c]) continue;
-      if (best == candidates.size()) {
+      if (best == grasps.size()) {
         best = c;
         continue;
       }
-      const bool better = chosen.empty() ? antipodality[c] < antipodality[best] : min_distance[c] > min_distance[best];
+      const bool better = chosen.empty() ? candidates.antipodality[c] < candidates.antipodality[best]
+                                         : min_distance[c] > min_distance[best];
       if (better) best = c;
     }
-    if (best == candidates.size()) break;
+    if (best == grasps.size()) break;
     used[best] = true;
-    if (accept && !accept(candidates[best])) continue;
-    chosen.push_back(candidates[best]);
-    for (std::size_t c = 0; c < candidates.size(); ++c) {
-      if (!used[c])
-        min_distance[c] = std::min(min_distance[c], grasp_distance(candidates[c], candidates[best], diagonal));
+    if (accept && !accept(grasps[best])) continue;
+    chosen.push_back(grasps[best]);
+    for (std::size_t c = 0; c < grasps.size(); ++c) {
+      if (!used[c]) min_distance[c] = std::min(min_distance[c], grasp_distance(grasps[c], grasps[best], diagonal));
     }
   }
   return chosen;
+}
+
+}  // namespace
+
+std::vector<Grasp> automatic_grasps(const AabbTree& tree, const PointCloud& cloud, int count,
+                                    const AutoGraspOptions& options, std::uint64_t seed,
+                                    const std::function<bool(const Grasp&)>& accept) {
+  check_auto_options(options, count);
+  if (cloud.empty()) throw InvalidInput("automatic grasps: the object's point cloud is empty");
+  if (count == 0) return {};
+
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& p : cloud.points) {
+    centroid += p;
+    box.extend(p);
+  }
+  centroid /= static_cast<double>(cloud.size());
+  const double diagonal = std::max(box.diagonal().norm(), 1e-9);
+  const double radius = options.centre_radius_fraction * 0.5 * box.sizes().minCoeff();
+  return farthest_grasps(candidate_grasps(tree, centroid, radius, options, seed), count, diagonal, accept);
 }
 
 }  // namespace tipforge
