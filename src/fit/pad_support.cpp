@@ -2,6 +2,7 @@
 
 #include "tipforge/fit/pad_support.hpp"
 
+#include "tipforge/core/constants.hpp"
 #include "tipforge/core/errors.hpp"
 #include "tipforge/core/format.hpp"
 
@@ -85,7 +86,7 @@ void harmonic_fill(std::vector<double>& value, const std::vector<std::uint8_t>& 
   }
   // Over-relaxation factor of the model problem on the longer side; stop when no node moves by
   // more than 1e-7 mm (far below the print grid's resolution).
-  const double omega = 2.0 / (1.0 + std::sin(M_PI / std::max(nx, ny)));
+  const double omega = 2.0 / (1.0 + std::sin(pi / std::max(nx, ny)));
   for (int sweep = 0; sweep < 20000; ++sweep) {
     double change = 0;
     for (std::size_t k = 0; k < value.size(); ++k) {

@@ -110,10 +110,7 @@ class OffReader {
   void read_vertices(IndexedTriangles& out) {
     out.positions.resize(vertices_);
     for (std::size_t v = 0; v < vertices_; ++v) {
-      if (!lines_.next(line_, number_)) {
-        throw InvalidInput(prefix(path_) + "the file ends at vertex " + std::to_string(v) + " of " +
-                           std::to_string(vertices_) + " promised by the header");
-      }
+      next_data_line("vertex", v, vertices_);
       const std::vector<std::string_view> words = words_of(line_);
       Eigen::Vector3d& p = out.positions[v];
       if (words.size() < 3 || !parse_word(words[0], p.x()) || !parse_word(words[1], p.y()) ||
@@ -127,10 +124,7 @@ class OffReader {
   void read_faces(IndexedTriangles& out) {
     out.faces.reserve(faces_);
     for (std::size_t f = 0; f < faces_; ++f) {
-      if (!lines_.next(line_, number_)) {
-        throw InvalidInput(prefix(path_) + "the file ends at face " + std::to_string(f) + " of " +
-                           std::to_string(faces_) + " promised by the header");
-      }
+      next_data_line("face", f, faces_);
       const std::vector<int> index = face_indices(f);
       for (std::size_t k = 1; k + 1 < index.size(); ++k) out.faces.push_back({index[0], index[k], index[k + 1]});
     }
@@ -145,6 +139,14 @@ class OffReader {
   }
 
  private:
+  /// Reads the line of `what` number `index` of the `count` the header promised.
+  void next_data_line(const char* what, std::size_t index, std::size_t count) {
+    if (!lines_.next(line_, number_)) {
+      throw InvalidInput(prefix(path_) + "the file ends at " + what + " " + std::to_string(index) + " of " +
+                         std::to_string(count) + " promised by the header");
+    }
+  }
+
   [[noreturn]] void fail(const std::string& what) const {
     throw InvalidInput(prefix(path_) + "line " + std::to_string(number_) + ": " + what);
   }
