@@ -46,6 +46,10 @@ struct GraspContext {
   double line_min = 0;
   double line_max = 0;  ///< see line_min
   OpeningRange range;   ///< Ω1 … Ω2 with the gripper's misalignment
+  /// Whether a line's γ limits use what its centre and the line itself already hold (the centre's
+  /// least colliding grasp, the line's K best; same results, fewer nearest-node searches). False:
+  /// each line on its own, the reference the tests compare with.
+  bool shared_limits = true;
 };
 
 /// Validates the options and the tips and derives the context.

@@ -87,9 +87,16 @@ namespace {
 /// (stopped early past `bound`) and the collision check.
 class LineSearch {
  public:
-  LineSearch(const GraspContext& ctx, const LineTask& task, double bound, bool have_free, int level,
-             std::size_t task_index)
-      : ctx_(ctx), task_(task), bound_(bound), have_free_(have_free), level_(level), task_index_(task_index) {}
+  /// `centre_least`: the centre's least colliding candidate before this chunk (null when none).
+  LineSearch(const GraspContext& ctx, const LineTask& task, double bound, bool have_free, const Candidate* centre_least,
+             int level, std::size_t task_index)
+      : ctx_(ctx),
+        task_(task),
+        bound_(bound),
+        have_free_(have_free),
+        centre_least_(centre_least),
+        level_(level),
+        task_index_(task_index) {}
 
   LineResult run(const Eigen::Vector3d& centre) {
     out_.line.centre_index = task_.centre_index;
@@ -186,7 +193,12 @@ class LineSearch {
       out_.collision_seconds += watch.seconds();
       if (c.collision.checked) ++out_.checks;
     }
-    if (check_first && !c.collision.collides) c.cost = bounded_cost(swapped, offset1, offset2, inf);
+    if (check_first && !c.collision.collides) {
+      // Summed by index against the line's own K-th best: an exact γ is the unlimited one to the
+      // bit, and a grasp past it cannot enter its centre's K best (the line's are merged first).
+      c.cost = bounded_cost(swapped, offset1, offset2, line_bound(), GammaOrder::index);
+      if (c.cost == inf) return;
+    }
     if (c.collision.collides) {
       ++out_.collided;
       if (check_first && !ranks_colliding(c, swapped)) return;
@@ -202,13 +214,33 @@ class LineSearch {
   /// Not once a collision-free grasp is ranked, nor after a tip-body collision (always less
   /// severe), nor when γ provably exceeds the least colliding one's (summed by index, an exact γ
   /// is the one the ranking always used; the slack lies far above rounding).
+  /// The centre's least colliding candidate before this chunk counts as well: a grasp that cannot
+  /// beat it cannot change the centre's (nor the search's) least colliding one, whichever the
+  /// line's is.
   [[nodiscard]] bool ranks_colliding(Candidate& c, bool swapped) const {
     if (have_free_) return false;
     const std::optional<Candidate>& least = out_.best_colliding;
     if (least && least->severity < severity_other) return false;
-    const double limit = least ? least->cost * (1 + 1e-9) + 1e-12 : inf;
+    const Candidate* centre = ctx_.shared_limits ? centre_least_ : nullptr;
+    if (centre != nullptr && centre->severity < severity_other) return false;
+    double limit = least ? slack_limit(least->cost) : inf;
+    if (centre != nullptr) limit = std::min(limit, slack_limit(centre->cost));
     c.cost = bounded_cost(swapped, c.offset1, c.offset2, limit, GammaOrder::index);
     return c.cost != inf;
+  }
+
+  /// A limit on γ that keeps every cost equal to `cost` exact (the slack lies far above rounding).
+  static double slack_limit(double cost) { return cost * (1 + 1e-9) + 1e-12; }
+
+  /// The K-th best cost of this line's collision-free candidates so far (with slack), or +∞.
+  [[nodiscard]] double line_bound() const {
+    const std::size_t keep = static_cast<std::size_t>(ctx_.options->ranked_candidates);
+    if (!ctx_.shared_limits || out_.candidates.size() < keep) return inf;
+    thread_local std::vector<double> costs;
+    costs.clear();
+    for (const Candidate& k : out_.candidates) costs.push_back(k.cost);
+    std::nth_element(costs.begin(), costs.begin() + static_cast<std::ptrdiff_t>(keep - 1), costs.end());
+    return slack_limit(costs[keep - 1]);
   }
 
   /// γ(τ1, C at tip1) + γ(τ2, C at tip2) of eq. 12, or +∞ once it provably exceeds the bound.
@@ -220,10 +252,7 @@ class LineSearch {
                                     GammaOrder order = GammaOrder::farthest_first) const {
     const std::vector<Eigen::Vector3d>& first = swapped ? area2_ : area1_;
     const std::vector<Eigen::Vector3d>& second = swapped ? area1_ : area2_;
-    const BoundedGamma ga = gamma_bounded(*ctx_.tip1, first, bound, offset1, order);
-    if (!ga.exact) return inf;
-    const BoundedGamma gb = gamma_bounded(*ctx_.tip2, second, bound - ga.value, offset2, order);
-    return gb.exact ? ga.value + gb.value : inf;
+    return pair_gamma_bounded(*ctx_.tip1, first, offset1, *ctx_.tip2, second, offset2, bound, order);
   }
 
   /// The candidate at θ index k in the reported orientation (tip1 at grasp.c1).
@@ -267,6 +296,7 @@ class LineSearch {
   const LineTask& task_;
   double bound_;
   bool have_free_;
+  const Candidate* centre_least_;
   int level_;
   std::size_t task_index_;
   LineResult out_;
@@ -360,7 +390,8 @@ void GraspSearch::search_chunk(const std::vector<LineTask>& tasks, std::size_t f
   parallel_for(last - first, threads_, [&](std::size_t i) {
     const LineTask& task = tasks[first + i];
     const auto c = static_cast<std::size_t>(task.centre_index);
-    results[i] = LineSearch(ctx_, task, bounds[c], have_free[c] != 0, level, first + i).run(centres_[c]);
+    const Candidate* least = colliding_[c] ? &*colliding_[c] : nullptr;
+    results[i] = LineSearch(ctx_, task, bounds[c], have_free[c] != 0, least, level, first + i).run(centres_[c]);
   });
   // Merged in line order, whatever the thread count.
   for (LineResult& r : results) {

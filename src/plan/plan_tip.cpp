@@ -522,61 +522,102 @@ BoundedGamma bounded_mean(const Order& order, double n, double limit, Term&& ter
   return BoundedGamma{sum / n, true};
 }
 
-/// γ as the mean over the area: each point's nearest τ node. With a limit, the points farthest
-/// from the node under them first (their terms are likely the largest, so a hopeless candidate
-/// stops after few nearest-node searches), or in index order when asked (then an exact γ is the
-/// unlimited one to the bit).
-BoundedGamma gamma_over_area(const TipSurfaceIndex& index, const std::vector<Eigen::Vector3d>& area, double limit,
-                             GammaOrder sum_order) {
-  const double n = static_cast<double>(area.size());
-  const auto term = [&](std::size_t k) {
-    const Eigen::Vector3d& p = area[k];
-    return p.z() - index.nearest_z(p.x(), p.y(), p.z());
-  };
-  if (!std::isfinite(limit) || index.flat) {
-    double sum = 0;
-    for (std::size_t k = 0; k < area.size(); ++k) {
-      const double dz = term(k);
-      sum += dz * dz;
-    }
-    return BoundedGamma{sum / n, !(sum > limit * n)};
+/// The terms of γ over an area with a limit, ready to be summed: each point's floor
+/// (TipSurfaceIndex::gap_floor, no search), the summing order and the floors still to come.
+struct AreaTerms {
+  const TipSurfaceIndex* index = nullptr;
+  const std::vector<Eigen::Vector3d>* area = nullptr;
+  std::vector<std::pair<double, std::uint32_t>> order;  // (key, point): summed in this order
+  std::vector<double> floors;                           // per point, the floor's square
+  std::vector<double> rest;                             // rest[i]: the floors of order[i …]
+  double floor_sum = 0;                                 // over the points, in index order
+  double n = 0;                                         // points
+
+  /// Point order[i]'s term, (p_z − z of its nearest node)².
+  [[nodiscard]] double term(std::size_t i) const {
+    const Eigen::Vector3d& p = (*area)[order[i].second];
+    const double dz = p.z() - index->nearest_z(p.x(), p.y(), p.z());
+    return dz * dz;
   }
-  // Each term's floor (TipSurfaceIndex::gap_floor) costs no search: their sum proves most hopeless
-  // candidates hopeless at once, and the floors of the terms not yet summed stop the exact sum
-  // sooner. The exact sum runs in the same order as without floors, so an exact γ is the same to
-  // the bit; the slack (far above the sums' rounding) keeps every γ within the limit exact.
-  thread_local std::vector<std::pair<double, std::uint32_t>> order;
-  thread_local std::vector<double> floors;
-  order.clear();
-  floors.resize(area.size());
-  double floor_sum = 0;
+};
+
+/// Fills `t` for an area against a curved tip's index: the floors in index order, then the order
+/// (the points farthest from the node under them first: their terms are likely the largest, so a
+/// hopeless candidate stops after few nearest-node searches; or by index when asked, then an exact
+/// γ is the unlimited one to the bit) and the floors still to come along it. Floor-only proofs
+/// need only floor_sum, so the order is built by `finish_terms`.
+void prepare_terms(const TipSurfaceIndex& index, const std::vector<Eigen::Vector3d>& area, GammaOrder sum_order,
+                   AreaTerms& t) {
+  t.index = &index;
+  t.area = &area;
+  t.n = static_cast<double>(area.size());
+  t.order.clear();
+  t.floors.resize(area.size());
+  t.floor_sum = 0;
   for (std::size_t k = 0; k < area.size(); ++k) {
     const Eigen::Vector3d& p = area[k];
     const std::size_t under = index.under_index(p.x(), p.y());
-    order.emplace_back(sum_order == GammaOrder::index ? 0.0 : -std::abs(p.z() - index.z[under]),
-                       static_cast<std::uint32_t>(k));
+    t.order.emplace_back(sum_order == GammaOrder::index ? 0.0 : -std::abs(p.z() - index.z[under]),
+                         static_cast<std::uint32_t>(k));
     const double g = index.gap_floor(p.x(), p.y(), p.z(), under);
-    floors[k] = g * g;
-    floor_sum += floors[k];
+    t.floors[k] = g * g;
+    t.floor_sum += t.floors[k];
   }
-  const double stop = limit * n;
-  const double slack = 1e-9 * std::abs(stop);
-  if (floor_sum > stop + slack) return BoundedGamma{floor_sum / n, false};
+}
+
+void finish_terms(GammaOrder sum_order, AreaTerms& t) {
   if (sum_order == GammaOrder::farthest_first) {
-    const auto head = order.begin() + static_cast<std::ptrdiff_t>(order.size() / 4);
-    std::nth_element(order.begin(), head, order.end());
+    const auto head = t.order.begin() + static_cast<std::ptrdiff_t>(t.order.size() / 4);
+    std::nth_element(t.order.begin(), head, t.order.end());
   }
-  thread_local std::vector<double> rest;  // rest[i]: the floors of order[i …]
-  rest.assign(order.size() + 1, 0.0);
-  for (std::size_t i = order.size(); i-- > 0;) rest[i] = rest[i + 1] + floors[order[i].second];
+  t.rest.assign(t.order.size() + 1, 0.0);
+  for (std::size_t i = t.order.size(); i-- > 0;) t.rest[i] = t.rest[i + 1] + t.floors[t.order[i].second];
+}
+
+/// The unlimited γ over an area (flat tips too): the plain sum in index order.
+BoundedGamma plain_gamma_over_area(const TipSurfaceIndex& index, const std::vector<Eigen::Vector3d>& area,
+                                   double limit) {
+  const double n = static_cast<double>(area.size());
   double sum = 0;
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const double dz = term(order[i].second);
+  for (const Eigen::Vector3d& p : area) {
+    const double dz = p.z() - index.nearest_z(p.x(), p.y(), p.z());
     sum += dz * dz;
-    if (sum > stop) return BoundedGamma{sum / n, false};
-    if (sum + rest[i + 1] > stop + slack) return BoundedGamma{(sum + rest[i + 1]) / n, false};
   }
-  return BoundedGamma{sum / n, true};
+  return BoundedGamma{sum / n, !(sum > limit * n)};
+}
+
+/// γ as the mean over the area: each point's nearest τ node, stopped once the mean provably
+/// exceeds `limit`.
+BoundedGamma gamma_over_area(const TipSurfaceIndex& index, const std::vector<Eigen::Vector3d>& area, double limit,
+                             GammaOrder sum_order) {
+  if (!std::isfinite(limit) || index.flat) return plain_gamma_over_area(index, area, limit);
+  // The floors' sum proves most hopeless candidates hopeless at once, and the floors of the terms
+  // not yet summed stop the exact sum sooner. The exact sum runs in the same order as without
+  // floors, so an exact γ is the same to the bit; the slack (far above the sums' rounding) keeps
+  // every γ within the limit exact.
+  thread_local AreaTerms t;
+  prepare_terms(index, area, sum_order, t);
+  const double stop = limit * t.n;
+  const double slack = 1e-9 * std::abs(stop);
+  if (t.floor_sum > stop + slack) return BoundedGamma{t.floor_sum / t.n, false};
+  finish_terms(sum_order, t);
+  double sum = 0;
+  for (std::size_t i = 0; i < t.order.size(); ++i) {
+    sum += t.term(i);
+    if (sum > stop) return BoundedGamma{sum / t.n, false};
+    if (sum + t.rest[i + 1] > stop + slack) return BoundedGamma{(sum + t.rest[i + 1]) / t.n, false};
+  }
+  return BoundedGamma{sum / t.n, true};
+}
+
+/// `area` moved by −δ along Z^F into `out`: τ + δ against C is τ against C − δ (z differences and
+/// 3-D distances alike). Returns the area to use (`area` itself when δ = 0).
+const std::vector<Eigen::Vector3d>& shifted_area(const std::vector<Eigen::Vector3d>& area, double offset,
+                                                 std::vector<Eigen::Vector3d>& out) {
+  if (offset == 0.0) return area;
+  out.assign(area.begin(), area.end());
+  for (Eigen::Vector3d& p : out) p.z() -= offset;
+  return out;
 }
 
 /// γ as the mean over τ: each node's nearest area point.
@@ -587,20 +628,76 @@ BoundedGamma gamma_over_tau(const PlanTip& tip, const std::vector<Eigen::Vector3
                       [&](const Eigen::Vector3d& q) { return q.z() - area[tree.nearest(q).index].z(); });
 }
 
+/// γ1 + γ2 of two prepared areas against `limit`, their exact sums interleaved: a pair whose
+/// second γ rules it out stops before the first is summed in full. Each sum keeps its own order,
+/// and the final tests are those of two gamma_bounded calls (the second against limit − γ1), so
+/// the result is theirs to the bit. The early stops compare the partial sums plus the floors
+/// still to come of both with the limit plus a slack far above the sums' rounding: past it, the
+/// sequential calls reject too.
+double interleaved_pair_sum(AreaTerms& a, AreaTerms& b, double limit, GammaOrder sum_order) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double cap = limit + 1e-9 * std::abs(limit);
+  if (a.floor_sum / a.n + b.floor_sum / b.n > cap) return inf;
+  finish_terms(sum_order, a);
+  finish_terms(sum_order, b);
+  const double stop_a = limit * a.n;
+  double sum_a = 0;
+  double sum_b = 0;
+  std::size_t i = 0;
+  std::size_t j = 0;
+  const std::size_t na = a.order.size();
+  const std::size_t nb = b.order.size();
+  // Farthest first, both sums advance at the same pace (as a fraction of their points); in index
+  // order the terms carry no hint of their size, and the first sum goes first.
+  const bool paced = sum_order == GammaOrder::farthest_first;
+  while (i < na || j < nb) {
+    if (paced ? j == nb || (i < na && i * nb <= j * na) : i < na) {
+      sum_a += a.term(i++);
+      if (sum_a > stop_a) return inf;
+    } else {
+      sum_b += b.term(j++);
+    }
+    if ((sum_a + a.rest[i]) / a.n + (sum_b + b.rest[j]) / b.n > cap) return inf;
+  }
+  const double ga = sum_a / a.n;
+  if (sum_b > (limit - ga) * b.n) return inf;
+  return ga + sum_b / b.n;
+}
+
 }  // namespace
 
 BoundedGamma gamma_bounded(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double limit, double offset,
                            GammaOrder sum_order) {
-  if (offset != 0.0) {
-    // τ + δ against C is τ against C − δ (z differences and 3-D distances alike).
-    thread_local std::vector<Eigen::Vector3d> shifted;
-    shifted.assign(area.begin(), area.end());
-    for (Eigen::Vector3d& p : shifted) p.z() -= offset;
-    return gamma_bounded(tip, shifted, limit, 0.0, sum_order);
-  }
+  thread_local std::vector<Eigen::Vector3d> shifted;
+  const std::vector<Eigen::Vector3d>& moved = shifted_area(area, offset, shifted);
   // The mean runs over the smaller set (equal sizes: over τ, the first argument).
-  if (area.size() < tip.sample_count()) return gamma_over_area(*tip.index, area, limit, sum_order);
-  return gamma_over_tau(tip, area, limit);
+  if (moved.size() < tip.sample_count()) return gamma_over_area(*tip.index, moved, limit, sum_order);
+  return gamma_over_tau(tip, moved, limit);
+}
+
+double pair_gamma_bounded(const PlanTip& tip1, const std::vector<Eigen::Vector3d>& area1, double offset1,
+                          const PlanTip& tip2, const std::vector<Eigen::Vector3d>& area2, double offset2, double limit,
+                          GammaOrder sum_order) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const auto sequential = [&] {
+    const BoundedGamma ga = gamma_bounded(tip1, area1, limit, offset1, sum_order);
+    if (!ga.exact) return inf;
+    const BoundedGamma gb = gamma_bounded(tip2, area2, limit - ga.value, offset2, sum_order);
+    return gb.exact ? ga.value + gb.value : inf;
+  };
+  // Interleaved only where both sums are floored searches over the area (the usual case); flat
+  // tips, no limit and γ over τ keep the sequential sums.
+  const auto over_area = [](const PlanTip& tip, const std::vector<Eigen::Vector3d>& area) {
+    return !area.empty() && area.size() < tip.sample_count() && !tip.index->flat;
+  };
+  if (!std::isfinite(limit) || !over_area(tip1, area1) || !over_area(tip2, area2)) return sequential();
+  thread_local std::vector<Eigen::Vector3d> shifted1;
+  thread_local std::vector<Eigen::Vector3d> shifted2;
+  thread_local AreaTerms a;
+  thread_local AreaTerms b;
+  prepare_terms(*tip1.index, shifted_area(area1, offset1, shifted1), sum_order, a);
+  prepare_terms(*tip2.index, shifted_area(area2, offset2, shifted2), sum_order, b);
+  return interleaved_pair_sum(a, b, limit, sum_order);
 }
 
 double gamma(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double offset) {
