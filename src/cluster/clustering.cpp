@@ -23,6 +23,10 @@ namespace {
 using cluster_detail::Budget;
 using cluster_detail::SearchOutcome;
 
+// A semidefinite bound within this relative distance of the incumbent proves it optimal: the
+// tolerance branch-and-price proves to (GLPK's), far above the certified bound's rounding.
+constexpr double sdp_proof_tolerance = 1e-9;
+
 void check_shape(const Eigen::MatrixXd& d) {
   if (d.rows() < 1 || d.rows() != d.cols()) {
     std::ostringstream msg;
@@ -183,20 +187,33 @@ Searched run_uniform_cost(const Eigen::MatrixXd& s, int k, const ClusteringOptio
   return r;
 }
 
-// K = 2: the certified semidefinite bound (sdp_bound.hpp) when it beats the bound so far.
-void add_sdp_bound(const Eigen::MatrixXd& s, const ClusteringOptions& options, double seconds, Searched& r) {
+// Whether the semidefinite bound runs for this K (ClusteringOptions::sdp_bound).
+bool wants_sdp(const Eigen::MatrixXd& s, int k, const ClusteringOptions& options) {
+  if (!options.sdp_bound || k < 2 || s.rows() <= k) return false;
+  return k == 2 || s.rows() >= static_cast<Eigen::Index>(options.sdp_areas_per_class) * k;
+}
+
+// The certified semidefinite bound (sdp_bound.hpp) when it beats the bound so far; it proves the
+// incumbent optimal when it reaches it within the relative 1e-9 branch-and-price proves to.
+void add_sdp_bound(const Eigen::MatrixXd& s, int k, const ClusteringOptions& options, double seconds, Searched& r) {
   cluster_detail::SdpBoundLimits limits;
   limits.rounds = std::max(1, options.sdp_rounds);
   limits.cuts_per_area = std::max(1, options.sdp_cuts_per_area);
   limits.time_limit_s = options.time_limit_s > 0.0 ? seconds : 0.0;
-  const cluster_detail::SdpBoundResult sdp = cluster_detail::two_class_sdp_bound(s, limits);
+  limits.stop_at_half = r.outcome.half_objective * (1.0 - sdp_proof_tolerance);
+  const cluster_detail::SdpBoundResult sdp = cluster_detail::partition_sdp_bound(s, k, limits);
   if (!sdp.ran) {
-    log_debug("clustering K = 2: no semidefinite bound: " + sdp.note);
+    log_debug("clustering K = " + std::to_string(k) + ": no semidefinite bound: " + sdp.note);
     return;
   }
   if (sdp.half_lower_bound <= r.outcome.half_lower_bound) return;
   r.outcome.half_lower_bound = std::min(sdp.half_lower_bound, r.outcome.half_objective);
   r.method = "sdp";
+  if (sdp.half_lower_bound >= limits.stop_at_half) {
+    r.outcome.half_lower_bound = r.outcome.half_objective;
+    r.outcome.complete = true;
+    r.stop_reason = "optimal";
+  }
 }
 
 // Depth-first branch-and-bound and / or branch-and-price from the k-medoids partition.
@@ -227,8 +244,8 @@ Searched run_exact(const Eigen::MatrixXd& s, int k, const ClusteringOptions& opt
     if (nodes_left > 0) nodes_left = std::max<std::int64_t>(1, nodes_left - budget.nodes());
     line.update(r.outcome.half_lower_bound, r.outcome.half_objective);
   }
-  if (bp && !r.outcome.complete && k == 2 && s.rows() > 2 && options.sdp_bound) {
-    add_sdp_bound(s, options, seconds_left(options, elapsed()), r);
+  if (bp && !r.outcome.complete && wants_sdp(s, k, options)) {
+    add_sdp_bound(s, k, options, seconds_left(options, elapsed()), r);
     line.update(r.outcome.half_lower_bound, r.outcome.half_objective);
   }
   if (bp && !r.outcome.complete) {

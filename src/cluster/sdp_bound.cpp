@@ -36,14 +36,41 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// A triangle inequality s_ij X_ij + s_jk X_jk + s_ik X_ik ≥ −1 over i < j < k with an even number of
-// minus signs: type 0 = (+, +, +), 1 = (+, −, −), 2 = (−, +, −), 3 = (−, −, +).
+// A valid inequality Σ coefficient · X_ab ≥ rhs of the K-partition relaxation, over `members`
+// (ascending). Types: 0 = clique, Σ_{a<b ∈ Q} X_ab ≥ −K/2 over |Q| = K + 1 areas (for K = 2 the
+// triangle (+, +, +)); 1, 2, 3 = triangle X_ij + X_jk + X_ik with two signs flipped ≥ −1, i.e.
+// (+, −, −), (−, +, −), (−, −, +) over i < j < k; 4 = pair X_ij ≥ −1/(K − 1) (K ≥ 3).
 struct Cut {
-  int i, j, k, type;
-  bool operator<(const Cut& o) const { return std::tie(i, j, k, type) < std::tie(o.i, o.j, o.k, o.type); }
+  std::vector<int> members;
+  int type = 0;
+  bool operator<(const Cut& o) const { return std::tie(members, type) < std::tie(o.members, o.type); }
 };
 
 constexpr double signs[4][3] = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+
+struct Term {
+  int a, b;
+  double coefficient;
+};
+
+// The terms of a cut (pairs a < b) and its right-hand side, for K classes.
+std::vector<Term> cut_terms(const Cut& c, int k, double& rhs) {
+  std::vector<Term> terms;
+  const std::vector<int>& v = c.members;
+  if (c.type == 4) {
+    rhs = -1.0 / (k - 1);
+    terms.push_back({v[0], v[1], 1.0});
+  } else if (c.type == 0) {
+    rhs = -0.5 * k;
+    for (std::size_t p = 0; p < v.size(); ++p)
+      for (std::size_t q = p + 1; q < v.size(); ++q) terms.push_back({v[p], v[q], 1.0});
+  } else {
+    rhs = -1.0;
+    const int pairs[3][2] = {{v[0], v[1]}, {v[1], v[2]}, {v[0], v[2]}};
+    for (int e = 0; e < 3; ++e) terms.push_back({pairs[e][0], pairs[e][1], signs[c.type][e]});
+  }
+  return terms;
+}
 
 // Removes the folder and its files when the bound is done.
 class TempDir {
@@ -65,26 +92,28 @@ class TempDir {
 };
 
 // SDPA sparse format: max tr(C X) s.t. tr(A_i X) = a_i; block 1 is X (N × N), block 2 the cuts'
-// slacks (diagonal), so cut p reads Σ s X − slack_p = −1.
-bool write_problem(const std::string& file, const Eigen::MatrixXd& s, const std::vector<Cut>& cuts) {
+// slacks (diagonal), so cut p reads Σ coefficient · X − slack_p = rhs_p. C_ij = −(K − 1)/(2K) S_ij.
+bool write_problem(const std::string& file, const Eigen::MatrixXd& s, int k, const std::vector<Cut>& cuts) {
   const int n = static_cast<int>(s.rows());
   std::ofstream out(file);
   out.precision(17);
   out << n + static_cast<int>(cuts.size()) << '\n' << (cuts.empty() ? 1 : 2) << '\n' << n;
   if (!cuts.empty()) out << ' ' << -static_cast<int>(cuts.size());
   out << '\n';
+  std::vector<std::vector<Term>> terms(cuts.size());
+  std::vector<double> rhs(cuts.size(), 0.0);
+  for (std::size_t p = 0; p < cuts.size(); ++p) terms[p] = cut_terms(cuts[p], k, rhs[p]);
   for (int i = 0; i < n; ++i) out << "1 ";
-  for (std::size_t p = 0; p < cuts.size(); ++p) out << "-1 ";
+  for (double r : rhs) out << r << ' ';
   out << '\n';
+  const double scale = -0.5 * (k - 1) / k;
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)
-      if (s(i, j) != 0.0) out << "0 1 " << i + 1 << ' ' << j + 1 << ' ' << -0.25 * s(i, j) << '\n';
+      if (s(i, j) != 0.0) out << "0 1 " << i + 1 << ' ' << j + 1 << ' ' << scale * s(i, j) << '\n';
   for (int i = 0; i < n; ++i) out << i + 1 << " 1 " << i + 1 << ' ' << i + 1 << " 1\n";
   for (std::size_t p = 0; p < cuts.size(); ++p) {
-    const Cut& c = cuts[p];
-    const int a[3][2] = {{c.i, c.j}, {c.j, c.k}, {c.i, c.k}};
-    for (int e = 0; e < 3; ++e)
-      out << n + p + 1 << " 1 " << a[e][0] + 1 << ' ' << a[e][1] + 1 << ' ' << 0.5 * signs[c.type][e] << '\n';
+    for (const Term& e : terms[p])
+      out << n + p + 1 << " 1 " << e.a + 1 << ' ' << e.b + 1 << ' ' << 0.5 * e.coefficient << '\n';
     out << n + p + 1 << " 2 " << p + 1 << ' ' << p + 1 << " -1\n";
   }
   return static_cast<bool>(out);
@@ -147,11 +176,11 @@ bool read_solution(const std::string& file, int m, Eigen::MatrixXd& x, std::vect
   return true;
 }
 
-// The certified bound of the dual vector y (see sdp_bound.hpp): half objective ≥ ½ Σ_{i<j} S −
-// (Σ y_i + Σ w_p + N λ_max(M)), w_p = max(0, −y_{N+p}).
-double certify(const Eigen::MatrixXd& s, const std::vector<Cut>& cuts, const std::vector<double>& y) {
+// The certified bound of the dual vector y (see sdp_bound.hpp): half objective ≥ Σ_{i<j} S / K −
+// (Σ y_i − Σ w_p rhs_p + N λ_max(M)), w_p = max(0, −y_{N+p}).
+double certify(const Eigen::MatrixXd& s, int k, const std::vector<Cut>& cuts, const std::vector<double>& y) {
   const auto n = s.rows();
-  Eigen::MatrixXd m = -0.25 * s;
+  Eigen::MatrixXd m = (-0.5 * (k - 1) / k) * s;
   m.diagonal().setZero();
   double dual = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -161,43 +190,99 @@ double certify(const Eigen::MatrixXd& s, const std::vector<Cut>& cuts, const std
   for (std::size_t p = 0; p < cuts.size(); ++p) {
     const double w = std::max(0.0, -y[static_cast<std::size_t>(n) + p]);
     if (w == 0.0) continue;
-    dual += w;
-    const Cut& c = cuts[p];
-    const int a[3][2] = {{c.i, c.j}, {c.j, c.k}, {c.i, c.k}};
-    for (int e = 0; e < 3; ++e) {
-      m(a[e][0], a[e][1]) += 0.5 * w * signs[c.type][e];
-      m(a[e][1], a[e][0]) += 0.5 * w * signs[c.type][e];
+    double rhs = 0.0;
+    for (const Term& e : cut_terms(cuts[p], k, rhs)) {
+      m(e.a, e.b) += 0.5 * w * e.coefficient;
+      m(e.b, e.a) += 0.5 * w * e.coefficient;
     }
+    dual -= w * rhs;
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(m, Eigen::EigenvaluesOnly);
   // The eigenvalue's rounding error is far below this margin (a relative 1e-12 of M's size).
   const double lambda_max = eig.eigenvalues().maxCoeff() + 1e-12 * m.cwiseAbs().maxCoeff() * static_cast<double>(n);
-  double half_total = 0.0;
+  double total = 0.0;
   for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index j = i + 1; j < n; ++j) half_total += 0.5 * s(i, j);
-  return half_total - (dual + static_cast<double>(n) * lambda_max);
+    for (Eigen::Index j = i + 1; j < n; ++j) total += s(i, j);
+  return total / k - (dual + static_cast<double>(n) * lambda_max);
 }
 
-// Appends the `count` most violated triangle inequalities at X not in `cuts` yet; false when none is
-// violated by more than 1e-6.
-bool separate(const Eigen::MatrixXd& x, int count, std::vector<Cut>& cuts) {
-  const std::set<Cut> have(cuts.begin(), cuts.end());
-  std::vector<std::pair<double, Cut>> violated;
+using Violated = std::vector<std::pair<double, Cut>>;
+
+// Every triangle inequality violated at X (types 0 … 3 for K = 2; 1 … 3, the only valid ones, for
+// K ≥ 3), as (violation, cut).
+void violated_triangles(const Eigen::MatrixXd& x, int k, Violated& out) {
   const int n = static_cast<int>(x.rows());
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)
-      for (int k = j + 1; k < n; ++k)
-        for (int t = 0; t < 4; ++t) {
-          const double lhs = signs[t][0] * x(i, j) + signs[t][1] * x(j, k) + signs[t][2] * x(i, k);
-          if (lhs < -1.0 - 1e-6 && have.count({i, j, k, t}) == 0) violated.push_back({lhs, {i, j, k, t}});
+      for (int l = j + 1; l < n; ++l)
+        for (int t = k == 2 ? 0 : 1; t < 4; ++t) {
+          const double lhs = signs[t][0] * x(i, j) + signs[t][1] * x(j, l) + signs[t][2] * x(i, l);
+          if (lhs < -1.0 - 1e-6) out.push_back({-1.0 - lhs, {{i, j, l}, t}});
         }
+}
+
+// K ≥ 3: the pairs below −1/(K − 1), and the clique inequalities found greedily: from each area,
+// add the area of least Σ X to the members so far until K + 1 are chosen.
+void violated_pairs_and_cliques(const Eigen::MatrixXd& x, int k, Violated& out) {
+  const int n = static_cast<int>(x.rows());
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (x(i, j) < -1.0 / (k - 1) - 1e-6) out.push_back({-1.0 / (k - 1) - x(i, j), {{i, j}, 4}});
+  if (n < k + 1) return;
+  for (int start = 0; start < n; ++start) {
+    std::vector<int> q{start};
+    Eigen::VectorXd sum = x.col(start);
+    double lhs = 0.0;
+    while (static_cast<int>(q.size()) < k + 1) {
+      int best = -1;
+      for (int j = 0; j < n; ++j)
+        if (std::find(q.begin(), q.end(), j) == q.end() && (best < 0 || sum(j) < sum(best))) best = j;
+      lhs += sum(best);
+      sum += x.col(best);
+      q.push_back(best);
+    }
+    if (lhs < -0.5 * k - 1e-6) {
+      std::sort(q.begin(), q.end());
+      out.push_back({-0.5 * k - lhs, {q, 0}});
+    }
+  }
+}
+
+// Appends the `count` most violated inequalities at X not in `cuts` yet; false when none is
+// violated by more than 1e-6.
+bool separate(const Eigen::MatrixXd& x, int k, int count, std::vector<Cut>& cuts) {
+  const std::set<Cut> have(cuts.begin(), cuts.end());
+  Violated found;
+  violated_triangles(x, k, found);
+  if (k >= 3) violated_pairs_and_cliques(x, k, found);
+  Violated violated;
+  for (auto& f : found)
+    if (have.count(f.second) == 0) violated.push_back(std::move(f));
+  std::sort(violated.begin(), violated.end(), [](const auto& a, const auto& b) {
+    return a.second < b.second || (!(b.second < a.second) && a.first > b.first);
+  });
+  violated.erase(
+      std::unique(violated.begin(), violated.end(),
+                  [](const auto& a, const auto& b) { return !(a.second < b.second) && !(b.second < a.second); }),
+      violated.end());
   if (violated.empty()) return false;
   const auto keep = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, count)), violated.size());
   std::partial_sort(
       violated.begin(), violated.begin() + static_cast<std::ptrdiff_t>(keep), violated.end(),
-      [](const auto& a, const auto& b) { return a.first < b.first || (a.first == b.first && a.second < b.second); });
+      [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
   for (std::size_t v = 0; v < keep; ++v) cuts.push_back(violated[v].second);
   return true;
+}
+
+// Removes the cuts whose multiplier w_p is below 1e-6 of the largest: they do not hold the bound,
+// and each cut costs a row and column of CSDP's dense Schur complement.
+void drop_inactive(int n, const std::vector<double>& y, std::vector<Cut>& cuts) {
+  double largest = 0.0;
+  for (std::size_t p = 0; p < cuts.size(); ++p) largest = std::max(largest, -y[static_cast<std::size_t>(n) + p]);
+  std::vector<Cut> kept;
+  for (std::size_t p = 0; p < cuts.size(); ++p)
+    if (-y[static_cast<std::size_t>(n) + p] > 1e-6 * largest) kept.push_back(std::move(cuts[p]));
+  cuts = std::move(kept);
 }
 
 }  // namespace
@@ -206,7 +291,7 @@ std::string find_csdp() {
   return find_executable("csdp").string();
 }
 
-SdpBoundResult two_class_sdp_bound(const Eigen::MatrixXd& s, const SdpBoundLimits& limits) {
+SdpBoundResult partition_sdp_bound(const Eigen::MatrixXd& s, int k, const SdpBoundLimits& limits) {
   SdpBoundResult result;
   const std::string csdp = find_csdp();
   if (csdp.empty()) {
@@ -230,7 +315,7 @@ SdpBoundResult two_class_sdp_bound(const Eigen::MatrixXd& s, const SdpBoundLimit
   for (int round = 0; round < limits.rounds; ++round) {
     std::error_code ec;
     fs::remove(solution, ec);
-    if (!write_problem(problem, s, cuts)) {
+    if (!write_problem(problem, s, k, cuts)) {
       result.note = "could not write the SDP problem";
       break;
     }
@@ -239,12 +324,14 @@ SdpBoundResult two_class_sdp_bound(const Eigen::MatrixXd& s, const SdpBoundLimit
       result.note = timed && Clock::now() >= deadline ? "time limit" : "csdp gave no solution";
       break;
     }
-    const double bound = certify(s, cuts, y);
+    const double bound = certify(s, k, cuts, y);
     if (!result.ran || bound > result.half_lower_bound) result.half_lower_bound = bound;
     result.ran = true;
     result.rounds = round + 1;
     result.cuts = static_cast<int>(cuts.size());
-    if (round + 1 < limits.rounds && !separate(x, limits.cuts_per_area * n, cuts)) break;
+    if (round + 1 >= limits.rounds || result.half_lower_bound >= limits.stop_at_half) break;
+    drop_inactive(n, y, cuts);
+    if (!separate(x, k, limits.cuts_per_area * n, cuts)) break;
   }
   return result;
 }

@@ -56,7 +56,9 @@ TEST(BranchAndPrice, MatchesBranchAndBoundOnSyntheticInstances) {
     dfs.node_limit = 20'000'000;
     const ClusteringResult reference = cluster_areas(d, c.k, dfs);
     ASSERT_TRUE(reference.optimal) << "the reference search must prove this case";
-    const ClusteringResult r = cluster_areas(d, c.k, with_search(ClusteringSearch::branch_and_price));
+    ClusteringOptions bp = with_search(ClusteringSearch::branch_and_price);
+    bp.sdp_bound = false;  // the semidefinite bound proves some of these alone (sdp_bound_test.cpp)
+    const ClusteringResult r = cluster_areas(d, c.k, bp);
     expect_valid(d, r, c.k);
     EXPECT_TRUE(r.optimal) << r.stop_reason << ", gap " << r.gap;
     EXPECT_EQ(r.method, "branch_and_price");

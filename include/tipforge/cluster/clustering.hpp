@@ -79,16 +79,24 @@ struct ClusteringOptions {
   /// the same. Default 0.7 (60 real areas: K = 4 proven in 0.72 M pricing nodes instead of 2.39 M;
   /// K = 3 within 2.0 % at 2 M nodes instead of 3.5 %; docs/benchmarks.md).
   double dual_smoothing = 0.7;
-  /// automatic and branch_and_price, K = 2 only: when the depth-first search did not prove K = 2,
-  /// bound it by the semidefinite relaxation of the two-class partition with triangle cuts
-  /// (docs/design-notes.md, "Clustering bound"), solved by CSDP's `csdp` program (Debian package
-  /// coinor-csdp) when it is on PATH; the bound is certified from its dual solution. The result's
-  /// `method` is "sdp" when that bound is the best one. Default true.
+  /// automatic and branch_and_price: when the depth-first search did not prove K, bound it by the
+  /// semidefinite relaxation of the minimum K-partition (Frieze–Jerrum; max-cut for K = 2) with
+  /// triangle, pair and clique cuts (docs/design-notes.md, "Clustering bound"), solved by CSDP's
+  /// `csdp` program (Debian package coinor-csdp) when it is on PATH, before branch-and-price. The
+  /// bound is certified from its dual solution; when it reaches the incumbent (to a relative 1e-9)
+  /// it proves it and branch-and-price does not run. Runs for K = 2 and for K ≥ 3 with
+  /// N ≥ `sdp_areas_per_class` · K. The result's `method` is "sdp" when that bound is the best one.
+  /// Default true.
   bool sdp_bound = true;
-  /// SDP solves of that bound: the first without cuts, each later one with `sdp_cuts_per_area` · N
-  /// more of the most violated triangle cuts. Default 3.
-  int sdp_rounds = 3;
-  /// Triangle cuts added per SDP round, per area. Default 5.
+  /// K ≥ 3: the semidefinite bound runs when N ≥ this · K (large classes, where the pricing of
+  /// branch-and-price is hard: 60 areas K ≤ 3, 108 areas K ≤ 6); ≤ 0 = every K. Default 16.
+  int sdp_areas_per_class = 16;
+  /// SDP solves of that bound: the first without cuts, each later one without the cuts whose dual
+  /// multiplier vanished and with `sdp_cuts_per_area` · N more of the most violated ones; it stops
+  /// earlier when no cut is violated, when the bound reaches the incumbent or at the time limit.
+  /// Default 10 (60 real areas: K = 3 proven in 6 solves).
+  int sdp_rounds = 10;
+  /// Cuts added per SDP round, per area. Default 5.
   int sdp_cuts_per_area = 5;
   /// `cluster_all_k` only: worker threads, each solving one K at a time; 0 = all cores. Results do
   /// not depend on it (each K is deterministic). Default 0.
@@ -134,7 +142,8 @@ struct ClusteringResult {
   double gap = 0.0;
   /// gap / objective (0 when the objective is 0).
   double relative_gap = 0.0;
-  /// True when the search proved `objective` optimal (to a relative 1e-12; 1e-9 for branch-and-price).
+  /// True when the search proved `objective` optimal (to a relative 1e-12; 1e-9 for branch-and-price
+  /// and sdp).
   bool optimal = false;
   /// Objective of the initial k-medoids + local-search partition (branch_and_bound; for
   /// uniform_cost only when the search stopped early, otherwise equal to `objective`).
@@ -146,8 +155,8 @@ struct ClusteringResult {
   /// The search that was asked for.
   ClusteringSearch search = ClusteringSearch::automatic;
   /// Which method proved the optimum or, when not proven, gave the lower bound: "trivial" (K = 1 or
-  /// K = N), "branch_and_bound", "uniform_cost", "branch_and_price" or "sdp" (K = 2 bound only,
-  /// never a proof).
+  /// K = N), "branch_and_bound", "uniform_cost", "branch_and_price" or "sdp" (the semidefinite bound,
+  /// `ClusteringOptions::sdp_bound`).
   std::string method;
   /// Branch-and-price: tree nodes solved (0 when it did not run).
   std::int64_t bp_nodes = 0;

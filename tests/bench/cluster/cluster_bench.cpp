@@ -8,7 +8,9 @@
 //               (search 2 = branch-and-price alone, 3 = automatic).
 //   real_nodes: branch-and-price on them with a node limit (the same work whatever the load).
 //   real_sweep: the whole sweep K = 1 … 6 on them as `tipforge cluster` runs it, on 2 threads.
-// Counters: nodes = nodes expanded, optimal = 1 when proven, rel_gap = relative gap at the limit.
+// Counters: nodes = nodes expanded, optimal = 1 when proven, rel_gap = relative gap at the limit;
+// real_large and real_sweep also: cpu_s = this process's CPU (all threads), csdp_cpu_s = the CPU
+// of the csdp child processes (the semidefinite bound), peak_rss_mb = the larger peak RSS of the two.
 
 #include <benchmark/benchmark.h>
 
@@ -17,6 +19,8 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include <sys/resource.h>
 
 #include "tipforge/cluster/clustering.hpp"
 
@@ -110,6 +114,31 @@ void record_search(benchmark::State& state, const tipforge::ClusteringResult& r)
   state.counters["columns"] = static_cast<double>(r.columns);
 }
 
+// CPU seconds of this process (who = RUSAGE_SELF) or of its waited-for children (RUSAGE_CHILDREN).
+double cpu_seconds(int who) {
+  rusage u{};
+  getrusage(who, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Process and csdp CPU between construction and `record`, and the peak resident memory.
+class CpuMeter {
+ public:
+  void record(benchmark::State& state) const {
+    state.counters["cpu_s"] = cpu_seconds(RUSAGE_SELF) - self_;
+    state.counters["csdp_cpu_s"] = cpu_seconds(RUSAGE_CHILDREN) - children_;
+    rusage self{}, children{};
+    getrusage(RUSAGE_SELF, &self);
+    getrusage(RUSAGE_CHILDREN, &children);
+    state.counters["peak_rss_mb"] = static_cast<double>(std::max(self.ru_maxrss, children.ru_maxrss)) / 1024.0;
+  }
+
+ private:
+  double self_ = cpu_seconds(RUSAGE_SELF);
+  double children_ = cpu_seconds(RUSAGE_CHILDREN);
+};
+
 // Arg 0: search (0 = branch_and_bound, 1 = uniform_cost).
 void sweep12(benchmark::State& state) {
   const Eigen::MatrixXd d = structured_matrix(12, 3, 12, 1.0, 0.5);
@@ -190,10 +219,12 @@ void real_large(benchmark::State& state) {
   auto o = options_for(static_cast<int>(state.range(1)), 0);
   o.time_limit_s = static_cast<double>(state.range(3));
   tipforge::ClusteringResult r;
+  const CpuMeter cpu;
   for (auto _ : state) {
     r = tipforge::cluster_areas(d, static_cast<int>(state.range(2)), o);
     benchmark::DoNotOptimize(r.assignment.data());
   }
+  cpu.record(state);
   record_search(state, r);
   state.SetLabel(r.method + " " + r.stop_reason);
 }
@@ -232,16 +263,24 @@ void real_sweep(benchmark::State& state) {
   o.time_limit_s = 60.0;
   o.threads = static_cast<int>(state.range(1));
   tipforge::ClusteringSweep sweep;
+  const CpuMeter cpu;
   for (auto _ : state) {
     sweep = tipforge::cluster_all_k(d, 6, o);
     benchmark::DoNotOptimize(sweep.w.data());
   }
+  cpu.record(state);
   int proven = 0;
   double worst_gap = 0.0;
+  std::string methods;
   for (const auto& r : sweep.results) {
     proven += r.optimal ? 1 : 0;
     worst_gap = std::max(worst_gap, r.relative_gap);
+    const std::string k = std::to_string(r.k);
+    state.counters["K" + k + "_s"] = r.time_s;
+    state.counters["K" + k + "_gap"] = r.relative_gap;
+    methods += (methods.empty() ? "" : " ") + k + ":" + r.method;
   }
+  state.SetLabel(methods);
   state.counters["proven_K"] = proven;
   state.counters["worst_rel_gap"] = worst_gap;
 }
