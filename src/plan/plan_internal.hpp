@@ -116,8 +116,9 @@ enum class GammaOrder {
 
 /// γ(τ1 + δ1, area1) + γ(τ2 + δ2, area2) of eq. 12 (mm²), or +∞ once the sum provably exceeds
 /// `limit`: to the bit what gamma_bounded on tip 1 against `limit` and then on tip 2 against
-/// limit − γ1 give (+∞ when either is not exact), but with both sums interleaved, so that a pair
-/// ruled out by its second γ stops early. \pre both areas not empty
+/// limit − γ1 give (+∞ when either is not exact), but searching the terms of both γ largest first
+/// (by each point's z gap to the node under it), so that a pair ruled out by either stops after
+/// few nearest-node searches. \pre both areas not empty
 [[nodiscard]] double pair_gamma_bounded(const PlanTip& tip1, const std::vector<Eigen::Vector3d>& area1, double offset1,
                                         const PlanTip& tip2, const std::vector<Eigen::Vector3d>& area2, double offset2,
                                         double limit, GammaOrder sum_order = GammaOrder::farthest_first);

@@ -529,6 +529,7 @@ struct AreaTerms {
   const std::vector<Eigen::Vector3d>* area = nullptr;
   std::vector<std::pair<double, std::uint32_t>> order;  // (key, point): summed in this order
   std::vector<double> floors;                           // per point, the floor's square
+  std::vector<double> gaps;                             // per point, |p_z − z of the node under p|
   std::vector<double> rest;                             // rest[i]: the floors of order[i …]
   double floor_sum = 0;                                 // over the points, in index order
   double n = 0;                                         // points
@@ -553,23 +554,29 @@ void prepare_terms(const TipSurfaceIndex& index, const std::vector<Eigen::Vector
   t.n = static_cast<double>(area.size());
   t.order.clear();
   t.floors.resize(area.size());
+  t.gaps.resize(area.size());
   t.floor_sum = 0;
   for (std::size_t k = 0; k < area.size(); ++k) {
     const Eigen::Vector3d& p = area[k];
     const std::size_t under = index.under_index(p.x(), p.y());
-    t.order.emplace_back(sum_order == GammaOrder::index ? 0.0 : -std::abs(p.z() - index.z[under]),
-                         static_cast<std::uint32_t>(k));
+    t.gaps[k] = std::abs(p.z() - index.z[under]);
+    t.order.emplace_back(sum_order == GammaOrder::index ? 0.0 : -t.gaps[k], static_cast<std::uint32_t>(k));
     const double g = index.gap_floor(p.x(), p.y(), p.z(), under);
     t.floors[k] = g * g;
     t.floor_sum += t.floors[k];
   }
 }
 
-void finish_terms(GammaOrder sum_order, AreaTerms& t) {
+/// The summing order: by index, or the farthest quarter first.
+void sort_terms(GammaOrder sum_order, AreaTerms& t) {
   if (sum_order == GammaOrder::farthest_first) {
     const auto head = t.order.begin() + static_cast<std::ptrdiff_t>(t.order.size() / 4);
     std::nth_element(t.order.begin(), head, t.order.end());
   }
+}
+
+void finish_terms(GammaOrder sum_order, AreaTerms& t) {
+  sort_terms(sum_order, t);
   t.rest.assign(t.order.size() + 1, 0.0);
   for (std::size_t i = t.order.size(); i-- > 0;) t.rest[i] = t.rest[i + 1] + t.floors[t.order[i].second];
 }
@@ -628,38 +635,71 @@ BoundedGamma gamma_over_tau(const PlanTip& tip, const std::vector<Eigen::Vector3
                       [&](const Eigen::Vector3d& q) { return q.z() - area[tree.nearest(q).index].z(); });
 }
 
-/// γ1 + γ2 of two prepared areas against `limit`, their exact sums interleaved: a pair whose
-/// second γ rules it out stops before the first is summed in full. Each sum keeps its own order,
-/// and the final tests are those of two gamma_bounded calls (the second against limit − γ1), so
-/// the result is theirs to the bit. The early stops compare the partial sums plus the floors
-/// still to come of both with the limit plus a slack far above the sums' rounding: past it, the
-/// sequential calls reject too.
-double interleaved_pair_sum(AreaTerms& a, AreaTerms& b, double limit, GammaOrder sum_order) {
+/// One γ of a pair sum, its terms searched largest first (by the z gap to the node under each
+/// point, a max-heap), each kept so that an exact γ is summed in its own order afterwards.
+struct PairSide {
+  AreaTerms* t = nullptr;
+  std::vector<std::pair<double, std::uint32_t>> heap;  // (gap, point) not yet searched
+  std::vector<double> terms;                           // per point, once searched
+  double partial = 0;                                  // the searched terms' sum
+  double floors_left = 0;                              // the floors of the others (rounded down to 0)
+
+  void start(AreaTerms& terms_of) {
+    t = &terms_of;
+    heap.clear();
+    for (std::size_t k = 0; k < t->gaps.size(); ++k) heap.emplace_back(t->gaps[k], static_cast<std::uint32_t>(k));
+    std::make_heap(heap.begin(), heap.end());
+    terms.assign(t->gaps.size(), 0.0);
+    partial = 0;
+    floors_left = t->floor_sum;
+  }
+  [[nodiscard]] bool done() const { return heap.empty(); }
+  /// The next term's likely share of the mean.
+  [[nodiscard]] double next_share() const { return heap.front().first * heap.front().first / t->n; }
+  void search_next() {
+    std::pop_heap(heap.begin(), heap.end());
+    const std::uint32_t k = heap.back().second;
+    heap.pop_back();
+    const Eigen::Vector3d& p = (*t->area)[k];
+    const double dz = p.z() - t->index->nearest_z(p.x(), p.y(), p.z());
+    terms[k] = dz * dz;
+    partial += terms[k];
+    floors_left -= t->floors[k];
+  }
+  /// A lower bound of this γ (the subtractions' rounding lies far below the callers' slack).
+  [[nodiscard]] double lower() const { return (partial + std::max(0.0, floors_left)) / t->n; }
+  /// The sum of every term in the order gamma_bounded sums them. \pre done()
+  [[nodiscard]] double ordered_sum(GammaOrder sum_order) const {
+    sort_terms(sum_order, *t);
+    double sum = 0;
+    for (const auto& entry : t->order) sum += terms[entry.second];
+    return sum;
+  }
+};
+
+/// γ1 + γ2 of two prepared areas against `limit`. The terms are searched in the order that
+/// rules a pair out soonest, largest likely share first over both γ, and the search stops once
+/// the searched terms plus the floors of the others exceed the limit plus a slack far above the
+/// sums' rounding (past it, two sequential gamma_bounded calls reject too). A pair that passes is
+/// summed as those calls sum it and meets their final tests (the second against limit − γ1), so
+/// the result is theirs to the bit.
+double searched_pair_sum(AreaTerms& a, AreaTerms& b, double limit, GammaOrder sum_order) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double cap = limit + 1e-9 * std::abs(limit);
   if (a.floor_sum / a.n + b.floor_sum / b.n > cap) return inf;
-  finish_terms(sum_order, a);
-  finish_terms(sum_order, b);
-  const double stop_a = limit * a.n;
-  double sum_a = 0;
-  double sum_b = 0;
-  std::size_t i = 0;
-  std::size_t j = 0;
-  const std::size_t na = a.order.size();
-  const std::size_t nb = b.order.size();
-  // Farthest first, both sums advance at the same pace (as a fraction of their points); in index
-  // order the terms carry no hint of their size, and the first sum goes first.
-  const bool paced = sum_order == GammaOrder::farthest_first;
-  while (i < na || j < nb) {
-    if (paced ? j == nb || (i < na && i * nb <= j * na) : i < na) {
-      sum_a += a.term(i++);
-      if (sum_a > stop_a) return inf;
-    } else {
-      sum_b += b.term(j++);
-    }
-    if ((sum_a + a.rest[i]) / a.n + (sum_b + b.rest[j]) / b.n > cap) return inf;
+  thread_local PairSide first;
+  thread_local PairSide second;
+  first.start(a);
+  second.start(b);
+  while (!first.done() || !second.done()) {
+    PairSide& side = second.done() || (!first.done() && first.next_share() >= second.next_share()) ? first : second;
+    side.search_next();
+    if (first.lower() + second.lower() > cap) return inf;
   }
+  const double sum_a = first.ordered_sum(sum_order);
+  if (sum_a > limit * a.n) return inf;
   const double ga = sum_a / a.n;
+  const double sum_b = second.ordered_sum(sum_order);
   if (sum_b > (limit - ga) * b.n) return inf;
   return ga + sum_b / b.n;
 }
@@ -697,7 +737,7 @@ double pair_gamma_bounded(const PlanTip& tip1, const std::vector<Eigen::Vector3d
   thread_local AreaTerms b;
   prepare_terms(*tip1.index, shifted_area(area1, offset1, shifted1), sum_order, a);
   prepare_terms(*tip2.index, shifted_area(area2, offset2, shifted2), sum_order, b);
-  return interleaved_pair_sum(a, b, limit, sum_order);
+  return searched_pair_sum(a, b, limit, sum_order);
 }
 
 double gamma(const PlanTip& tip, const std::vector<Eigen::Vector3d>& area, double offset) {

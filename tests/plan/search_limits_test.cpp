@@ -3,7 +3,8 @@
 // the same least colliding and ranked grasps and the same per-level counts as each line on its own,
 // on the Robotiq 2F-85 where every grasp collides (YcbMustardBottle) and where grasps are found
 // (YcbGelatinBox), with a curved tip pair and K = 2. Needs ../shared/data (skipped otherwise).
-// The interleaved pair γ is checked against two sequential gamma_bounded calls, to the bit.
+// The pair γ (its terms searched largest first over both tips) is checked against two sequential
+// gamma_bounded calls, to the bit.
 
 #include "grasp_context.hpp"
 #include "grasp_search.hpp"
@@ -137,7 +138,7 @@ TEST(SearchLimits, SharedLimitsFindWhatEachLineAloneFinds) {
   EXPECT_TRUE(found);
 }
 
-TEST(SearchLimits, InterleavedPairGammaIsTheSequentialOneToTheBit) {
+TEST(SearchLimits, PairGammaIsTheSequentialOneToTheBit) {
   const PlanTip saddle = robotiq_saddle();
   const PlanTip flat = flat_plan_tip(PadSize{22, 38}, 6.0, robotiq_mount());
   std::mt19937_64 rng(31);

@@ -4,6 +4,8 @@
 // and the mustard bottle subdivided three times (1,006,592 triangles). Tips: the bundled Baxter
 // design (examples/baxter/job.yaml), generated once before timing.
 // Targets (2 cores): 16k triangles ≤ 1 s wall; 1M triangles ≤ 10 s wall, peak memory ≤ 2 GB.
+// gripper_search/*: the search alone with each gripper's example design (Baxter, Robotiq 2F-85) on
+// the five YCB objects, for issue 15's comparison of the two grippers.
 
 #include "tipforge/io/job.hpp"
 #include "tipforge/io/mesh_io.hpp"
@@ -14,6 +16,7 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -147,7 +150,102 @@ void mustard_bottle_1m(benchmark::State& state) {
   plan_one(state, "YcbMustardBottle", 3, 3, {"II", "III"});
 }
 
+/// The example design of one gripper (examples/<example>/job.yaml), its mount and model.
+struct GripperDesign {
+  MountTemplate mount;
+  GripperModel gripper;
+  Design design;
+};
+
+const GripperDesign& gripper_design(const std::string& example, const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<GripperDesign>> made;
+  const std::lock_guard<std::mutex> lock(mutex);
+  std::unique_ptr<GripperDesign>& d = made[name];
+  if (!d) {
+    d = std::make_unique<GripperDesign>();
+    const fs::path dir = fs::temp_directory_path() / ("tipforge-plan-bench-" + example);
+    fs::remove_all(dir);
+    DesignStageOptions options;
+    options.templates_dir = source_dir / "templates";
+    (void)run_design(load_job(source_dir / "examples" / example / "job.yaml"), dir, options);
+    d->design = load_design(dir / "design.json");
+    d->mount = load_mount_template(source_dir / "templates" / "mounts" / (name + ".yaml"));
+    d->gripper = load_gripper_model(source_dir / "templates" / "grippers" / (name + ".yaml"));
+  }
+  return *d;
+}
+
+/// The search of `tipforge plan` with default flags on one YCB object (tip pair I,I and the flat
+/// baseline, the gripper's default slot), without the pull test: the part of a plan that differs
+/// between grippers with the pad size. Process CPU time (both threads); `evaluations` counts the
+/// candidates of both searches, for the time per evaluated candidate (docs/benchmarks.md).
+void gripper_search(benchmark::State& state, const std::string& example, const std::string& name,
+                    const std::string& object) {
+  const fs::path file = data_dir / "objects" / (object + ".obj");
+  if (!fs::is_regular_file(file)) {
+    state.SkipWithError("../shared/data is absent: YCB objects not available");
+    return;
+  }
+  const GripperDesign& d = gripper_design(example, name);
+  const DesignedTip designed_tip = find_tip(d.design, "I");
+  const PlanTip tip = plan_tip_from_printed_pad("I", printed_pad(designed_tip, d.design), d.design.depth_mm, d.mount);
+  const PlanTip flat = flat_plan_tip(d.design.pad, d.design.depth_mm, d.mount);
+  const GripperSetup gripper{d.gripper, GripperConfiguration{}};
+  PlanOptions flat_options;  // ε as `tipforge plan` sets it: at least the default, the tip's training grasps'
+  flat_options.threads = 2;
+  PlanOptions options = flat_options;
+  options.antipodal_tolerance = std::max(flat_options.antipodal_tolerance, designed_tip.training_antipodal);
+  PlanObjectOptions object_options;
+  object_options.threads = 2;
+  const PlanObject prepared(load_mesh(file, 1000.0).mesh, object, object_options);
+  std::size_t evaluations = 0;
+  GraspPlan designed;
+  for (auto _ : state) {
+    designed = plan_grasp(prepared, tip, tip, &gripper, options);
+    const GraspPlan baseline = plan_grasp(prepared, flat, flat, &gripper, flat_options);
+    evaluations = designed.diagnostics.evaluations + baseline.diagnostics.evaluations;
+    benchmark::DoNotOptimize(baseline.feasible);
+  }
+  state.counters["evaluations"] = static_cast<double>(evaluations);
+  state.counters["feasible"] = designed.feasible ? 1 : 0;
+  state.counters["per_evaluation_us"] =
+      benchmark::Counter(static_cast<double>(evaluations) * 1e-6,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 }  // namespace
+
+BENCHMARK_CAPTURE(gripper_search, baxter_Banana, "baxter", "baxter_electric", "YcbBanana")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gripper_search, 2f85_Banana, "robotiq_2f85", "robotiq_2f85", "YcbBanana")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gripper_search, baxter_GelatinBox, "baxter", "baxter_electric", "YcbGelatinBox")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gripper_search, 2f85_GelatinBox, "robotiq_2f85", "robotiq_2f85", "YcbGelatinBox")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gripper_search, baxter_MustardBottle, "baxter", "baxter_electric", "YcbMustardBottle")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gripper_search, 2f85_MustardBottle, "robotiq_2f85", "robotiq_2f85", "YcbMustardBottle")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gripper_search, baxter_PowerDrill, "baxter", "baxter_electric", "YcbPowerDrill")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gripper_search, 2f85_PowerDrill, "robotiq_2f85", "robotiq_2f85", "YcbPowerDrill")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gripper_search, baxter_TomatoSoupCan, "baxter", "baxter_electric", "YcbTomatoSoupCan")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gripper_search, 2f85_TomatoSoupCan, "robotiq_2f85", "robotiq_2f85", "YcbTomatoSoupCan")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK(gelatin_box_16k)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(mustard_bottle_16k)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
