@@ -37,7 +37,11 @@ SolidResult build_tip(const DesignedTip& tip, const Design& design, const MountT
   log_info("building solid of tip " + tip.name);
   SolidResult solid;
   try {
-    solid = build_fingertip_solid(printed_surface(tip, design), mount, options);
+    const PrintedPad pad = printed_pad(tip, design);
+    SolidOptions with_support = options;
+    // Only a stored support says where the pad is data; without one every node counts (the slab clamp).
+    if (tip.support) with_support.supported = [pad](double x, double y) { return pad.support.contains(x, y); };
+    solid = build_fingertip_solid(printed_surface(tip, design), mount, with_support);
   } catch (const SolverError& e) {
     throw SolverError("tip " + tip.name + ": " + e.what());
   } catch (const InvalidInput& e) {

@@ -166,19 +166,24 @@ PlanTip plan_tip_from_printed_pad(const std::string& name, const PrintedPad& pad
   tip.depth_mm = depth_mm;
   tip.resolution_mm = options.resolution_for(tip.pad);
   set_grid(tip);
-  for (int j = 0; j < tip.count_y; ++j) {
-    for (int i = 0; i < tip.count_x; ++i) {
-      tip.heights[grid_index(i, j, tip.count_x)] = pad.height_at(node_x(tip, i), node_y(tip, j));
-    }
-  }
-  // The solid stage's own rule, on the surface it prints.
+  // The solid stage's own rule, on the surface it prints: the shift, unsupported dips raised to the
+  // wall, and the body's top under a pad that sinks into it (docs/mounts.md, step 2).
   const PadSurface printed{[&pad](double x, double y) { return pad.height_at(x, y); }, tip.pad.width_mm,
                            tip.pad.length_mm};
-  tip.pad_shift_mm = solid_pad_shift(printed, mount, options.print_resolution_mm);
+  const SolidPadPlacement where = solid_pad_placement(
+      printed, mount, options.print_resolution_mm, [&pad](double x, double y) { return pad.support.contains(x, y); });
+  for (int j = 0; j < tip.count_y; ++j) {
+    for (int i = 0; i < tip.count_x; ++i) {
+      const double x = node_x(tip, i);
+      tip.heights[grid_index(i, j, tip.count_x)] = std::max(pad.height_at(x, node_y(tip, j)), where.lowest_at(x));
+    }
+  }
+  tip.pad_shift_mm = where.pad_shift_mm;
+  const double body_top = std::min(geometry.front_y, where.body_top_under_pad_y_mm);
   tip.body_box_tip = Eigen::AlignedBox3d(Eigen::Vector3d(geometry.min_x, geometry.back_y, geometry.bottom_z),
-                                         Eigen::Vector3d(geometry.max_x, geometry.front_y, geometry.top_z));
+                                         Eigen::Vector3d(geometry.max_x, body_top, geometry.top_z));
   tip.support = std::make_shared<const PadSupport>(pad.support);
-  finish(tip, mount, geometry.front_y);
+  finish(tip, mount, body_top);
   return tip;
 }
 

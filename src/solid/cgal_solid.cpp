@@ -120,7 +120,10 @@ Mesh boolean(const Mesh& a_in, const Mesh& b_in, bool do_union, const char* what
     ok = do_union ? PMP::corefine_and_compute_union(a, b, out, np, PMP::parameters::default_values())
                   : PMP::corefine_and_compute_difference(a, b, out, np, PMP::parameters::default_values());
   } catch (const PMP::Corefinement::Self_intersection_exception&) {
-    throw SolverError(std::string("solid: ") + what + " failed: an input mesh intersects itself");
+    const char* which = PMP::does_self_intersect(a_in)   ? " (the first)"
+                        : PMP::does_self_intersect(b_in) ? " (the second)"
+                                                         : "";
+    throw SolverError(std::string("solid: ") + what + " failed: an input mesh intersects itself" + which);
   }
   if (!ok) throw SolverError(std::string("solid: ") + what + " failed: the result would not be a 2-manifold");
   return out;
@@ -138,10 +141,13 @@ std::string fixed(double v, int digits = 3) {
 
 namespace solid_detail {
 
-TriangleMesh boolean_tip(const TriangleMesh& body, const TriangleMesh& slot, const TriangleMesh& pad) {
-  const Mesh body_mesh = checked_input(body, "body");
+TriangleMesh boolean_tip(const TriangleMesh& body, const TriangleMesh& slot, const TriangleMesh& pad,
+                         const TriangleMesh& cut) {
+  Mesh body_mesh = checked_input(body, "body");
   const Mesh slot_mesh = checked_input(slot, "slot");
   const Mesh pad_mesh = checked_input(pad, "pad block");
+  if (!cut.faces.empty())
+    body_mesh = boolean(body_mesh, checked_input(cut, "cut under the pad"), false, "body minus the cut under the pad");
   const Mesh mount = boolean(body_mesh, slot_mesh, false, "body minus slot");
   Mesh tip = boolean(mount, pad_mesh, true, "union of pad and body");
   tip.collect_garbage();

@@ -12,7 +12,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <utility>
 
 namespace tipforge {
 namespace {
@@ -29,13 +31,15 @@ std::string mount_name(const MountTemplate& mount) {
 struct Samples {
   std::size_t nx = 0, ny = 0;
   double dx = 0, dy = 0, x0 = 0, y0 = 0;
-  std::vector<double> node;           ///< S at node (i, j), index j·(nx+1) + i
-  std::vector<double> cell_centre_s;  ///< S at the centre of cell (i, j), index j·nx + i
+  std::vector<double> node;             ///< S at node (i, j), index j·(nx+1) + i
+  std::vector<double> cell_centre_s;    ///< S at the centre of cell (i, j), index j·nx + i
+  std::vector<std::uint8_t> supported;  ///< 1 where S is data (PadSurface::supported), index as node
   double min = 0, max = 0;
 
   [[nodiscard]] double x(std::size_t i) const { return i == nx ? -x0 : x0 + dx * static_cast<double>(i); }
   [[nodiscard]] double y(std::size_t j) const { return j == ny ? -y0 : y0 + dy * static_cast<double>(j); }
   [[nodiscard]] double at(std::size_t i, std::size_t j) const { return node[j * (nx + 1) + i]; }
+  [[nodiscard]] double& at(std::size_t i, std::size_t j) { return node[j * (nx + 1) + i]; }
 };
 
 double evaluate(const PadSurface& surface, double x, double y) {
@@ -66,24 +70,32 @@ Samples pad_grid(const PadSurface& surface, double resolution) {
   return g;
 }
 
-// S at every node of the grid, and its range.
-void sample_nodes(const PadSurface& surface, Samples& g) {
-  g.node.resize((g.nx + 1) * (g.ny + 1));
-  g.min = std::numeric_limits<double>::infinity();
-  g.max = -std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j <= g.ny; ++j) {
-    for (std::size_t i = 0; i <= g.nx; ++i) {
-      const double s = evaluate(surface, g.x(i), g.y(j));
-      g.node[j * (g.nx + 1) + i] = s;
-      g.min = std::min(g.min, s);
-      g.max = std::max(g.max, s);
-    }
-  }
+void update_range(Samples& g) {
+  const auto [lo, hi] = std::minmax_element(g.node.begin(), g.node.end());
+  g.min = *lo;
+  g.max = *hi;
 }
 
-Samples sample(const PadSurface& surface, double resolution) {
+// S at every node of the grid, whether it is supported, and its range.
+void sample_nodes(const PadSurface& surface, const PadSupportTest& supported, Samples& g) {
+  g.node.resize((g.nx + 1) * (g.ny + 1));
+  g.supported.assign(g.node.size(), 1);
+  for (std::size_t j = 0; j <= g.ny; ++j) {
+    for (std::size_t i = 0; i <= g.nx; ++i) {
+      g.node[j * (g.nx + 1) + i] = evaluate(surface, g.x(i), g.y(j));
+      if (supported && !supported(g.x(i), g.y(j))) g.supported[j * (g.nx + 1) + i] = 0;
+    }
+  }
+  // No supported node at all: nothing to keep as measured, so every node counts.
+  if (std::find(g.supported.begin(), g.supported.end(), std::uint8_t{1}) == g.supported.end()) {
+    std::fill(g.supported.begin(), g.supported.end(), std::uint8_t{1});
+  }
+  update_range(g);
+}
+
+Samples sample(const PadSurface& surface, const PadSupportTest& supported, double resolution) {
   Samples g = pad_grid(surface, resolution);
-  sample_nodes(surface, g);
+  sample_nodes(surface, supported, g);
   g.cell_centre_s.resize(g.nx * g.ny);
   for (std::size_t j = 0; j < g.ny; ++j) {
     for (std::size_t i = 0; i < g.nx; ++i) {
@@ -105,23 +117,24 @@ double snap(double v, double a, double b) {
 }
 
 /// The pad block in T: the triangulated surface (each cell split along the diagonal whose midpoint
-/// is closer to S at the cell centre), vertical side walls and a flat floor at floor_y.
-TriangleMesh pad_block(const Samples& g, const RigidTransform& f_to_t, double floor_y, const MountGeometry& body) {
+/// is closer to S at the cell centre), vertical side walls and a floor at floor_ys[i] under node
+/// column i (flat unless the pad sinks).
+TriangleMesh pad_block(const Samples& g, const RigidTransform& f_to_t, const std::vector<double>& floor_ys,
+                       const MountGeometry& body) {
   TriangleMesh mesh;
   const std::size_t row = g.nx + 1;
   const std::size_t n = row * (g.ny + 1);
   mesh.vertices.resize(2 * n);
-  const double floor_f = floor_y - f_to_t.translation.y();  // Z^F = +y of T
   for (std::size_t j = 0; j <= g.ny; ++j) {
     for (std::size_t i = 0; i <= g.nx; ++i) {
       const std::size_t k = j * row + i;
       Eigen::Vector3d top = f_to_t.apply({g.x(i), g.y(j), g.at(i, j)});
-      Eigen::Vector3d bottom = f_to_t.apply({g.x(i), g.y(j), floor_f});
+      Eigen::Vector3d bottom = f_to_t.apply({g.x(i), g.y(j), floor_ys[i] - f_to_t.translation.y()});  // Z^F = +y
       for (Eigen::Vector3d* p : {&top, &bottom}) {
         p->x() = snap(p->x(), body.min_x, body.max_x);
         p->z() = snap(p->z(), body.bottom_z, body.top_z);
       }
-      bottom.y() = floor_y;
+      bottom.y() = floor_ys[i];
       mesh.vertices[k] = top;
       mesh.vertices[n + k] = bottom;
     }
@@ -220,34 +233,124 @@ MountGeometry checked_mount_geometry(const MountTemplate& mount) {
   }
 }
 
-// Minimum wall over the slot: the body's front face lies min_wall above the slot's roof and every
-// pad point must stay pad.min_height above it. Otherwise the surface is shifted along +Z^F. A pad
-// whose lowest point lies more than pad.min_height above F's origin (the flat pad's face) moves in
+/// The wall per node column of the print grid (docs/mounts.md, step 2).
+struct Columns {
+  /// The columns run along z of T at one x each (X^F = ±x of T) on a t_slot mount, so the pad may
+  /// sink where the slot is lower; otherwise the body's front face is the wall everywhere.
+  bool per_x = false;
+  std::vector<double> x_t;     ///< x in T of column i
+  std::vector<double> wall_y;  ///< W_i: every printed node keeps pad.min_height above it, y in T
+  std::vector<double> slot_y;  ///< highest y of the slot (or the back face) within one grid step
+};
+
+// W_i = min(front, the top of the slot offset by a disc of min_wall (or min_wall over the back
+// face) anywhere within one grid step of the column): every point of a printed cell lies within a
+// step of its nodes, so it keeps min_wall to the slot. The slot's height within a step is kept for
+// the floor of a sinking pad (pad_cut_levels).
+Columns wall_columns(const Samples& g, const MountTemplate& mount, const MountGeometry& geometry) {
+  Columns c;
+  const Eigen::Matrix3d& r = mount.fingertip_to_tip.rotation;
+  c.per_x = geometry.kind == MountKind::t_slot && std::abs(r(0, 0)) == 1.0;
+  const double mw = mount.slot.min_wall_mm;
+  const double step = std::max(g.dx, g.dy);
+  for (std::size_t i = 0; i <= g.nx; ++i) {
+    const double x = mount.fingertip_to_tip.apply({g.x(i), 0.0, 0.0}).x();
+    c.x_t.push_back(x);
+    if (!c.per_x) {
+      c.wall_y.push_back(geometry.front_y);
+      c.slot_y.push_back(geometry.slot_roof_y);
+      continue;
+    }
+    const double offset = solid_detail::offset_top_over(geometry.slot_profile, x - step, x + step, mw);
+    c.wall_y.push_back(std::min(geometry.front_y, std::max(geometry.back_y + mw, offset)));
+    c.slot_y.push_back(
+        std::max(geometry.back_y, solid_detail::polygon_top_over(geometry.slot_profile, x - step, x + step)));
+  }
+  return c;
+}
+
+// The shift that keeps every supported node pad.min_height above its column's wall. A pad whose
+// lowest point lies more than pad.min_height above F's origin (the flat pad's face) moves in
 // until it lies pad.min_height above it: the material under it would only make the tip thicker
 // than the flat one and cost opening range, since the planner places any pad by its surface, not
 // by F's origin (issue 13: tip I's corner cavity starts 1.52 mm above it). The allowance keeps
 // surfaces that touch F's origin between print-grid nodes (a V-groove) where they are.
-double shift_for_lowest(double lowest_s, const MountTemplate& mount, const MountGeometry& geometry) {
-  const double lowest_needed = geometry.front_y + mount.pad.min_height_mm;
-  const double for_wall = lowest_needed - (mount.fingertip_to_tip.translation.y() + lowest_s);
-  return std::max(for_wall, std::min(0.0, mount.pad.min_height_mm - lowest_s));
+double shift_for_wall(const Samples& g, const Columns& columns, const MountTemplate& mount) {
+  const double origin_y = mount.fingertip_to_tip.translation.y();
+  const double m = mount.pad.min_height_mm;
+  double for_wall = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j <= g.ny; ++j) {
+    for (std::size_t i = 0; i <= g.nx; ++i) {
+      if (g.supported[j * (g.nx + 1) + i] == 0) continue;
+      const double need = columns.wall_y[i] + m - (origin_y + g.at(i, j));
+      for_wall = std::max(for_wall, need);
+    }
+  }
+  return std::max(for_wall, std::min(0.0, m - g.min));
 }
 
 /// Where the printed pad sits in T.
 struct PadPlacement {
-  double shift = 0;        ///< along +Z^F, mm
-  RigidTransform printed;  ///< F → T of the printed pad (the template's frame moved by the shift)
-  double floor_y = 0;      ///< the pad block's flat floor, y in T
-  double highest = 0;      ///< highest pad point above the body's front face
+  double shift = 0;              ///< along +Z^F, mm
+  RigidTransform printed;        ///< F → T of the printed pad (the template's frame moved by the shift)
+  double floor_y = 0;            ///< the pad block's flat floor, y in T (the lowest of floor_ys when sunk)
+  double highest = 0;            ///< highest pad point above the body's front face
+  std::vector<double> lowest_z;  ///< per column: the lowest printed S (F, before the shift)
+  std::size_t lifted = 0;        ///< nodes raised to lowest_z
+  bool sunk = false;             ///< some node lies below front_y + pad.min_height
+  std::vector<double> cut_ys;    ///< sunk: per column, the cut's bottom (the body's top under the pad), y in T
+  std::vector<double> floor_ys;  ///< sunk: per column, the pad block's floor, y in T
 };
 
-PadPlacement place_pad(const Samples& g, const MountTemplate& mount, const MountGeometry& geometry,
-                       ThinWallPolicy thin_wall) {
-  const RigidTransform& frame = mount.fingertip_to_tip;
-  const double origin_y = frame.translation.y();
-  PadPlacement place;
-  place.shift = shift_for_lowest(g.min, mount, geometry);
-  const double shift = place.shift;
+// Raises every node below its column's lowest printed height to it (only unsupported nodes can be,
+// up to rounding); the cell centres, which choose the diagonals, follow.
+void lift_to_wall(Samples& g, PadPlacement& place) {
+  for (std::size_t j = 0; j <= g.ny; ++j) {
+    for (std::size_t i = 0; i <= g.nx; ++i) {
+      double& s = g.at(i, j);
+      if (s < place.lowest_z[i] - 1e-9) ++place.lifted;
+      s = std::max(s, place.lowest_z[i]);
+    }
+  }
+  for (std::size_t j = 0; j < g.ny && !g.cell_centre_s.empty(); ++j) {
+    for (std::size_t i = 0; i < g.nx; ++i) {
+      double& c = g.cell_centre_s[j * g.nx + i];
+      c = std::max({c, place.lowest_z[i], place.lowest_z[i + 1]});
+    }
+  }
+  update_range(g);
+}
+
+// Levels of a sinking pad per column, in T: the cut's bottom g_i half a wall under the lowest pad
+// point of the column and its neighbours (so g stays under every printed cell) and half a wall under
+// the front, and the block's floor f_i half a wall under g_i, above the slot within a grid step.
+// A neighbour's wall covers that slot within two steps, so g_i lies at least √(mw² − step²) − mw/2
+// over it and f_i < g_i for any step under 0.86 mw (checked); f and g, linear between columns, then
+// stay above the slot over every cell.
+void pad_cut_levels(const Samples& g, const Columns& columns, const MountTemplate& mount, const MountGeometry& geometry,
+                    PadPlacement& place) {
+  const double origin_y = mount.fingertip_to_tip.translation.y() + place.shift;
+  const double half_wall = 0.5 * mount.slot.min_wall_mm;
+  const double above_slot = 0.5 * std::min(mount.pad.min_height_mm, half_wall);
+  std::vector<double> lowest(g.nx + 1, std::numeric_limits<double>::infinity());
+  for (std::size_t j = 0; j <= g.ny; ++j) {
+    for (std::size_t i = 0; i <= g.nx; ++i) lowest[i] = std::min(lowest[i], origin_y + g.at(i, j));
+  }
+  for (std::size_t i = 0; i <= g.nx; ++i) {
+    const double near = std::min({lowest[i], lowest[i == 0 ? 0 : i - 1], lowest[std::min(i + 1, g.nx)]});
+    const double cut = std::min(geometry.front_y, near) - half_wall;
+    const double floor = std::max(columns.slot_y[i] + above_slot, cut - half_wall);
+    if (!(floor < cut - 1e-6)) {
+      throw SolverError("solid: no room for the floor of the sinking pad at x = " + num(columns.x_t[i]) +
+                        " mm of T (cut at y = " + num(cut) + ", slot at " + num(columns.slot_y[i]) + ")");
+    }
+    place.cut_ys.push_back(cut);
+    place.floor_ys.push_back(floor);
+  }
+  place.floor_y = *std::min_element(place.floor_ys.begin(), place.floor_ys.end());
+}
+
+void check_shift_policy(double shift, const Samples& g, const MountTemplate& mount, ThinWallPolicy thin_wall) {
   if (shift > 0 && thin_wall == ThinWallPolicy::fail) {
     throw InvalidInput("solid: the pad surface dips to S = " + num(g.min) + " mm, " + num(shift) +
                        " mm too low: it would leave less than slot.min_wall_mm = " + num(mount.slot.min_wall_mm) +
@@ -261,8 +364,27 @@ PadPlacement place_pad(const Samples& g, const MountTemplate& mount, const Mount
     log_info("solid: pad surface moved in by " + num(-shift) + " mm along −Z^F: its lowest point " +
              num(mount.pad.min_height_mm) + " mm above the flat pad's face");
   }
+}
+
+// The shift, the lift of unsupported nodes to the wall (applied to g), the height check and the
+// floor: flat, or per column with the cut when the pad sinks below the body's front face.
+/// Whether place_pad builds a solid (logs, checks the policy and the height) or only answers where.
+enum class PlaceMode { build, query };
+
+PadPlacement place_pad(Samples& g, const MountTemplate& mount, const MountGeometry& geometry, ThinWallPolicy thin_wall,
+                       PlaceMode mode) {
+  const RigidTransform& frame = mount.fingertip_to_tip;
+  const double origin_y = frame.translation.y();
+  const double m = mount.pad.min_height_mm;
+  const Columns columns = wall_columns(g, mount, geometry);
+  PadPlacement place;
+  place.shift = shift_for_wall(g, columns, mount);
+  const double shift = place.shift;
+  if (mode == PlaceMode::build) check_shift_policy(shift, g, mount, thin_wall);
+  for (const double wall : columns.wall_y) place.lowest_z.push_back(wall + m - origin_y - shift);
+  lift_to_wall(g, place);
   place.highest = origin_y + shift + g.max - geometry.front_y;
-  if (place.highest > mount.pad.max_height_mm + 1e-9) {
+  if (mode == PlaceMode::build && place.highest > mount.pad.max_height_mm + 1e-9) {
     throw InvalidInput(
         "solid: the pad surface rises " + num(place.highest) + " mm above the body's front face" +
         (shift > 0 ? " (after a shift of " + num(shift) + " mm for the minimum wall over the slot)" : std::string()) +
@@ -272,6 +394,11 @@ PadPlacement place_pad(const Samples& g, const MountTemplate& mount, const Mount
   place.printed = frame;
   place.printed.translation = frame.translation + frame.rotation * Eigen::Vector3d(0, 0, shift);
   const double lowest = origin_y + shift + g.min;
+  place.sunk = columns.per_x && lowest < geometry.front_y + m - 1e-9;
+  if (place.sunk) {
+    pad_cut_levels(g, columns, mount, geometry, place);
+    return place;
+  }
   // Flat floor inside the body's front wall: halfway into it, and at least min_wall under the lowest
   // pad point, but always above the slot's roof (lowest ≥ front + min_height keeps it there).
   place.floor_y = std::max(geometry.slot_roof_y + 0.5 * mount.pad.min_height_mm,
@@ -298,17 +425,59 @@ double pad_overlap_area(const PadSurface& surface, const RigidTransform& printed
   return overlap_area;
 }
 
-/// The three meshes the booleans combine, in T.
+/// The meshes the booleans combine, in T.
 struct TipParts {
   TriangleMesh pad;   ///< pad block
   TriangleMesh body;  ///< body box, faces split where the pad block and the slot meet them
   TriangleMesh slot;  ///< slot prism, through the back face and the open lower end
+  TriangleMesh cut;   ///< where the pad sinks: the body under the pad's footprint down to cut_ys (else empty)
 };
+
+// The cut under a sinking pad, on the pad block's own boundary coordinates (its walls and the cut's
+// coincide exactly), and the levels where it meets the body's faces.
+TriangleMesh sunk_pad_cut(const Samples& g, const PadPlacement& place, const TriangleMesh& pad,
+                          const MountGeometry& geometry, std::vector<double>& xs, std::vector<double>& ys) {
+  std::vector<std::pair<double, double>> bottom;  // (x in T, cut y), by x
+  for (std::size_t i = 0; i <= g.nx; ++i) bottom.emplace_back(pad.vertices[i].x(), place.cut_ys[i]);
+  std::sort(bottom.begin(), bottom.end());
+  std::vector<double> cut_x, cut_y;
+  for (const auto& [x, y] : bottom) {
+    cut_x.push_back(x);
+    cut_y.push_back(y);
+  }
+  // The body's faces are split where the cut's bottom bends (its ends, and kinks between columns).
+  for (std::size_t k = 0; k < cut_x.size(); ++k) {
+    const bool end = k == 0 || k + 1 == cut_x.size();
+    if (end || std::abs((cut_y[k] - cut_y[k - 1]) * (cut_x[k + 1] - cut_x[k]) -
+                        (cut_y[k + 1] - cut_y[k]) * (cut_x[k] - cut_x[k - 1])) > 1e-12) {
+      xs.push_back(cut_x[k]);
+    }
+  }
+  ys.insert(ys.end(), {place.cut_ys.front(), place.cut_ys.back(), place.floor_ys.front(), place.floor_ys.back()});
+  // Where the pad is flush with a face of the body, the cut runs 1 mm past it: a cut wall in the
+  // plane of a body face makes the difference round its output into crossing slivers.
+  if (cut_x.front() == geometry.min_x) {
+    cut_x.insert(cut_x.begin(), geometry.min_x - 1.0);
+    cut_y.insert(cut_y.begin(), cut_y.front());
+  }
+  if (cut_x.back() == geometry.max_x) {
+    cut_x.push_back(geometry.max_x + 1.0);
+    cut_y.push_back(cut_y.back());
+  }
+  const double z_a = pad.vertices.front().z();
+  const double z_b = pad.vertices[(g.nx + 1) * g.ny].z();
+  double z0 = std::min(z_a, z_b), z1 = std::max(z_a, z_b);
+  if (z0 == geometry.bottom_z) z0 -= 1.0;
+  if (z1 == geometry.top_z) z1 += 1.0;
+  return solid_detail::pad_cut_prism(cut_x, cut_y, geometry.front_y + 1.0, z0, z1);
+}
 
 TipParts tip_parts(const Samples& g, const PadPlacement& place, const MountGeometry& geometry) {
   TipParts parts;
-  parts.pad = pad_block(g, place.printed, place.floor_y, geometry);
+  parts.pad =
+      pad_block(g, place.printed, place.sunk ? place.floor_ys : std::vector<double>(g.nx + 1, place.floor_y), geometry);
   std::vector<double> xs, ys = {place.floor_y}, zs;
+  if (place.sunk) parts.cut = sunk_pad_cut(g, place, parts.pad, geometry, xs, ys);
   for (const auto& p : geometry.slot_profile) {
     ys.push_back(p.y());
     if (std::abs(p.y() - geometry.back_y) < 1e-12) xs.push_back(p.x());
@@ -335,40 +504,87 @@ TipParts tip_parts(const Samples& g, const PadPlacement& place, const MountGeome
   return parts;
 }
 
-// Design checks on the output mesh itself: no vertex of the solid in the band between the slot's
-// roof and min_wall above it (over the slot's footprint), none higher than max_height.
+// Design checks on the output mesh itself, and the thinnest wall: on a t_slot mount, every vertex
+// over the slot's length, off the slot's surface and the back face, keeps min_wall to the slot (the
+// slot offset by a disc of min_wall); on a block mount, none lies in the band of min_wall under the
+// base's front face. None is higher than max_height.
 void add_design_checks(const MountTemplate& mount, const MountGeometry& geometry, SolidResult& result) {
-  const double band_low = geometry.slot_roof_y + 1e-6;
-  const double band_high = geometry.slot_roof_y + mount.slot.min_wall_mm - 1e-6;
-  double slot_min_x = std::numeric_limits<double>::infinity(), slot_max_x = -slot_min_x;
-  for (const auto& p : geometry.slot_profile)
-    slot_min_x = std::min(slot_min_x, p.x()), slot_max_x = std::max(slot_max_x, p.x());
   const bool block = geometry.kind == MountKind::block;
-  if (block) {  // no slot: the holes must leave min_wall under the whole base
-    slot_min_x = geometry.min_x, slot_max_x = geometry.max_x;
-  }
+  const double mw = mount.slot.min_wall_mm;
   std::size_t in_band = 0;
   double top = -std::numeric_limits<double>::infinity();
-  double min_above_roof = std::numeric_limits<double>::infinity();
+  double thinnest = std::numeric_limits<double>::infinity();
   for (const auto& v : result.mesh.vertices) {
     top = std::max(top, v.y());
     // Vertices on the body's lower end face (where a flush pad's end wall merges with it) are
     // on the outside, not in the wall.
-    const bool over_slot = v.x() > slot_min_x + 1e-6 && v.x() < slot_max_x - 1e-6 && v.z() > geometry.bottom_z + 1e-6 &&
-                           v.z() <= geometry.slot_top_z - (block ? 1e-6 : 0.0);
-    if (over_slot && v.y() > band_low) min_above_roof = std::min(min_above_roof, v.y() - geometry.slot_roof_y);
-    if (over_slot && v.y() > band_low && v.y() < band_high) ++in_band;
+    if (!(v.z() > geometry.bottom_z + 1e-6 && v.z() <= geometry.slot_top_z - (block ? 1e-6 : 0.0))) continue;
+    if (block) {  // no slot: the holes must leave min_wall under the whole base
+      if (!(v.x() > geometry.min_x + 1e-6 && v.x() < geometry.max_x - 1e-6 && v.y() > geometry.slot_roof_y + 1e-6))
+        continue;
+      thinnest = std::min(thinnest, v.y() - geometry.slot_roof_y);
+      if (v.y() < geometry.slot_roof_y + mw - 1e-6) ++in_band;
+      continue;
+    }
+    if (!(v.y() > geometry.back_y + 1e-9)) continue;
+    const double d = solid_detail::distance_to_polygon(geometry.slot_profile, {v.x(), v.y()});
+    if (d < 1e-6) continue;  // on the slot's surface
+    thinnest = std::min(thinnest, d);
+    if (d < mw - 1e-6) ++in_band;
   }
-  result.min_wall_over_slot_mm = min_above_roof;
+  result.min_wall_over_slot_mm = thinnest;
   result.thickness_mm = top - geometry.back_y;
   result.validation.push_back(
       {block ? "wall_under_pad" : "wall_over_slot", in_band == 0,
-       std::string(block ? "thinnest material over the holes " : "thinnest material over the slot ") +
-           num(min_above_roof) + " mm (limit " + num(mount.slot.min_wall_mm) + " mm), " + std::to_string(in_band) +
-           " vertices in the band"});
+       std::string(block ? "thinnest material over the holes " : "thinnest material around the slot ") + num(thinnest) +
+           " mm (limit " + num(mw) + " mm), " + std::to_string(in_band) + " vertices in the band"});
   result.validation.push_back({"max_pad_height", top - geometry.front_y <= mount.pad.max_height_mm + 1e-6,
                                "highest point " + num(top - geometry.front_y) +
                                    " mm above the body's front face (limit " + num(mount.pad.max_height_mm) + " mm)"});
+}
+
+// The independent volume estimate: the analytic body, plus ∫∫ of the printed (lifted) surface down
+// to the block's floor, less the part of the block inside the body (a slab, or per column where the
+// pad sinks).
+double expected_volume(const PadSurface& surface, const SolidPadPlacement& where, const PadPlacement& place,
+                       const Samples& g, const MountTemplate& mount, const MountGeometry& geometry, double body_volume,
+                       double overlap_area) {
+  PadSurface lifted = surface;
+  lifted.height = [&surface, &where](double x, double y) { return std::max(surface.height(x, y), where.lowest_at(x)); };
+  const double origin_y = mount.fingertip_to_tip.translation.y() + place.shift;
+  if (!place.sunk) {
+    return body_volume + integrate(lifted, origin_y - place.floor_y) -
+           (geometry.front_y - place.floor_y) * overlap_area;
+  }
+  std::vector<std::pair<double, double>> floor;  // (x in T, floor y), by x
+  for (std::size_t i = 0; i <= g.nx; ++i) {
+    floor.emplace_back(place.printed.apply({g.x(i), 0.0, 0.0}).x(), place.floor_ys[i]);
+  }
+  std::sort(floor.begin(), floor.end());
+  std::vector<double> xs, fs, below_front;
+  for (const auto& [x, f] : floor) {
+    xs.push_back(x);
+    fs.push_back(f);
+    below_front.push_back(geometry.front_y - f);
+  }
+  const double z_mid = place.printed.translation.z();
+  const double z_lo = std::max(geometry.bottom_z, z_mid - 0.5 * surface.length_mm);
+  const double z_hi = std::min(geometry.top_z, z_mid + 0.5 * surface.length_mm);
+  const double inside_z = std::max(0.0, z_hi - z_lo);
+  return body_volume + integrate(lifted, origin_y) -
+         surface.length_mm * solid_detail::integrate_polyline(xs, fs, xs.front(), xs.back()) -
+         inside_z * solid_detail::integrate_polyline(xs, below_front, geometry.min_x, geometry.max_x);
+}
+
+SolidPadPlacement public_placement(const Samples& g, const PadPlacement& place, const MountGeometry& geometry) {
+  SolidPadPlacement out;
+  out.pad_shift_mm = place.shift;
+  for (std::size_t i = 0; i <= g.nx; ++i) out.column_x_mm.push_back(g.x(i));
+  out.lowest_z_mm = place.lowest_z;
+  out.sunk = place.sunk;
+  out.body_top_under_pad_y_mm =
+      place.sunk ? *std::min_element(place.cut_ys.begin(), place.cut_ys.end()) : geometry.front_y;
+  return out;
 }
 
 // valid = every check passed; with throw_on_invalid a failure is a SolverError listing the failed checks.
@@ -386,12 +602,29 @@ void conclude_validation(const SolidOptions& options, SolidResult& result) {
 
 }  // namespace
 
-double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, double resolution_mm) {
+double SolidPadPlacement::lowest_at(double x) const {
+  if (column_x_mm.empty()) return -std::numeric_limits<double>::infinity();
+  if (x <= column_x_mm.front()) return lowest_z_mm.front();
+  if (x >= column_x_mm.back()) return lowest_z_mm.back();
+  const auto k =
+      static_cast<std::size_t>(std::upper_bound(column_x_mm.begin(), column_x_mm.end(), x) - column_x_mm.begin());
+  const double a = (x - column_x_mm[k - 1]) / (column_x_mm[k] - column_x_mm[k - 1]);
+  return (1 - a) * lowest_z_mm[k - 1] + a * lowest_z_mm[k];
+}
+
+SolidPadPlacement solid_pad_placement(const PadSurface& surface, const MountTemplate& mount, double resolution_mm,
+                                      const PadSupportTest& supported) {
   check_solid_inputs(surface, resolution_mm);
   const MountGeometry geometry = checked_mount_geometry(mount);
   Samples g = pad_grid(surface, resolution_mm);
-  sample_nodes(surface, g);
-  return shift_for_lowest(g.min, mount, geometry);
+  sample_nodes(surface, supported, g);
+  const PadPlacement place = place_pad(g, mount, geometry, ThinWallPolicy::shift, PlaceMode::query);
+  return public_placement(g, place, geometry);
+}
+
+double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, double resolution_mm,
+                       const PadSupportTest& supported) {
+  return solid_pad_placement(surface, mount, resolution_mm, supported).pad_shift_mm;
 }
 
 SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate& mount, const SolidOptions& options) {
@@ -400,8 +633,9 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
     throw InvalidInput("solid: volume_tolerance expected in (0, 1), got " + num(options.volume_tolerance, 4));
   }
   const MountGeometry geometry = checked_mount_geometry(mount);
-  const Samples g = sample(surface, options.resolution_mm);
-  const PadPlacement place = place_pad(g, mount, geometry, options.thin_wall);
+  Samples g = sample(surface, options.supported, options.resolution_mm);
+  const PadPlacement place = place_pad(g, mount, geometry, options.thin_wall, PlaceMode::build);
+  const SolidPadPlacement where = public_placement(g, place, geometry);
   const double overlap_area = pad_overlap_area(surface, place.printed, geometry, mount);
   const TipParts parts = tip_parts(g, place, geometry);
 
@@ -413,7 +647,7 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
       geometry.kind == MountKind::block
           ? solid_detail::boolean_block_tip(parts.body, solid_detail::block_box_meshes(mount),
                                             solid_detail::block_hole_meshes(mount, 1.0), parts.pad, body_volume)
-          : solid_detail::boolean_tip(parts.body, parts.slot, parts.pad);
+          : solid_detail::boolean_tip(parts.body, parts.slot, parts.pad, parts.cut);
   log_debug("solid: booleans on " + std::to_string(parts.pad.faces.size()) + " pad triangles took " +
             num(phase.seconds()) + " s");
   result.triangles = result.mesh.faces.size();
@@ -423,9 +657,10 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
   result.grid_x = g.nx;
   result.grid_y = g.ny;
   result.max_pad_height_mm = place.highest;
-  const double origin_y = mount.fingertip_to_tip.translation.y();
-  result.expected_volume_mm3 = body_volume + integrate(surface, origin_y + place.shift - place.floor_y) -
-                               (geometry.front_y - place.floor_y) * overlap_area;
+  result.lifted_fraction = static_cast<double>(place.lifted) / static_cast<double>(g.node.size());
+  result.sunk = place.sunk;
+  result.body_top_under_pad_y_mm = where.body_top_under_pad_y_mm;
+  result.expected_volume_mm3 = expected_volume(surface, where, place, g, mount, geometry, body_volume, overlap_area);
 
   phase.restart();
   result.validation = validate_solid_mesh(result.mesh, result.expected_volume_mm3, options.volume_tolerance);

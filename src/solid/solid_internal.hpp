@@ -48,9 +48,34 @@ struct SlotProfileInput {
 };
 [[nodiscard]] std::vector<Eigen::Vector2d> slot_profile(const SlotProfileInput& in, double back_y);
 
-/// (body − slot) ∪ pad with CGAL corefinement on Surface_mesh (cgal_solid.cpp).
+/// Highest y of a closed polygon over x ∈ [lo, hi] (its edges clipped to the interval); −infinity
+/// when no edge reaches the interval.
+[[nodiscard]] double polygon_top_over(const std::vector<Eigen::Vector2d>& polygon, double lo, double hi);
+
+/// Highest y of the polygon offset by a disc of `radius` over x ∈ [lo, hi]: the largest
+/// q.y + √(radius² − d²) over the polygon's boundary points q, d the distance from q.x to [lo, hi]
+/// (≤ radius); −infinity when no point is that close.
+[[nodiscard]] double offset_top_over(const std::vector<Eigen::Vector2d>& polygon, double lo, double hi, double radius);
+
+/// Least distance from p to the polygon's boundary.
+[[nodiscard]] double distance_to_polygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
+
+/// ∫ over x ∈ [lo, hi] of the piecewise-linear function through (xs[k], values[k]) (xs increasing;
+/// 0 outside [xs.front(), xs.back()]).
+[[nodiscard]] double integrate_polyline(const std::vector<double>& xs, const std::vector<double>& values, double lo,
+                                        double hi);
+
+/// The cut under a sinking pad, in T: the prism over the pad's footprint from the polyline
+/// (xs[k], bottom_y[k]) (xs increasing: the pad's columns, the first and last on its side walls) up
+/// to `top_y`, from z0 to z1 (the pad's end walls).
+[[nodiscard]] TriangleMesh pad_cut_prism(const std::vector<double>& xs, const std::vector<double>& bottom_y,
+                                         double top_y, double z0, double z1);
+
+/// ((body − cut) − slot) ∪ pad with CGAL corefinement on Surface_mesh (cgal_solid.cpp); an empty
+/// `cut` is skipped.
 /// \throws SolverError when an operation fails (self-intersecting input, non-manifold output)
-[[nodiscard]] TriangleMesh boolean_tip(const TriangleMesh& body, const TriangleMesh& slot, const TriangleMesh& pad);
+[[nodiscard]] TriangleMesh boolean_tip(const TriangleMesh& body, const TriangleMesh& slot, const TriangleMesh& pad,
+                                       const TriangleMesh& cut = {});
 
 /// Closed outward-oriented box of extents `size` about `centre`, its axes the columns of `rotation`.
 [[nodiscard]] TriangleMesh oriented_box_mesh(const Eigen::Vector3d& centre, const Eigen::Vector3d& size,

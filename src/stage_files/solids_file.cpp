@@ -26,6 +26,8 @@ nlohmann::json tip_json(const SolidsFileTip& tip) {
           {"floor_y_mm", tip.floor_y_mm},
           {"thickness_mm", tip.thickness_mm},
           {"relief_mm", tip.relief_mm},
+          {"sunk", tip.sunk},
+          {"lifted_fraction", tip.lifted_fraction},
           {"grid", {tip.grid_x, tip.grid_y}}};
 }
 
@@ -52,6 +54,8 @@ SolidsFileTip read_tip(const JsonNode& node) {
   tip.floor_y_mm = node["floor_y_mm"].get<double>("a number (mm)");
   tip.thickness_mm = node.get_or("thickness_mm", 0.0, "a number (mm)");  // since issue 13
   tip.relief_mm = node.get_or("relief_mm", 0.0, "a number (mm)");
+  tip.sunk = node.get_or("sunk", false, "true or false");  // since the sunken pad (issue 13)
+  tip.lifted_fraction = node.get_or("lifted_fraction", 0.0, "a fraction in [0, 1]");
   const auto grid = node["grid"].get<std::vector<std::size_t>>("[cells along x, cells along y]");
   if (grid.size() != 2) node["grid"].fail("expected [cells along x, cells along y]");
   tip.grid_x = grid[0];
@@ -78,6 +82,8 @@ SolidsFileTip solids_file_tip(const std::string& name, const SolidResult& solid,
   tip.floor_y_mm = solid.floor_y_mm;
   tip.thickness_mm = solid.thickness_mm;
   tip.relief_mm = relief_mm;
+  tip.sunk = solid.sunk;
+  tip.lifted_fraction = solid.lifted_fraction;
   tip.grid_x = solid.grid_x;
   tip.grid_y = solid.grid_y;
   return tip;

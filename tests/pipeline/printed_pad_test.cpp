@@ -127,18 +127,52 @@ TEST(PrintedPad, ShiftAndThicknessComeFromSupportedGeometry) {
     const SolidsFileTip& solid = solids.tips[t];
     ASSERT_EQ(solid.name, tip.name);
     const PrintedPad printed = printed_pad(tip, design);
-    // The shift is what the deepest supported point needs, to the print grid's 0.05 mm; a pad lying
-    // above F's origin moves in until its lowest point is pad.min_height above it.
+    // Against a flat front face the shift would be what the deepest supported point needs; a pad
+    // lying above F's origin moves in until its lowest point is pad.min_height above it. Where the
+    // slot leaves room the pad sinks into the body (docs/mounts.md, steps 2 and 4), so the shift is
+    // at most that, and exactly that for tips whose deepest supported point lies over the ridge
+    // channel (I moves in, III's deepest point is on its centre line).
     const double m = mount.pad.min_height_mm;
-    EXPECT_NEAR(solid.pad_shift_mm, std::max(-printed.floor_mm - allowance, std::min(0.0, m - printed.floor_mm)), 0.05)
-        << tip.name;
+    const double flat_face = std::max(-printed.floor_mm - allowance, std::min(0.0, m - printed.floor_mm));
+    EXPECT_LE(solid.pad_shift_mm, flat_face + 0.05) << tip.name;
+    if (tip.name != "II") {
+      EXPECT_NEAR(solid.pad_shift_mm, flat_face, 0.05) << tip.name;
+    }
     EXPECT_LE(solid.pad_shift_mm, std::max(0.0, -tip.support->low_mm() - allowance) + 1e-9) << tip.name;
+    EXPECT_GE(solid.min_wall_over_slot_mm, mount.slot.min_wall_mm - 1e-6) << tip.name;
     // Thickness: the flat tip's body plus the shift and the highest supported point.
     EXPECT_NEAR(solid.thickness_mm, flat->thickness_mm + solid.pad_shift_mm + tip.printed.printed_high_mm, 0.05)
         << tip.name;
     EXPECT_NEAR(solid.relief_mm, tip.support->high_mm() - tip.support->low_mm(), 1e-9);
     EXPECT_TRUE(solid.valid) << tip.name;
   }
+}
+
+// Issue 13's target on the example: tip II's deepest supported points lie beside the flange, so its
+// pad sinks into the body there and its outward shift falls from 2.20 mm (flat front face) to
+// 0.66 mm, within the 1 mm target; the pad is cut into the body and raised to the wall only off the
+// support, and that raised share with the plateau stays within the 5 % target.
+TEST(PrintedPad, TipIIsPadSinksIntoTheBodyWithinOneMillimetreOfShift) {
+  const Design design = load_design(example().dir / "design.json");
+  const SolidsFile solids = load_solids(example().dir / "solids.json");
+  const MountTemplate mount =
+      load_mount_template(testing::source_dir() / "templates" / "mounts" / "baxter_electric.yaml");
+  const MountGeometry geometry = mount_geometry(mount);
+  for (std::size_t t = 0; t < design.tips.size(); ++t) {
+    if (design.tips[t].name != "II") continue;
+    const SolidsFileTip& solid = solids.tips[t];
+    EXPECT_TRUE(solid.sunk);
+    EXPECT_GT(solid.pad_shift_mm, 0.0);
+    EXPECT_LE(solid.pad_shift_mm, 1.0);
+    EXPECT_LT(solid.floor_y_mm, geometry.front_y - 1.5);
+    EXPECT_LE(solid.lifted_fraction + design.tips[t].printed.plateau_fraction, 0.05);
+    // Thickness within the stock tip's 7.3 mm plus the relief its members need.
+    EXPECT_LE(solid.thickness_mm, 7.3 + solid.relief_mm);
+    EXPECT_TRUE(solid.valid);
+    for (const ValidationCheck& c : solid.validation) EXPECT_TRUE(c.passed) << c.name << ": " << c.detail;
+    return;
+  }
+  FAIL() << "no tip II in the example's design";
 }
 
 // The fall-off rule is part of the design: a design.json written before the rim rule (no

@@ -102,7 +102,20 @@ TEST(PlanTip, StlTipRecoversThePrintedSurface) {
     EXPECT_LT(error[error.size() / 2], 0.02) << printed.name;
     EXPECT_NEAR(read.pad_shift_mm, planned.pad_shift_mm, 1e-12);
     EXPECT_NEAR((read.body_box_tip.min() - planned.body_box_tip.min()).norm(), 0.0, 1e-3) << printed.name;
-    EXPECT_NEAR((read.body_box_tip.max() - planned.body_box_tip.max()).norm(), 0.0, 1e-3) << printed.name;
+    const bool sunk = planned.body_box_tip.max().y() < mount_geometry(baxter_mount()).front_y - 1e-9;
+    if (!sunk) {
+      EXPECT_NEAR((read.body_box_tip.max() - planned.body_box_tip.max()).norm(), 0.0, 1e-3) << printed.name;
+      continue;
+    }
+    // A pad sunk into the body (docs/mounts.md, step 4): both boxes stand under the pad's lowest
+    // point, the designed one at the cut's lowest level, the STL's at its highest vertex below that
+    // point; across and along they agree.
+    const double lowest_y = planned.fingertip_to_tip.translation.y() + planned.min_height();
+    EXPECT_LT(read.body_box_tip.max().y(), lowest_y) << printed.name;
+    EXPECT_LT(planned.body_box_tip.max().y(), lowest_y) << printed.name;
+    EXPECT_GE(read.body_box_tip.max().y(), planned.body_box_tip.max().y() - 1e-3) << printed.name;
+    EXPECT_NEAR(read.body_box_tip.max().x(), planned.body_box_tip.max().x(), 1e-3) << printed.name;
+    EXPECT_NEAR(read.body_box_tip.max().z(), planned.body_box_tip.max().z(), 1e-3) << printed.name;
   }
 }
 

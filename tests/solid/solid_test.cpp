@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -151,6 +152,100 @@ TEST(Solid, PadShiftRuleUsesTheLowestPrintGridNode) {
   EXPECT_NEAR(solid_pad_shift(dip, mount, 0.2), needed - (9.2 - 6.0), 1e-9);
   EXPECT_LT(solid_pad_shift(dip, mount, 0.4), needed - (9.2 - 6.0) - 0.05);
   EXPECT_THROW_NAMING((void)solid_pad_shift(dip, mount, 0.01), InvalidInput, "resolution_mm", "got 0.010");
+}
+
+/// Least distance from a point of the x-y plane of T to the slot's cross-section (0 inside it).
+double distance_to_slot(const MountGeometry& g, const Eigen::Vector2d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  bool inside = false;
+  const auto& poly = g.slot_profile;
+  for (std::size_t k = 0; k < poly.size(); ++k) {
+    const Eigen::Vector2d& a = poly[k];
+    const Eigen::Vector2d& b = poly[(k + 1) % poly.size()];
+    const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (a + t * (b - a) - p).norm());
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y())) {
+      inside = !inside;
+    }
+  }
+  return inside ? 0.0 : best;
+}
+
+/// Every vertex of the solid over the slot's length keeps min_wall (Euclidean, the round offset)
+/// to the slot, unless it lies on the slot's own surface or on the body's back face.
+void expect_wall_everywhere(const SolidResult& r, const MountTemplate& mount) {
+  const MountGeometry g = mount_geometry(mount);
+  double thinnest = std::numeric_limits<double>::infinity();
+  for (const auto& v : r.mesh.vertices) {
+    if (!(v.z() > g.bottom_z + 1e-6 && v.z() < g.slot_top_z - 1e-6) || v.y() < g.back_y + 1e-9) continue;
+    const double d = distance_to_slot(g, {v.x(), v.y()});
+    if (d < 1e-6) continue;  // on the slot's surface
+    // Only the front of the tip (the pad, or the body's front under it) carries the wall; the
+    // body's sides keep theirs by the template's check.
+    if (v.y() < g.slot_roof_y - 3.0) continue;
+    thinnest = std::min(thinnest, d);
+  }
+  EXPECT_GE(thinnest, mount.slot.min_wall_mm - 1e-6);
+}
+
+TEST(Solid, PadSinksIntoTheBodyBesideTheFlange) {
+  // A groove along the finger at x = 6.8 mm of F (1.3 mm beside the flange's edge offset by the
+  // wall: no slot within min_wall under it), 3 mm below the contact plane. Against a flat front
+  // face it needs a 2.2 mm shift; where the slot leaves room it sinks into the body instead, and
+  // its flanks keep min_wall from the chamber (1.18 mm lower than the ridge channel) unshifted.
+  const MountTemplate mount = baxter_mount();
+  const MountGeometry g = mount_geometry(mount);
+  const double m = mount.pad.min_height_mm;
+  const PadSurface groove{[](double x, double) { return 0.8 * std::abs(x - 6.8) - 3.0; }, 15, 20};
+  const SolidResult r = build_fingertip_solid(groove, mount);
+  expect_valid(r);
+  EXPECT_TRUE(r.sunk);
+  const double flat_face_shift = g.front_y + m - (9.2 - 3.0);
+  EXPECT_LT(r.pad_shift_mm, flat_face_shift - 1.5);
+  EXPECT_GE(r.pad_shift_mm, 0.0);
+  // The groove's bottom lies below the body's front face, the body is cut under it.
+  const Eigen::Vector3d bottom = r.fingertip_to_tip.apply({6.8, 0, groove.height(6.8, 0)});
+  EXPECT_LT(bottom.y(), g.front_y - 1.0);
+  EXPECT_LT(r.body_top_under_pad_y_mm, g.front_y - 1.0);
+  EXPECT_NEAR(r.lifted_fraction, 0.0, 1e-12);
+  EXPECT_GE(r.min_wall_over_slot_mm, mount.slot.min_wall_mm - 1e-9);
+  expect_wall_everywhere(r, mount);
+  // The tip is thinner by about what the shift saved.
+  const SolidResult flat_face = build_fingertip_solid(groove, mount, [] {
+    SolidOptions o;
+    o.supported = [](double, double) { return true; };
+    return o;
+  }());
+  EXPECT_NEAR(flat_face.pad_shift_mm, r.pad_shift_mm, 1e-12);  // all supported: the same rule
+  EXPECT_EQ(solid_pad_shift(groove, mount, 0.2), r.pad_shift_mm);
+  const SolidPadPlacement where = solid_pad_placement(groove, mount, 0.2);
+  EXPECT_TRUE(where.sunk);
+  EXPECT_EQ(where.body_top_under_pad_y_mm, r.body_top_under_pad_y_mm);
+  // Over the ridge channel the lowest printed height keeps the wall to the body's front face.
+  EXPECT_NEAR(where.lowest_at(0.0), g.front_y + m - 9.2 - r.pad_shift_mm, 1e-9);
+  EXPECT_LT(where.lowest_at(6.8), where.lowest_at(0.0) - 4.0);
+}
+
+TEST(Solid, UnsupportedDipIsLiftedToTheWallNotShifted) {
+  // A deep unsupported dip over the ridge channel (x = 0) next to a supported flat pad: the pad is
+  // not shifted for it; the dip is raised to the wall (a plateau, reported): over the channel the
+  // front face, beside it a little lower, where the disc around the channel's corner allows.
+  const MountTemplate mount = baxter_mount();
+  const MountGeometry g = mount_geometry(mount);
+  const double m = mount.pad.min_height_mm;
+  const PadSurface dip{[](double x, double y) { return std::abs(x) < 2 && std::abs(y) < 3 ? -4.0 : 0.0; }, 15, 20};
+  SolidOptions options;
+  options.supported = [](double x, double y) { return !(std::abs(x) < 2.5 && std::abs(y) < 3.5); };
+  const SolidResult r = build_fingertip_solid(dip, mount, options);
+  expect_valid(r);
+  EXPECT_DOUBLE_EQ(r.pad_shift_mm, 0.0);
+  // 20 × 29 nodes of the 76 × 101 are in the dip.
+  EXPECT_NEAR(r.lifted_fraction, 20.0 * 29.0 / (76.0 * 101.0), 1e-9);
+  EXPECT_GE(r.min_wall_over_slot_mm, mount.slot.min_wall_mm - 1e-9);
+  const SolidPadPlacement where = solid_pad_placement(dip, mount, 0.2, options.supported);
+  EXPECT_NEAR(where.lowest_at(0.0), g.front_y + m - 9.2, 1e-9);
+  // Supported, the same dip shifts the whole pad outward by 3.2 mm, as before.
+  EXPECT_NEAR(solid_pad_shift(dip, mount, 0.2), g.front_y + m - (9.2 - 4.0), 1e-9);
 }
 
 TEST(Solid, VeryDeepGrooveThatWouldExceedTheMaxHeightIsAClearError) {

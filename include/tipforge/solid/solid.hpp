@@ -26,6 +26,12 @@ struct PadSurface {
   double length_mm = 20.0;                           ///< l, extent along Y^F
 };
 
+/// Where a pad surface is data (a member touched the pad there), x, y in F (mm); empty = everywhere.
+/// The shift keeps every supported print-grid node above the wall; an unsupported node that dips
+/// below it is raised to it instead (SolidResult::lifted_fraction), so no unsupported dip moves the
+/// pad outward (issue 13).
+using PadSupportTest = std::function<bool(double x, double y)>;
+
 /// What to do when the surface would leave less than the minimum wall over the slot.
 enum class ThinWallPolicy {
   shift,  ///< move the whole surface along +Z^F until it clears the wall (reported as pad_shift_mm)
@@ -43,6 +49,7 @@ struct SolidOptions {
   ThinWallPolicy thin_wall = ThinWallPolicy::shift;  ///< surface too low over the slot: shift or fail
   double volume_tolerance = 0.01;                    ///< allowed relative volume difference to the estimate
   bool throw_on_invalid = true;                      ///< throw SolverError when a validation check fails
+  PadSupportTest supported;                          ///< where S is data; empty = everywhere
 };
 
 /// One validation check of a solid.
@@ -70,7 +77,15 @@ struct SolidResult {
   double max_pad_height_mm = 0;      ///< highest pad point above the body's front face
   double thickness_mm =
       0;                  ///< from the body's back face to the highest point of the solid (the pad's top), along y of T
-  double floor_y_mm = 0;  ///< y in T of the pad block's flat floor (inside the body)
+  double floor_y_mm = 0;  ///< y in T of the pad block's floor (inside the body; its lowest point where it sinks)
+  /// Share of the print grid's nodes raised to the wall (unsupported nodes that dipped below it): a
+  /// flat plateau no member asked for, to be counted with the printed pad's plateau.
+  double lifted_fraction = 0;
+  /// Whether the pad sinks below the body's front face (+ pad.min_height_mm) where the slot leaves
+  /// room: the body is then cut under the pad's footprint (docs/mounts.md, step 4).
+  bool sunk = false;
+  /// y in T of the body's top under the pad: front_y, or the lowest level of the cut where it sinks.
+  double body_top_under_pad_y_mm = 0;
   std::size_t grid_x = 0;  ///< pad grid cells along X^F
   std::size_t grid_y = 0;  ///< pad grid cells along Y^F
 };
@@ -90,16 +105,38 @@ struct SolidResult {
 [[nodiscard]] SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate& mount,
                                                 const SolidOptions& options = {});
 
-/// How far build_fingertip_solid moves `surface` along +Z^F on `mount` at `resolution_mm` (the
-/// reported SolidResult::pad_shift_mm), mm: with s_min the lowest S on the print grid's nodes and
-/// m = pad.min_height_mm, max(front_y + m − (y of F's origin in T + s_min), min(0, m − s_min)). So
-/// every pad point keeps m above the body's front face, which lies slot.min_wall_mm over the slot's
-/// roof, and a surface whose lowest point lies more than m above F's origin moves in (negative
-/// shift) until that point is m above the flat pad's face, no further (docs/mounts.md, step 2).
-/// The planner calls it to place a designed tip exactly where the solid stage prints it.
+/// Where build_fingertip_solid prints a surface on a mount (docs/mounts.md, step 2), without
+/// building it: the planner places a designed tip with it exactly where the solid stage prints it.
+struct SolidPadPlacement {
+  double pad_shift_mm = 0;          ///< SolidResult::pad_shift_mm
+  std::vector<double> column_x_mm;  ///< x in F of the print grid's node columns, increasing
+  /// Per column: the lowest printed height, z in F of the input surface (before the shift), mm. A
+  /// node of S below it is raised to it (only unsupported nodes can be: the shift keeps the others).
+  std::vector<double> lowest_z_mm;
+  bool sunk = false;                   ///< SolidResult::sunk
+  double body_top_under_pad_y_mm = 0;  ///< SolidResult::body_top_under_pad_y_mm
+  /// The lowest printed height at pad x (F), linear between columns, clamped at the ends, mm.
+  [[nodiscard]] double lowest_at(double x) const;
+};
+
+/// The wall limit per x, the shift and the lift of build_fingertip_solid (docs/mounts.md, step 2).
+/// With m = pad.min_height_mm and, on a t_slot mount whose X^F is ±x of T, W(x) = min(front_y,
+/// mw + the highest y of the slot or the back face within mw (+ a grid step) of x) (mw =
+/// slot.min_wall_mm; W = front_y on any other mount): shift = max over the supported nodes of
+/// W(x) + m − (y of F's origin in T + S), and at least min(0, m − s_min) (s_min the lowest S on the
+/// grid), so a surface lying wholly above F's origin moves in, no further than m above it. Every
+/// printed node then keeps m above W: over the ridge channel that is the body's front face, over
+/// the chamber and beside the flange the pad may sink below it.
 /// \throws InvalidInput for an empty height function, a non-positive pad size, a resolution outside
 ///         [0.02, 5] mm, a bad mount geometry or a non-finite S (naming the point)
-[[nodiscard]] double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, double resolution_mm);
+[[nodiscard]] SolidPadPlacement solid_pad_placement(const PadSurface& surface, const MountTemplate& mount,
+                                                    double resolution_mm, const PadSupportTest& supported = {});
+
+/// solid_pad_placement(surface, mount, resolution_mm, supported).pad_shift_mm.
+/// \throws InvalidInput for an empty height function, a non-positive pad size, a resolution outside
+///         [0.02, 5] mm, a bad mount geometry or a non-finite S (naming the point)
+[[nodiscard]] double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, double resolution_mm,
+                                     const PadSupportTest& supported = {});
 
 /// Validates a closed solid, e.g. a printed STL read back: triangle mesh, closed, 2-manifold,
 /// consistently and outward oriented, no self-intersection, one connected component, one shell,

@@ -37,8 +37,10 @@ struct SolidsFileTip {
   /// The height range the tip's members measured (design.json's support high − low), mm: the relief
   /// the pad needs; 0 for the flat tip and designs without a support.
   double relief_mm = 0;
-  std::size_t grid_x = 0;  ///< pad grid cells along X^F
-  std::size_t grid_y = 0;  ///< pad grid cells along Y^F
+  bool sunk = false;           ///< the pad sinks into the body where the slot leaves room (false before)
+  double lifted_fraction = 0;  ///< share of the print grid's nodes raised to the wall (0 before)
+  std::size_t grid_x = 0;      ///< pad grid cells along X^F
+  std::size_t grid_y = 0;      ///< pad grid cells along Y^F
 };
 
 /// A whole solids.json.
