@@ -300,6 +300,7 @@ struct PadPlacement {
   bool sunk = false;             ///< some node lies below front_y + pad.min_height
   std::vector<double> cut_ys;    ///< sunk: per column, the cut's bottom (the body's top under the pad), y in T
   std::vector<double> floor_ys;  ///< sunk: per column, the pad block's floor, y in T
+  Columns columns;               ///< the wall per column
 };
 
 // Raises every node below its column's lowest printed height to it (only unsupported nodes can be,
@@ -327,8 +328,11 @@ void lift_to_wall(Samples& g, PadPlacement& place) {
 // A neighbour's wall covers that slot within two steps, so g_i lies at least √(mw² − step²) − mw/2
 // over it and f_i < g_i for any step under 0.86 mw (checked); f and g, linear between columns, then
 // stay above the slot over every cell.
-void pad_cut_levels(const Samples& g, const Columns& columns, const MountTemplate& mount, const MountGeometry& geometry,
-                    PadPlacement& place) {
+/// Spacing of the levels of the cut under a sinking pad, mm.
+constexpr double cut_step = 0.25;
+
+void pad_cut_levels(double lower, const Samples& g, const Columns& columns, const MountTemplate& mount,
+                    const MountGeometry& geometry, PadPlacement& place) {
   const double origin_y = mount.fingertip_to_tip.translation.y() + place.shift;
   const double half_wall = 0.5 * mount.slot.min_wall_mm;
   const double above_slot = 0.5 * std::min(mount.pad.min_height_mm, half_wall);
@@ -338,7 +342,11 @@ void pad_cut_levels(const Samples& g, const Columns& columns, const MountTemplat
   }
   for (std::size_t i = 0; i <= g.nx; ++i) {
     const double near = std::min({lowest[i], lowest[i == 0 ? 0 : i - 1], lowest[std::min(i + 1, g.nx)]});
-    const double cut = std::min(geometry.front_y, near) - half_wall;
+    // On levels cut_step apart below the front (rounded down): the cut's bottom then bends only
+    // where its level changes, not at every column, which left slivers that corefinement rounded
+    // into degenerate faces (tip II at clearance 0.2).
+    const double below_front = std::max(0.0, geometry.front_y - near);
+    const double cut = geometry.front_y - half_wall - std::ceil(below_front / cut_step - 1e-9) * cut_step - lower;
     const double floor = std::max(columns.slot_y[i] + above_slot, cut - half_wall);
     if (!(floor < cut - 1e-6)) {
       throw SolverError("solid: no room for the floor of the sinking pad at x = " + num(columns.x_t[i]) +
@@ -376,8 +384,9 @@ PadPlacement place_pad(Samples& g, const MountTemplate& mount, const MountGeomet
   const RigidTransform& frame = mount.fingertip_to_tip;
   const double origin_y = frame.translation.y();
   const double m = mount.pad.min_height_mm;
-  const Columns columns = wall_columns(g, mount, geometry);
   PadPlacement place;
+  place.columns = wall_columns(g, mount, geometry);
+  const Columns& columns = place.columns;
   place.shift = shift_for_wall(g, columns, mount);
   const double shift = place.shift;
   if (mode == PlaceMode::build) check_shift_policy(shift, g, mount, thin_wall);
@@ -396,7 +405,7 @@ PadPlacement place_pad(Samples& g, const MountTemplate& mount, const MountGeomet
   const double lowest = origin_y + shift + g.min;
   place.sunk = columns.per_x && lowest < geometry.front_y + m - 1e-9;
   if (place.sunk) {
-    pad_cut_levels(g, columns, mount, geometry, place);
+    pad_cut_levels(0.0, g, columns, mount, geometry, place);
     return place;
   }
   // Flat floor inside the body's front wall: halfway into it, and at least min_wall under the lowest
@@ -455,14 +464,16 @@ TriangleMesh sunk_pad_cut(const Samples& g, const PadPlacement& place, const Tri
   }
   ys.insert(ys.end(), {place.cut_ys.front(), place.cut_ys.back(), place.floor_ys.front(), place.floor_ys.back()});
   // Where the pad is flush with a face of the body, the cut runs 1 mm past it: a cut wall in the
-  // plane of a body face makes the difference round its output into crossing slivers.
+  // plane of a body face makes the difference round its output into crossing slivers. Outside the
+  // body it bends down, so its bottom keeps a vertex on the body's face: an edge crossing the face
+  // would meet it at a constructed, rounded point (a sliver again).
   if (cut_x.front() == geometry.min_x) {
     cut_x.insert(cut_x.begin(), geometry.min_x - 1.0);
-    cut_y.insert(cut_y.begin(), cut_y.front());
+    cut_y.insert(cut_y.begin(), cut_y.front() - 0.5);
   }
   if (cut_x.back() == geometry.max_x) {
     cut_x.push_back(geometry.max_x + 1.0);
-    cut_y.push_back(cut_y.back());
+    cut_y.push_back(cut_y.back() - 0.5);
   }
   const double z_a = pad.vertices.front().z();
   const double z_b = pad.vertices[(g.nx + 1) * g.ny].z();
@@ -627,18 +638,13 @@ double solid_pad_shift(const PadSurface& surface, const MountTemplate& mount, do
   return solid_pad_placement(surface, mount, resolution_mm, supported).pad_shift_mm;
 }
 
-SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate& mount, const SolidOptions& options) {
-  check_solid_inputs(surface, options.resolution_mm);
-  if (!(options.volume_tolerance > 0 && options.volume_tolerance < 1)) {
-    throw InvalidInput("solid: volume_tolerance expected in (0, 1), got " + num(options.volume_tolerance, 4));
-  }
-  const MountGeometry geometry = checked_mount_geometry(mount);
-  Samples g = sample(surface, options.supported, options.resolution_mm);
-  const PadPlacement place = place_pad(g, mount, geometry, options.thin_wall, PlaceMode::build);
-  const SolidPadPlacement where = public_placement(g, place, geometry);
-  const double overlap_area = pad_overlap_area(surface, place.printed, geometry, mount);
-  const TipParts parts = tip_parts(g, place, geometry);
+namespace {
 
+/// The solid of a placed pad: parts, booleans, validation and design checks (not concluded).
+SolidResult assemble_tip(const PadSurface& surface, const MountTemplate& mount, const SolidOptions& options,
+                         const MountGeometry& geometry, const Samples& g, const PadPlacement& place,
+                         const SolidPadPlacement& where, double overlap_area) {
+  const TipParts parts = tip_parts(g, place, geometry);
   SolidResult result;
   Stopwatch phase;
   // A block mount's body volume is measured on its own mesh (boxes and holes have no closed form here).
@@ -661,13 +667,52 @@ SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate
   result.sunk = place.sunk;
   result.body_top_under_pad_y_mm = where.body_top_under_pad_y_mm;
   result.expected_volume_mm3 = expected_volume(surface, where, place, g, mount, geometry, body_volume, overlap_area);
-
   phase.restart();
   result.validation = validate_solid_mesh(result.mesh, result.expected_volume_mm3, options.volume_tolerance);
   log_debug("solid: validation of " + std::to_string(result.mesh.faces.size()) + " triangles took " +
             num(phase.seconds()) + " s");
   result.volume_mm3 = signed_volume(result.mesh);
   add_design_checks(mount, geometry, result);
+  result.valid = std::all_of(result.validation.begin(), result.validation.end(),
+                             [](const ValidationCheck& c) { return c.passed; });
+  return result;
+}
+
+}  // namespace
+
+SolidResult build_fingertip_solid(const PadSurface& surface, const MountTemplate& mount, const SolidOptions& options) {
+  check_solid_inputs(surface, options.resolution_mm);
+  if (!(options.volume_tolerance > 0 && options.volume_tolerance < 1)) {
+    throw InvalidInput("solid: volume_tolerance expected in (0, 1), got " + num(options.volume_tolerance, 4));
+  }
+  const MountGeometry geometry = checked_mount_geometry(mount);
+  Samples g = sample(surface, options.supported, options.resolution_mm);
+  PadPlacement place = place_pad(g, mount, geometry, options.thin_wall, PlaceMode::build);
+  const SolidPadPlacement where = public_placement(g, place, geometry);
+  const double overlap_area = pad_overlap_area(surface, place.printed, geometry, mount);
+  // The cut and the floor under a sinking pad are inside the tip: lowering them changes no outer
+  // face. Corefinement rounds its output, and some layouts of the cut's caps against the pad block's
+  // coplanar end walls round into slivers (tip II of the example at clearance −0.1), so a failed
+  // layout is retried with the cut 0.1 mm lower, up to three times.
+  constexpr int layouts = 4;
+  SolidResult result;
+  for (int layout = 0; layout < (place.sunk ? layouts : 1); ++layout) {
+    const bool last = !place.sunk || layout + 1 == layouts;
+    if (layout > 0) {
+      place.cut_ys.clear();
+      place.floor_ys.clear();
+      pad_cut_levels(0.1 * layout, g, place.columns, mount, geometry, place);
+    }
+    try {
+      result = assemble_tip(surface, mount, options, geometry, g, place, where, overlap_area);
+    } catch (const SolverError& e) {
+      if (last) throw;
+      log_debug(std::string("solid: layout ") + std::to_string(layout) + " of the cut failed: " + e.what());
+      continue;
+    }
+    if (result.valid || last) break;
+    log_debug("solid: layout " + std::to_string(layout) + " of the cut failed validation; lowering the cut");
+  }
   conclude_validation(options, result);
   return result;
 }

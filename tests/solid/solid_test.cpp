@@ -224,6 +224,16 @@ TEST(Solid, PadSinksIntoTheBodyBesideTheFlange) {
   // Over the ridge channel the lowest printed height keeps the wall to the body's front face.
   EXPECT_NEAR(where.lowest_at(0.0), g.front_y + m - 9.2 - r.pad_shift_mm, 1e-9);
   EXPECT_LT(where.lowest_at(6.8), where.lowest_at(0.0) - 4.0);
+  // A press fit and a rigid print's gap move the slot's faces; the sunken pad stays valid.
+  for (const char* clearance : {"-0.1", "0.2"}) {
+    MountTemplate other = baxter_mount();
+    apply_mount_overrides(other, {{"slot.clearance_mm", clearance}});
+    SCOPED_TRACE(std::string("clearance ") + clearance);
+    const SolidResult c = build_fingertip_solid(groove, other);
+    expect_valid(c);
+    EXPECT_TRUE(c.sunk);
+    expect_wall_everywhere(c, other);
+  }
 }
 
 TEST(Solid, UnsupportedDipIsLiftedToTheWallNotShifted) {
