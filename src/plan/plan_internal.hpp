@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -58,12 +60,29 @@ struct TipSurfaceIndex {
   /// A lower bound of |p_z − z[nearest_index(p)]|, mm, from node `under` = under_index(px, py):
   /// never above it (as computed: the floor's square is at most the computed term), cheap (no search).
   [[nodiscard]] double gap_floor(double px, double py, double pz, std::size_t under) const;
+  /// The same with u given as its column i and row j.
+  [[nodiscard]] double gap_floor(double px, double py, double pz, int i, int j) const;
 
  private:
   void build_windows();
 };
 
 namespace plan_detail {
+
+/// std::clamp(static_cast<int>(std::lround(v)), 0, n − 1), the grid node nearest to grid
+/// coordinate v (halves away from zero), without lround's library call where |v| < 2³⁰: the
+/// truncation is exact there and so is v minus it (a double's fraction is representable).
+[[nodiscard]] inline int nearest_node(double v, int n) {
+  long i = 0;
+  if (std::abs(v) < 1073741824.0) {
+    i = static_cast<long>(v);
+    const double fraction = v - static_cast<double>(i);
+    i += fraction >= 0.5 ? 1 : fraction <= -0.5 ? -1 : 0;
+  } else {
+    i = std::lround(v);
+  }
+  return std::clamp(static_cast<int>(i), 0, n - 1);
+}
 
 /// γ(τ, C) of eq. 3 / eq. 9 with τ the tip's grid and C an area in F (mm²), and whether it is exact.
 struct BoundedGamma {

@@ -350,17 +350,21 @@ void TipSurfaceIndex::build_windows() {
 }
 
 std::size_t TipSurfaceIndex::under_index(double px, double py) const {
-  const int i = std::clamp(static_cast<int>(std::lround((px - x0) / dx)), 0, nx - 1);
-  const int j = std::clamp(static_cast<int>(std::lround((py - y0) / dy)), 0, ny - 1);
+  const int i = plan_detail::nearest_node((px - x0) / dx, nx);
+  const int j = plan_detail::nearest_node((py - y0) / dy, ny);
   return grid_index(i, j, nx);
 }
 
 double TipSurfaceIndex::gap_floor(double px, double py, double pz, std::size_t under) const {
+  const auto n = static_cast<std::size_t>(nx);
+  return gap_floor(px, py, pz, static_cast<int>(under % n), static_cast<int>(under / n));
+}
+
+double TipSurfaceIndex::gap_floor(double px, double py, double pz, int i, int j) const {
   if (window_half.empty()) return 0.0;
-  const auto i = static_cast<std::size_t>(under % static_cast<std::size_t>(nx));
-  const auto j = static_cast<std::size_t>(under / static_cast<std::size_t>(nx));
-  const double ex = xs[i] - px;
-  const double ey = ys[j] - py;
+  const std::size_t under = grid_index(i, j, nx);
+  const double ex = xs[static_cast<std::size_t>(i)] - px;
+  const double ey = ys[static_cast<std::size_t>(j)] - py;
   const double ez = z[under] - pz;
   // The nearest node n has |p − n| ≤ |p − u| = reach, so |x_n − x_u| ≤ reach + |x_p − x_u| (and
   // in y): the window of that many nodes around u holds it. The small slack covers rounding.
@@ -386,8 +390,8 @@ std::size_t TipSurfaceIndex::nearest_index(double px, double py, double pz) cons
   // x-y distance alone does: adding ez² never lowers the sum, so only the disc of nodes that can be
   // nearer is searched. The margin keeps every node that could tie (ties go to the lowest index,
   // whatever the visiting order).
-  const int i0 = std::clamp(static_cast<int>(std::lround((px - x0) / dx)), 0, nx - 1);
-  const int j0 = std::clamp(static_cast<int>(std::lround((py - y0) / dy)), 0, ny - 1);
+  const int i0 = plan_detail::nearest_node((px - x0) / dx, nx);
+  const int j0 = plan_detail::nearest_node((py - y0) / dy, ny);
   constexpr double margin = 1.0 + 1e-12;
   double best = std::numeric_limits<double>::infinity();
   std::size_t best_index = 0;
@@ -437,8 +441,8 @@ std::size_t TipSurfaceIndex::nearest_index(double px, double py, double pz) cons
 }
 
 double TipSurfaceIndex::z_under(double px, double py) const {
-  const int i = std::clamp(static_cast<int>(std::lround((px - x0) / dx)), 0, nx - 1);
-  const int j = std::clamp(static_cast<int>(std::lround((py - y0) / dy)), 0, ny - 1);
+  const int i = plan_detail::nearest_node((px - x0) / dx, nx);
+  const int j = plan_detail::nearest_node((py - y0) / dy, ny);
   return z[grid_index(i, j, nx)];
 }
 
@@ -563,10 +567,11 @@ void prepare_terms(const TipSurfaceIndex& index, const std::vector<Eigen::Vector
   t.floor_sum = 0;
   for (std::size_t k = 0; k < area.size(); ++k) {
     const Eigen::Vector3d& p = area[k];
-    const std::size_t under = index.under_index(p.x(), p.y());
-    t.gaps[k] = std::abs(p.z() - index.z[under]);
+    const int i = plan_detail::nearest_node((p.x() - index.x0) / index.dx, index.nx);  // under_index's node
+    const int j = plan_detail::nearest_node((p.y() - index.y0) / index.dy, index.ny);
+    t.gaps[k] = std::abs(p.z() - index.z[grid_index(i, j, index.nx)]);
     t.order.emplace_back(sum_order == GammaOrder::index ? 0.0 : -t.gaps[k], static_cast<std::uint32_t>(k));
-    const double g = index.gap_floor(p.x(), p.y(), p.z(), under);
+    const double g = index.gap_floor(p.x(), p.y(), p.z(), i, j);
     t.floors[k] = g * g;
     t.floor_sum += t.floors[k];
   }

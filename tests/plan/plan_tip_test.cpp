@@ -202,6 +202,23 @@ TEST(PlanTip, GammaIsTheFitsDifferenceAndNearestNodesAreExact) {
   EXPECT_NEAR(plan_detail::gamma(coarse, area), surface_difference(patch, area, 2.5), 1e-9);
 }
 
+TEST(PlanTip, NearestNodeRoundsAsLroundDoes) {
+  // Halves away from zero, the doubles just below and above them, integers, negatives, the clamp
+  // and values past the fast path's range, against the expression the index used before.
+  const auto reference = [](double v, int n) { return std::clamp(static_cast<int>(std::lround(v)), 0, n - 1); };
+  std::vector<double> values{0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, 30.5, 1e9, -1e9, 2e9, 1073741824.0};
+  for (const double h : {0.5, 1.5, 2.5, 17.5, 51.5, -0.5, -3.5}) {
+    values.push_back(std::nextafter(h, -HUGE_VAL));
+    values.push_back(std::nextafter(h, HUGE_VAL));
+  }
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-5, 60);
+  for (int k = 0; k < 100000; ++k) values.push_back(u(rng));
+  for (const double v : values) {
+    for (const int n : {1, 31, 52}) ASSERT_EQ(plan_detail::nearest_node(v, n), reference(v, n)) << v << " " << n;
+  }
+}
+
 TEST(PlanTip, DefaultResolutionGrowsWithThePadUpToHalfTheCloudSpacing) {
   EXPECT_DOUBLE_EQ(default_tau_resolution(PadSize{15, 20}), 0.5);  // Baxter's pad
   EXPECT_DOUBLE_EQ(default_tau_resolution(PadSize{5, 5}), 0.5);    // never finer than 0.5 mm
