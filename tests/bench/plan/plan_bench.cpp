@@ -177,11 +177,11 @@ const GripperDesign& gripper_design(const std::string& example, const std::strin
 }
 
 /// The search of `tipforge plan` with default flags on one YCB object (tip pair I,I and the flat
-/// baseline, the gripper's default slot), without the pull test: the part of a plan that differs
-/// between grippers with the pad size. Process CPU time (both threads); `evaluations` counts the
-/// candidates of both searches, for the time per evaluated candidate (docs/benchmarks.md).
+/// baseline, the gripper's default slot unless `slot` names one), without the pull test: the part of a plan that
+/// differs between grippers with the pad size. Process CPU time (both threads); `evaluations` counts the candidates of
+/// both searches, for the time per evaluated candidate (docs/benchmarks.md).
 void gripper_search(benchmark::State& state, const std::string& example, const std::string& name,
-                    const std::string& object) {
+                    const std::string& object, int slot = 0) {
   const fs::path file = data_dir / "objects" / (object + ".obj");
   if (!fs::is_regular_file(file)) {
     state.SkipWithError("../shared/data is absent: YCB objects not available");
@@ -191,7 +191,7 @@ void gripper_search(benchmark::State& state, const std::string& example, const s
   const DesignedTip designed_tip = find_tip(d.design, "I");
   const PlanTip tip = plan_tip_from_printed_pad("I", printed_pad(designed_tip, d.design), d.design.depth_mm, d.mount);
   const PlanTip flat = flat_plan_tip(d.design.pad, d.design.depth_mm, d.mount);
-  const GripperSetup gripper{d.gripper, GripperConfiguration{}};
+  const GripperSetup gripper{d.gripper, GripperConfiguration{slot, ""}};
   PlanOptions flat_options;  // ε as `tipforge plan` sets it: at least the default, the tip's training grasps'
   flat_options.threads = 2;
   PlanOptions options = flat_options;
@@ -244,6 +244,11 @@ BENCHMARK_CAPTURE(gripper_search, baxter_TomatoSoupCan, "baxter", "baxter_electr
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(gripper_search, 2f85_TomatoSoupCan, "robotiq_2f85", "robotiq_2f85", "YcbTomatoSoupCan")
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
+// Baxter's designed pair is ruled out on the soup can in its default slot (the opening range):
+// slot 3 is where it searches, the like-for-like figure per evaluated candidate.
+BENCHMARK_CAPTURE(gripper_search, baxter_slot3_TomatoSoupCan, "baxter", "baxter_electric", "YcbTomatoSoupCan", 3)
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
 
