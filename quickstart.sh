@@ -19,8 +19,10 @@ packages=(build-essential cmake pkg-config ccache git
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libnlopt-cxx-dev libnlopt-dev
   libassimp-dev libccd-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libnanoflann-dev
   libcairo2-dev fonts-dejavu-core libzip-dev libtbb-dev libglpk-dev libgtest-dev libgmock-dev libbenchmark-dev
-  coinor-csdp)
-# coinor-csdp: the csdp program solves the K = 2 clustering bound (docs/design-notes.md, "Clustering bound").
+  coinor-csdp libopenblas0-serial)
+# coinor-csdp: the csdp program solves the semidefinite clustering bound (docs/design-notes.md,
+# "Clustering bound"). libopenblas0-serial: takes over libblas.so.3 / liblapack.so.3 from the
+# reference BLAS, which makes csdp's dense Schur complement factorisation 4x faster (one thread).
 if [ "$mode" = test ]; then
   # check_urdf (liburdfdom-tools) and xmllint (libxml2-utils) check the tips' URDF and xacro files.
   # parallel: the GNU parallel scale-out script's test (docs/scale-out.md).

@@ -80,6 +80,11 @@ void check_options(const ClusteringOptions& options) {
     throw InvalidInput(msg.str());
   }
   if (std::isnan(options.time_limit_s)) throw InvalidInput("clustering options: time_limit_s is nan, expected seconds");
+  if (!(options.relative_gap_goal >= 0.0 && options.relative_gap_goal < 1.0)) {
+    std::ostringstream msg;
+    msg << "clustering options: relative_gap_goal is " << options.relative_gap_goal << ", expected 0 <= goal < 1";
+    throw InvalidInput(msg.str());
+  }
 }
 
 void check_k(int k, Eigen::Index n, const char* name) {
@@ -200,7 +205,8 @@ void add_sdp_bound(const Eigen::MatrixXd& s, int k, const ClusteringOptions& opt
   limits.rounds = std::max(1, options.sdp_rounds);
   limits.cuts_per_area = std::max(1, options.sdp_cuts_per_area);
   limits.time_limit_s = options.time_limit_s > 0.0 ? seconds : 0.0;
-  limits.stop_at_half = r.outcome.half_objective * (1.0 - sdp_proof_tolerance);
+  const double proof_half = r.outcome.half_objective * (1.0 - sdp_proof_tolerance);
+  limits.stop_at_half = std::min(proof_half, r.outcome.half_objective * (1.0 - options.relative_gap_goal));
   const cluster_detail::SdpBoundResult sdp = cluster_detail::partition_sdp_bound(s, k, limits);
   if (!sdp.ran) {
     log_debug("clustering K = " + std::to_string(k) + ": no semidefinite bound: " + sdp.note);
@@ -209,11 +215,19 @@ void add_sdp_bound(const Eigen::MatrixXd& s, int k, const ClusteringOptions& opt
   if (sdp.half_lower_bound <= r.outcome.half_lower_bound) return;
   r.outcome.half_lower_bound = std::min(sdp.half_lower_bound, r.outcome.half_objective);
   r.method = "sdp";
-  if (sdp.half_lower_bound >= limits.stop_at_half) {
+  if (sdp.half_lower_bound >= proof_half) {
     r.outcome.half_lower_bound = r.outcome.half_objective;
     r.outcome.complete = true;
     r.stop_reason = "optimal";
   }
+}
+
+// Whether the bound so far meets ClusteringOptions::relative_gap_goal (then the later searches are
+// skipped; a proof is never "within the goal": it has its own stop reason).
+bool within_gap_goal(const Searched& r, const ClusteringOptions& options) {
+  if (options.relative_gap_goal <= 0.0 || r.outcome.complete) return false;
+  const double gap = r.outcome.half_objective - r.outcome.half_lower_bound;
+  return gap <= options.relative_gap_goal * r.outcome.half_objective;
 }
 
 // Depth-first branch-and-bound and / or branch-and-price from the k-medoids partition.
@@ -244,9 +258,13 @@ Searched run_exact(const Eigen::MatrixXd& s, int k, const ClusteringOptions& opt
     if (nodes_left > 0) nodes_left = std::max<std::int64_t>(1, nodes_left - budget.nodes());
     line.update(r.outcome.half_lower_bound, r.outcome.half_objective);
   }
-  if (bp && !r.outcome.complete && wants_sdp(s, k, options)) {
+  if (bp && !r.outcome.complete && !within_gap_goal(r, options) && wants_sdp(s, k, options)) {
     add_sdp_bound(s, k, options, seconds_left(options, elapsed()), r);
     line.update(r.outcome.half_lower_bound, r.outcome.half_objective);
+  }
+  if (bp && within_gap_goal(r, options)) {
+    r.stop_reason = "gap goal";
+    return r;
   }
   if (bp && !r.outcome.complete) {
     Budget budget(nodes_left, seconds_left(options, elapsed()), options.max_stored_nodes);

@@ -220,7 +220,7 @@ void parse_grasping(const Value& section, Job& job) {
 }
 
 void parse_cluster(const Value& section, Job& job) {
-  const Map m = section.map({"k_max", "k", "search", "node_limit", "time_limit"});
+  const Map m = section.map({"k_max", "k", "search", "node_limit", "time_limit", "gap"});
   ClusterSpec& c = job.cluster;
   if (auto v = m.get("k_max")) c.k_max = static_cast<int>(v->integer(1, 1000, "a whole number in 1 … 1000"));
   if (auto v = m.get("k")) {
@@ -236,6 +236,10 @@ void parse_cluster(const Value& section, Job& job) {
     c.node_limit = v->integer(1, std::numeric_limits<long long>::max(), "a positive whole number of nodes");
   }
   if (auto v = m.get("time_limit")) c.time_limit_s = v->positive("seconds");
+  if (auto v = m.get("gap")) {
+    c.gap = v->number("a relative gap in [0, 1), e.g. 0.01");
+    if (!(*c.gap >= 0.0 && *c.gap < 1.0)) v->fail("expected a relative gap in [0, 1), e.g. 0.01, got " + v->describe());
+  }
 }
 
 void parse_fit(const Value& section, Job& job) {

@@ -22,6 +22,7 @@ ClusteringOptions clustering_options(const Job& job) {
   options.search = from_string<ClusteringSearch>(job.cluster.search, job.path.string() + ": cluster.search");
   if (job.cluster.node_limit) options.node_limit = *job.cluster.node_limit;
   if (job.cluster.time_limit_s) options.time_limit_s = *job.cluster.time_limit_s;
+  if (job.cluster.gap) options.relative_gap_goal = *job.cluster.gap;
   options.seed = job.seed;
   return options;
 }

@@ -12,6 +12,7 @@
 
 #include "cluster_test_support.hpp"
 #include "sdp_bound.hpp"
+#include "tipforge/core/errors.hpp"
 
 namespace tipforge {
 namespace {
@@ -160,6 +161,28 @@ TEST(SdpBound, AutomaticSearchReportsTheSdpBound) {
   const ClusteringResult without = cluster_areas(d, 2, o);
   EXPECT_NE(without.method, "sdp");
   EXPECT_LT(without.lower_bound, r.lower_bound);
+}
+
+// A gap goal the semidefinite bound meets: branch-and-price is skipped, the K is not called proven,
+// and a goal outside [0, 1) is refused.
+TEST(SdpBound, GapGoalSkipsBranchAndPrice) {
+  SKIP_WITHOUT_CSDP();
+  const Eigen::MatrixXd d = real30_matrix();
+  ClusteringOptions o = with_search(ClusteringSearch::automatic);
+  o.node_limit = 2;
+  o.relative_gap_goal = 0.05;
+  const ClusteringResult r = cluster_areas(d, 2, o);
+  expect_valid(d, r, 2);
+  EXPECT_EQ(r.method, "sdp");
+  EXPECT_EQ(r.stop_reason, "gap goal");
+  EXPECT_FALSE(r.optimal);
+  EXPECT_EQ(r.columns, 0);
+  EXPECT_LE(r.relative_gap, 0.05);
+  o.relative_gap_goal = 0.0;
+  const ClusteringResult full = cluster_areas(d, 2, o);
+  EXPECT_GT(full.columns, 0);  // without the goal branch-and-price runs after the bound
+  o.relative_gap_goal = 1.5;
+  EXPECT_THROW((void)cluster_areas(d, 2, o), InvalidInput);
 }
 
 // Three planted groups of 8 areas (N = 8 K): the relaxation reaches the incumbent, proves it

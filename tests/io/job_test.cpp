@@ -67,6 +67,7 @@ cluster:
   search: uniform_cost
   node_limit: 1000000
   time_limit: 30
+  gap: 0.01
 )";
 
 TEST(Job, ValidJobRoundTrip) {
@@ -124,6 +125,8 @@ TEST(Job, ValidJobRoundTrip) {
   EXPECT_EQ(*job.cluster.node_limit, 1000000);
   ASSERT_TRUE(job.cluster.time_limit_s.has_value());
   EXPECT_DOUBLE_EQ(*job.cluster.time_limit_s, 30);
+  ASSERT_TRUE(job.cluster.gap.has_value());
+  EXPECT_DOUBLE_EQ(*job.cluster.gap, 0.01);
 
   // The hash is 16 hex digits of the bytes: equal for the same bytes, different after an edit.
   ASSERT_EQ(job.hash.size(), 16u);
@@ -331,6 +334,8 @@ TEST(JobFitSolidSections, BadValuesNameTheKey) {
   expect_error("solid:\n  mount: missing.yaml\n", "solid.mount");
   expect_error("solid:\n  overrides: 3\n", "solid.overrides");
   expect_error("solid:\n  density: 1.2\n", "solid.density");
+  expect_error("cluster:\n  gap: 1.5\n", "cluster.gap");
+  expect_error("cluster:\n  gap: -0.1\n", "cluster.gap");
 }
 
 }  // namespace

@@ -60,6 +60,13 @@ struct ClusteringOptions {
   std::int64_t node_limit = 50'000'000;
   /// Wall-clock limit of one K (heuristic + search), seconds; ≤ 0 = unlimited. Default 60 s.
   double time_limit_s = 60.0;
+  /// automatic and branch_and_price: stop a K once its relative gap (objective − lower
+  /// bound)/objective is at most this: the later searches (the semidefinite bound,
+  /// branch-and-price) are skipped and the
+  /// semidefinite bound stops its rounds there; the result then says `optimal` false (unless
+  /// proven) with `stop_reason` "gap goal". Checked between the searches, not inside
+  /// branch-and-price. 0 = prove every K (default).
+  double relative_gap_goal = 0.0;
   /// automatic only: node budget of the depth-first branch-and-bound before branch-and-price takes
   /// over. Default 50 000 (about 10 ms).
   std::int64_t dfs_node_budget = 50'000;
@@ -164,7 +171,8 @@ struct ClusteringResult {
   std::int64_t columns = 0;
   /// Branch-and-price: the root bound, Σ Γ units (the set-partitioning LP optimum when converged).
   double root_lower_bound = 0.0;
-  /// Why the search stopped: "optimal", "node limit", "time limit" or "memory limit".
+  /// Why the search stopped: "optimal", "node limit", "time limit", "memory limit" or "gap goal"
+  /// (`ClusteringOptions::relative_gap_goal`).
   std::string stop_reason;
 };
 

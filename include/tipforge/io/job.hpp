@@ -80,6 +80,7 @@ struct ClusterSpec {
   std::string search = "automatic";  ///< "automatic" (default), "branch_and_bound", "branch_and_price", "uniform_cost"
   std::optional<long long> node_limit;  ///< stop after this many expanded nodes per K
   std::optional<double> time_limit_s;   ///< stop after this many seconds per K
+  std::optional<double> gap;            ///< stop a K within this relative gap (ClusteringOptions::relative_gap_goal)
 };
 
 /// `fit` section: surface fitting (paper §IV); see FitOptions in tipforge/fit/surface_fit.hpp.

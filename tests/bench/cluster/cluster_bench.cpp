@@ -256,12 +256,14 @@ BENCHMARK(real_nodes)
     ->Iterations(1);
 
 // The whole sweep K = 1 … 6 as `tipforge cluster` runs it (automatic, 60 s per K). Arg 0: instance
-// (60 or 108); arg 1: threads.
+// (60 or 108); arg 1: threads; arg 2: ClusteringOptions::relative_gap_goal in units of 0.1 %
+// (0 = prove every K; 10 = the job's `gap: 0.01`).
 void real_sweep(benchmark::State& state) {
   const Eigen::MatrixXd d = state.range(0) == 60 ? real60_matrix() : real108_matrix();
   auto o = options_for(3, 0);
   o.time_limit_s = 60.0;
   o.threads = static_cast<int>(state.range(1));
+  o.relative_gap_goal = 1e-3 * static_cast<double>(state.range(2));
   tipforge::ClusteringSweep sweep;
   const CpuMeter cpu;
   for (auto _ : state) {
@@ -284,6 +286,6 @@ void real_sweep(benchmark::State& state) {
   state.counters["proven_K"] = proven;
   state.counters["worst_rel_gap"] = worst_gap;
 }
-BENCHMARK(real_sweep)->Args({60, 2})->Args({108, 2})->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(real_sweep)->ArgsProduct({{60, 108}, {2}, {0, 10}})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
