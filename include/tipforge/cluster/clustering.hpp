@@ -101,8 +101,9 @@ struct ClusteringOptions {
   /// SDP solves of that bound: the first without cuts, each later one without the cuts whose dual
   /// multiplier vanished and with `sdp_cuts_per_area` · N more of the most violated ones; it stops
   /// earlier when no cut is violated, when the bound reaches the incumbent or at the time limit.
-  /// Default 10 (60 real areas: K = 3 proven in 6 solves).
-  int sdp_rounds = 10;
+  /// Default 20 (108 real areas, K = 4: gap 0.93 % after 10 solves, 0.05 % after 15; the time
+  /// limit stops it first on a loaded machine).
+  int sdp_rounds = 20;
   /// Cuts added per SDP round, per area. Default 5.
   int sdp_cuts_per_area = 5;
   /// `cluster_all_k` only: worker threads, each solving one K at a time; 0 = all cores. Results do
