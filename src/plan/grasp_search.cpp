@@ -321,6 +321,17 @@ GraspSearch::GraspSearch(const GraspContext& ctx)
       rng_(ctx.options->seed),
       spread_(ctx.options->centre_spread * (ctx.object->box.max() - ctx.object->box.min()).norm()) {}
 
+void GraspSearch::run() {
+  const PlanOptions& options = *ctx_.options;
+  for (int attempt = 0; attempt <= options.restarts && attempt_worthwhile(attempt); ++attempt) {
+    add_centres(attempt);
+    for (int level = 1; level <= options.levels; ++level) {
+      search_level(level, attempt);
+      narrow();
+    }
+  }
+}
+
 bool GraspSearch::attempt_worthwhile(int attempt) const {
   if (attempt == 0) return true;
   if (best_free() != nullptr) return false;

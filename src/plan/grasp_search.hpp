@@ -61,6 +61,10 @@ class GraspSearch {
   /// A search of `ctx` (which must outlive it), no centre yet.
   explicit GraspSearch(const GraspContext& ctx);
 
+  /// The whole search (Alg. 2): each worthwhile attempt of `PlanOptions::restarts` adds its
+  /// centres, then every level up to `PlanOptions::levels` is searched and narrowed.
+  void run();
+
   /// Whether attempt `attempt` should run: always the first; a restart only while nothing
   /// collision-free was found and the opening range does not rule the object out altogether.
   [[nodiscard]] bool attempt_worthwhile(int attempt) const;

@@ -79,13 +79,7 @@ GraspPlan plan_grasp(const PlanObject& object, const PlanTip& tip1, const PlanTi
   const Stopwatch watch;
   const GraspContext ctx = plan_detail::make_context(object, tip1, tip2, gripper, options);
   GraspSearch search(ctx);
-  for (int attempt = 0; attempt <= options.restarts && search.attempt_worthwhile(attempt); ++attempt) {
-    search.add_centres(attempt);
-    for (int level = 1; level <= options.levels; ++level) {
-      search.search_level(level, attempt);
-      search.narrow();
-    }
-  }
+  search.run();
   const double search_seconds = watch.seconds();
   GraspPlan plan = answer(ctx, search);
   record_search(search, search_seconds, plan.diagnostics);

@@ -53,13 +53,7 @@ SearchRun run_search(const PlanObject& object, const PlanTip& tip1, const PlanTi
   plan_detail::GraspContext ctx = plan_detail::make_context(object, tip1, tip2, &gripper, options);
   ctx.shared_limits = shared_limits;
   GraspSearch search(ctx);
-  for (int attempt = 0; attempt <= options.restarts && search.attempt_worthwhile(attempt); ++attempt) {
-    search.add_centres(attempt);
-    for (int level = 1; level <= options.levels; ++level) {
-      search.search_level(level, attempt);
-      search.narrow();
-    }
-  }
+  search.run();
   SearchRun run;
   for (const Candidate* c : search.best_free(search.kept() * search.centres().size())) run.ranked.push_back(*c);
   if (search.least_colliding() != nullptr) run.least_colliding = *search.least_colliding();
