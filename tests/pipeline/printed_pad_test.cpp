@@ -47,6 +47,10 @@ std::vector<AreaPoints> members_of(const DesignedTip& tip) {
   return out;
 }
 
+MountTemplate baxter_mount() {
+  return load_mount_template(testing::source_dir() / "templates" / "mounts" / "baxter_electric.yaml");
+}
+
 TEST(PrintedPad, DesignJsonKeepsEachTipsSupport) {
   const Design design = load_design(example().dir / "design.json");
   const Design& fitted = example().result.fit.design;
@@ -112,8 +116,7 @@ TEST(PrintedPad, MembersFitThePrintedTipAsWellAsTheFittedSurface) {
 TEST(PrintedPad, ShiftAndThicknessComeFromSupportedGeometry) {
   const Design design = load_design(example().dir / "design.json");
   const SolidsFile solids = load_solids(example().dir / "solids.json");
-  const MountTemplate mount =
-      load_mount_template(testing::source_dir() / "templates" / "mounts" / "baxter_electric.yaml");
+  const MountTemplate mount = baxter_mount();
   const MountGeometry geometry = mount_geometry(mount);
   // How far F's origin sits above the lowest allowed pad point (0.686 − 0.1 mm for Baxter).
   const double allowance = mount.fingertip_to_tip.translation.y() - geometry.front_y - mount.pad.min_height_mm;
@@ -155,8 +158,7 @@ TEST(PrintedPad, ShiftAndThicknessComeFromSupportedGeometry) {
 TEST(PrintedPad, TipIIsPadSinksIntoTheBodyWithinOneMillimetreOfShift) {
   const Design design = load_design(example().dir / "design.json");
   const SolidsFile solids = load_solids(example().dir / "solids.json");
-  const MountTemplate mount =
-      load_mount_template(testing::source_dir() / "templates" / "mounts" / "baxter_electric.yaml");
+  const MountTemplate mount = baxter_mount();
   const MountGeometry geometry = mount_geometry(mount);
   for (std::size_t t = 0; t < design.tips.size(); ++t) {
     if (design.tips[t].name != "II") continue;

@@ -2,6 +2,7 @@
 // the rail measured from standard_narrow.STL matches the template, the finger placed as the xacro
 // files say does not touch our tip, and the rail sits in the slot with the template's clearance.
 
+#include "solid_internal.hpp"
 #include "solid_test_support.hpp"
 #include "tipforge/io/mesh_io.hpp"
 #include "tipforge/solid/solid.hpp"
@@ -107,7 +108,7 @@ TEST(BaxterFit, FingerDoesNotTouchOurRigidTipAndTheRailHasTheClearance) {
     for (const Eigen::Vector2d& p : testing::slice_points(s)) {
       if (p.y() < g.back_y) continue;  // behind the tip
       EXPECT_TRUE(testing::inside_polygon(g.slot_profile, p)) << p.transpose();
-      min_gap = std::min(min_gap, testing::distance_to_polygon(g.slot_profile, p));
+      min_gap = std::min(min_gap, solid_detail::distance_to_polygon(g.slot_profile, p));
     }
     EXPECT_GE(min_gap, c - 0.3);
   }

@@ -91,16 +91,4 @@ inline bool inside_polygon(const std::vector<Eigen::Vector2d>& polygon, const Ei
   return inside;
 }
 
-/// Distance from a point to a closed polygon's boundary.
-inline double distance_to_polygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const Eigen::Vector2d& a = polygon[i];
-    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
-    const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (a + t * (b - a) - p).norm());
-  }
-  return best;
-}
-
 }  // namespace tipforge::testing
